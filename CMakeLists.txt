@@ -1,0 +1,101 @@
+cmake_minimum_required(VERSION 3.25)
+project(tthex VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Graded all-hexahedral meshes from solids (TTH dicing and h-coarsening)")
+
+option(TTHEX_BUILD_TESTS "Build the tests" ON)
+option(TTHEX_BUILD_TOOLS "Build the tthex command line" ON)
+option(TTHEX_BUILD_BENCH "Build the benchmarks" ON)
+option(TTHEX_STRICT "Treat warnings as errors" OFF)
+option(TTHEX_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(CGAL REQUIRED)
+find_package(OpenMesh REQUIRED CONFIG)
+find_package(TetGen REQUIRED)
+
+add_library(tthex_warnings INTERFACE)
+target_compile_options(tthex_warnings INTERFACE -Wall -Wextra
+  $<$<BOOL:${TTHEX_STRICT}>:-Werror>)
+if(TTHEX_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# tthex_module(name deps...): a library from <name>/*.cpp, exported as
+# tthex::<name>, headers installed under include/tthex/<name>/.
+function(tthex_module name)
+  cmake_parse_arguments(M "" "" "PUBLIC;PRIVATE" ${ARGN})
+  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${name}/*.cpp)
+  file(GLOB hdrs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${name}/*.h)
+  if(NOT srcs)  # a module still being written
+    set(srcs ${PROJECT_BINARY_DIR}/empty_${name}.cpp)
+    file(WRITE ${srcs} "")
+  endif()
+  add_library(tthex_${name} ${srcs})
+  add_library(tthex::${name} ALIAS tthex_${name})
+  set_target_properties(tthex_${name} PROPERTIES EXPORT_NAME ${name}
+    OUTPUT_NAME tthex_${name})
+  target_include_directories(tthex_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tthex>)
+  target_link_libraries(tthex_${name} PUBLIC ${M_PUBLIC} PRIVATE ${M_PRIVATE}
+    $<BUILD_INTERFACE:tthex_warnings>)
+  install(FILES ${hdrs} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tthex/${name})
+  install(TARGETS tthex_${name} EXPORT tthexTargets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+tthex_module(core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE CGAL::CGAL)
+tthex_module(surface PUBLIC tthex::core PRIVATE CGAL::CGAL OpenMeshCore)
+tthex_module(tetmesh PUBLIC tthex::core tthex::surface PRIVATE TetGen::TetGen CGAL::CGAL)
+tthex_module(hexmesh PUBLIC tthex::core tthex::tetmesh)
+
+add_library(tthex_all INTERFACE)
+add_library(tthex::tthex ALIAS tthex_all)
+set_target_properties(tthex_all PROPERTIES EXPORT_NAME tthex)
+target_link_libraries(tthex_all INTERFACE tthex::core tthex::surface
+  tthex::tetmesh tthex::hexmesh)
+install(TARGETS tthex_all tthex_warnings EXPORT tthexTargets)
+
+if(TTHEX_BUILD_TOOLS)
+  file(GLOB tool_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*.cpp)
+  add_executable(tthex ${tool_srcs})
+  target_link_libraries(tthex PRIVATE tthex::tthex tthex_warnings)
+  install(TARGETS tthex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/tthexConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/tthexConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tthex)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/tthexConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(EXPORT tthexTargets NAMESPACE tthex::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tthex)
+install(FILES ${PROJECT_BINARY_DIR}/tthexConfig.cmake
+  ${PROJECT_BINARY_DIR}/tthexConfigVersion.cmake cmake/FindTetGen.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tthex)
+
+if(TTHEX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TTHEX_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+    add_subdirectory(bench)
+  endif()
+endif()

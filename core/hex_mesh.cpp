@@ -1,0 +1,438 @@
+#include "core/hex_mesh.h"
+
+#include "core/error.h"
+
+#include <algorithm>
+#include <cassert>
+#include <sstream>
+
+namespace tthex {
+
+NodeId HexMesh::add_node(const Point& p) {
+  points_.push_back(p);
+  node_alive_.push_back(1);
+  ++live_nodes_;
+  return NodeId(points_.size() - 1);
+}
+
+void HexMesh::remove_node(NodeId v) {
+  if (node_alive_[v.idx()]) {
+    node_alive_[v.idx()] = 0;
+    --live_nodes_;
+  }
+}
+
+void HexMesh::reserve(std::size_t nodes, std::size_t cells) {
+  points_.reserve(nodes);
+  node_alive_.reserve(nodes);
+  corners_.reserve(cells);
+  material_.reserve(cells);
+  cell_alive_.reserve(cells);
+  transition_.reserve(cells);
+}
+
+CellId HexMesh::add_hex(const HexCorners& c, int material) {
+  corners_.push_back(c);
+  material_.push_back(material);
+  cell_alive_.push_back(1);
+  transition_.push_back(kNone);
+  ++live_cells_;
+  if (!hf_opposite_.empty()) {
+    hf_opposite_.resize(hf_opposite_.size() + 6, HalfFaceId());
+    hf_orient_.resize(hf_orient_.size() + 6, 0);
+  }
+  return CellId(corners_.size() - 1);
+}
+
+void HexMesh::remove_cell(CellId c) {
+  if (cell_alive_[c.idx()]) {
+    cell_alive_[c.idx()] = 0;
+    --live_cells_;
+  }
+}
+
+HexPoints HexMesh::cell_points(CellId c) const {
+  HexPoints x;
+  const auto& q = corners_[c.idx()];
+  for (int a = 0; a < 8; ++a) x[a] = points_[q[a].idx()];
+  return x;
+}
+
+NodeId HexMesh::slot(CellId c, int s) const {
+  if (s < 8) return corners_[c.idx()][s];
+  const std::uint32_t t = transition_[c.idx()];
+  if (t == kNone) return NodeId();
+  return extra_[t][s - 8];
+}
+
+void HexMesh::set_slot(CellId c, int s, NodeId v) {
+  assert(s >= 8 && s < 26);
+  std::uint32_t& t = transition_[c.idx()];
+  if (t == kNone) {
+    if (!v.is_valid()) return;
+    if (!free_extra_.empty()) {
+      t = free_extra_.back();
+      free_extra_.pop_back();
+      extra_[t].fill(NodeId());
+    } else {
+      t = static_cast<std::uint32_t>(extra_.size());
+      extra_.emplace_back();
+      extra_.back().fill(NodeId());
+    }
+  }
+  extra_[t][s - 8] = v;
+  if (!v.is_valid()) {
+    const bool empty = std::none_of(extra_[t].begin(), extra_[t].end(),
+                                    [](NodeId n) { return n.is_valid(); });
+    if (empty) {
+      free_extra_.push_back(t);
+      t = kNone;
+    }
+  }
+}
+
+int HexMesh::num_slots_used(CellId c) const {
+  const std::uint32_t t = transition_[c.idx()];
+  if (t == kNone) return 8;
+  return 8 + static_cast<int>(std::count_if(
+                 extra_[t].begin(), extra_[t].end(),
+                 [](NodeId n) { return n.is_valid(); }));
+}
+
+std::array<NodeId, 4> HexMesh::face_corners(CellId c, int lf) const {
+  const auto& q = corners_[c.idx()];
+  const auto& f = ref::kFace[lf];
+  return {q[f[0]], q[f[1]], q[f[2]], q[f[3]]};
+}
+
+bool HexMesh::is_slave(HalfFaceId h) const {
+  const HalfFaceId o = hf_opposite_[h.idx()];
+  return o.is_valid() && is_master(o);
+}
+
+const NcFace* HexMesh::nc_face(HalfFaceId master) const {
+  auto it = nc_faces_.find(master.idx());
+  return it == nc_faces_.end() ? nullptr : &it->second;
+}
+
+// ---- incidence ------------------------------------------------------------
+
+void HexMesh::build_incidence() {
+  const std::size_t nv = points_.size();
+  inc_count_.assign(nv, 0);
+  inc_offset_.assign(nv + 1, 0);
+  inc_overflow_.clear();
+  for (std::size_t c = 0; c < corners_.size(); ++c) {
+    if (!cell_alive_[c]) continue;
+    for (int s = 0; s < 26; ++s) {
+      const NodeId v = slot(CellId(c), s);
+      if (v.is_valid()) {
+        if (v.idx() >= nv)
+          throw TopologyError("hex " + std::to_string(c) +
+                              " references missing node " +
+                              std::to_string(v.idx()));
+        ++inc_offset_[v.idx() + 1];
+      }
+      if (s == 7 && transition_[c] == kNone) break;
+    }
+  }
+  for (std::size_t v = 0; v < nv; ++v) inc_offset_[v + 1] += inc_offset_[v];
+  inc_cells_.assign(inc_offset_[nv], CellId());
+  for (std::size_t c = 0; c < corners_.size(); ++c) {
+    if (!cell_alive_[c]) continue;
+    for (int s = 0; s < 26; ++s) {
+      const NodeId v = slot(CellId(c), s);
+      if (v.is_valid())
+        inc_cells_[inc_offset_[v.idx()] + inc_count_[v.idx()]++] = CellId(c);
+      if (s == 7 && transition_[c] == kNone) break;
+    }
+  }
+}
+
+std::span<const CellId> HexMesh::cells_of(NodeId v) const {
+  if (!inc_overflow_.empty()) {
+    auto it = inc_overflow_.find(v.idx());
+    if (it != inc_overflow_.end()) return it->second;
+  }
+  if (v.idx() >= inc_count_.size()) return {};
+  return {inc_cells_.data() + inc_offset_[v.idx()], inc_count_[v.idx()]};
+}
+
+void HexMesh::add_incident(NodeId v, CellId c) {
+  auto it = inc_overflow_.find(v.idx());
+  if (it != inc_overflow_.end()) {
+    it->second.push_back(c);
+    return;
+  }
+  if (v.idx() < inc_count_.size() &&
+      inc_offset_[v.idx()] + inc_count_[v.idx()] < inc_offset_[v.idx() + 1]) {
+    inc_cells_[inc_offset_[v.idx()] + inc_count_[v.idx()]++] = c;
+    return;
+  }
+  auto cur = cells_of(v);
+  std::vector<CellId> list(cur.begin(), cur.end());
+  list.push_back(c);
+  inc_overflow_[v.idx()] = std::move(list);
+}
+
+void HexMesh::remove_incident(NodeId v, CellId c) {
+  auto it = inc_overflow_.find(v.idx());
+  if (it != inc_overflow_.end()) {
+    auto& l = it->second;
+    l.erase(std::remove(l.begin(), l.end(), c), l.end());
+    return;
+  }
+  if (v.idx() >= inc_count_.size()) return;
+  CellId* b = inc_cells_.data() + inc_offset_[v.idx()];
+  CellId* e = b + inc_count_[v.idx()];
+  CellId* ne = std::remove(b, e, c);
+  inc_count_[v.idx()] = static_cast<std::uint32_t>(ne - b);
+}
+
+void HexMesh::replace_incident(NodeId v, CellId from, CellId to) {
+  auto cur = cells_of(v);
+  const bool has_to = std::find(cur.begin(), cur.end(), to) != cur.end();
+  if (has_to) {
+    remove_incident(v, from);
+    return;
+  }
+  auto it = inc_overflow_.find(v.idx());
+  if (it != inc_overflow_.end()) {
+    std::replace(it->second.begin(), it->second.end(), from, to);
+    return;
+  }
+  if (v.idx() >= inc_count_.size()) return;
+  CellId* b = inc_cells_.data() + inc_offset_[v.idx()];
+  std::replace(b, b + inc_count_[v.idx()], from, to);
+}
+
+// ---- adjacency ------------------------------------------------------------
+
+namespace {
+
+std::array<NodeId, 4> sorted(std::array<NodeId, 4> q) {
+  std::sort(q.begin(), q.end());
+  return q;
+}
+
+}  // namespace
+
+HalfFaceId HexMesh::find_face(const std::array<NodeId, 4>& q,
+                              CellId except) const {
+  const auto key = sorted(q);
+  for (CellId d : cells_of(key[0])) {
+    if (d == except || !cell_alive_[d.idx()]) continue;
+    for (int lf = 0; lf < 6; ++lf)
+      if (sorted(face_corners(d, lf)) == key) return half_face(d, lf);
+  }
+  return HalfFaceId();
+}
+
+void HexMesh::link(HalfFaceId a, HalfFaceId b) {
+  hf_opposite_[a.idx()] = b;
+  hf_opposite_[b.idx()] = a;
+  const auto fa = face_corners(a);
+  const auto fb = face_corners(b);
+  auto orient = [](const std::array<NodeId, 4>& x,
+                   const std::array<NodeId, 4>& y) {
+    int k = 0;
+    while (k < 4 && y[k] != x[0]) ++k;
+    if (k == 4) return std::uint8_t(0xff);
+    const bool reversed = y[(k + 1) % 4] == x[3];
+    return static_cast<std::uint8_t>(k | (reversed ? 4 : 0));
+  };
+  hf_orient_[a.idx()] = orient(fa, fb);
+  hf_orient_[b.idx()] = orient(fb, fa);
+}
+
+void HexMesh::set_boundary(HalfFaceId h) {
+  hf_opposite_[h.idx()] = HalfFaceId();
+  hf_orient_[h.idx()] = 0;
+}
+
+void HexMesh::set_nc(HalfFaceId master, const NcFace& f) {
+  nc_faces_[master.idx()] = f;
+  hf_opposite_[master.idx()] = HalfFaceId();
+  for (int i = 0; i < f.count; ++i) hf_opposite_[f.slaves[i].idx()] = master;
+}
+
+void HexMesh::clear_nc(HalfFaceId master) { nc_faces_.erase(master.idx()); }
+
+void HexMesh::build_adjacency() {
+  build_incidence();
+  const std::size_t nh = corners_.size() * 6;
+  hf_opposite_.assign(nh, HalfFaceId());
+  hf_orient_.assign(nh, 0);
+  nc_faces_.clear();
+  std::vector<std::uint8_t> matched(nh, 0);
+  for (std::size_t c = 0; c < corners_.size(); ++c) {
+    if (!cell_alive_[c]) continue;
+    for (int lf = 0; lf < 6; ++lf) {
+      const HalfFaceId h = half_face(CellId(c), lf);
+      if (matched[h.idx()]) continue;
+      const auto key = sorted(face_corners(h));
+      int found = 0;
+      HalfFaceId other;
+      for (CellId d : cells_of(key[0])) {
+        if (d.idx() == c || !cell_alive_[d.idx()]) continue;
+        for (int lf2 = 0; lf2 < 6; ++lf2)
+          if (sorted(face_corners(d, lf2)) == key) {
+            ++found;
+            other = half_face(d, lf2);
+          }
+      }
+      if (found > 1)
+        throw TopologyError("face (" + std::to_string(key[0].idx()) + "," +
+                            std::to_string(key[1].idx()) + "," +
+                            std::to_string(key[2].idx()) + "," +
+                            std::to_string(key[3].idx()) + ") of hex " +
+                            std::to_string(c) + " is shared by " +
+                            std::to_string(found + 1) + " hexes");
+      if (found == 1) {
+        if (matched[other.idx()])
+          throw TopologyError("hex " + std::to_string(c) +
+                              " has a face matched twice");
+        link(h, other);
+        matched[h.idx()] = matched[other.idx()] = 1;
+      }
+    }
+  }
+  if (!extra_.empty()) match_graded_faces(matched);
+}
+
+void HexMesh::match_graded_faces(std::vector<std::uint8_t>& matched) {
+  for (std::size_t c = 0; c < corners_.size(); ++c) {
+    if (!cell_alive_[c] || transition_[c] == kNone) continue;
+    const CellId cc(c);
+    for (int lf = 0; lf < 6; ++lf) {
+      const HalfFaceId h = half_face(cc, lf);
+      if (matched[h.idx()]) continue;
+      const auto q = face_corners(cc, lf);
+      std::array<NodeId, 4> m;
+      for (int i = 0; i < 4; ++i) m[i] = slot(cc, 8 + ref::kFaceEdge[lf][i]);
+      const NodeId f = slot(cc, 20 + lf);
+      std::vector<std::array<NodeId, 4>> subs;
+      if (f.is_valid() && m[0].is_valid() && m[1].is_valid() &&
+          m[2].is_valid() && m[3].is_valid()) {
+        for (int i = 0; i < 4; ++i)
+          subs.push_back({q[i], m[i], f, m[(i + 3) % 4]});
+      } else if (!f.is_valid() && m[0].is_valid() && m[2].is_valid() &&
+                 !m[1].is_valid() && !m[3].is_valid()) {
+        subs.push_back({q[0], m[0], m[2], q[3]});
+        subs.push_back({m[0], q[1], q[2], m[2]});
+      } else if (!f.is_valid() && m[1].is_valid() && m[3].is_valid() &&
+                 !m[0].is_valid() && !m[2].is_valid()) {
+        subs.push_back({q[0], q[1], m[1], m[3]});
+        subs.push_back({m[3], m[1], q[2], q[3]});
+      } else {
+        continue;
+      }
+      NcFace nc;
+      for (const auto& s : subs) {
+        const HalfFaceId g = find_face(s, cc);
+        if (!g.is_valid() || matched[g.idx()]) break;
+        nc.slaves[nc.count++] = g;
+      }
+      if (nc.count != static_cast<int>(subs.size())) continue;
+      set_nc(h, nc);
+      matched[h.idx()] = 1;
+      for (int i = 0; i < nc.count; ++i) matched[nc.slaves[i].idx()] = 1;
+    }
+  }
+}
+
+// ---- checker ----------------------------------------------------------------
+
+TopologyReport check_topology(const HexMesh& m) {
+  TopologyReport r;
+  auto problem = [&r](const std::string& s) {
+    if (r.problems.size() < 20) r.problems.push_back(s);
+  };
+  if (!m.has_adjacency()) {
+    problem("adjacency not built");
+    return r;
+  }
+  r.nodes = m.num_nodes();
+  const std::size_t nv = m.num_node_slots();
+  std::vector<std::uint8_t> used(nv, 0);
+  for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
+    const CellId c(ci);
+    if (!m.is_alive(c)) continue;
+    ++r.cells;
+    bool nodes_ok = true;
+    for (int s = 0; s < 26; ++s) {
+      const NodeId v = m.slot(c, s);
+      if (!v.is_valid()) {
+        if (s < 8) nodes_ok = false;
+        continue;
+      }
+      if (v.idx() >= nv || !m.is_alive(v)) {
+        nodes_ok = false;
+        continue;
+      }
+      used[v.idx()] = 1;
+    }
+    auto q = m.corners(c);
+    std::sort(q.begin(), q.end());
+    if (std::adjacent_find(q.begin(), q.end()) != q.end()) nodes_ok = false;
+    if (!nodes_ok) {
+      ++r.bad_nodes;
+      problem("hex " + std::to_string(ci) +
+              " has a missing, dead or repeated node");
+      continue;
+    }
+    const Scalar d = min_detj_centroid_gauss(m.cell_points(c));
+    if (!(d > 0)) {
+      ++r.inverted;
+      std::ostringstream os;
+      os << "hex " << ci << " is inverted (min det J " << d << ")";
+      problem(os.str());
+    }
+    for (int lf = 0; lf < 6; ++lf) {
+      const HalfFaceId h = half_face(c, lf);
+      if (m.is_master(h)) {
+        ++r.graded_faces;
+        const NcFace* nc = m.nc_face(h);
+        for (int i = 0; i < nc->count; ++i)
+          if (m.opposite(nc->slaves[i]) != h) {
+            ++r.nonreciprocal;
+            problem("graded face of hex " + std::to_string(ci) +
+                    " is not reciprocal");
+          }
+        continue;
+      }
+      const HalfFaceId o = m.opposite(h);
+      if (!o.is_valid()) {
+        ++r.boundary_faces;
+        continue;
+      }
+      if (!m.is_alive(cell_of(o))) {
+        ++r.nonreciprocal;
+        problem("hex " + std::to_string(ci) + " face " + std::to_string(lf) +
+                " links to removed hex " + std::to_string(cell_of(o).idx()));
+        continue;
+      }
+      if (m.is_master(o)) continue;  // slave side of a graded face
+      if (m.opposite(o) != h) {
+        ++r.nonreciprocal;
+        problem("hex " + std::to_string(ci) + " face " + std::to_string(lf) +
+                " adjacency is not reciprocal");
+        continue;
+      }
+      if (sorted(m.face_corners(h)) != sorted(m.face_corners(o))) {
+        ++r.nonreciprocal;
+        problem("hex " + std::to_string(ci) + " face " + std::to_string(lf) +
+                " is linked to a face with other corners");
+        continue;
+      }
+      if (h < o) ++r.interior_faces;
+    }
+  }
+  for (std::size_t v = 0; v < nv; ++v)
+    if (m.is_alive(NodeId(v)) && !used[v]) ++r.unused_nodes;
+  if (r.unused_nodes)
+    problem(std::to_string(r.unused_nodes) + " nodes belong to no element");
+  return r;
+}
+
+}  // namespace tthex

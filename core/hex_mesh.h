@@ -1,0 +1,173 @@
+// tthex -- the hexahedral mesh: stable node ids, dense corners, optional
+// midedge/midface nodes of 8- to 26-node transition elements, half-face
+// adjacency (conforming, boundary, or graded 2/4-way), node -> cell incidence.
+#pragma once
+
+#include "core/hex_geometry.h"
+#include "core/types.h"
+
+#include <array>
+#include <map>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace tthex {
+
+using HexCorners = std::array<NodeId, 8>;
+
+//! A graded face: a coarse (master) half-face that meets 2 or 4 finer
+//! (slave) half-faces of neighbouring cells.
+struct NcFace {
+  std::array<HalfFaceId, 4> slaves{};
+  int count = 0;
+};
+
+class HexMesh {
+ public:
+  // ---- nodes --------------------------------------------------------------
+  NodeId add_node(const Point& p);
+  [[nodiscard]] std::size_t num_node_slots() const { return points_.size(); }
+  [[nodiscard]] std::size_t num_nodes() const { return live_nodes_; }
+  [[nodiscard]] const Point& point(NodeId v) const { return points_[v.idx()]; }
+  void set_point(NodeId v, const Point& p) { points_[v.idx()] = p; }
+  [[nodiscard]] bool is_alive(NodeId v) const { return node_alive_[v.idx()]; }
+  //! Marks a node dead; it keeps its id slot, dropped when a file is written.
+  void remove_node(NodeId v);
+  [[nodiscard]] const std::vector<Point>& points() const { return points_; }
+  void reserve(std::size_t nodes, std::size_t cells);
+
+  // ---- cells --------------------------------------------------------------
+  //! Adds a hex with corners in reference_hex order and a material id.
+  CellId add_hex(const HexCorners& c, int material = 0);
+  [[nodiscard]] std::size_t num_cell_slots() const { return corners_.size(); }
+  [[nodiscard]] std::size_t num_cells() const { return live_cells_; }
+  [[nodiscard]] const HexCorners& corners(CellId c) const {
+    return corners_[c.idx()];
+  }
+  void set_corners(CellId c, const HexCorners& v) { corners_[c.idx()] = v; }
+  [[nodiscard]] int material(CellId c) const { return material_[c.idx()]; }
+  void set_material(CellId c, int m) { material_[c.idx()] = m; }
+  [[nodiscard]] bool is_alive(CellId c) const { return cell_alive_[c.idx()]; }
+  void remove_cell(CellId c);
+  [[nodiscard]] HexPoints cell_points(CellId c) const;
+
+  //! Node in slot s (0-25, reference_hex.h) or invalid if the slot is empty.
+  [[nodiscard]] NodeId slot(CellId c, int s) const;
+  //! Sets an optional slot (8-25); an invalid id clears it. A cell whose
+  //! optional slots are all empty stops being a transition element.
+  void set_slot(CellId c, int s, NodeId v);
+  [[nodiscard]] bool is_transition(CellId c) const {
+    return transition_[c.idx()] != kNone;
+  }
+  //! Number of occupied slots (8..26).
+  [[nodiscard]] int num_slots_used(CellId c) const;
+
+  // ---- materials ----------------------------------------------------------
+  std::map<int, std::string>& material_names() { return material_names_; }
+  [[nodiscard]] const std::map<int, std::string>& material_names() const {
+    return material_names_;
+  }
+
+  // ---- adjacency ----------------------------------------------------------
+  //! Builds node->cell incidence and half-face adjacency from scratch.
+  //! \throw TopologyError when a face is shared by more than two cells.
+  void build_adjacency();
+  [[nodiscard]] bool has_adjacency() const { return !hf_opposite_.empty(); }
+  //! Incident cells of a node (corners and optional slots).
+  [[nodiscard]] std::span<const CellId> cells_of(NodeId v) const;
+  //! The neighbour half-face across h (conforming), or, for the finer side
+  //! of a graded face, the coarse master half-face. Invalid on the boundary
+  //! and on a master (see nc_face()).
+  [[nodiscard]] HalfFaceId opposite(HalfFaceId h) const {
+    return hf_opposite_[h.idx()];
+  }
+  [[nodiscard]] bool is_master(HalfFaceId h) const {
+    return nc_faces_.count(h.idx()) != 0;
+  }
+  [[nodiscard]] bool is_slave(HalfFaceId h) const;
+  [[nodiscard]] bool is_boundary(HalfFaceId h) const {
+    return !hf_opposite_[h.idx()].is_valid() && !is_master(h);
+  }
+  [[nodiscard]] const NcFace* nc_face(HalfFaceId master) const;
+  //! Orientation of a conforming link: opposite face corner k equals this
+  //! face's corner 0 (bits 0-1); bit 2 is always set for a proper match
+  //! (the neighbour runs the other way round).
+  [[nodiscard]] std::uint8_t orientation(HalfFaceId h) const {
+    return hf_orient_[h.idx()];
+  }
+  [[nodiscard]] const std::unordered_map<std::uint32_t, NcFace>& nc_faces()
+      const {
+    return nc_faces_;
+  }
+
+  // Local updates (used by coarsening; they keep adjacency consistent only
+  // when used in matched pairs).
+  void link(HalfFaceId a, HalfFaceId b);  //!< conforming pair
+  void set_boundary(HalfFaceId h);
+  void set_nc(HalfFaceId master, const NcFace& f);
+  void clear_nc(HalfFaceId master);
+  void add_incident(NodeId v, CellId c);
+  void remove_incident(NodeId v, CellId c);
+  void replace_incident(NodeId v, CellId from, CellId to);
+
+  //! Outward-ordered corners of face lf of cell c.
+  [[nodiscard]] std::array<NodeId, 4> face_corners(CellId c, int lf) const;
+  [[nodiscard]] std::array<NodeId, 4> face_corners(HalfFaceId h) const {
+    return face_corners(cell_of(h), local_face(h));
+  }
+  //! Cell with a face whose corners are exactly q (any order), excluding
+  //! `except`; returns the half-face or invalid. Needs incidence.
+  [[nodiscard]] HalfFaceId find_face(const std::array<NodeId, 4>& q,
+                                     CellId except) const;
+
+ private:
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  using Extra = std::array<NodeId, 18>;  // slots 8..25
+
+  std::vector<Point> points_;
+  std::vector<std::uint8_t> node_alive_;
+  std::size_t live_nodes_ = 0;
+
+  std::vector<HexCorners> corners_;
+  std::vector<int> material_;
+  std::vector<std::uint8_t> cell_alive_;
+  std::vector<std::uint32_t> transition_;  // index into extra_ or kNone
+  std::vector<Extra> extra_;
+  std::vector<std::uint32_t> free_extra_;
+  std::size_t live_cells_ = 0;
+  std::map<int, std::string> material_names_;
+
+  // incidence: CSR with per-node count; lists only shrink in local updates,
+  // add_incident uses an overflow map when a list is full.
+  std::vector<std::uint32_t> inc_offset_;  // num_nodes+1
+  std::vector<std::uint32_t> inc_count_;
+  std::vector<CellId> inc_cells_;
+  std::unordered_map<std::uint32_t, std::vector<CellId>> inc_overflow_;
+
+  std::vector<HalfFaceId> hf_opposite_;
+  std::vector<std::uint8_t> hf_orient_;
+  std::unordered_map<std::uint32_t, NcFace> nc_faces_;
+
+  void build_incidence();
+  void match_graded_faces(std::vector<std::uint8_t>& matched);
+};
+
+//! Result of check_topology(): counts and the first problems found.
+struct TopologyReport {
+  std::size_t cells = 0, nodes = 0;
+  std::size_t interior_faces = 0, boundary_faces = 0, graded_faces = 0;
+  std::size_t nonreciprocal = 0, inverted = 0, bad_nodes = 0;
+  std::size_t unused_nodes = 0;
+  std::vector<std::string> problems;  //!< at most 20 messages
+  [[nodiscard]] bool ok() const { return problems.empty(); }
+};
+
+//! Consistency checker: valid and alive node ids, no repeated corner, every
+//! interior face shared by exactly two hexes, adjacency reciprocal, every
+//! element positively oriented (det J > 0 at the centroid and the 8 Gauss
+//! points). \pre has_adjacency()
+TopologyReport check_topology(const HexMesh& m);
+
+}  // namespace tthex

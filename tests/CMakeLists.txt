@@ -1,0 +1,35 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One GoogleTest executable per module, from tests/<module>/*_test.cpp.
+foreach(mod core surface tetmesh hexmesh)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/*_test.cpp)
+  if(srcs)
+    add_executable(${mod}_tests ${srcs})
+    target_link_libraries(${mod}_tests PRIVATE tthex::tthex GTest::gtest_main tthex_warnings)
+    target_include_directories(${mod}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${mod}_tests PRIVATE
+      TTHEX_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+      TTHEX_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+    gtest_discover_tests(${mod}_tests DISCOVERY_TIMEOUT 60
+      PROPERTIES ENVIRONMENT "TTHEX_PROGRESS=0")
+  endif()
+endforeach()
+
+# End-to-end CLI tests and cross-checks with independent software: every
+# tests/cli/*.sh and tests/cli/*.py is one ctest case, run with the built
+# tthex on PATH.
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh
+  ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.py)
+foreach(t ${cli_tests})
+  get_filename_component(n ${t} NAME)
+  if(n MATCHES "\\.py$")
+    set(cmd /usr/bin/python3 ${t})
+  else()
+    set(cmd bash ${t})
+  endif()
+  add_test(NAME cli/${n} COMMAND ${cmd})
+  set_tests_properties(cli/${n} PROPERTIES
+    ENVIRONMENT "TTHEX=$<TARGET_FILE:tthex>;TTHEX_SRC=${PROJECT_SOURCE_DIR};TTHEX_BUILD=${PROJECT_BINARY_DIR};TTHEX_PROGRESS=0"
+    TIMEOUT 900)
+endforeach()
