@@ -1,7 +1,7 @@
 // tthex -- core types: scalar, point, strong index types.
 #pragma once
 
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
 #include <compare>
 #include <cstdint>
