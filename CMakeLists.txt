@@ -49,7 +49,8 @@ function(tthex_module name)
     OUTPUT_NAME tthex_${name})
   target_include_directories(tthex_${name} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tthex>)
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tthex>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(tthex_${name} PUBLIC ${M_PUBLIC} PRIVATE ${M_PRIVATE}
     $<BUILD_INTERFACE:tthex_warnings>)
   install(FILES ${hdrs} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tthex/${name})

@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and meshes the bundled sample solid end to
+# end (surface -> TetGen tets -> diced hexes), printing the summary.
+source "$(dirname "${BASH_SOURCE[0]}")/scripts_common.sh"
+tthex_install_deps
+tthex_build >/dev/null
+mkdir -p "$TTHEX_ROOT/out"
+"$TTHEX_ROOT/build/tthex" mesh "$TTHEX_ROOT/data/joint.off" -o "$TTHEX_ROOT/out/joint.vtu" \
+  --tets "$TTHEX_ROOT/out/joint_tets.vtu" --json "$TTHEX_ROOT/out/joint.json" "$@"
+echo "wrote out/joint.vtu (open it in ParaView), out/joint_tets.vtu and out/joint.json"

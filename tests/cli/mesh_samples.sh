@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# End to end: every sample solid -> tets -> hexes, in every output format;
+# the dicing invariants checked on the written files with `tthex info`.
+source "$(dirname "$0")/lib.sh"
+for f in "$DATA"/cube.off "$DATA"/cross.off "$DATA"/joint.off "$DATA"/fandisk.off \
+         "$DATA"/double-torus-example.off "$DATA"/hinge.stl "$DATA"/part1.stl; do
+  n=$(basename "$f"); n=${n%.*}
+  if ! "$TTHEX" mesh "$f" -o "$WORK/$n.vtu" --tets "$WORK/${n}_tets.vtu" --json "$WORK/$n.json" >"$WORK/$n.log" 2>&1; then
+    bad "mesh $n: $(tail -1 "$WORK/$n.log")"; continue
+  fi
+  tets=$(json_get "$WORK/$n.json" tets); hexes=$(json_get "$WORK/$n.json" hexes)
+  check "mesh $n: $tets tets -> $hexes hexes" [ "$hexes" -eq $((4 * tets)) ]
+  check "mesh $n: no inverted hex" [ "$(json_get "$WORK/$n.json" inverted)" -eq 0 ]
+  "$TTHEX" info "$WORK/$n.vtu" --json "$WORK/$n.info.json" >/dev/null
+  check "info $n.vtu: hex count" [ "$(json_get "$WORK/$n.info.json" hexes)" -eq "$hexes" ]
+  check "info $n.vtu: topology ok" [ "$(json_get "$WORK/$n.info.json" topology_ok)" = True ]
+  # volume of the hexes equals the tets' volume
+  "$TTHEX" info "$WORK/${n}_tets.vtu" --json "$WORK/$n.tinfo.json" >/dev/null
+  check "volume $n: hexes == tets" /usr/bin/python3 -c "
+import json,sys
+h=json.load(open('$WORK/$n.info.json'))['volume']; t=json.load(open('$WORK/$n.tinfo.json'))['volume']
+sys.exit(0 if abs(h-t) <= 1e-12*abs(t) else 1)"
+  # dice from the written tets gives the same mesh, in .msh and .tth
+  for ext in msh tth; do
+    if "$TTHEX" dice "$WORK/${n}_tets.vtu" -o "$WORK/$n.$ext" --json "$WORK/$n.$ext.json" >/dev/null 2>"$WORK/err"; then
+      check "dice $n -> .$ext: $hexes hexes" [ "$(json_get "$WORK/$n.$ext.json" hexes)" -eq "$hexes" ]
+    else bad "dice $n -> .$ext: $(cat "$WORK/err")"; fi
+  done
+done
+finish

@@ -1,0 +1,10 @@
+# A tiny outside project that links the installed tthex package.
+cmake_minimum_required(VERSION 3.25)
+project(tthex_consumer LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(tthex 0.1 REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE tthex::tthex)
+add_executable(consumer_core main.cpp)
+target_compile_definitions(consumer_core PRIVATE CORE_ONLY)
+target_link_libraries(consumer_core PRIVATE tthex::core tthex::hexmesh)

@@ -1,0 +1,147 @@
+// tthex info: what a surface or mesh file holds.
+#include "core/error.h"
+#include "core/file_io.h"
+#include "core/predicates.h"
+#include "hexmesh/mesh_io.h"
+#include "surface/surface.h"
+#include "tools/cli.h"
+
+#include <cstdio>
+#include <map>
+#include <string>
+
+namespace tthex::cli {
+
+namespace {
+
+struct Box {
+  Point lo = Point::Constant(std::numeric_limits<double>::infinity());
+  Point hi = Point::Constant(-std::numeric_limits<double>::infinity());
+  void add(const Point& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  [[nodiscard]] std::string json() const {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "[[%.17g, %.17g, %.17g], [%.17g, %.17g, %.17g]]",
+                  lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z());
+    return buf;
+  }
+  void print() const {
+    std::printf("  bounding box   (%g, %g, %g) - (%g, %g, %g)\n", lo.x(),
+                lo.y(), lo.z(), hi.x(), hi.y(), hi.z());
+  }
+};
+
+std::string materials_json(const std::map<int, std::size_t>& mats) {
+  std::string r = "{";
+  bool first = true;
+  for (const auto& [m, n] : mats) {
+    r += (first ? "" : ", ") + json_quote(std::to_string(m)) + ": " +
+         std::to_string(n);
+    first = false;
+  }
+  return r + "}";
+}
+
+void print_materials(const std::map<int, std::size_t>& mats,
+                     const std::map<int, std::string>& names) {
+  for (const auto& [m, n] : mats) {
+    auto it = names.find(m);
+    std::printf("  material %-5d %zu elements%s%s\n", m, n,
+                it == names.end() ? "" : "  ", it == names.end() ? "" : it->second.c_str());
+  }
+}
+
+int run(int argc, char** argv) {
+  const Args a = parse(argc, argv, 2, {"json"}, {});
+  if (a.positional.size() != 1) throw InvalidInput("usage: tthex info FILE [--json OUT]");
+  const std::string in = a.positional[0];
+  const std::string ext = extension(in);
+  Json j;
+  j.add("input", in);
+  std::printf("%s\n", in.c_str());
+  if (ext == ".stl" || ext == ".off") {
+    TriSurface s = read_surface(in);
+    const SurfaceReport r = check_solid(s);
+    Box b;
+    for (const auto& p : s.points) b.add(p);
+    std::printf("  surface        %zu triangles, %zu vertices\n",
+                s.triangles.size(), s.points.size());
+    b.print();
+    std::printf("  solid          %s\n", r.ok() ? "yes (closed, manifold, no self-intersections)"
+                                                 : r.describe().c_str());
+    std::printf("  volume         %.10g\n  area           %.10g\n", r.volume, r.area);
+    j.add("kind", "surface").add("triangles", s.triangles.size())
+        .add("vertices", s.points.size()).add_raw("bounding_box", b.json())
+        .add("solid", r.ok()).add("border_edges", r.border_edges)
+        .add("nonmanifold_edges", r.nonmanifold_edges)
+        .add("nonmanifold_vertices", r.nonmanifold_vertices)
+        .add("degenerate_triangles", r.degenerate_triangles)
+        .add("self_intersections", r.self_intersections)
+        .add("components", r.components).add("volume", r.volume)
+        .add("area", r.area);
+  } else {
+    MeshFile f = read_mesh(in);
+    if (f.tets) {
+      const TetMesh& t = *f.tets;
+      Box b;
+      for (const auto& p : t.points()) b.add(p);
+      std::map<int, std::size_t> mats;
+      std::size_t inverted = 0, flat = 0;
+      for (std::size_t i = 0; i < t.num_tets(); ++i) {
+        ++mats[t.material(TetId(i))];
+        const auto& c = t.tet(TetId(i));
+        const int o = orient3d(t.point(c[0]), t.point(c[1]), t.point(c[2]), t.point(c[3]));
+        if (o < 0) ++inverted;
+        if (o == 0) ++flat;
+      }
+      std::printf("  tet mesh       %zu tets, %zu nodes\n", t.num_tets(), t.num_nodes());
+      b.print();
+      print_materials(mats, t.material_names());
+      std::printf("  volume         %.10g\n  inverted tets  %zu\n  flat tets      %zu\n",
+                  t.total_volume(), inverted, flat);
+      j.add("kind", "tets").add("tets", t.num_tets()).add("nodes", t.num_nodes())
+          .add_raw("bounding_box", b.json()).add_raw("materials", materials_json(mats))
+          .add("volume", t.total_volume()).add("inverted", inverted).add("flat", flat);
+    } else {
+      HexMesh& h = *f.hexes;
+      h.build_adjacency();
+      const TopologyReport r = check_topology(h);
+      Box b;
+      for (std::size_t v = 0; v < h.num_node_slots(); ++v)
+        if (h.is_alive(NodeId(v))) b.add(h.point(NodeId(v)));
+      std::map<int, std::size_t> mats;
+      std::size_t transition = 0;
+      double vol = 0;
+      for (std::size_t c = 0; c < h.num_cell_slots(); ++c) {
+        if (!h.is_alive(CellId(c))) continue;
+        ++mats[h.material(CellId(c))];
+        transition += h.is_transition(CellId(c));
+        vol += trilinear_volume(h.cell_points(CellId(c)));
+      }
+      std::printf("  hex mesh       %zu hexes (%zu transition), %zu nodes\n",
+                  h.num_cells(), transition, h.num_nodes());
+      b.print();
+      print_materials(mats, h.material_names());
+      std::printf("  volume         %.10g\n  faces          %zu interior, %zu boundary, %zu graded\n"
+                  "  inverted       %zu\n  topology       %s\n",
+                  vol, r.interior_faces, r.boundary_faces, r.graded_faces,
+                  r.inverted, r.ok() ? "ok" : r.problems[0].c_str());
+      j.add("kind", "hexes").add("hexes", h.num_cells()).add("transition", transition)
+          .add("nodes", h.num_nodes()).add_raw("bounding_box", b.json())
+          .add_raw("materials", materials_json(mats)).add("volume", vol)
+          .add("interior_faces", r.interior_faces).add("boundary_faces", r.boundary_faces)
+          .add("graded_faces", r.graded_faces).add("inverted", r.inverted)
+          .add("topology_ok", r.ok());
+    }
+  }
+  if (a.has("json")) write_text(a.get("json"), j.str() + "\n");
+  return 0;
+}
+
+const Register reg("info", run, "info FILE [--json OUT.json]   counts, bounding box, volume, problems");
+
+}  // namespace
+
+}  // namespace tthex::cli

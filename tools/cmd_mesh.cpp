@@ -1,0 +1,147 @@
+// tthex mesh / dice: solid -> tets -> diced hexes -> file.
+#include "core/error.h"
+#include "core/file_io.h"
+#include "core/progress.h"
+#include "hexmesh/dice.h"
+#include "hexmesh/mesh_io.h"
+#include "surface/surface.h"
+#include "tetmesh/tetrahedralize.h"
+#include "tools/cli.h"
+#include "tools/summary.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace tthex::cli {
+
+namespace {
+
+std::string count(std::size_t n, const char* what) {
+  return std::to_string(n) + " " + what;
+}
+
+void require_hex_output(const std::string& out) {
+  const std::string e = extension(out);
+  if (e != ".vtu" && e != ".msh" && e != ".tth")
+    throw InvalidInput(out + ": unknown output format '" + e +
+                       "' (use .vtu, .msh or .tth)");
+  const auto dir = std::filesystem::path(out).parent_path();
+  if (!dir.empty() && !std::filesystem::is_directory(dir))
+    throw IoError(out + ": folder " + dir.string() + " does not exist");
+}
+
+//! Dices, checks and writes; shared by `mesh` and `dice`.
+void dice_and_write(const TetMesh& tets, const std::string& out,
+                    Summary& sum) {
+  Timer t;
+  DiceStats st;
+  HexMesh hexes = dice(tets, {}, &st);
+  sum.stage("dice", t.seconds(),
+            count(hexes.num_cells(), "hexes") + ", " +
+                count(hexes.num_nodes(), "nodes"));
+  Timer tc;
+  const TopologyReport r = check_topology(hexes);
+  if (!r.ok()) throw TopologyError("diced mesh failed its check: " + r.problems[0]);
+  sum.stage("check", tc.seconds(),
+            count(r.interior_faces, "interior faces") + ", " +
+                count(r.boundary_faces, "boundary faces") + ", " +
+                count(r.inverted, "inverted"));
+  Timer tw;
+  write_hex_mesh(hexes, out);
+  sum.stage("write", tw.seconds(), out);
+  sum.json()
+      .add("hexes", hexes.num_cells())
+      .add("nodes", hexes.num_nodes())
+      .add("boundary_faces", r.boundary_faces)
+      .add("inverted", r.inverted)
+      .add("output", out);
+}
+
+int run_mesh(int argc, char** argv) {
+  const Args a = parse(argc, argv, 2,
+                       {"output", "max-volume", "edge-size", "radius-edge",
+                        "min-dihedral", "tets", "json"},
+                       {"verbose"});
+  if (a.positional.size() != 1 || !a.has("output"))
+    throw InvalidInput("usage: tthex mesh INPUT(.stl|.off) -o OUT");
+  const std::string in = a.positional[0];
+  const std::string out = a.get("output");
+  require_hex_output(out);
+  if (a.has("tets")) {
+    const std::string e = extension(a.get("tets"));
+    if (e != ".vtu" && e != ".msh")
+      throw InvalidInput(a.get("tets") + ": tets are written as .vtu or .msh");
+  }
+  TetOptions opt;
+  opt.max_volume = a.number("max-volume", 0);
+  opt.edge_size = a.number("edge-size", 0);
+  opt.radius_edge = a.number("radius-edge", opt.radius_edge);
+  opt.min_dihedral = a.number("min-dihedral", opt.min_dihedral);
+  opt.verbose = a.has("verbose");
+  if (opt.max_volume < 0 || opt.edge_size < 0 || opt.radius_edge < 0)
+    throw InvalidInput("--max-volume, --edge-size and --radius-edge must be >= 0");
+
+  Summary sum;
+  std::printf("tthex mesh %s -> %s\n", in.c_str(), out.c_str());
+  Timer t;
+  TriSurface s = read_surface(in);
+  sum.stage("read", t.seconds(),
+            count(s.triangles.size(), "triangles") + ", " +
+                count(s.points.size(), "vertices"));
+  Timer tc;
+  require_solid(s, in);
+  sum.stage("surface check", tc.seconds(), "closed, manifold, no self-intersections");
+  Timer tt;
+  TetMesh tets = tetrahedralize(s, opt);
+  sum.stage("tetrahedralize", tt.seconds(),
+            count(tets.num_tets(), "tets") + ", " +
+                count(tets.num_nodes(), "nodes") + " (tetgen -" +
+                tetgen_switches(opt) + ")");
+  if (a.has("tets")) {
+    Timer tw;
+    write_tet_mesh(tets, a.get("tets"));
+    sum.stage("write tets", tw.seconds(), a.get("tets"));
+  }
+  sum.json()
+      .add("input", in)
+      .add("surface_triangles", s.triangles.size())
+      .add("tets", tets.num_tets())
+      .add("tet_volume", tets.total_volume());
+  dice_and_write(tets, out, sum);
+  if (a.has("json")) sum.write_json(a.get("json"));
+  return 0;
+}
+
+int run_dice(int argc, char** argv) {
+  const Args a = parse(argc, argv, 2, {"output", "json"}, {});
+  if (a.positional.size() != 1 || !a.has("output"))
+    throw InvalidInput("usage: tthex dice TETS -o OUT");
+  const std::string in = a.positional[0];
+  const std::string out = a.get("output");
+  require_hex_output(out);
+  Summary sum;
+  std::printf("tthex dice %s -> %s\n", in.c_str(), out.c_str());
+  Timer t;
+  TetMesh tets = read_tet_mesh(in);
+  sum.stage("read", t.seconds(),
+            count(tets.num_tets(), "tets") + ", " +
+                count(tets.num_nodes(), "nodes"));
+  sum.json().add("input", in).add("tets", tets.num_tets());
+  dice_and_write(tets, out, sum);
+  if (a.has("json")) sum.write_json(a.get("json"));
+  return 0;
+}
+
+const Register reg_mesh(
+    "mesh", run_mesh,
+    "mesh INPUT(.stl|.off) -o OUT(.vtu|.msh|.tth) [--max-volume V | "
+    "--edge-size H] [--radius-edge Q] [--min-dihedral DEG] [--tets TETS.vtu] "
+    "[--json SUMMARY.json] [--verbose]");
+const Register reg_dice("dice", run_dice,
+                        "dice TETS(.vtu|.msh) -o OUT(.vtu|.msh|.tth) "
+                        "[--json SUMMARY.json]");
+
+}  // namespace
+
+}  // namespace tthex::cli
