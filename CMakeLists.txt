@@ -62,7 +62,7 @@ endfunction()
 tthex_module(core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE CGAL::CGAL)
 tthex_module(surface PUBLIC tthex::core PRIVATE CGAL::CGAL OpenMeshCore)
 tthex_module(tetmesh PUBLIC tthex::core tthex::surface PRIVATE TetGen::TetGen CGAL::CGAL)
-tthex_module(hexmesh PUBLIC tthex::core tthex::tetmesh)
+tthex_module(hexmesh PUBLIC tthex::core tthex::surface)
 
 add_library(tthex_all INTERFACE)
 add_library(tthex::tthex ALIAS tthex_all)

@@ -41,15 +41,45 @@ inline Point trilinear_point(const HexPoints& x, Scalar r, Scalar s,
   return p;
 }
 
+//! The trilinear map's Jacobian as a polynomial: with the 7 sums
+//! e_K = sum_a (prod_{k in K} c_a[k]) x_a over the corners' reference signs,
+//! dx/dr = (e_r + s e_rs + t e_rt + s t e_rst) / 8, and cyclically. Cheaper
+//! than trilinear_jacobian() when J is wanted at several points.
+struct HexJacobian {
+  Point er, es, et, ers, ert, est, erst;
+  explicit HexJacobian(const HexPoints& x) {
+    // corners: r sign = - + + - - + + -, s sign = - - + + - - + +,
+    // t sign = - - - - + + + +
+    er = (x[1] - x[0]) + (x[2] - x[3]) + (x[5] - x[4]) + (x[6] - x[7]);
+    es = (x[3] - x[0]) + (x[2] - x[1]) + (x[7] - x[4]) + (x[6] - x[5]);
+    et = (x[4] - x[0]) + (x[5] - x[1]) + (x[6] - x[2]) + (x[7] - x[3]);
+    ers = (x[0] - x[1]) + (x[2] - x[3]) + (x[4] - x[5]) + (x[6] - x[7]);
+    ert = (x[0] - x[1]) + (x[3] - x[2]) + (x[5] - x[4]) + (x[6] - x[7]);
+    est = (x[0] - x[3]) + (x[1] - x[2]) + (x[7] - x[4]) + (x[6] - x[5]);
+    erst = (x[1] - x[0]) + (x[3] - x[2]) + (x[4] - x[5]) + (x[6] - x[7]);
+  }
+  [[nodiscard]] Mat3 at(Scalar r, Scalar s, Scalar t) const {
+    Mat3 j;
+    j.col(0) = 0.125 * (er + s * ers + t * ert + (s * t) * erst);
+    j.col(1) = 0.125 * (es + r * ers + t * est + (r * t) * erst);
+    j.col(2) = 0.125 * (et + r * ert + s * est + (r * s) * erst);
+    return j;
+  }
+  [[nodiscard]] Scalar det(Scalar r, Scalar s, Scalar t) const {
+    const Mat3 j = at(r, s, t);
+    return j.col(0).dot(j.col(1).cross(j.col(2)));
+  }
+};
+
 //! det J at the centroid and at the 8 Gauss points (+-1/sqrt3): the thesis's
 //! element verification (3.1.2). Returns the minimum of the 9 values.
 inline Scalar min_detj_centroid_gauss(const HexPoints& x) {
-  Scalar m = trilinear_jacobian(x, 0, 0, 0).determinant();
-  const Scalar g = 1.0 / std::sqrt(3.0);
+  const HexJacobian jac(x);
+  Scalar m = jac.det(0, 0, 0);
+  const Scalar g = 0.57735026918962576451;  // 1/sqrt(3)
   for (int a = 0; a < 8; ++a) {
     const auto& c = ref::kCornerRst[a];
-    const Scalar d =
-        trilinear_jacobian(x, g * c[0], g * c[1], g * c[2]).determinant();
+    const Scalar d = jac.det(g * c[0], g * c[1], g * c[2]);
     if (!(d >= m)) m = d;  // also propagates NaN
   }
   return m;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <sstream>
+#include <thread>
 
 namespace tthex {
 
@@ -258,6 +259,16 @@ void HexMesh::set_nc(HalfFaceId master, const NcFace& f) {
 
 void HexMesh::clear_nc(HalfFaceId master) { nc_faces_.erase(master.idx()); }
 
+namespace {
+
+bool contains(const HexCorners& q, NodeId v) {
+  for (NodeId x : q)
+    if (x == v) return true;
+  return false;
+}
+
+}  // namespace
+
 void HexMesh::build_adjacency() {
   build_incidence();
   const std::size_t nh = corners_.size() * 6;
@@ -270,11 +281,24 @@ void HexMesh::build_adjacency() {
     for (int lf = 0; lf < 6; ++lf) {
       const HalfFaceId h = half_face(CellId(c), lf);
       if (matched[h.idx()]) continue;
-      const auto key = sorted(face_corners(h));
+      const auto q = face_corners(h);
+      // Candidates: the cells of the face node with the fewest cells; a
+      // cheap filter on a second node before the full comparison.
+      int best = 0, second = 1;
+      std::uint32_t bc = inc_count_[q[0].idx()];
+      for (int i = 1; i < 4; ++i)
+        if (inc_count_[q[i].idx()] < bc) {
+          bc = inc_count_[q[i].idx()];
+          best = i;
+        }
+      second = (best + 2) % 4;  // the diagonal node
+      const auto key = sorted(q);
       int found = 0;
       HalfFaceId other;
-      for (CellId d : cells_of(key[0])) {
+      for (CellId d : cells_of(q[best])) {
         if (d.idx() == c || !cell_alive_[d.idx()]) continue;
+        const HexCorners& dc = corners_[d.idx()];
+        if (!contains(dc, q[second])) continue;
         for (int lf2 = 0; lf2 < 6; ++lf2)
           if (sorted(face_corners(d, lf2)) == key) {
             ++found;
@@ -343,19 +367,16 @@ void HexMesh::match_graded_faces(std::vector<std::uint8_t>& matched) {
 
 // ---- checker ----------------------------------------------------------------
 
-TopologyReport check_topology(const HexMesh& m) {
-  TopologyReport r;
+namespace {
+
+// Checks cells [begin, end) into r; marks used nodes.
+void check_cells(const HexMesh& m, std::size_t begin, std::size_t end,
+                 TopologyReport& r) {
   auto problem = [&r](const std::string& s) {
     if (r.problems.size() < 20) r.problems.push_back(s);
   };
-  if (!m.has_adjacency()) {
-    problem("adjacency not built");
-    return r;
-  }
-  r.nodes = m.num_nodes();
   const std::size_t nv = m.num_node_slots();
-  std::vector<std::uint8_t> used(nv, 0);
-  for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
+  for (std::size_t ci = begin; ci < end; ++ci) {
     const CellId c(ci);
     if (!m.is_alive(c)) continue;
     ++r.cells;
@@ -370,7 +391,7 @@ TopologyReport check_topology(const HexMesh& m) {
         nodes_ok = false;
         continue;
       }
-      used[v.idx()] = 1;
+      if (s == 7 && !m.is_transition(c)) break;
     }
     auto q = m.corners(c);
     std::sort(q.begin(), q.end());
@@ -428,10 +449,53 @@ TopologyReport check_topology(const HexMesh& m) {
       if (h < o) ++r.interior_faces;
     }
   }
+}
+
+}  // namespace
+
+TopologyReport check_topology(const HexMesh& m) {
+  TopologyReport r;
+  if (!m.has_adjacency()) {
+    r.problems.push_back("adjacency not built");
+    return r;
+  }
+  r.nodes = m.num_nodes();
+  const std::size_t nv = m.num_node_slots();
+  const std::size_t nc = m.num_cell_slots();
+  std::vector<std::uint8_t> used(nv, 0);
+  const std::size_t nthreads = std::clamp<std::size_t>(
+      std::thread::hardware_concurrency(), 1, nc / 65536 + 1);
+  std::vector<TopologyReport> part(nthreads);
+  std::vector<std::thread> pool;
+  for (std::size_t t = 0; t < nthreads; ++t)
+    pool.emplace_back([&, t] {
+      check_cells(m, nc * t / nthreads, nc * (t + 1) / nthreads, part[t]);
+    });
+  for (auto& th : pool) th.join();
+  for (const auto& p : part) {
+    r.cells += p.cells;
+    r.interior_faces += p.interior_faces;
+    r.boundary_faces += p.boundary_faces;
+    r.graded_faces += p.graded_faces;
+    r.nonreciprocal += p.nonreciprocal;
+    r.inverted += p.inverted;
+    r.bad_nodes += p.bad_nodes;
+    for (const auto& s : p.problems)
+      if (r.problems.size() < 20) r.problems.push_back(s);
+  }
+  for (std::size_t c = 0; c < nc; ++c) {
+    if (!m.is_alive(CellId(c))) continue;
+    for (int s = 0; s < 26; ++s) {
+      const NodeId v = m.slot(CellId(c), s);
+      if (v.is_valid() && v.idx() < nv) used[v.idx()] = 1;
+      if (s == 7 && !m.is_transition(CellId(c))) break;
+    }
+  }
   for (std::size_t v = 0; v < nv; ++v)
     if (m.is_alive(NodeId(v)) && !used[v]) ++r.unused_nodes;
   if (r.unused_nodes)
-    problem(std::to_string(r.unused_nodes) + " nodes belong to no element");
+    r.problems.push_back(std::to_string(r.unused_nodes) +
+                         " nodes belong to no element");
   return r;
 }
 

@@ -6,7 +6,7 @@ foreach(mod core surface tetmesh hexmesh)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/*_test.cpp)
   if(srcs)
     add_executable(${mod}_tests ${srcs})
-    target_link_libraries(${mod}_tests PRIVATE tthex::tthex GTest::gtest_main tthex_warnings)
+    target_link_libraries(${mod}_tests PRIVATE tthex::${mod} GTest::gtest_main tthex_warnings)
     target_include_directories(${mod}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(${mod}_tests PRIVATE
       TTHEX_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

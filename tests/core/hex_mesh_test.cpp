@@ -152,3 +152,17 @@ TEST(HexMesh, LocalIncidenceUpdates) {
   m.replace_incident(shared, CellId(7), CellId(0));  // already there: removed
   EXPECT_EQ(m.cells_of(shared).size(), 2u);
 }
+
+TEST(HexGeometry, PolynomialJacobianEqualsShapeFunctionJacobian) {
+  HexPoints x;
+  for (int a = 0; a < 8; ++a)
+    x[a] = Point(ref::kCornerRst[a][0], ref::kCornerRst[a][1],
+                 ref::kCornerRst[a][2]) +
+           Point(0.1 * a, -0.05 * a * a, 0.3 * (a % 3));
+  const HexJacobian jac(x);
+  for (double r : {-1.0, -0.3, 0.0, 0.7})
+    for (double s : {-1.0, 0.2, 1.0})
+      for (double t : {-0.5, 0.0, 1.0})
+        EXPECT_LT((jac.at(r, s, t) - trilinear_jacobian(x, r, s, t)).norm(),
+                  1e-14);
+}
