@@ -1,0 +1,526 @@
+// tthex -- per-element quality metrics (hex: Verdict set + thesis; tet:
+// Verdict) and their evaluation over whole meshes.
+//
+// The Verdict metrics follow the definitions of Verdict's V_HexMetric.cpp and
+// V_TetMetric.cpp (the library behind vtkMeshQuality), including their
+// special cases: early returns on zero-length vectors, the 1e-30 / 1e30
+// thresholds and the final fmin/fmax clamps. All metrics of a hex are
+// computed in one pass over shared intermediate quantities.
+#include "hexmesh/quality.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <thread>
+
+namespace tthex {
+
+namespace {
+
+using V = Point;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+// Verdict's closing clamp of most metrics.
+inline double clamp_v(double v) {
+  if (v > 0) return std::fmin(v, kVerdictMax);
+  return std::fmax(v, -kVerdictMax);
+}
+// Verdict's fix_range (tet metrics): NaN -> +1e30, then clamp.
+inline double fix_range(double v) {
+  if (std::isnan(v)) return kVerdictMax;
+  return std::clamp(v, -kVerdictMax, kVerdictMax);
+}
+// NaN -> repl.
+inline double fix_nan(double v, double repl = kVerdictMax) {
+  return std::isnan(v) ? repl : v;
+}
+inline double safe_ratio(double n, double d) {
+  if (std::fabs(n) <= kVerdictMax && std::fabs(d) >= kVerdictMin) return n / d;
+  return kVerdictMax;
+}
+inline double triple(const V& a, const V& b, const V& c) {
+  return a.dot(b.cross(c));
+}
+// min/max that propagate NaN (for the thesis's det J values)
+inline double nan_min(double a, double b) { return (a <= b || a != a) ? a : b; }
+
+// Verdict's corner frames: at corner i the edge vectors to kNbr[i][0..2].
+constexpr int kNbr[8][3] = {{1, 3, 4}, {2, 0, 5}, {3, 1, 6}, {0, 2, 7},
+                            {7, 5, 0}, {4, 6, 1}, {5, 7, 2}, {6, 4, 3}};
+
+// Edges (Verdict's make_hex_edges order) and diagonals.
+constexpr int kEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
+                               {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+constexpr int kDiag[4][2] = {{0, 6}, {2, 4}, {1, 7}, {3, 5}};
+
+// Principal axes at the centre (Verdict's calc_hex_efg 1, 2, 3); the
+// trilinear Jacobian at the centroid is [e1 e2 e3] / 8.
+struct Efg {
+  V e1, e2, e3;
+};
+inline Efg principal_axes(const HexPoints& x) {
+  return {(x[1] + x[2] + x[5] + x[6]) - (x[0] + x[3] + x[4] + x[7]),
+          (x[2] + x[3] + x[6] + x[7]) - (x[0] + x[1] + x[4] + x[5]),
+          (x[4] + x[5] + x[6] + x[7]) - (x[0] + x[1] + x[2] + x[3])};
+}
+
+// det J of the trilinear map at the 8 Gauss points (+-1/sqrt3)^3, in
+// kCornerRst order, via the edge-difference form of the Jacobian.
+inline void gauss_dets(const HexPoints& x, double out[8]) {
+  // x-edges (0,1) (3,2) (4,5) (7,6); y-edges (0,3) (1,2) (4,7) (5,6);
+  // z-edges (0,4) (1,5) (3,7) (2,6)
+  const V ex[4] = {x[1] - x[0], x[2] - x[3], x[5] - x[4], x[6] - x[7]};
+  const V ey[4] = {x[3] - x[0], x[2] - x[1], x[7] - x[4], x[6] - x[5]};
+  const V ez[4] = {x[4] - x[0], x[5] - x[1], x[7] - x[3], x[6] - x[2]};
+  const double g = 1.0 / std::sqrt(3.0);
+  for (int a = 0; a < 8; ++a) {
+    const auto& c = ref::kCornerRst[a];
+    const double r0 = c[0] < 0 ? 1 - g : 1 + g, r1 = 2 - r0;  // (1+r),(1-r)
+    const double s0 = c[1] < 0 ? 1 - g : 1 + g, s1 = 2 - s0;
+    const double t0 = c[2] < 0 ? 1 - g : 1 + g, t1 = 2 - t0;
+    // columns scaled by 8 (1/8 folded into the determinant below)
+    const V dr = ex[0] * (s1 * t1) + ex[1] * (s0 * t1) + ex[2] * (s1 * t0) +
+                 ex[3] * (s0 * t0);
+    const V ds = ey[0] * (r1 * t1) + ey[1] * (r0 * t1) + ey[2] * (r1 * t0) +
+                 ey[3] * (r0 * t0);
+    const V dt = ez[0] * (r1 * s1) + ez[1] * (r0 * s1) + ez[2] * (r1 * s0) +
+                 ez[3] * (r0 * s0);
+    out[a] = triple(dr, ds, dt) * (1.0 / 512.0);
+  }
+}
+
+// Per-corner quantities shared by several Verdict metrics.
+struct Frame {
+  V a, b, c;
+  double det, la, lb, lc;
+};
+inline Frame corner_frame(const HexPoints& x, int i) {
+  Frame f;
+  f.a = x[kNbr[i][0]] - x[i];
+  f.b = x[kNbr[i][1]] - x[i];
+  f.c = x[kNbr[i][2]] - x[i];
+  f.det = triple(f.a, f.b, f.c);
+  f.la = f.a.squaredNorm();
+  f.lb = f.b.squaredNorm();
+  f.lc = f.c.squaredNorm();
+  return f;
+}
+
+// Verdict's oddy_comp.
+inline double oddy_comp(const V& a, const V& b, const V& c, double det,
+                        double cbrt_det) {
+  if (!(det > kVerdictMin)) return kVerdictMax;
+  const double g11 = a.dot(a), g12 = a.dot(b), g13 = a.dot(c);
+  const double g22 = b.dot(b), g23 = b.dot(c), g33 = c.dot(c);
+  const double g2 = g11 * g11 + 2.0 * g12 * g12 + 2.0 * g13 * g13 +
+                    g22 * g22 + 2.0 * g23 * g23 + g33 * g33;
+  const double j2 = g11 + g22 + g33;
+  const double p43 = cbrt_det * cbrt_det * cbrt_det * cbrt_det;
+  return (g2 - (1.0 / 3.0) * j2 * j2) / p43;
+}
+
+// Verdict's condition_comp.
+inline double condition_comp(const Frame& f) {
+  if (f.det <= kVerdictMin) return kVerdictMax;
+  const double t1 = f.la + f.lb + f.lc;
+  const double t2 = f.a.cross(f.b).squaredNorm() +
+                    f.b.cross(f.c).squaredNorm() +
+                    f.c.cross(f.a).squaredNorm();
+  return std::sqrt(t1 * t2) / f.det;
+}
+
+void verdict_edge_metrics(const HexPoints& x, HexQuality& q) {
+  double l2[12];
+  for (int e = 0; e < 12; ++e)
+    l2[e] = (x[kEdges[e][1]] - x[kEdges[e][0]]).squaredNorm();
+  // edge ratio: Verdict takes the minimum over all 12 edges but (a quirk of
+  // V_HexMetric.cpp, kept for equality with VTK) the maximum over edges 0-5.
+  double m2 = l2[0], big2 = l2[0], min_len = std::sqrt(l2[0]);
+  for (int e = 1; e < 12; ++e) {
+    m2 = l2[e] < m2 ? l2[e] : m2;
+    min_len = std::fmin(min_len, std::sqrt(l2[e]));
+  }
+  for (int e = 1; e < 6; ++e) big2 = l2[e] > big2 ? l2[e] : big2;
+  if (m2 < kVerdictMin) {
+    q.edge_ratio = kVerdictMax;
+  } else {
+    q.edge_ratio = fix_nan(clamp_v(std::sqrt(big2 / m2)));
+  }
+  double dmin = 0, dmax = 0;
+  for (int d = 0; d < 4; ++d) {
+    const double len = (x[kDiag[d][1]] - x[kDiag[d][0]]).norm();
+    dmin = d == 0 ? len : std::fmin(dmin, len);
+    dmax = d == 0 ? len : std::fmax(dmax, len);
+  }
+  q.stretch = fix_nan(clamp_v(std::sqrt(3.0) * safe_ratio(min_len, dmax)));
+  q.diagonal = fix_nan(clamp_v(safe_ratio(dmin, dmax)));
+}
+
+void verdict_axes_metrics(const HexPoints& x, const Efg& e, HexQuality& q) {
+  const double n1 = e.e1.norm(), n2 = e.e2.norm(), n3 = e.e3.norm();
+  // skew
+  if (n1 <= kVerdictMin || n2 <= kVerdictMin || n3 <= kVerdictMin) {
+    q.skew = kVerdictMax;
+  } else {
+    const V u1 = e.e1 / n1, u2 = e.e2 / n2, u3 = e.e3 / n3;
+    const double s = std::fmax(std::fabs(u1.dot(u2)),
+                               std::fmax(std::fabs(u1.dot(u3)),
+                                         std::fabs(u2.dot(u3))));
+    q.skew = fix_nan(clamp_v(s));
+  }
+  // taper
+  const V e12 = (x[0] + x[2] + x[4] + x[6]) - (x[1] + x[3] + x[5] + x[7]);
+  const V e13 = (x[0] + x[3] + x[5] + x[6]) - (x[1] + x[2] + x[4] + x[7]);
+  const V e23 = (x[0] + x[1] + x[6] + x[7]) - (x[2] + x[3] + x[4] + x[5]);
+  const double t1 = std::fabs(safe_ratio(e12.norm(), std::fmin(n1, n2)));
+  const double t2 = std::fabs(safe_ratio(e13.norm(), std::fmin(n1, n3)));
+  const double t3 = std::fabs(safe_ratio(e23.norm(), std::fmin(n2, n3)));
+  q.taper = fix_nan(clamp_v(std::fmax(t1, std::fmax(t2, t3))));
+}
+
+// Kerlick-Klopfer at the centroid (thesis eqs 2.5-2.8); scale-free, so the
+// axes e1..e3 (= 8 J columns) serve as J.
+void kerlick_klopfer(const Efg& e, HexQuality& q) {
+  const V* col[3] = {&e.e1, &e.e2, &e.e3};
+  double g[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) g[i][j] = col[i]->dot(*col[j]);
+  const double gmax = std::max({g[0][0], g[1][1], g[2][2]});
+  const double gmin = std::min({g[0][0], g[1][1], g[2][2]});
+  if (!(gmin > 0) || !(gmax < HUGE_VAL)) {
+    q.kk_aspect_ratio_max = kVerdictMax;
+  } else {
+    q.kk_aspect_ratio_max =
+        fix_nan(std::fmin(std::sqrt(gmax / gmin), kVerdictMax));
+  }
+  const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  double amin = 180, amax = 0;
+  for (const auto& p : pairs) {
+    const double d = g[p[0]][p[0]] * g[p[1]][p[1]];
+    double ang = 0;  // undefined (zero-length axis): worst value
+    if (d > 0 && d < HUGE_VAL) {
+      const double c = std::clamp(g[p[0]][p[1]] / std::sqrt(d), -1.0, 1.0);
+      ang = std::acos(c) * kRadToDeg;
+      if (std::isnan(ang)) ang = 0;
+    }
+    amin = std::min(amin, ang);
+    amax = std::max(amax, ang);
+  }
+  q.kk_skew_min_deg = amin;
+  q.kk_skew_max_deg = amax;
+}
+
+}  // namespace
+
+HexQuality hex_quality(const HexPoints& x) {
+  HexQuality q;
+  const Efg e = principal_axes(x);
+  Frame f[8];
+  for (int i = 0; i < 8; ++i) f[i] = corner_frame(x, i);
+
+  // ---- jacobian, scaled jacobian, shear, shape, condition, oddy ----------
+  const double det_c = triple(e.e1, e.e2, e.e3);
+  const double l1 = e.e1.squaredNorm(), l2 = e.e2.squaredNorm(),
+               l3 = e.e3.squaredNorm();
+  double jac = kVerdictMax;
+  if (det_c / 64.0 < jac) jac = det_c / 64.0;
+  bool sj_degenerate =
+      l1 <= kVerdictMin || l2 <= kVerdictMin || l3 <= kVerdictMin;
+  double sj = kVerdictMax;
+  if (!sj_degenerate) {
+    const double t = det_c / std::sqrt(l1 * l2 * l3);
+    if (t < sj) sj = t;
+  }
+  double oddy = 0;
+  {
+    const double cur = oddy_comp(e.e1, e.e2, e.e3, det_c, std::cbrt(det_c));
+    if (cur > oddy) oddy = cur;
+  }
+  double shear = 1.0, shape = 1.0, cond = 0;
+  bool shear_zero = false, shape_zero = false;
+  for (int i = 0; i < 8; ++i) {
+    const Frame& c = f[i];
+    if (c.det < jac) jac = c.det;
+    const bool short_edge =
+        c.la <= kVerdictMin || c.lb <= kVerdictMin || c.lc <= kVerdictMin;
+    const double lengths = std::sqrt(c.la * c.lb * c.lc);
+    if (short_edge) {
+      sj_degenerate = true;
+      shear_zero = true;
+    } else {
+      const double t = c.det / lengths;
+      if (t < sj) sj = t;
+      if (c.det < kVerdictMin) shear_zero = true;
+      else shear = std::fmin(t, shear);
+    }
+    const double cr = std::cbrt(c.det);
+    if (c.det > kVerdictMin) {
+      const double s = 3 * (cr * cr) / (c.la + c.lb + c.lc);
+      if (s < shape) shape = s;
+    } else {
+      shape_zero = true;
+    }
+    const double cur = oddy_comp(c.a, c.b, c.c, c.det, cr);
+    if (cur > oddy) oddy = cur;
+    const double cc = condition_comp(c);
+    if (i == 0 || cc > cond) cond = cc;
+  }
+  q.jacobian = fix_nan(clamp_v(jac));
+  q.scaled_jacobian = sj_degenerate ? kVerdictMax : fix_nan(clamp_v(sj));
+  if (shear_zero || shear <= kVerdictMin) shear = 0;
+  q.shear = fix_nan(clamp_v(shear), 0);
+  if (shape_zero || shape <= kVerdictMin) shape = 0;
+  q.shape = fix_nan(clamp_v(shape), 0);
+  q.oddy = fix_nan(clamp_v(oddy));
+  if (std::isnan(cond) || cond >= kVerdictMax) q.max_aspect_frobenius = kVerdictMax;
+  else if (cond <= -kVerdictMax) q.max_aspect_frobenius = -kVerdictMax;
+  else q.max_aspect_frobenius = cond / 3.0;
+  q.condition = q.max_aspect_frobenius;
+
+  // ---- skew, taper, edges, diagonals ---------------------------------------
+  verdict_axes_metrics(x, e, q);
+  verdict_edge_metrics(x, q);
+
+  // ---- Gauss points: volume, distortion, thesis det J ----------------------
+  double gd[8];
+  gauss_dets(x, gd);
+  double vol = 0, gmin = gd[0], gmin_prop = gd[0];
+  for (int a = 0; a < 8; ++a) {
+    vol += gd[a];
+    if (gd[a] < gmin) gmin = gd[a];
+    gmin_prop = nan_min(gmin_prop, gd[a]);
+  }
+  // corner det J = det(edge vectors) / 8 in [-1,1]^3 parameters
+  double cmin = kVerdictMax, cmin_prop = f[0].det * 0.125;
+  for (int i = 0; i < 8; ++i) {
+    const double d = f[i].det * 0.125;
+    if (d < cmin) cmin = d;
+    cmin_prop = nan_min(cmin_prop, d);
+  }
+  q.volume = fix_nan(clamp_v(vol), -kVerdictMax);
+  double dist = kVerdictMax;
+  const double mj = std::min(gmin, cmin);
+  if (std::fabs(vol) > 0.0) dist = mj / vol * 8.0;
+  if (dist > kVerdictMax) dist = kVerdictMax;
+  else if (dist < -kVerdictMax) dist = -kVerdictMax;
+  q.distortion = fix_nan(dist);
+
+  const double dc = det_c * (1.0 / 512.0);
+  q.detj_centroid = fix_nan(clamp_v(dc), -kVerdictMax);
+  q.detj_gauss_min = fix_nan(clamp_v(gmin_prop), -kVerdictMax);
+  q.detj_corner_min = fix_nan(clamp_v(cmin_prop), -kVerdictMax);
+  if (dc > 0 && !std::isnan(cmin_prop)) {
+    q.dp = fix_nan(clamp_v(cmin_prop / dc), -kVerdictMax);
+  } else {
+    q.dp = -kVerdictMax;
+  }
+  kerlick_klopfer(e, q);
+  return q;
+}
+
+double hex_scaled_jacobian(const HexPoints& x) {
+  const V e1 = (x[1] + x[2] + x[5] + x[6]) - (x[0] + x[3] + x[4] + x[7]);
+  const V e2 = (x[2] + x[3] + x[6] + x[7]) - (x[0] + x[1] + x[4] + x[5]);
+  const V e3 = (x[4] + x[5] + x[6] + x[7]) - (x[0] + x[1] + x[2] + x[3]);
+  double l1 = e1.squaredNorm(), l2 = e2.squaredNorm(), l3 = e3.squaredNorm();
+  bool degenerate = l1 <= kVerdictMin || l2 <= kVerdictMin || l3 <= kVerdictMin;
+  double sj = kVerdictMax;
+  {
+    const double t = triple(e1, e2, e3) / std::sqrt(l1 * l2 * l3);
+    if (t < sj) sj = t;
+  }
+  for (int i = 0; i < 8; ++i) {
+    const V a = x[kNbr[i][0]] - x[i];
+    const V b = x[kNbr[i][1]] - x[i];
+    const V c = x[kNbr[i][2]] - x[i];
+    const double la = a.squaredNorm(), lb = b.squaredNorm(),
+                 lc = c.squaredNorm();
+    degenerate |= la <= kVerdictMin || lb <= kVerdictMin || lc <= kVerdictMin;
+    const double t = triple(a, b, c) / std::sqrt(la * lb * lc);
+    if (t < sj) sj = t;
+  }
+  if (degenerate) return kVerdictMax;
+  return fix_nan(clamp_v(sj));
+}
+
+// ---- tets ---------------------------------------------------------------------
+
+TetQuality tet_quality(const Point& p0, const Point& p1, const Point& p2,
+                       const Point& p3) {
+  TetQuality q;
+  // volume: Verdict's tet_volume, side3 . (side2 x side0) / 6
+  const V side0 = p1 - p0, side1 = p2 - p1, side2 = p0 - p2;
+  const V side3 = p3 - p0, side4 = p3 - p1, side5 = p3 - p2;
+  const double jac = side3.dot(side2.cross(side0));
+  const double vol = jac / 6.0;
+  q.volume = fix_nan(vol, -kVerdictMax);
+
+  // aspect ratio: hmax (A+B+C+D) sqrt6/12 / |det|
+  {
+    const V ab = p1 - p0, ac = p2 - p0, ad = p3 - p0;
+    const double det = ab.dot(ac.cross(ad));
+    if (!(std::fabs(det) >= kVerdictMin)) {
+      q.aspect_ratio = kVerdictMax;
+    } else {
+      const V bc = p2 - p1, bd = p3 - p1, cd = p3 - p2;
+      const double hm = std::sqrt(std::max(
+          {ab.squaredNorm(), bc.squaredNorm(), ac.squaredNorm(),
+           ad.squaredNorm(), bd.squaredNorm(), cd.squaredNorm()}));
+      const double area = ab.cross(bc).norm() + ab.cross(ad).norm() +
+                          ac.cross(ad).norm() + bc.cross(cd).norm();
+      q.aspect_ratio = fix_range((std::sqrt(6.0) / 12.0 * hm * area /
+                                       std::fabs(det)));
+    }
+  }
+  // radius ratio: CR / (3 IR)
+  {
+    const V num = side3.squaredNorm() * side2.cross(side0) +
+                  side2.squaredNorm() * side3.cross(side0) +
+                  side0.squaredNorm() * side3.cross(side2);
+    const double area = (side2.cross(side0).norm() + side3.cross(side0).norm() +
+                         side4.cross(side1).norm() + side3.cross(side2).norm()) *
+                        0.5;
+    if (!(std::fabs(vol) >= kVerdictMin)) {
+      q.radius_ratio = kVerdictMax;
+    } else {
+      q.radius_ratio = fix_range((num.norm() * area / (108 * vol * vol)));
+    }
+  }
+  // minimum (non-oriented) dihedral angle
+  {
+    const V ab = p1 - p0, ad = p3 - p0, bc = p2 - p1, cd = p3 - p2;
+    const V abc = ab.cross(bc), abd = ab.cross(ad), acd = ad.cross(cd),
+            bcd = bc.cross(cd);
+    const double nabc = abc.norm(), nabd = abd.norm(), nacd = acd.norm(),
+                 nbcd = bcd.norm();
+    double a = std::acos(abc.dot(abd) / (nabc * nabd));
+    const double others[5] = {std::acos(abc.dot(acd) / (nabc * nacd)),
+                              std::acos(abc.dot(bcd) / (nabc * nbcd)),
+                              std::acos(abd.dot(acd) / (nabd * nacd)),
+                              std::acos(abd.dot(bcd) / (nabd * nbcd)),
+                              std::acos(acd.dot(bcd) / (nacd * nbcd))};
+    for (double o : others) a = a < o ? a : o;
+    q.min_dihedral_deg = fix_range((a * kRadToDeg));
+  }
+  // scaled jacobian
+  {
+    const double l0 = side0.squaredNorm(), l1 = side1.squaredNorm(),
+                 l2 = side2.squaredNorm(), l3 = side3.squaredNorm(),
+                 l4 = side4.squaredNorm(), l5 = side5.squaredNorm();
+    const double prods[4] = {l0 * l2 * l3, l0 * l1 * l4, l1 * l2 * l5,
+                             l3 * l4 * l5};
+    int w = 0;
+    for (int i = 1; i < 4; ++i)
+      if (prods[i] > prods[w]) w = i;
+    double lp = std::sqrt(prods[w]);
+    if (lp < std::fabs(jac)) lp = std::fabs(jac);
+    if (!(lp >= kVerdictMin)) {
+      q.scaled_jacobian = kVerdictMax;
+    } else {
+      q.scaled_jacobian = fix_range(std::sqrt(2.0) * jac / lp);
+    }
+  }
+  return q;
+}
+
+// ---- meshes ---------------------------------------------------------------------
+
+namespace {
+
+unsigned resolve_threads(unsigned t, std::size_t n) {
+  if (t == 0) t = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t min_block = 4096;
+  const std::size_t useful = std::max<std::size_t>(1, n / min_block);
+  return static_cast<unsigned>(std::min<std::size_t>(t, useful));
+}
+
+// Runs f(begin, end) over contiguous blocks of [0, n).
+template <class F>
+void parallel_blocks(std::size_t n, unsigned threads, F&& f) {
+  const unsigned t = resolve_threads(threads, n);
+  if (t <= 1) {
+    f(std::size_t{0}, n);
+    return;
+  }
+  std::vector<std::thread> pool;
+  pool.reserve(t);
+  for (unsigned b = 0; b < t; ++b) {
+    const std::size_t lo = n * b / t, hi = n * (b + 1) / t;
+    pool.emplace_back([&f, lo, hi] { f(lo, hi); });
+  }
+  for (auto& th : pool) th.join();
+}
+
+std::vector<CellId> live_cells(const HexMesh& m) {
+  std::vector<CellId> ids;
+  ids.reserve(m.num_cells());
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
+    if (m.is_alive(CellId(c))) ids.push_back(CellId(c));
+  return ids;
+}
+
+}  // namespace
+
+std::vector<HexQuality> compute_quality(const HexMesh& m,
+                                        const QualityOptions& opt) {
+  const std::vector<CellId> ids = live_cells(m);
+  std::vector<HexQuality> out(ids.size());
+  parallel_blocks(ids.size(), opt.threads, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i)
+      out[i] = hex_quality(m.cell_points(ids[i]));
+  });
+  return out;
+}
+
+std::vector<double> compute_scaled_jacobian(const HexMesh& m,
+                                            const QualityOptions& opt) {
+  const std::vector<CellId> ids = live_cells(m);
+  std::vector<double> out(ids.size());
+  parallel_blocks(ids.size(), opt.threads, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i)
+      out[i] = hex_scaled_jacobian(m.cell_points(ids[i]));
+  });
+  return out;
+}
+
+std::vector<TetQuality> compute_quality(const TetMesh& m,
+                                        const QualityOptions& opt) {
+  std::vector<TetQuality> out(m.num_tets());
+  parallel_blocks(out.size(), opt.threads, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      const auto& t = m.tet(TetId(i));
+      out[i] = tet_quality(m.point(t[0]), m.point(t[1]), m.point(t[2]),
+                           m.point(t[3]));
+    }
+  });
+  return out;
+}
+
+std::vector<CellField> quality_cell_fields(const std::vector<HexQuality>& q) {
+  std::vector<CellField> f(kHexMetricCount);
+  for (std::size_t k = 0; k < kHexMetricCount; ++k) {
+    f[k].name = std::string(kHexMetricNames[k]);
+    f[k].values.resize(q.size());
+    for (std::size_t i = 0; i < q.size(); ++i)
+      f[k].values[i] = q[i].*kHexMetricFields[k];
+  }
+  return f;
+}
+
+std::vector<CellField> quality_cell_fields(const HexMesh& m,
+                                           const QualityOptions& opt) {
+  return quality_cell_fields(compute_quality(m, opt));
+}
+
+std::vector<CellField> quality_cell_fields(const std::vector<TetQuality>& q) {
+  std::vector<CellField> f(kTetMetricCount);
+  for (std::size_t k = 0; k < kTetMetricCount; ++k) {
+    f[k].name = std::string(kTetMetricNames[k]);
+    f[k].values.resize(q.size());
+    for (std::size_t i = 0; i < q.size(); ++i)
+      f[k].values[i] = q[i].*kTetMetricFields[k];
+  }
+  return f;
+}
+
+}  // namespace tthex

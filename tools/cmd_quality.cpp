@@ -1,0 +1,102 @@
+// tthex quality: element quality report of a hex or tet mesh file.
+#include "core/error.h"
+#include "hexmesh/mesh_io.h"
+#include "hexmesh/quality.h"
+#include "tools/cli.h"
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+namespace tthex::cli {
+
+namespace {
+
+std::string summary_json(const QualitySummary& s, const std::string& in,
+                         double seconds) {
+  Json j;
+  j.add("input", in).add("kind", s.tets ? "tets" : "hexes")
+      .add("elements", s.elements);
+  Json metrics;
+  for (const auto& m : s.metrics) {
+    Json e;
+    e.add("min", m.min).add("mean", m.mean).add("max", m.max);
+    if (m.has_range) {
+      Json r;
+      r.add("lo", m.range.lo).add("hi", m.range.hi)
+          .add("lo_open", m.range.lo_open).add("hi_open", m.range.hi_open)
+          .add("source", m.range.source);
+      e.add_raw("acceptable", r.str(6)).add("outside", m.outside)
+          .add("outside_pct", m.outside_pct);
+    }
+    metrics.add_raw(m.name, e.str(4));
+  }
+  j.add_raw("metrics", metrics.str(2));
+  j.add("inverted", s.inverted).add("inverted_pct", s.inverted_pct);
+  if (!s.tets) {
+    j.add("dp_nonpositive", s.dp_nonpositive)
+        .add("dp_nonpositive_pct", s.dp_nonpositive_pct)
+        .add("aspect_ratio_over_2_5", s.aspect_out)
+        .add("skew_outside_45_135", s.skew_out);
+  }
+  std::string worst = "[";
+  for (std::size_t i = 0; i < s.worst.size(); ++i) {
+    const WorstCell& w = s.worst[i];
+    Json e;
+    e.add("id", static_cast<long long>(w.id))
+        .add("scaled_jacobian", w.scaled_jacobian);
+    char c[128];
+    std::snprintf(c, sizeof c, "[%.17g, %.17g, %.17g]", w.centroid.x(),
+                  w.centroid.y(), w.centroid.z());
+    e.add_raw("centroid", c);
+    worst += (i ? ", " : "") + e.str(4);
+  }
+  j.add_raw("worst_scaled_jacobian", worst + "]");
+  j.add("seconds", seconds);
+  return j.str() + "\n";
+}
+
+int run(int argc, char** argv) {
+  const Args a = parse(argc, argv, 2, {"json", "cells", "plot", "threads"}, {});
+  if (a.positional.size() != 1)
+    throw InvalidInput(
+        "usage: tthex quality FILE [--json OUT] [--cells OUT.csv] "
+        "[--plot OUT.svg] [--threads N]");
+  const std::string in = a.positional[0];
+  const long threads = a.integer("threads", 0);
+  if (threads < 0) throw InvalidInput("--threads: must be >= 0");
+  const QualityOptions opt{.threads = static_cast<unsigned>(threads)};
+
+  MeshFile f = read_mesh(in);
+  const auto t0 = std::chrono::steady_clock::now();
+  QualitySummary s;
+  if (f.hexes) {
+    const auto q = compute_quality(*f.hexes, opt);
+    s = summarize(*f.hexes, q);
+    if (a.has("cells")) write_quality_csv(a.get("cells"), q);
+  } else if (f.tets) {
+    const auto q = compute_quality(*f.tets, opt);
+    s = summarize(*f.tets, q);
+    if (a.has("cells")) write_quality_csv(a.get("cells"), q);
+  } else {
+    throw InvalidInput(in + ": no hexahedra or tetrahedra");
+  }
+  const double sec =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+          .count();
+
+  std::printf("%s\n%s\n%s", in.c_str(), format_summary(s).c_str(),
+              format_histograms(s).c_str());
+  if (a.has("plot")) write_text(a.get("plot"), histogram_svg(s, in));
+  if (a.has("json")) write_text(a.get("json"), summary_json(s, in, sec));
+  return 0;
+}
+
+Register reg("quality", run,
+             "quality FILE [--json OUT] [--cells OUT.csv] [--plot OUT.svg] "
+             "[--threads N]   element quality: Verdict and thesis metrics, "
+             "histograms");
+
+}  // namespace
+
+}  // namespace tthex::cli
