@@ -6,6 +6,9 @@
 #include "core/hex_mesh.h"
 #include "core/tet_mesh.h"
 
+#include <array>
+#include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,7 +25,9 @@ struct WriteOptions {
   std::vector<CellField> cell_fields;
 };
 
-//! Writes a hex mesh. Live cells are numbered contiguously in id order;
+//! Writes a hex mesh. .vtu and .msh hold the 8 corners of each hex only (no
+//! standard cell type has the optional midedge/midface slots; the nodes in
+//! them are still written as points); .tth keeps all 26 slots. Live cells are numbered contiguously in id order;
 //! node ids are kept where the format allows (.msh, .tth: tag = id + 1;
 //! .vtu: point data "node_id"), dead nodes are dropped.
 //! \throw InvalidInput for an unknown extension, IoError on write failure
@@ -42,8 +47,37 @@ struct MeshFile {
   std::optional<HexMesh> hexes;  //!< set when the file holds hexes only
 };
 
+//! Everything a reader found in a file, before it becomes a TetMesh or a
+//! HexMesh: points in file order and elements (as indices into `points`) in
+//! file order, tets and hexes apart. read_mesh() builds its result from this;
+//! use it directly to look at files that mix element kinds.
+struct MeshContents {
+  std::vector<Point> points;
+  //! The node id each point asks for (.msh/.tth: tag - 1; .vtu: point data
+  //! "node_id"), or empty when the file names none.
+  std::vector<std::int64_t> node_ids;
+  std::vector<std::array<std::uint32_t, 8>> hexes;  //!< corners, DESIGN order
+  std::vector<int> hex_materials;
+  //! Optional slots 8-25 of transition hexes (.tth only): hex index and the
+  //! 18 point indices, kNoPoint where a slot is empty.
+  std::vector<std::pair<std::uint32_t, std::array<std::uint32_t, 18>>> extra;
+  std::vector<std::array<std::uint32_t, 4>> tets;
+  std::vector<int> tet_materials;
+  std::map<int, std::string> material_names;
+  //! Elements of other kinds (points, lines, triangles, quads, ...) skipped.
+  std::size_t skipped_elements = 0;
+  static constexpr std::uint32_t kNoPoint = 0xffffffffu;
+};
+
+//! Reads a file's contents without requiring one element kind.
+//! \throw InvalidInput naming file, line, problem; IoError if unreadable
+MeshContents read_mesh_contents(const std::string& path);
+
 //! Reads any supported mesh file. Elements keep file order, so cell i is the
-//! i-th element of the file. \throw InvalidInput naming file, line, problem
+//! i-th element of the file. Hex meshes keep the file's node ids (missing
+//! ids become dead nodes) when the largest id is below 8 * nodes + 2^20;
+//! otherwise (.msh/.vtu only) nodes are renumbered in file order. Tet meshes
+//! are numbered in file order. Other element kinds are skipped. \throw InvalidInput naming file, line, problem
 MeshFile read_mesh(const std::string& path);
 //! read_mesh(), requiring hexes / tets. \throw InvalidInput otherwise
 HexMesh read_hex_mesh(const std::string& path);

@@ -1,0 +1,306 @@
+// tthex -- mesh file dispatch by extension, the shared text cursor, and the
+// conversion of a file's contents into a HexMesh or a TetMesh.
+#include "hexmesh/mesh_io.h"
+
+#include "core/file_io.h"
+#include "hexmesh/mesh_io_detail.h"
+
+#include <algorithm>
+
+namespace tthex {
+namespace io {
+
+std::size_t TextCursor::line_of(std::size_t pos) const {
+  pos = std::min(pos, text_.size());
+  return 1 + static_cast<std::size_t>(
+                 std::count(text_.begin(), text_.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+}
+
+void TextCursor::fail_at(std::size_t pos, const std::string& what) const {
+  throw InvalidInput(file_ + ": line " + std::to_string(line_of(pos)) + ": " +
+                     what);
+}
+
+std::string_view TextCursor::token(const char* what) {
+  skip_space();
+  if (pos_ >= text_.size())
+    fail(std::string("unexpected end of file, expected ") + what);
+  const std::size_t b = pos_;
+  while (pos_ < text_.size() && !is_space(text_[pos_])) ++pos_;
+  return text_.substr(b, pos_ - b);
+}
+
+std::string_view TextCursor::peek() {
+  skip_space();
+  std::size_t e = pos_;
+  while (e < text_.size() && !is_space(text_[e])) ++e;
+  return text_.substr(pos_, e - pos_);
+}
+
+namespace {
+std::string printable(std::string_view t) {
+  std::string s;
+  for (char c : t.substr(0, 40)) {
+    const auto u = static_cast<unsigned char>(c);
+    s += (u >= 0x20 && u < 0x7f) ? c : '?';
+  }
+  if (t.size() > 40) s += "...";
+  return s;
+}
+}  // namespace
+
+void TextCursor::expect(std::string_view tok) {
+  const std::size_t at = (skip_space(), pos_);
+  if (pos_ >= text_.size())
+    fail("unexpected end of file, expected '" + std::string(tok) + "'");
+  const std::string_view t = token("");
+  if (t != tok)
+    fail_at(at, "expected '" + std::string(tok) + "', found '" +
+                    printable(t) + "'");
+}
+
+void TextCursor::bad_number(const char* what) {
+  if (pos_ >= text_.size())
+    fail(std::string("unexpected end of file, expected ") + what);
+  const std::size_t at = pos_;
+  const std::string_view t = token(what);
+  fail_at(at, std::string("expected ") + what + ", found '" + printable(t) +
+                  "'");
+}
+
+std::int64_t TextCursor::integer(const char* what, std::int64_t lo,
+                                 std::int64_t hi) {
+  skip_space();
+  const std::size_t at = pos_;
+  const std::int64_t v = integer(what);
+  if (v < lo || v > hi)
+    fail_at(at, std::string(what) + " " + std::to_string(v) +
+                    " out of range [" + std::to_string(lo) + ", " +
+                    std::to_string(hi) + "]");
+  return v;
+}
+
+std::string_view TextCursor::rest_of_line() {
+  const std::size_t b = pos_;
+  std::size_t e = text_.find('\n', pos_);
+  if (e == std::string_view::npos) e = text_.size();
+  pos_ = std::min(e + 1, text_.size());
+  std::string_view r = text_.substr(b, e - b);
+  while (!r.empty() && (r.back() == '\r' || r.back() == ' ' || r.back() == '\t'))
+    r.remove_suffix(1);
+  while (!r.empty() && (r.front() == ' ' || r.front() == '\t'))
+    r.remove_prefix(1);
+  return r;
+}
+
+void TextCursor::skip_line() {
+  const std::size_t e = text_.find('\n', pos_);
+  pos_ = e == std::string_view::npos ? text_.size() : e + 1;
+}
+
+void TextCursor::check_count(std::int64_t count, std::size_t min_bytes,
+                             const char* what) const {
+  const std::size_t left = text_.size() - std::min(pos_, text_.size());
+  if (count < 0)
+    fail(std::string("negative ") + what + " count " + std::to_string(count));
+  if (static_cast<std::uint64_t>(count) > left / std::max<std::size_t>(min_bytes, 1) + 1)
+    fail(std::string(what) + " count " + std::to_string(count) +
+         " exceeds what the file can hold");
+}
+
+void TagMap::build(const std::vector<std::int64_t>& tags, const TextCursor& cur,
+                   std::size_t err_pos) {
+  dense_.clear();
+  sorted_.clear();
+  std::int64_t mx = -1;
+  for (std::int64_t t : tags) {
+    if (t < 0) cur.fail_at(err_pos, "negative node tag " + std::to_string(t));
+    mx = std::max(mx, t);
+  }
+  if (tags.empty()) return;
+  if (mx <= max_kept_node_id(tags.size())) {
+    dense_.assign(static_cast<std::size_t>(mx) + 1, MeshContents::kNoPoint);
+    for (std::size_t i = 0; i < tags.size(); ++i) {
+      auto& d = dense_[static_cast<std::size_t>(tags[i])];
+      if (d != MeshContents::kNoPoint)
+        cur.fail_at(err_pos, "duplicate node tag " + std::to_string(tags[i]));
+      d = static_cast<std::uint32_t>(i);
+    }
+    return;
+  }
+  sorted_.reserve(tags.size());
+  for (std::size_t i = 0; i < tags.size(); ++i)
+    sorted_.emplace_back(tags[i], static_cast<std::uint32_t>(i));
+  std::sort(sorted_.begin(), sorted_.end());
+  for (std::size_t i = 1; i < sorted_.size(); ++i)
+    if (sorted_[i].first == sorted_[i - 1].first)
+      cur.fail_at(err_pos,
+                  "duplicate node tag " + std::to_string(sorted_[i].first));
+}
+
+std::uint32_t TagMap::find_sorted(std::int64_t tag) const {
+  auto it = std::lower_bound(
+      sorted_.begin(), sorted_.end(), tag,
+      [](const auto& p, std::int64_t t) { return p.first < t; });
+  if (it == sorted_.end() || it->first != tag) return MeshContents::kNoPoint;
+  return it->second;
+}
+
+}  // namespace io
+
+namespace {
+
+enum class Format { kVtu, kMsh, kTth };
+
+Format format_of(const std::string& path) {
+  const std::string e = extension(path);
+  if (e == ".vtu") return Format::kVtu;
+  if (e == ".msh") return Format::kMsh;
+  if (e == ".tth") return Format::kTth;
+  throw InvalidInput(path + ": unknown mesh format '" + e +
+                     "' (expected .vtu, .msh or .tth)");
+}
+
+// Node ids for the points of c: the file's ids when present, unique and
+// small enough, else file order. Returns the number of node slots.
+std::size_t node_ids_of(const MeshContents& c, std::vector<std::uint32_t>& id) {
+  const std::size_t n = c.points.size();
+  id.resize(n);
+  bool keep = c.node_ids.size() == n && n > 0;
+  std::int64_t mx = -1;
+  if (keep)
+    for (std::int64_t v : c.node_ids) {
+      if (v < 0 || v > io::max_kept_node_id(n)) {
+        keep = false;
+        break;
+      }
+      mx = std::max(mx, v);
+    }
+  if (keep) {
+    std::vector<std::uint8_t> seen(static_cast<std::size_t>(mx) + 1, 0);
+    for (std::size_t i = 0; i < n && keep; ++i) {
+      auto& s = seen[static_cast<std::size_t>(c.node_ids[i])];
+      if (s) keep = false;
+      s = 1;
+      id[i] = static_cast<std::uint32_t>(c.node_ids[i]);
+    }
+    if (keep) return static_cast<std::size_t>(mx) + 1;
+  }
+  for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
+  return n;
+}
+
+HexMesh to_hex_mesh(MeshContents&& c) {
+  HexMesh m;
+  std::vector<std::uint32_t> id;
+  const std::size_t slots = node_ids_of(c, id);
+  m.reserve(slots, c.hexes.size());
+  for (std::size_t v = 0; v < slots; ++v) m.add_node(Point::Zero());
+  std::vector<std::uint8_t> used(slots, 0);
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    m.set_point(NodeId(id[i]), c.points[i]);
+    used[id[i]] = 1;
+  }
+  for (std::size_t v = 0; v < slots; ++v)
+    if (!used[v]) m.remove_node(NodeId(v));
+  for (std::size_t h = 0; h < c.hexes.size(); ++h) {
+    HexCorners q;
+    for (int a = 0; a < 8; ++a) q[a] = NodeId(id[c.hexes[h][a]]);
+    m.add_hex(q, c.hex_materials[h]);
+  }
+  for (const auto& [h, e] : c.extra)
+    for (int s = 0; s < 18; ++s)
+      if (e[s] != MeshContents::kNoPoint)
+        m.set_slot(CellId(h), 8 + s, NodeId(id[e[s]]));
+  m.material_names() = std::move(c.material_names);
+  return m;
+}
+
+TetMesh to_tet_mesh(MeshContents&& c) {
+  TetMesh m;
+  m.reserve(c.points.size(), c.tets.size());
+  for (const Point& p : c.points) m.add_node(p);
+  for (std::size_t t = 0; t < c.tets.size(); ++t) {
+    const auto& q = c.tets[t];
+    m.add_tet({NodeId(q[0]), NodeId(q[1]), NodeId(q[2]), NodeId(q[3])},
+              c.tet_materials[t]);
+  }
+  m.material_names() = std::move(c.material_names);
+  return m;
+}
+
+}  // namespace
+
+MeshContents read_mesh_contents(const std::string& path) {
+  const Format f = format_of(path);
+  const std::string text = read_file(path);
+  switch (f) {
+    case Format::kVtu:
+      return io::read_vtu(path, text);
+    case Format::kMsh:
+      return io::read_msh(path, text);
+    case Format::kTth:
+      break;
+  }
+  return io::read_tth(path, text);
+}
+
+MeshFile read_mesh(const std::string& path) {
+  MeshContents c = read_mesh_contents(path);
+  MeshFile r;
+  if (!c.hexes.empty() && !c.tets.empty())
+    throw InvalidInput(path + ": mixed tets and hexes not supported (" +
+                       std::to_string(c.tets.size()) + " tets, " +
+                       std::to_string(c.hexes.size()) + " hexes)");
+  if (!c.tets.empty())
+    r.tets = to_tet_mesh(std::move(c));
+  else
+    r.hexes = to_hex_mesh(std::move(c));
+  return r;
+}
+
+HexMesh read_hex_mesh(const std::string& path) {
+  MeshFile f = read_mesh(path);
+  if (!f.hexes)
+    throw InvalidInput(path + ": holds tets, a hex mesh was expected");
+  return std::move(*f.hexes);
+}
+
+TetMesh read_tet_mesh(const std::string& path) {
+  MeshFile f = read_mesh(path);
+  if (!f.tets) {
+    if (f.hexes && f.hexes->num_cells() > 0)
+      throw InvalidInput(path + ": holds hexes, a tet mesh was expected");
+    throw InvalidInput(path + ": holds no tets");
+  }
+  return std::move(*f.tets);
+}
+
+void write_hex_mesh(const HexMesh& m, const std::string& path,
+                    const WriteOptions& opt) {
+  switch (format_of(path)) {
+    case Format::kVtu:
+      return write_vtu(m, path, opt);
+    case Format::kMsh:
+      if (!opt.cell_fields.empty())
+        throw InvalidInput(path + ": .msh cannot hold cell fields; use .vtu");
+      return write_msh(m, path);
+    case Format::kTth:
+      if (!opt.cell_fields.empty())
+        throw InvalidInput(path + ": .tth cannot hold cell fields; use .vtu");
+      return write_tth(m, path);
+  }
+}
+
+void write_tet_mesh(const TetMesh& m, const std::string& path) {
+  switch (format_of(path)) {
+    case Format::kVtu:
+      return io::write_vtu_tets(m, path);
+    case Format::kMsh:
+      return io::write_msh_tets(m, path);
+    case Format::kTth:
+      throw InvalidInput(path + ": .tth holds hex meshes only");
+  }
+}
+
+}  // namespace tthex

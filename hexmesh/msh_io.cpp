@@ -1,0 +1,475 @@
+// tthex -- Gmsh .msh: writes 4.1 ASCII, reads 4.1 and 2.2 ASCII.
+#include "core/file_io.h"
+#include "hexmesh/mesh_io.h"
+#include "hexmesh/mesh_io_detail.h"
+
+#include <algorithm>
+#include <limits>
+#include <unordered_map>
+
+namespace tthex {
+namespace {
+
+using io::TextCursor;
+
+constexpr int kMshTet = 4;
+constexpr int kMshHex = 5;
+
+// ---- writing --------------------------------------------------------------
+
+// Uniform access to the two mesh kinds for the writer.
+struct HexAccess {
+  const HexMesh& m;
+  static constexpr int kNodes = 8;
+  static constexpr int kType = kMshHex;
+  [[nodiscard]] std::size_t node_slots() const { return m.num_node_slots(); }
+  [[nodiscard]] bool node_alive(std::size_t v) const {
+    return m.is_alive(NodeId(v));
+  }
+  [[nodiscard]] std::size_t cell_slots() const { return m.num_cell_slots(); }
+  [[nodiscard]] bool cell_alive(std::size_t c) const {
+    return m.is_alive(CellId(c));
+  }
+  [[nodiscard]] int material(std::size_t c) const {
+    return m.material(CellId(c));
+  }
+  [[nodiscard]] const HexCorners& corners(std::size_t c) const {
+    return m.corners(CellId(c));
+  }
+};
+
+struct TetAccess {
+  const TetMesh& m;
+  static constexpr int kNodes = 4;
+  static constexpr int kType = kMshTet;
+  [[nodiscard]] std::size_t node_slots() const { return m.num_nodes(); }
+  [[nodiscard]] bool node_alive(std::size_t) const { return true; }
+  [[nodiscard]] std::size_t cell_slots() const { return m.num_tets(); }
+  [[nodiscard]] bool cell_alive(std::size_t) const { return true; }
+  [[nodiscard]] int material(std::size_t c) const {
+    return m.material(TetId(c));
+  }
+  [[nodiscard]] const TetCorners& corners(std::size_t c) const {
+    return m.tet(TetId(c));
+  }
+};
+
+std::string quoted_name(const std::string& s) {
+  std::string r;
+  for (char c : s)
+    if (c != '"' && c != '\n' && c != '\r') r += c;
+  return r;
+}
+
+template <class Mesh>
+void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
+                    const std::map<int, std::string>& names,
+                    const std::string& path) {
+  // materials, their bounding boxes, and the runs of equal material
+  struct Box {
+    Point lo = Point::Constant(std::numeric_limits<double>::infinity());
+    Point hi = -lo;
+    int entity = 0;
+  };
+  std::map<int, Box> mats;
+  std::size_t nodes = 0, cells = 0, blocks = 0;
+  std::size_t min_tag = 0, max_tag = 0;
+  for (std::size_t v = 0; v < a.node_slots(); ++v)
+    if (a.node_alive(v)) {
+      if (!nodes) min_tag = v + 1;
+      max_tag = v + 1;
+      ++nodes;
+    }
+  int prev = 0;
+  for (std::size_t c = 0; c < a.cell_slots(); ++c) {
+    if (!a.cell_alive(c)) continue;
+    const int mat = a.material(c);
+    if (mat < 0)
+      throw InvalidInput(path + ": material " + std::to_string(mat) +
+                         " cannot be a gmsh physical tag (must be >= 0)");
+    if (!cells || mat != prev) ++blocks;
+    prev = mat;
+    ++cells;
+    Box& b = mats[mat];
+    for (NodeId v : a.corners(c)) {
+      if (!v.is_valid() || v.idx() >= a.node_slots() ||
+          !a.node_alive(v.idx()))
+        throw InvalidInput(path + ": element " + std::to_string(c) +
+                           " uses a missing or dead node");
+      b.lo = b.lo.cwiseMin(pts[v.idx()]);
+      b.hi = b.hi.cwiseMax(pts[v.idx()]);
+    }
+  }
+  int next_entity = 1;
+  for (auto& [mat, b] : mats) b.entity = next_entity++;
+
+  AtomicWriter w(path);
+  w << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
+  w << "$PhysicalNames\n" << mats.size() << '\n';
+  for (const auto& [mat, b] : mats) {
+    auto it = names.find(mat);
+    w << "3 " << mat << " \"";
+    if (it != names.end() && !it->second.empty())
+      w << quoted_name(it->second);
+    else
+      w << "material_" << mat;
+    w << "\"\n";
+  }
+  w << "$EndPhysicalNames\n";
+  w << "$Entities\n0 0 0 " << mats.size() << '\n';
+  for (const auto& [mat, b] : mats) {
+    w << b.entity;
+    for (int k = 0; k < 3; ++k) w << ' ' << b.lo[k];
+    for (int k = 0; k < 3; ++k) w << ' ' << b.hi[k];
+    w << " 1 " << mat << " 0\n";
+  }
+  w << "$EndEntities\n";
+  // all nodes in one block of the first volume entity
+  w << "$Nodes\n" << (nodes ? 1 : 0) << ' ' << nodes << ' ' << min_tag << ' '
+    << max_tag << '\n';
+  if (nodes) {
+    w << "3 1 0 " << nodes << '\n';
+    for (std::size_t v = 0; v < a.node_slots(); ++v)
+      if (a.node_alive(v)) w << v + 1 << '\n';
+    for (std::size_t v = 0; v < a.node_slots(); ++v)
+      if (a.node_alive(v)) {
+        const Point& p = pts[v];
+        w << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
+      }
+  }
+  w << "$EndNodes\n";
+  w << "$Elements\n" << blocks << ' ' << cells << ' ' << (cells ? 1 : 0)
+    << ' ' << cells << '\n';
+  std::size_t tag = 0, c = 0;
+  while (c < a.cell_slots()) {
+    if (!a.cell_alive(c)) {
+      ++c;
+      continue;
+    }
+    const int mat = a.material(c);
+    std::size_t e = c, n = 0;
+    for (; e < a.cell_slots(); ++e) {
+      if (!a.cell_alive(e)) continue;
+      if (a.material(e) != mat) break;
+      ++n;
+    }
+    w << "3 " << mats[mat].entity << ' ' << Mesh::kType << ' ' << n << '\n';
+    for (; c < e; ++c) {
+      if (!a.cell_alive(c)) continue;
+      w << ++tag;
+      for (NodeId v : a.corners(c)) w << ' ' << v.idx() + 1;
+      w << '\n';
+    }
+  }
+  w << "$EndElements\n";
+  w.commit();
+}
+
+// ---- reading --------------------------------------------------------------
+
+class MshReader {
+ public:
+  MshReader(const std::string& path, std::string_view text)
+      : cur_(text, path) {}
+
+  MeshContents read() {
+    cur_.expect("$MeshFormat");
+    const std::size_t at = cur_.pos();
+    const std::string_view ver = cur_.token("version");
+    const std::int64_t type = cur_.integer("file type", 0, 1);
+    cur_.integer("data size");
+    if (ver == "4.1")
+      v4_ = true;
+    else if (ver == "2.2" || ver == "2.1" || ver == "2")
+      v4_ = false;
+    else
+      cur_.fail_at(at, "unsupported .msh version '" + std::string(ver) +
+                           "' (4.1 and 2.2 are read)");
+    if (type != 0)
+      cur_.fail_at(at, "binary .msh is not supported; save as ASCII "
+                       "(gmsh -format msh41 without -bin)");
+    cur_.expect("$EndMeshFormat");
+    while (!cur_.at_end()) {
+      const std::size_t sec = cur_.pos();
+      const std::string_view name = cur_.token("section");
+      if (name.empty() || name[0] != '$')
+        cur_.fail_at(sec, "expected a $Section, found '" +
+                              std::string(name.substr(0, 40)) + "'");
+      const std::string n(name.substr(1));
+      if (n == "PhysicalNames")
+        physical_names();
+      else if (n == "Entities" && v4_)
+        entities();
+      else if (n == "Nodes")
+        v4_ ? nodes4() : nodes2();
+      else if (n == "Elements")
+        v4_ ? elements4() : elements2();
+      else {
+        skip_section(n, sec);
+        continue;
+      }
+      cur_.expect("$End" + n);
+    }
+    if (!have_nodes_) cur_.fail("no $Nodes section");
+    return std::move(out_);
+  }
+
+ private:
+  void skip_section(const std::string& n, std::size_t sec) {
+    const std::string end = "$End" + n;
+    const std::size_t e = cur_.text().find(end, cur_.pos());
+    if (e == std::string_view::npos)
+      cur_.fail_at(sec, "section $" + n + " has no " + end);
+    cur_.set_pos(e + end.size());
+  }
+
+  void physical_names() {
+    const std::int64_t n = cur_.integer("number of physical names");
+    cur_.check_count(n, 6, "physical name");
+    for (std::int64_t i = 0; i < n; ++i) {
+      const int dim = static_cast<int>(cur_.integer("dimension", 0, 3));
+      const int tag = static_cast<int>(cur_.integer(
+          "physical tag", std::numeric_limits<int>::min(),
+          std::numeric_limits<int>::max()));
+      std::string_view s = cur_.rest_of_line();
+      if (s.size() < 2 || s.front() != '"' || s.back() != '"')
+        cur_.fail_at(cur_.pos() - 1, "physical name must be quoted");
+      if (dim == 3)
+        out_.material_names[tag] = std::string(s.substr(1, s.size() - 2));
+    }
+  }
+
+  void entities() {
+    std::int64_t num[4];
+    for (auto& k : num) {
+      k = cur_.integer("number of entities");
+      cur_.check_count(k, 8, "entity");
+    }
+    for (int dim = 0; dim < 4; ++dim)
+      for (std::int64_t i = 0; i < num[dim]; ++i) {
+        const std::int64_t tag = cur_.integer("entity tag");
+        for (int k = 0; k < (dim == 0 ? 3 : 6); ++k) cur_.real("coordinate");
+        const std::int64_t np = cur_.integer("number of physical tags");
+        cur_.check_count(np, 2, "physical tag");
+        for (std::int64_t p = 0; p < np; ++p) {
+          const std::int64_t ph = cur_.integer("physical tag");
+          if (p == 0 && dim == 3) volume_phys_[tag] = clamp_int(ph);
+        }
+        if (dim > 0) {
+          const std::int64_t nb = cur_.integer("number of bounding entities");
+          cur_.check_count(nb, 2, "bounding entity");
+          for (std::int64_t b = 0; b < nb; ++b) cur_.integer("bounding entity");
+        }
+      }
+  }
+
+  int clamp_int(std::int64_t v) {
+    if (v < std::numeric_limits<int>::min() ||
+        v > std::numeric_limits<int>::max())
+      cur_.fail("tag " + std::to_string(v) + " out of range");
+    return static_cast<int>(v);
+  }
+
+  void begin_nodes(std::int64_t n) {
+    if (have_nodes_) cur_.fail("second $Nodes section");
+    cur_.check_count(n, 8, "node");
+    out_.points.reserve(static_cast<std::size_t>(n));
+    out_.node_ids.reserve(static_cast<std::size_t>(n));
+  }
+
+  std::int64_t node_tag() {
+    return cur_.integer("node tag", 1, std::numeric_limits<std::int64_t>::max());
+  }
+
+  Point point() {
+    Point p;
+    p[0] = cur_.real("x coordinate");
+    p[1] = cur_.real("y coordinate");
+    p[2] = cur_.real("z coordinate");
+    return p;
+  }
+
+  void end_nodes(std::size_t at) {
+    tags_.build(out_.node_ids, cur_, at);
+    for (auto& t : out_.node_ids) t -= 1;  // our ids are tag - 1
+    have_nodes_ = true;
+  }
+
+  void nodes4() {
+    const std::size_t at = cur_.pos();
+    const std::int64_t blocks = cur_.integer("number of node blocks");
+    const std::int64_t n = cur_.integer("number of nodes");
+    cur_.integer("min node tag");
+    cur_.integer("max node tag");
+    cur_.check_count(blocks, 8, "node block");
+    begin_nodes(n);
+    for (std::int64_t b = 0; b < blocks; ++b) {
+      const std::int64_t dim = cur_.integer("entity dimension", 0, 3);
+      cur_.integer("entity tag");
+      const std::int64_t param = cur_.integer("parametric flag", 0, 1);
+      const std::size_t bat = cur_.pos();
+      const std::int64_t k = cur_.integer("nodes in block");
+      if (k < 0 || static_cast<std::uint64_t>(k) >
+                       static_cast<std::uint64_t>(n) - out_.points.size())
+        cur_.fail_at(bat, "node blocks hold more than the " +
+                              std::to_string(n) + " nodes announced");
+      const std::size_t first = out_.node_ids.size();
+      for (std::int64_t i = 0; i < k; ++i) out_.node_ids.push_back(node_tag());
+      for (std::int64_t i = 0; i < k; ++i) {
+        out_.points.push_back(point());
+        if (param)
+          for (std::int64_t d = 0; d < dim; ++d) cur_.real("parametric coordinate");
+      }
+      (void)first;
+    }
+    if (out_.points.size() != static_cast<std::size_t>(n))
+      cur_.fail("node blocks hold " + std::to_string(out_.points.size()) +
+                " nodes, the header announced " + std::to_string(n));
+    end_nodes(at);
+  }
+
+  void nodes2() {
+    const std::size_t at = cur_.pos();
+    const std::int64_t n = cur_.integer("number of nodes");
+    begin_nodes(n);
+    for (std::int64_t i = 0; i < n; ++i) {
+      out_.node_ids.push_back(node_tag());
+      out_.points.push_back(point());
+    }
+    end_nodes(at);
+  }
+
+  std::uint32_t node_ref(std::int64_t elem) {
+    const std::size_t at = (cur_.skip_space(), cur_.pos());
+    const std::int64_t t = cur_.integer("node tag");
+    const std::uint32_t p = tags_.find(t);
+    if (p == MeshContents::kNoPoint)
+      cur_.fail_at(at, "element " + std::to_string(elem) +
+                           " names missing node " + std::to_string(t));
+    return p;
+  }
+
+  void end_of_element_line(std::int64_t elem, int k) {
+    cur_.skip_blank();
+    const auto& t = cur_.text();
+    if (cur_.pos() < t.size() && t[cur_.pos()] != '\n')
+      cur_.fail("element " + std::to_string(elem) + " has more than " +
+                std::to_string(k) + " nodes");
+  }
+
+  template <std::size_t K>
+  void element_nodes(std::int64_t elem, std::array<std::uint32_t, K>& q) {
+    for (std::size_t a = 0; a < K; ++a) q[a] = node_ref(elem);
+    end_of_element_line(elem, static_cast<int>(K));
+  }
+
+  void add_element(int type, std::int64_t elem, int mat) {
+    if (type == kMshHex) {
+      element_nodes(elem, out_.hexes.emplace_back());
+      out_.hex_materials.push_back(mat);
+    } else {
+      element_nodes(elem, out_.tets.emplace_back());
+      out_.tet_materials.push_back(mat);
+    }
+  }
+
+  void elements4() {
+    if (!have_nodes_) cur_.fail("$Elements before $Nodes");
+    const std::int64_t blocks = cur_.integer("number of element blocks");
+    const std::int64_t n = cur_.integer("number of elements");
+    cur_.integer("min element tag");
+    cur_.integer("max element tag");
+    cur_.check_count(blocks, 8, "element block");
+    cur_.check_count(n, 4, "element");
+    std::int64_t total = 0;
+    for (std::int64_t b = 0; b < blocks; ++b) {
+      cur_.integer("entity dimension", 0, 3);
+      const int entity = clamp_int(cur_.integer("entity tag"));
+      const int type = clamp_int(cur_.integer("element type"));
+      const std::size_t bat = cur_.pos();
+      const std::int64_t k = cur_.integer("elements in block");
+      if (k < 0 || k > n - total)
+        cur_.fail_at(bat, "element blocks hold more than the " +
+                              std::to_string(n) + " elements announced");
+      total += k;
+      cur_.rest_of_line();
+      if (type != kMshHex && type != kMshTet) {
+        for (std::int64_t i = 0; i < k; ++i) {
+          if (cur_.pos() >= cur_.text().size())
+            cur_.fail("unexpected end of file in an element block");
+          cur_.skip_line();
+        }
+        out_.skipped_elements += static_cast<std::size_t>(k);
+        continue;
+      }
+      auto it = volume_phys_.find(entity);
+      const int mat = it != volume_phys_.end() ? it->second : entity;
+      reserve(type, k);
+      for (std::int64_t i = 0; i < k; ++i)
+        add_element(type, cur_.integer("element tag"), mat);
+    }
+    if (total != n)
+      cur_.fail("element blocks hold " + std::to_string(total) +
+                " elements, the header announced " + std::to_string(n));
+  }
+
+  void reserve(int type, std::int64_t k) {
+    const auto u = static_cast<std::size_t>(k);
+    if (type == kMshHex) {
+      out_.hexes.reserve(out_.hexes.size() + u);
+      out_.hex_materials.reserve(out_.hexes.size() + u);
+    } else {
+      out_.tets.reserve(out_.tets.size() + u);
+      out_.tet_materials.reserve(out_.tets.size() + u);
+    }
+  }
+
+  void elements2() {
+    if (!have_nodes_) cur_.fail("$Elements before $Nodes");
+    const std::int64_t n = cur_.integer("number of elements");
+    cur_.check_count(n, 6, "element");
+    for (std::int64_t i = 0; i < n; ++i) {
+      const std::int64_t elem = cur_.integer("element tag");
+      const int type = clamp_int(cur_.integer("element type"));
+      if (type != kMshHex && type != kMshTet) {
+        cur_.rest_of_line();
+        ++out_.skipped_elements;
+        continue;
+      }
+      const std::int64_t nt = cur_.integer("number of tags", 0, 64);
+      int phys = 0, elementary = 0;
+      for (std::int64_t t = 0; t < nt; ++t) {
+        const int v = clamp_int(cur_.integer("tag"));
+        if (t == 0) phys = v;
+        if (t == 1) elementary = v;
+      }
+      add_element(type, elem, phys != 0 ? phys : elementary);
+    }
+  }
+
+  TextCursor cur_;
+  bool v4_ = true;
+  bool have_nodes_ = false;
+  io::TagMap tags_;
+  std::unordered_map<std::int64_t, int> volume_phys_;
+  MeshContents out_;
+};
+
+}  // namespace
+
+void write_msh(const HexMesh& m, const std::string& path) {
+  write_msh_impl(HexAccess{m}, m.points(), m.material_names(), path);
+}
+
+namespace io {
+
+void write_msh_tets(const TetMesh& m, const std::string& path) {
+  write_msh_impl(TetAccess{m}, m.points(), m.material_names(), path);
+}
+
+MeshContents read_msh(const std::string& path, std::string_view text) {
+  return MshReader(path, text).read();
+}
+
+}  // namespace io
+}  // namespace tthex
