@@ -4,12 +4,145 @@
 
 #include <algorithm>
 #include <cassert>
+#include <optional>
 #include <sstream>
+#include <tuple>
 #include <thread>
 
 namespace tthex {
 
+// ---- journal ----------------------------------------------------------------
+
+struct HexMesh::Journal {
+  struct CellSave {
+    CellId id;
+    HexCorners corners;
+    int material;
+    std::uint8_t alive;
+    std::array<NodeId, 18> extra;
+  };
+  std::vector<std::pair<NodeId, Point>> points;
+  std::vector<std::pair<NodeId, std::uint8_t>> node_alive;
+  std::vector<CellSave> cells;
+  std::vector<std::tuple<HalfFaceId, HalfFaceId, std::uint8_t>> hfs;
+  std::vector<std::pair<std::uint32_t, std::optional<NcFace>>> ncs;
+  std::vector<std::pair<NodeId, std::vector<CellId>>> incidence;
+  std::unordered_map<std::uint32_t, char> seen_point, seen_node, seen_cell,
+      seen_hf, seen_nc, seen_inc;
+  std::size_t live_nodes = 0, live_cells = 0, n_nodes = 0, n_cells = 0;
+};
+
+HexMesh::HexMesh() = default;
+HexMesh::~HexMesh() = default;
+HexMesh::HexMesh(HexMesh&&) noexcept = default;
+HexMesh& HexMesh::operator=(HexMesh&&) noexcept = default;
+HexMesh::HexMesh(const HexMesh& o)
+    : points_(o.points_), node_alive_(o.node_alive_),
+      live_nodes_(o.live_nodes_), corners_(o.corners_),
+      material_(o.material_), cell_alive_(o.cell_alive_),
+      transition_(o.transition_), extra_(o.extra_),
+      free_extra_(o.free_extra_), live_cells_(o.live_cells_),
+      material_names_(o.material_names_), inc_offset_(o.inc_offset_),
+      inc_count_(o.inc_count_), inc_cells_(o.inc_cells_),
+      inc_overflow_(o.inc_overflow_), hf_opposite_(o.hf_opposite_),
+      hf_orient_(o.hf_orient_), nc_faces_(o.nc_faces_) {}
+HexMesh& HexMesh::operator=(const HexMesh& o) {
+  if (this != &o) {
+    HexMesh tmp(o);
+    *this = std::move(tmp);
+  }
+  return *this;
+}
+
+void HexMesh::begin_edit() {
+  assert(!journal_);
+  journal_ = std::make_unique<Journal>();
+  journal_->live_nodes = live_nodes_;
+  journal_->live_cells = live_cells_;
+  journal_->n_nodes = points_.size();
+  journal_->n_cells = corners_.size();
+}
+
+void HexMesh::commit_edit() { journal_.reset(); }
+
+void HexMesh::log_point(NodeId v) {
+  if (journal_->seen_point.emplace(v.idx(), 1).second)
+    journal_->points.emplace_back(v, points_[v.idx()]);
+}
+void HexMesh::log_node_alive(NodeId v) {
+  if (journal_->seen_node.emplace(v.idx(), 1).second)
+    journal_->node_alive.emplace_back(v, node_alive_[v.idx()]);
+}
+void HexMesh::log_cell(CellId c) {
+  if (!journal_->seen_cell.emplace(c.idx(), 1).second) return;
+  Journal::CellSave s{c, corners_[c.idx()], material_[c.idx()],
+                      cell_alive_[c.idx()], {}};
+  for (int k = 8; k < 26; ++k) s.extra[k - 8] = slot(c, k);
+  journal_->cells.push_back(s);
+}
+void HexMesh::log_hf(HalfFaceId h) {
+  if (journal_->seen_hf.emplace(h.idx(), 1).second)
+    journal_->hfs.emplace_back(h, hf_opposite_[h.idx()], hf_orient_[h.idx()]);
+}
+void HexMesh::log_nc(HalfFaceId m) {
+  if (!journal_->seen_nc.emplace(m.idx(), 1).second) return;
+  auto it = nc_faces_.find(m.idx());
+  journal_->ncs.emplace_back(
+      m.idx(), it == nc_faces_.end() ? std::nullopt
+                                     : std::optional<NcFace>(it->second));
+}
+void HexMesh::log_incidence(NodeId v) {
+  if (!journal_->seen_inc.emplace(v.idx(), 1).second) return;
+  auto l = cells_of(v);
+  journal_->incidence.emplace_back(v, std::vector<CellId>(l.begin(), l.end()));
+}
+
+void HexMesh::set_incident_list(NodeId v, const std::vector<CellId>& list) {
+  inc_overflow_.erase(v.idx());
+  if (v.idx() < inc_count_.size() &&
+      inc_offset_[v.idx()] + list.size() <= inc_offset_[v.idx() + 1]) {
+    std::copy(list.begin(), list.end(),
+              inc_cells_.begin() + inc_offset_[v.idx()]);
+    inc_count_[v.idx()] = static_cast<std::uint32_t>(list.size());
+  } else {
+    if (v.idx() < inc_count_.size()) inc_count_[v.idx()] = 0;
+    inc_overflow_[v.idx()] = list;
+  }
+}
+
+void HexMesh::rollback_edit() {
+  assert(journal_);
+  std::unique_ptr<Journal> j = std::move(journal_);  // stop journaling
+  assert(points_.size() == j->n_nodes && corners_.size() == j->n_cells);
+  for (auto it = j->incidence.rbegin(); it != j->incidence.rend(); ++it)
+    set_incident_list(it->first, it->second);
+  for (auto it = j->ncs.rbegin(); it != j->ncs.rend(); ++it) {
+    if (it->second)
+      nc_faces_[it->first] = *it->second;
+    else
+      nc_faces_.erase(it->first);
+  }
+  for (auto it = j->hfs.rbegin(); it != j->hfs.rend(); ++it) {
+    hf_opposite_[std::get<0>(*it).idx()] = std::get<1>(*it);
+    hf_orient_[std::get<0>(*it).idx()] = std::get<2>(*it);
+  }
+  for (auto it = j->cells.rbegin(); it != j->cells.rend(); ++it) {
+    const CellId c = it->id;
+    corners_[c.idx()] = it->corners;
+    material_[c.idx()] = it->material;
+    cell_alive_[c.idx()] = it->alive;
+    for (int k = 8; k < 26; ++k) set_slot(c, k, it->extra[k - 8]);
+  }
+  for (auto it = j->node_alive.rbegin(); it != j->node_alive.rend(); ++it)
+    node_alive_[it->first.idx()] = it->second;
+  for (auto it = j->points.rbegin(); it != j->points.rend(); ++it)
+    points_[it->first.idx()] = it->second;
+  live_nodes_ = j->live_nodes;
+  live_cells_ = j->live_cells;
+}
+
 NodeId HexMesh::add_node(const Point& p) {
+  assert(!journal_);
   points_.push_back(p);
   node_alive_.push_back(1);
   ++live_nodes_;
@@ -17,6 +150,7 @@ NodeId HexMesh::add_node(const Point& p) {
 }
 
 void HexMesh::remove_node(NodeId v) {
+  if (journal_) log_node_alive(v);
   if (node_alive_[v.idx()]) {
     node_alive_[v.idx()] = 0;
     --live_nodes_;
@@ -33,6 +167,7 @@ void HexMesh::reserve(std::size_t nodes, std::size_t cells) {
 }
 
 CellId HexMesh::add_hex(const HexCorners& c, int material) {
+  assert(!journal_);
   corners_.push_back(c);
   material_.push_back(material);
   cell_alive_.push_back(1);
@@ -46,6 +181,7 @@ CellId HexMesh::add_hex(const HexCorners& c, int material) {
 }
 
 void HexMesh::remove_cell(CellId c) {
+  if (journal_) log_cell(c);
   if (cell_alive_[c.idx()]) {
     cell_alive_[c.idx()] = 0;
     --live_cells_;
@@ -68,6 +204,7 @@ NodeId HexMesh::slot(CellId c, int s) const {
 
 void HexMesh::set_slot(CellId c, int s, NodeId v) {
   assert(s >= 8 && s < 26);
+  if (journal_) log_cell(c);
   std::uint32_t& t = transition_[c.idx()];
   if (t == kNone) {
     if (!v.is_valid()) return;
@@ -160,6 +297,7 @@ std::span<const CellId> HexMesh::cells_of(NodeId v) const {
 }
 
 void HexMesh::add_incident(NodeId v, CellId c) {
+  if (journal_) log_incidence(v);
   auto it = inc_overflow_.find(v.idx());
   if (it != inc_overflow_.end()) {
     it->second.push_back(c);
@@ -177,6 +315,7 @@ void HexMesh::add_incident(NodeId v, CellId c) {
 }
 
 void HexMesh::remove_incident(NodeId v, CellId c) {
+  if (journal_) log_incidence(v);
   auto it = inc_overflow_.find(v.idx());
   if (it != inc_overflow_.end()) {
     auto& l = it->second;
@@ -191,6 +330,7 @@ void HexMesh::remove_incident(NodeId v, CellId c) {
 }
 
 void HexMesh::replace_incident(NodeId v, CellId from, CellId to) {
+  if (journal_) log_incidence(v);
   auto cur = cells_of(v);
   const bool has_to = std::find(cur.begin(), cur.end(), to) != cur.end();
   if (has_to) {
@@ -230,6 +370,10 @@ HalfFaceId HexMesh::find_face(const std::array<NodeId, 4>& q,
 }
 
 void HexMesh::link(HalfFaceId a, HalfFaceId b) {
+  if (journal_) {
+    log_hf(a);
+    log_hf(b);
+  }
   hf_opposite_[a.idx()] = b;
   hf_opposite_[b.idx()] = a;
   const auto fa = face_corners(a);
@@ -247,17 +391,26 @@ void HexMesh::link(HalfFaceId a, HalfFaceId b) {
 }
 
 void HexMesh::set_boundary(HalfFaceId h) {
+  if (journal_) log_hf(h);
   hf_opposite_[h.idx()] = HalfFaceId();
   hf_orient_[h.idx()] = 0;
 }
 
 void HexMesh::set_nc(HalfFaceId master, const NcFace& f) {
+  if (journal_) {
+    log_nc(master);
+    log_hf(master);
+    for (int i = 0; i < f.count; ++i) log_hf(f.slaves[i]);
+  }
   nc_faces_[master.idx()] = f;
   hf_opposite_[master.idx()] = HalfFaceId();
   for (int i = 0; i < f.count; ++i) hf_opposite_[f.slaves[i].idx()] = master;
 }
 
-void HexMesh::clear_nc(HalfFaceId master) { nc_faces_.erase(master.idx()); }
+void HexMesh::clear_nc(HalfFaceId master) {
+  if (journal_) log_nc(master);
+  nc_faces_.erase(master.idx());
+}
 
 namespace {
 
@@ -324,6 +477,31 @@ void HexMesh::build_adjacency() {
   if (!extra_.empty()) match_graded_faces(matched);
 }
 
+std::vector<std::vector<std::array<NodeId, 4>>> HexMesh::sub_faces(
+    CellId cc, int lf) const {
+  std::vector<std::vector<std::array<NodeId, 4>>> out;
+  if (transition_[cc.idx()] == kNone) return out;
+  const auto q = face_corners(cc, lf);
+  std::array<NodeId, 4> m;
+  for (int i = 0; i < 4; ++i) m[i] = slot(cc, 8 + ref::kFaceEdge[lf][i]);
+  const NodeId f = slot(cc, 20 + lf);
+  if (f.is_valid()) {
+    if (m[0].is_valid() && m[1].is_valid() && m[2].is_valid() &&
+        m[3].is_valid()) {
+      std::vector<std::array<NodeId, 4>> subs;
+      for (int i = 0; i < 4; ++i)
+        subs.push_back({q[i], m[i], f, m[(i + 3) % 4]});
+      out.push_back(subs);
+    }
+    return out;
+  }
+  if (m[0].is_valid() && m[2].is_valid())
+    out.push_back({{q[0], m[0], m[2], q[3]}, {m[0], q[1], q[2], m[2]}});
+  if (m[1].is_valid() && m[3].is_valid())
+    out.push_back({{q[0], q[1], m[1], m[3]}, {m[3], m[1], q[2], q[3]}});
+  return out;
+}
+
 void HexMesh::match_graded_faces(std::vector<std::uint8_t>& matched) {
   for (std::size_t c = 0; c < corners_.size(); ++c) {
     if (!cell_alive_[c] || transition_[c] == kNone) continue;
@@ -331,36 +509,80 @@ void HexMesh::match_graded_faces(std::vector<std::uint8_t>& matched) {
     for (int lf = 0; lf < 6; ++lf) {
       const HalfFaceId h = half_face(cc, lf);
       if (matched[h.idx()]) continue;
-      const auto q = face_corners(cc, lf);
-      std::array<NodeId, 4> m;
-      for (int i = 0; i < 4; ++i) m[i] = slot(cc, 8 + ref::kFaceEdge[lf][i]);
-      const NodeId f = slot(cc, 20 + lf);
-      std::vector<std::array<NodeId, 4>> subs;
-      if (f.is_valid() && m[0].is_valid() && m[1].is_valid() &&
-          m[2].is_valid() && m[3].is_valid()) {
-        for (int i = 0; i < 4; ++i)
-          subs.push_back({q[i], m[i], f, m[(i + 3) % 4]});
-      } else if (!f.is_valid() && m[0].is_valid() && m[2].is_valid() &&
-                 !m[1].is_valid() && !m[3].is_valid()) {
-        subs.push_back({q[0], m[0], m[2], q[3]});
-        subs.push_back({m[0], q[1], q[2], m[2]});
-      } else if (!f.is_valid() && m[1].is_valid() && m[3].is_valid() &&
-                 !m[0].is_valid() && !m[2].is_valid()) {
-        subs.push_back({q[0], q[1], m[1], m[3]});
-        subs.push_back({m[3], m[1], q[2], q[3]});
-      } else {
+      for (const auto& subs : sub_faces(cc, lf)) {
+        NcFace nc;
+        for (const auto& sf : subs) {
+          const HalfFaceId g = find_face(sf, cc);
+          if (!g.is_valid() || matched[g.idx()]) break;
+          nc.slaves[nc.count++] = g;
+        }
+        if (nc.count != static_cast<int>(subs.size())) continue;
+        set_nc(h, nc);
+        matched[h.idx()] = 1;
+        for (int i = 0; i < nc.count; ++i) matched[nc.slaves[i].idx()] = 1;
+        break;
+      }
+    }
+  }
+}
+
+void HexMesh::relink_cells(const std::vector<CellId>& cells) {
+  // 1. the faces involved: the cells' faces and their current partners
+  std::vector<HalfFaceId> faces;
+  auto add = [&faces](HalfFaceId h) {
+    if (std::find(faces.begin(), faces.end(), h) == faces.end())
+      faces.push_back(h);
+  };
+  for (CellId c : cells)
+    for (int lf = 0; lf < 6; ++lf) {
+      const HalfFaceId h = half_face(c, lf);
+      add(h);
+      if (const NcFace* nc = nc_face(h)) {
+        for (int i = 0; i < nc->count; ++i) add(nc->slaves[i]);
         continue;
       }
+      const HalfFaceId o = hf_opposite_[h.idx()];
+      if (!o.is_valid()) continue;
+      add(o);
+      if (const NcFace* nc = nc_face(o))  // h is a slave: its siblings too
+        for (int i = 0; i < nc->count; ++i) add(nc->slaves[i]);
+    }
+  // 2. unlink them
+  for (HalfFaceId h : faces) {
+    if (is_master(h)) clear_nc(h);
+    set_boundary(h);
+  }
+  std::unordered_map<std::uint32_t, char> matched;
+  auto free_face = [&](HalfFaceId g) {
+    return !matched.count(g.idx()) && !hf_opposite_[g.idx()].is_valid() &&
+           !is_master(g);
+  };
+  // 3. conforming matches
+  for (HalfFaceId h : faces) {
+    const CellId c = cell_of(h);
+    if (!cell_alive_[c.idx()] || matched.count(h.idx())) continue;
+    const HalfFaceId g = find_face(face_corners(h), c);
+    if (g.is_valid() && free_face(g)) {
+      link(h, g);
+      matched[h.idx()] = matched[g.idx()] = 1;
+    }
+  }
+  // 4. graded faces, as master
+  for (HalfFaceId h : faces) {
+    const CellId c = cell_of(h);
+    if (!cell_alive_[c.idx()] || matched.count(h.idx())) continue;
+    for (const auto& subs : sub_faces(c, local_face(h))) {
       NcFace nc;
-      for (const auto& s : subs) {
-        const HalfFaceId g = find_face(s, cc);
-        if (!g.is_valid() || matched[g.idx()]) break;
+      for (const auto& sf : subs) {
+        const HalfFaceId g = find_face(sf, c);
+        if (!g.is_valid() || !free_face(g)) break;
         nc.slaves[nc.count++] = g;
       }
       if (nc.count != static_cast<int>(subs.size())) continue;
       set_nc(h, nc);
       matched[h.idx()] = 1;
       for (int i = 0; i < nc.count; ++i) matched[nc.slaves[i].idx()] = 1;
+      break;
     }
   }
 }

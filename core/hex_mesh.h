@@ -8,6 +8,7 @@
 
 #include <array>
 #include <map>
+#include <memory>
 #include <span>
 #include <string>
 #include <unordered_map>
@@ -31,7 +32,10 @@ class HexMesh {
   [[nodiscard]] std::size_t num_node_slots() const { return points_.size(); }
   [[nodiscard]] std::size_t num_nodes() const { return live_nodes_; }
   [[nodiscard]] const Point& point(NodeId v) const { return points_[v.idx()]; }
-  void set_point(NodeId v, const Point& p) { points_[v.idx()] = p; }
+  void set_point(NodeId v, const Point& p) {
+    if (journal_) log_point(v);
+    points_[v.idx()] = p;
+  }
   [[nodiscard]] bool is_alive(NodeId v) const { return node_alive_[v.idx()]; }
   //! Marks a node dead; it keeps its id slot, dropped when a file is written.
   void remove_node(NodeId v);
@@ -46,9 +50,15 @@ class HexMesh {
   [[nodiscard]] const HexCorners& corners(CellId c) const {
     return corners_[c.idx()];
   }
-  void set_corners(CellId c, const HexCorners& v) { corners_[c.idx()] = v; }
+  void set_corners(CellId c, const HexCorners& v) {
+    if (journal_) log_cell(c);
+    corners_[c.idx()] = v;
+  }
   [[nodiscard]] int material(CellId c) const { return material_[c.idx()]; }
-  void set_material(CellId c, int m) { material_[c.idx()] = m; }
+  void set_material(CellId c, int m) {
+    if (journal_) log_cell(c);
+    material_[c.idx()] = m;
+  }
   [[nodiscard]] bool is_alive(CellId c) const { return cell_alive_[c.idx()]; }
   void remove_cell(CellId c);
   [[nodiscard]] HexPoints cell_points(CellId c) const;
@@ -112,6 +122,21 @@ class HexMesh {
   void remove_incident(NodeId v, CellId c);
   void replace_incident(NodeId v, CellId from, CellId to);
 
+  // ---- edits that can be undone (a merge and its checks) -------------------
+  //! Starts journaling every change; rollback_edit() restores the mesh
+  //! exactly (positions, cells, slots, adjacency, incidence). Edits do not
+  //! nest. New cells or nodes must not be added while journaling.
+  void begin_edit();
+  void commit_edit();
+  void rollback_edit();
+  [[nodiscard]] bool editing() const { return journal_ != nullptr; }
+
+  //! Re-derives the face links of the given cells (live or removed) and of
+  //! every face that was linked to them, from their corners and slots
+  //! (conforming match first, then 2- and 4-way graded faces). Local: the
+  //! cost depends only on the cells' neighbourhood. Journaled.
+  void relink_cells(const std::vector<CellId>& cells);
+
   //! Outward-ordered corners of face lf of cell c.
   [[nodiscard]] std::array<NodeId, 4> face_corners(CellId c, int lf) const;
   [[nodiscard]] std::array<NodeId, 4> face_corners(HalfFaceId h) const {
@@ -151,7 +176,30 @@ class HexMesh {
   std::unordered_map<std::uint32_t, NcFace> nc_faces_;
 
   void build_incidence();
+  void set_incident_list(NodeId v, const std::vector<CellId>& list);
+
+  struct Journal;
+  std::unique_ptr<Journal> journal_;
+  void log_point(NodeId v);
+  void log_node_alive(NodeId v);
+  void log_cell(CellId c);
+  void log_hf(HalfFaceId h);
+  void log_nc(HalfFaceId master);
+  void log_incidence(NodeId v);
+
+ public:
+  HexMesh();
+  ~HexMesh();
+  HexMesh(HexMesh&&) noexcept;
+  HexMesh& operator=(HexMesh&&) noexcept;
+  HexMesh(const HexMesh&);
+  HexMesh& operator=(const HexMesh&);
+
+ private:
   void match_graded_faces(std::vector<std::uint8_t>& matched);
+  //! Sub-faces of face lf of c when it is graded (2 or 4), tried in order.
+  [[nodiscard]] std::vector<std::vector<std::array<NodeId, 4>>> sub_faces(
+      CellId c, int lf) const;
 };
 
 //! Result of check_topology(): counts and the first problems found.
