@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <numbers>
 #include <thread>
 
@@ -20,10 +22,37 @@ namespace {
 using V = Point;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
+// std::fmin/fmax semantics (a NaN argument yields the other one), inlined:
+// without -ffast-math GCC calls libm for them.
+inline double vmin(double a, double b) {
+  if (a != a) return b;
+  if (b != b) return a;
+  return a < b ? a : b;
+}
+inline double vmax(double a, double b) {
+  if (a != a) return b;
+  if (b != b) return a;
+  return a > b ? a : b;
+}
+
+// x^(-1/3) for x > 0 without a division: bit-level estimate (constant
+// 0x553EF0FF289DD796), then 4 Newton steps r <- r (4 - x r^3) / 3; relative
+// error <= ~1e-15 over [1e-300, 1e300] (checked against std::cbrt).
+inline double inv_cbrt_pos(double x) {
+  if (!(x >= 1e-300 && x <= 1e300)) return 1.0 / std::cbrt(x);
+  std::uint64_t i;
+  std::memcpy(&i, &x, sizeof i);
+  i = 0x553EF0FF289DD796ull - i / 3;
+  double r;
+  std::memcpy(&r, &i, sizeof r);
+  for (int k = 0; k < 4; ++k) r = r * (4.0 - x * (r * r * r)) * (1.0 / 3.0);
+  return r;
+}
+
 // Verdict's closing clamp of most metrics.
 inline double clamp_v(double v) {
-  if (v > 0) return std::fmin(v, kVerdictMax);
-  return std::fmax(v, -kVerdictMax);
+  if (v > 0) return vmin(v, kVerdictMax);
+  return vmax(v, -kVerdictMax);
 }
 // Verdict's fix_range (tet metrics): NaN -> +1e30, then clamp.
 inline double fix_range(double v) {
@@ -33,6 +62,14 @@ inline double fix_range(double v) {
 // NaN -> repl.
 inline double fix_nan(double v, double repl = kVerdictMax) {
   return std::isnan(v) ? repl : v;
+}
+// det / sqrt(p), squared with det's sign: monotone in det / sqrt(p), so
+// minima can be taken without a square root per corner.
+inline double signed_sq_ratio(double det, double p) {
+  return det * std::fabs(det) / p;
+}
+inline double unsquare(double s) {
+  return s < 0 ? -std::sqrt(-s) : std::sqrt(s);
 }
 inline double safe_ratio(double n, double d) {
   if (std::fabs(n) <= kVerdictMax && std::fabs(d) >= kVerdictMin) return n / d;
@@ -107,16 +144,17 @@ inline Frame corner_frame(const HexPoints& x, int i) {
 }
 
 // Verdict's oddy_comp.
+// inv_cbrt_det = det^(-1/3), so det^(4/3) = 1 / inv_cbrt_det^4.
 inline double oddy_comp(const V& a, const V& b, const V& c, double det,
-                        double cbrt_det) {
+                        double inv_cbrt_det) {
   if (!(det > kVerdictMin)) return kVerdictMax;
   const double g11 = a.dot(a), g12 = a.dot(b), g13 = a.dot(c);
   const double g22 = b.dot(b), g23 = b.dot(c), g33 = c.dot(c);
   const double g2 = g11 * g11 + 2.0 * g12 * g12 + 2.0 * g13 * g13 +
                     g22 * g22 + 2.0 * g23 * g23 + g33 * g33;
   const double j2 = g11 + g22 + g33;
-  const double p43 = cbrt_det * cbrt_det * cbrt_det * cbrt_det;
-  return (g2 - (1.0 / 3.0) * j2 * j2) / p43;
+  const double r2 = inv_cbrt_det * inv_cbrt_det;
+  return (g2 - (1.0 / 3.0) * j2 * j2) * (r2 * r2);
 }
 
 // Verdict's condition_comp.
@@ -138,7 +176,7 @@ void verdict_edge_metrics(const HexPoints& x, HexQuality& q) {
   double m2 = l2[0], big2 = l2[0], min_len = std::sqrt(l2[0]);
   for (int e = 1; e < 12; ++e) {
     m2 = l2[e] < m2 ? l2[e] : m2;
-    min_len = std::fmin(min_len, std::sqrt(l2[e]));
+    min_len = vmin(min_len, std::sqrt(l2[e]));
   }
   for (int e = 1; e < 6; ++e) big2 = l2[e] > big2 ? l2[e] : big2;
   if (m2 < kVerdictMin) {
@@ -149,8 +187,8 @@ void verdict_edge_metrics(const HexPoints& x, HexQuality& q) {
   double dmin = 0, dmax = 0;
   for (int d = 0; d < 4; ++d) {
     const double len = (x[kDiag[d][1]] - x[kDiag[d][0]]).norm();
-    dmin = d == 0 ? len : std::fmin(dmin, len);
-    dmax = d == 0 ? len : std::fmax(dmax, len);
+    dmin = d == 0 ? len : vmin(dmin, len);
+    dmax = d == 0 ? len : vmax(dmax, len);
   }
   q.stretch = fix_nan(clamp_v(std::sqrt(3.0) * safe_ratio(min_len, dmax)));
   q.diagonal = fix_nan(clamp_v(safe_ratio(dmin, dmax)));
@@ -162,9 +200,10 @@ void verdict_axes_metrics(const HexPoints& x, const Efg& e, HexQuality& q) {
   if (n1 <= kVerdictMin || n2 <= kVerdictMin || n3 <= kVerdictMin) {
     q.skew = kVerdictMax;
   } else {
-    const V u1 = e.e1 / n1, u2 = e.e2 / n2, u3 = e.e3 / n3;
-    const double s = std::fmax(std::fabs(u1.dot(u2)),
-                               std::fmax(std::fabs(u1.dot(u3)),
+    const V u1 = e.e1 * (1.0 / n1), u2 = e.e2 * (1.0 / n2),
+            u3 = e.e3 * (1.0 / n3);
+    const double s = vmax(std::fabs(u1.dot(u2)),
+                               vmax(std::fabs(u1.dot(u3)),
                                          std::fabs(u2.dot(u3))));
     q.skew = fix_nan(clamp_v(s));
   }
@@ -172,10 +211,10 @@ void verdict_axes_metrics(const HexPoints& x, const Efg& e, HexQuality& q) {
   const V e12 = (x[0] + x[2] + x[4] + x[6]) - (x[1] + x[3] + x[5] + x[7]);
   const V e13 = (x[0] + x[3] + x[5] + x[6]) - (x[1] + x[2] + x[4] + x[7]);
   const V e23 = (x[0] + x[1] + x[6] + x[7]) - (x[2] + x[3] + x[4] + x[5]);
-  const double t1 = std::fabs(safe_ratio(e12.norm(), std::fmin(n1, n2)));
-  const double t2 = std::fabs(safe_ratio(e13.norm(), std::fmin(n1, n3)));
-  const double t3 = std::fabs(safe_ratio(e23.norm(), std::fmin(n2, n3)));
-  q.taper = fix_nan(clamp_v(std::fmax(t1, std::fmax(t2, t3))));
+  const double t1 = std::fabs(safe_ratio(e12.norm(), vmin(n1, n2)));
+  const double t2 = std::fabs(safe_ratio(e13.norm(), vmin(n1, n3)));
+  const double t3 = std::fabs(safe_ratio(e23.norm(), vmin(n2, n3)));
+  q.taper = fix_nan(clamp_v(vmax(t1, vmax(t2, t3))));
 }
 
 // Kerlick-Klopfer at the centroid (thesis eqs 2.5-2.8); scale-free, so the
@@ -191,7 +230,7 @@ void kerlick_klopfer(const Efg& e, HexQuality& q) {
     q.kk_aspect_ratio_max = kVerdictMax;
   } else {
     q.kk_aspect_ratio_max =
-        fix_nan(std::fmin(std::sqrt(gmax / gmin), kVerdictMax));
+        fix_nan(vmin(std::sqrt(gmax / gmin), kVerdictMax));
   }
   const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
   double amin = 180, amax = 0;
@@ -226,36 +265,36 @@ HexQuality hex_quality(const HexPoints& x) {
   if (det_c / 64.0 < jac) jac = det_c / 64.0;
   bool sj_degenerate =
       l1 <= kVerdictMin || l2 <= kVerdictMin || l3 <= kVerdictMin;
-  double sj = kVerdictMax;
-  if (!sj_degenerate) {
-    const double t = det_c / std::sqrt(l1 * l2 * l3);
-    if (t < sj) sj = t;
+  double sj2 = kVerdictMax * kVerdictMax;  // squared, Verdict starts at 1e30
+  {
+    const double t = signed_sq_ratio(det_c, l1 * l2 * l3);
+    if (t < sj2) sj2 = t;
   }
   double oddy = 0;
   {
-    const double cur = oddy_comp(e.e1, e.e2, e.e3, det_c, std::cbrt(det_c));
+    const double cur = oddy_comp(e.e1, e.e2, e.e3, det_c,
+                                 det_c > kVerdictMin ? inv_cbrt_pos(det_c) : 0);
     if (cur > oddy) oddy = cur;
   }
-  double shear = 1.0, shape = 1.0, cond = 0;
+  double shear2 = 1.0, shape = 1.0, cond = 0;
   bool shear_zero = false, shape_zero = false;
   for (int i = 0; i < 8; ++i) {
     const Frame& c = f[i];
     if (c.det < jac) jac = c.det;
     const bool short_edge =
         c.la <= kVerdictMin || c.lb <= kVerdictMin || c.lc <= kVerdictMin;
-    const double lengths = std::sqrt(c.la * c.lb * c.lc);
     if (short_edge) {
       sj_degenerate = true;
       shear_zero = true;
     } else {
-      const double t = c.det / lengths;
-      if (t < sj) sj = t;
+      const double t = signed_sq_ratio(c.det, c.la * c.lb * c.lc);
+      if (t < sj2) sj2 = t;
       if (c.det < kVerdictMin) shear_zero = true;
-      else shear = std::fmin(t, shear);
+      else shear2 = vmin(t, shear2);
     }
-    const double cr = std::cbrt(c.det);
+    const double cr = c.det > kVerdictMin ? inv_cbrt_pos(c.det) : 0;
     if (c.det > kVerdictMin) {
-      const double s = 3 * (cr * cr) / (c.la + c.lb + c.lc);
+      const double s = 3 * (c.det * cr) / (c.la + c.lb + c.lc);  // det^(2/3)
       if (s < shape) shape = s;
     } else {
       shape_zero = true;
@@ -266,7 +305,9 @@ HexQuality hex_quality(const HexPoints& x) {
     if (i == 0 || cc > cond) cond = cc;
   }
   q.jacobian = fix_nan(clamp_v(jac));
-  q.scaled_jacobian = sj_degenerate ? kVerdictMax : fix_nan(clamp_v(sj));
+  q.scaled_jacobian =
+      sj_degenerate ? kVerdictMax : fix_nan(clamp_v(unsquare(sj2)));
+  double shear = unsquare(shear2);
   if (shear_zero || shear <= kVerdictMin) shear = 0;
   q.shear = fix_nan(clamp_v(shear), 0);
   if (shape_zero || shape <= kVerdictMin) shape = 0;
@@ -322,12 +363,13 @@ double hex_scaled_jacobian(const HexPoints& x) {
   const V e1 = (x[1] + x[2] + x[5] + x[6]) - (x[0] + x[3] + x[4] + x[7]);
   const V e2 = (x[2] + x[3] + x[6] + x[7]) - (x[0] + x[1] + x[4] + x[5]);
   const V e3 = (x[4] + x[5] + x[6] + x[7]) - (x[0] + x[1] + x[2] + x[3]);
-  double l1 = e1.squaredNorm(), l2 = e2.squaredNorm(), l3 = e3.squaredNorm();
+  const double l1 = e1.squaredNorm(), l2 = e2.squaredNorm(),
+               l3 = e3.squaredNorm();
   bool degenerate = l1 <= kVerdictMin || l2 <= kVerdictMin || l3 <= kVerdictMin;
-  double sj = kVerdictMax;
+  double sj2 = kVerdictMax * kVerdictMax;
   {
-    const double t = triple(e1, e2, e3) / std::sqrt(l1 * l2 * l3);
-    if (t < sj) sj = t;
+    const double t = signed_sq_ratio(triple(e1, e2, e3), l1 * l2 * l3);
+    if (t < sj2) sj2 = t;
   }
   for (int i = 0; i < 8; ++i) {
     const V a = x[kNbr[i][0]] - x[i];
@@ -336,11 +378,11 @@ double hex_scaled_jacobian(const HexPoints& x) {
     const double la = a.squaredNorm(), lb = b.squaredNorm(),
                  lc = c.squaredNorm();
     degenerate |= la <= kVerdictMin || lb <= kVerdictMin || lc <= kVerdictMin;
-    const double t = triple(a, b, c) / std::sqrt(la * lb * lc);
-    if (t < sj) sj = t;
+    const double t = signed_sq_ratio(triple(a, b, c), la * lb * lc);
+    if (t < sj2) sj2 = t;
   }
   if (degenerate) return kVerdictMax;
-  return fix_nan(clamp_v(sj));
+  return fix_nan(clamp_v(unsquare(sj2)));
 }
 
 // ---- tets ---------------------------------------------------------------------
@@ -461,24 +503,35 @@ std::vector<CellId> live_cells(const HexMesh& m) {
 
 }  // namespace
 
+// Applies f(row, points) to every live cell, rows in cell-id order.
+template <class F>
+void for_live_cells(const HexMesh& m, unsigned threads, F&& f) {
+  if (m.num_cells() == m.num_cell_slots()) {  // no dead cells: row = id
+    parallel_blocks(m.num_cells(), threads, [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t i = lo; i < hi; ++i) f(i, m.cell_points(CellId(i)));
+    });
+    return;
+  }
+  const std::vector<CellId> ids = live_cells(m);
+  parallel_blocks(ids.size(), threads, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) f(i, m.cell_points(ids[i]));
+  });
+}
+
 std::vector<HexQuality> compute_quality(const HexMesh& m,
                                         const QualityOptions& opt) {
-  const std::vector<CellId> ids = live_cells(m);
-  std::vector<HexQuality> out(ids.size());
-  parallel_blocks(ids.size(), opt.threads, [&](std::size_t lo, std::size_t hi) {
-    for (std::size_t i = lo; i < hi; ++i)
-      out[i] = hex_quality(m.cell_points(ids[i]));
+  std::vector<HexQuality> out(m.num_cells());
+  for_live_cells(m, opt.threads, [&](std::size_t i, const HexPoints& x) {
+    out[i] = hex_quality(x);
   });
   return out;
 }
 
 std::vector<double> compute_scaled_jacobian(const HexMesh& m,
                                             const QualityOptions& opt) {
-  const std::vector<CellId> ids = live_cells(m);
-  std::vector<double> out(ids.size());
-  parallel_blocks(ids.size(), opt.threads, [&](std::size_t lo, std::size_t hi) {
-    for (std::size_t i = lo; i < hi; ++i)
-      out[i] = hex_scaled_jacobian(m.cell_points(ids[i]));
+  std::vector<double> out(m.num_cells());
+  for_live_cells(m, opt.threads, [&](std::size_t i, const HexPoints& x) {
+    out[i] = hex_scaled_jacobian(x);
   });
   return out;
 }

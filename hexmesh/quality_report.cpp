@@ -48,7 +48,7 @@ const NamedRange kHexRanges[] = {
     {"kk_aspect_ratio_max", {1, 2.5, false, true, kThesis}},
     {"kk_skew_min_deg", {45, 135, false, false, kThesis}},
     {"kk_skew_max_deg", {45, 135, false, false, kThesis}},
-    {"dp", {0, 1, true, false, kThesis}},
+    {"dp", {0, kInf, true, false, kThesis}},
 };
 
 // Tet: Verdict manual; the minimum dihedral angle's upper end is the regular
@@ -357,15 +357,19 @@ std::string format_histograms(const QualitySummary& s, int width) {
     }
     if (h.degenerate) os << "  degenerate: " << h.degenerate;
     os << "\n";
-    const double w = (h.hi - h.lo) / static_cast<double>(h.bins.size());
     for (std::size_t b = 0; b < h.bins.size(); ++b) {
-      const double a = h.lo + w * static_cast<double>(b);
+      const double a =
+          h.lo + (h.hi - h.lo) * static_cast<double>(b) /
+                     static_cast<double>(h.bins.size());
+      const double a1 =
+          h.lo + (h.hi - h.lo) * static_cast<double>(b + 1) /
+                     static_cast<double>(h.bins.size());
       const int n = static_cast<int>(
           std::lround(static_cast<double>(width) *
                       static_cast<double>(h.bins[b]) /
                       static_cast<double>(peak)));
       std::snprintf(line, sizeof line, "  %11.4g .. %-11.4g %10zu |%s\n", a,
-                    a + w, h.bins[b],
+                    a1, h.bins[b],
                     std::string(static_cast<std::size_t>(n), '#').c_str());
       os << line;
     }
