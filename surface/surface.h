@@ -32,13 +32,17 @@ struct SurfaceReport {
   std::size_t nonmanifold_vertices = 0;  //!< pinched vertices
   std::size_t degenerate_triangles = 0;  //!< zero area or repeated vertex
   std::size_t self_intersections = 0;    //!< intersecting triangle pairs
+  //! Edges with two triangles that traverse it in the same direction
+  //! (inconsistent orientation; require_solid() repairs it).
+  std::size_t misoriented_edges = 0;
   std::size_t components = 0;
   double volume = 0;                     //!< enclosed volume (when closed)
   double area = 0;
   [[nodiscard]] bool ok() const {
     return border_edges == 0 && nonmanifold_edges == 0 &&
            nonmanifold_vertices == 0 && degenerate_triangles == 0 &&
-           self_intersections == 0 && triangles > 0;
+           self_intersections == 0 && misoriented_edges == 0 &&
+           triangles > 0;
   }
   //! One line naming every problem and its count, e.g.
   //! "open surface: 136 border edges".
@@ -49,7 +53,13 @@ struct SurfaceReport {
 SurfaceReport check_solid(const TriSurface& s);
 
 //! check_solid(), then throws TopologyError("<name>: <describe()>") unless ok.
-//! Orients the triangles outward when the surface is closed but inward.
-void require_solid(TriSurface& s, const std::string& name);
+//! Orients the triangles outward when the surface is closed but inward:
+//! each component is made consistently oriented and then flipped so that
+//! the surface bounds its solid (a cavity's shell faces inward).
+//! \return the report of the (re-oriented) surface; volume is positive.
+SurfaceReport require_solid(TriSurface& s, const std::string& name);
+
+//! Signed volume enclosed by the triangles (positive when oriented outward).
+double signed_volume(const TriSurface& s);
 
 }  // namespace tthex

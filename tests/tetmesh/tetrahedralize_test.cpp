@@ -1,0 +1,259 @@
+#include "core/error.h"
+#include "core/predicates.h"
+#include "surface/surface.h"
+#include "tetmesh/tetrahedralize.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace tthex;
+
+namespace {
+
+std::string data(const std::string& f) {
+  return std::string(TTHEX_DATA_DIR) + "/" + f;
+}
+
+TriSurface solid(const std::string& f) {
+  TriSurface s = read_surface(data(f));
+  require_solid(s, f);
+  return s;
+}
+
+//! Every tet strictly positive (exact predicate) and every node used.
+void expect_valid(const TetMesh& m) {
+  std::vector<char> used(m.num_nodes(), 0);
+  std::size_t bad = 0;
+  for (std::size_t t = 0; t < m.num_tets(); ++t) {
+    const auto& c = m.tet(TetId(t));
+    for (NodeId v : c) {
+      ASSERT_LT(v.idx(), m.num_nodes());
+      used[v.idx()] = 1;
+    }
+    if (orient3d(m.point(c[0]), m.point(c[1]), m.point(c[2]),
+                 m.point(c[3])) <= 0)
+      ++bad;
+    if (!(m.volume(TetId(t)) > 0)) ++bad;
+  }
+  EXPECT_EQ(bad, 0u);
+  EXPECT_EQ(std::count(used.begin(), used.end(), 0), 0);
+}
+
+}  // namespace
+
+TEST(TetgenSwitches, FromOptions) {
+  EXPECT_EQ(tetgen_switches({}), "pzq1.2O2Q");
+  TetOptions o;
+  o.max_volume = 0.001;
+  o.min_dihedral = 15;
+  o.radius_edge = 1.5;
+  o.optimize_level = 5;
+  o.verbose = true;
+  EXPECT_EQ(tetgen_switches(o), "pzq1.5/15a0.001O5V");
+  TetOptions h;
+  h.radius_edge = 0;
+  h.edge_size = 1;  // a = 1 / (6 sqrt 2)
+  const std::string sw = tetgen_switches(h);
+  EXPECT_EQ(sw.rfind("pza0.11785113019775", 0), 0u) << sw;
+  TetOptions tiny;
+  tiny.max_volume = 1e-12;  // fixed notation, never "1e-12" ('e' is a switch)
+  EXPECT_EQ(tetgen_switches(tiny), "pzq1.2a0.000000000001O2Q");
+}
+
+struct TetCase {
+  const char* file;
+  double radius_edge;  //!< TetGen -q (0: no quality refinement)
+  bool exact;          //!< volume kept to 1e-9 relative
+};
+
+class TetSample : public ::testing::TestWithParam<TetCase> {};
+
+TEST_P(TetSample, PositiveTetsFillTheSolid) {
+  const TetCase c = GetParam();
+  const TriSurface s = solid(c.file);
+  const SurfaceReport r = check_solid(s);
+  const double v = signed_volume(s);
+  TetOptions o;
+  o.radius_edge = c.radius_edge;
+  const TetMesh m = tetrahedralize(s, o);
+  ASSERT_GT(m.num_tets(), 0u);
+  expect_valid(m);
+  EXPECT_GE(m.num_nodes(), r.vertices);
+  // TetGen keeps every input point and splits input triangles only with
+  // points on them, so on most samples the volumes agree to rounding
+  // (1e-9 relative would catch a lost or doubled tet of any size).
+  // But TetGen merges adjacent input triangles that are coplanar within its
+  // tolerance (-T, 1e-8) into one facet and re-triangulates it, which
+  // changes the enclosed volume of nearly-flat regions (fandisk: 7e-8
+  // relative, the fan-split non-planar quads of the double torus: 5e-7).
+  // For those the change is bounded by area x diagonal x tolerance; we
+  // allow 1e-7 (measured: at most 3.6e-8).
+  double tol = 1e-9 * v;
+  if (!c.exact) {
+    Eigen::AlignedBox3d box;
+    for (const Point& p : s.points) box.extend(p);
+    tol += 1e-7 * r.area * box.diagonal().norm();
+  }
+  EXPECT_NEAR(m.total_volume(), v, tol) << c.file;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Data, TetSample,
+    ::testing::Values(TetCase{"cube.off", 1.2, true},
+                      TetCase{"joint.off", 1.2, true},
+                      TetCase{"joint.off", 0, false},
+                      TetCase{"cross.off", 1.2, true},
+                      TetCase{"hinge.stl", 1.2, true},
+                      TetCase{"hinge.stl", 0, false},
+                      TetCase{"part1.stl", 1.2, true},
+                      TetCase{"fandisk.off", 1.2, false},
+                      TetCase{"fandisk.off", 0, false},
+                      // -q1.2 on its fan-split non-planar polygons makes
+                      // ~5M points: no quality refinement here
+                      TetCase{"double-torus-example.off", 0, false}),
+    [](const auto& info) {
+      std::string n = info.param.file;
+      n = n.substr(0, n.find('.'));
+      std::replace(n.begin(), n.end(), '-', '_');
+      return n + (info.param.radius_edge > 0 ? "_q" : "_noq");
+    });
+
+TEST(Tetrahedralize, MaxVolumeIsRespected) {
+  const TriSurface s = solid("cube.off");  // volume 8
+  TetOptions o;
+  o.max_volume = 0.01;
+  const TetMesh m = tetrahedralize(s, o);
+  expect_valid(m);
+  double vmax = 0;
+  for (std::size_t t = 0; t < m.num_tets(); ++t)
+    vmax = std::max(vmax, m.volume(TetId(t)));
+  EXPECT_LE(vmax, o.max_volume * (1 + 1e-9));
+  EXPECT_GE(m.num_tets(), 800u);
+  EXPECT_NEAR(m.total_volume(), 8.0, 1e-9);
+}
+
+TEST(Tetrahedralize, EdgeSizeSetsVolumeBound) {
+  const TriSurface s = solid("joint.off");
+  TetOptions o;
+  o.edge_size = 0.05;
+  const TetMesh m = tetrahedralize(s, o);
+  const double a = std::pow(0.05, 3) / (6 * std::sqrt(2.0));
+  for (std::size_t t = 0; t < m.num_tets(); ++t)
+    ASSERT_LE(m.volume(TetId(t)), a * (1 + 1e-9));
+  EXPECT_GT(m.num_tets(), tetrahedralize(s).num_tets());
+}
+
+TEST(Tetrahedralize, NoQualityMeshingKeepsInputPoints) {
+  const TriSurface s = solid("cube.off");
+  TetOptions o;
+  o.radius_edge = 0;
+  const TetMesh m = tetrahedralize(s, o);
+  expect_valid(m);
+  EXPECT_EQ(m.num_nodes(), 8u);
+  EXPECT_NEAR(m.total_volume(), 8.0, 1e-12);
+  for (int mat : m.materials()) EXPECT_EQ(mat, 0);
+}
+
+TEST(Tetrahedralize, UnusedPointsAreNotInserted) {
+  TriSurface s = solid("cube.off");
+  s.points.push_back(Point(0, 0, 0));  // inside, used by no triangle
+  TetOptions o;
+  o.radius_edge = 0;
+  EXPECT_EQ(tetrahedralize(s, o).num_nodes(), 8u);
+}
+
+TEST(Tetrahedralize, SelfIntersectingInputIsBackendError) {
+  // bones.off without require_solid(): TetGen finds the intersections.
+  const TriSurface s = read_surface(data("bones.off"));
+  try {
+    tetrahedralize(s);
+    ADD_FAILURE() << "no exception";
+  } catch (const BackendError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("TetGen"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("intersect"), std::string::npos) << msg;
+  }
+}
+
+TEST(Tetrahedralize, InterpenetratingCubesAreBackendError) {
+  TriSurface s = read_surface(data("cube.off"));
+  const std::size_t n = s.points.size();
+  const auto tris = s.triangles;
+  for (std::size_t i = 0; i < n; ++i)
+    s.points.push_back(s.points[i] + Point(0.5, 0.3, 0.2));
+  for (auto t : tris) {
+    for (auto& v : t) v += static_cast<std::uint32_t>(n);
+    s.triangles.push_back(t);
+  }
+  EXPECT_THROW(tetrahedralize(s), BackendError);
+}
+
+TEST(Tetrahedralize, DegenerateInputIsBackendError) {
+  // a flat "solid": two coplanar triangles back to back. libtet 1.5 fails
+  // an assert (abort) on it; the child process takes the blow.
+  TriSurface flat;
+  flat.points = {Point(0, 0, 0), Point(1, 0, 0), Point(0, 1, 0),
+                 Point(1, 1, 0)};
+  flat.triangles = {{0, 1, 2}, {0, 2, 1}};
+  try {
+    tetrahedralize(flat);
+    ADD_FAILURE() << "no exception";
+  } catch (const BackendError& e) {
+    EXPECT_NE(std::string(e.what()).find("TetGen (-pz"), std::string::npos)
+        << e.what();
+  }
+  // a feature far below TetGen's tolerance (libtet segfaults on it)
+  TriSurface tiny = read_surface(data("cube.off"));
+  tiny.points.push_back(tiny.points[0] + Point(0, 0, 1e-13));
+  tiny.triangles[0][0] = 8;
+  EXPECT_THROW(tetrahedralize(tiny), BackendError);
+}
+
+TEST(Tetrahedralize, OpenSurfaceIsBackendError) {
+  TriSurface s = read_surface(data("cube.off"));
+  s.triangles.pop_back();
+  try {
+    tetrahedralize(s);
+    ADD_FAILURE() << "no exception";
+  } catch (const BackendError& e) {
+    EXPECT_NE(std::string(e.what()).find("no tetrahedra"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Tetrahedralize, RepeatedVertexTriangleIsIgnoredByTetGen) {
+  TriSurface s = read_surface(data("cube.off"));
+  s.triangles.push_back({0, 0, 1});
+  const TetMesh m = tetrahedralize(s);
+  expect_valid(m);
+  EXPECT_NEAR(m.total_volume(), 8.0, 1e-12);
+}
+
+TEST(Tetrahedralize, QuietUnlessVerbose) {
+  const TriSurface s = solid("joint.off");
+  testing::internal::CaptureStdout();
+  tetrahedralize(s);
+  EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
+}
+
+TEST(Tetrahedralize, BadArgumentsAreInvalidInput) {
+  EXPECT_THROW(tetrahedralize(TriSurface{}), InvalidInput);
+  TriSurface bad = read_surface(data("cube.off"));
+  bad.triangles[0][0] = 99;
+  EXPECT_THROW(tetrahedralize(bad), InvalidInput);
+  bad = read_surface(data("cube.off"));
+  bad.points[0].x() = std::nan("");
+  EXPECT_THROW(tetrahedralize(bad), InvalidInput);
+  const TriSurface cube = read_surface(data("cube.off"));
+  TetOptions o;
+  o.radius_edge = 0.5;
+  EXPECT_THROW(tetrahedralize(cube, o), InvalidInput);
+  o = {};
+  o.max_volume = -1;
+  EXPECT_THROW(tetrahedralize(cube, o), InvalidInput);
+  o = {};
+  o.optimize_level = 11;
+  EXPECT_THROW(tetrahedralize(cube, o), InvalidInput);
+}

@@ -1,0 +1,399 @@
+// TetGen behind one seam: the only file that includes tetgen.h.
+//
+// Numbering: we fill the tetgenio with firstnumber = 0 and pass "z" (zero
+// based output) as well, then subtract out.firstnumber from every index we
+// read back, so the result does not depend on which of the two TetGen
+// honours.
+//
+// Isolation: TetGen does not only fail by throwing. Debian's libtet is built
+// with TETLIBRARY, so terminatetetgen() throws the exit code as an int (1 out
+// of memory, 2 internal error, 3 self-intersection, 4 small feature, 5 close
+// facets, 10 input error), but on bad input it also dereferences null
+// pointers (bones.off, which intersects itself, segfaults libtet 1.5.0) and
+// some paths call exit(). So TetGen runs in a forked child process: the
+// child writes the mesh to an unnamed temporary file and _exit()s with 0, or
+// with TetGen's int code; the parent turns a non-zero status or a signal into
+// BackendError with TetGen's last printed lines, and never dies with it.
+// The child's stdout (TetGen's printf chatter, which "Q" does not fully
+// silence) goes to another temporary file unless verbose. fork() copies the
+// address space lazily, so the cost is a few milliseconds.
+//
+// Volume bound: TetGen enforces -a during refinement, but its optimisation
+// (-O, flips and smoothing) then grows some tets by up to ~6 %. When a bound
+// is set and violated, we mesh again with a proportionally smaller bound,
+// and as a last resort with -O0, which keeps the bound exactly.
+
+#include "tetmesh/tetrahedralize.h"
+
+#include "core/error.h"
+#include "core/predicates.h"
+
+#include <tetgen.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <new>
+#include <sstream>
+
+namespace tthex {
+
+namespace {
+
+std::string fmt(double v) {
+  char buf[400];
+  // fixed notation: TetGen's switch parser reads digits and '.', and 'e'
+  // is itself a switch letter
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
+  if (r.ec != std::errc()) return std::to_string(v);
+  return std::string(buf, r.ptr);
+}
+
+//! An unnamed temporary file, closed on destruction.
+class TempFile {
+ public:
+  TempFile() : f_(std::tmpfile()) {
+    if (!f_)
+      throw BackendError(std::string("TetGen: cannot create a temporary "
+                                     "file: ") +
+                         std::strerror(errno));
+  }
+  ~TempFile() { std::fclose(f_); }
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  [[nodiscard]] std::FILE* get() const { return f_; }
+  [[nodiscard]] int fd() const { return ::fileno(f_); }
+  //! Whole content (from the start).
+  [[nodiscard]] std::string read_all() const {
+    std::string text;
+    std::fseek(f_, 0, SEEK_SET);
+    char buf[1 << 16];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, f_)) > 0) text.append(buf, n);
+    return text;
+  }
+
+ private:
+  std::FILE* f_;
+};
+
+//! The last few non-empty lines of text, joined by " | ".
+std::string tail(const std::string& text, std::size_t max_lines = 4) {
+  std::vector<std::string> lines;
+  std::istringstream is(text);
+  for (std::string l; std::getline(is, l);) {
+    const auto b = l.find_first_not_of(" \t\r");
+    if (b != std::string::npos) lines.push_back(l.substr(b));
+  }
+  std::string out;
+  const std::size_t first =
+      lines.size() > max_lines ? lines.size() - max_lines : 0;
+  for (std::size_t i = first; i < lines.size(); ++i) {
+    if (!out.empty()) out += " | ";
+    out += lines[i];
+  }
+  return out;
+}
+
+constexpr int kWriteFailed = 120;  // child exit codes beyond TetGen's
+constexpr int kUnknownException = 121;
+
+std::string tetgen_error(int code) {
+  switch (code) {
+    case 1:
+      return "out of memory";
+    case 2:
+      return "internal error";
+    case 3:
+      return "the input surface intersects itself";
+    case 4:
+      return "a very small input feature was detected (below TetGen's "
+             "tolerance)";
+    case 5:
+      return "two very close input facets were detected";
+    case 10:
+      return "input error";
+    case kWriteFailed:
+      return "could not write its result to a temporary file";
+    case kUnknownException:
+      return "unknown exception";
+    default:
+      return "exit code " + std::to_string(code);
+  }
+}
+
+//! TetGen's raw output, as the child process hands it over.
+struct RawMesh {
+  std::int64_t first = 0, np = 0, nt = 0, corners = 0, nattr = 0;
+  std::vector<double> points, attrs;
+  std::vector<int> tets;
+};
+
+bool write_raw(std::FILE* f, const tetgenio& out) {
+  const std::int64_t h[5] = {out.firstnumber, out.numberofpoints,
+                             out.numberoftetrahedra, out.numberofcorners,
+                             out.numberoftetrahedronattributes};
+  const auto np = static_cast<std::size_t>(std::max(0, out.numberofpoints));
+  const auto nt = static_cast<std::size_t>(std::max(0, out.numberoftetrahedra));
+  const auto nc = static_cast<std::size_t>(std::max(0, out.numberofcorners));
+  const auto na =
+      static_cast<std::size_t>(std::max(0, out.numberoftetrahedronattributes));
+  bool ok = std::fwrite(h, sizeof h, 1, f) == 1;
+  if (np && out.pointlist)
+    ok = ok && std::fwrite(out.pointlist, sizeof(double), 3 * np, f) == 3 * np;
+  if (nt && out.tetrahedronlist)
+    ok = ok && std::fwrite(out.tetrahedronlist, sizeof(int), nc * nt, f) ==
+                   nc * nt;
+  if (nt && na && out.tetrahedronattributelist)
+    ok = ok && std::fwrite(out.tetrahedronattributelist, sizeof(double),
+                           na * nt, f) == na * nt;
+  return std::fflush(f) == 0 && ok;
+}
+
+RawMesh read_raw(const std::string& d, const std::string& sw) {
+  RawMesh r;
+  std::size_t pos = 0;
+  auto take = [&](void* dst, std::size_t bytes) {
+    if (d.size() - pos < bytes)
+      throw BackendError("TetGen (-" + sw + "): truncated result");
+    std::memcpy(dst, d.data() + pos, bytes);
+    pos += bytes;
+  };
+  std::int64_t h[5];
+  take(h, sizeof h);
+  r.first = h[0];
+  r.np = h[1];
+  r.nt = h[2];
+  r.corners = h[3];
+  r.nattr = h[4];
+  if (r.np < 0 || r.nt <= 0 || r.corners != 4 || r.nattr < 0)
+    throw BackendError("TetGen (-" + sw +
+                       ") produced no tetrahedra (is the surface closed?)");
+  r.points.resize(3 * static_cast<std::size_t>(r.np));
+  r.tets.resize(4 * static_cast<std::size_t>(r.nt));
+  take(r.points.data(), r.points.size() * sizeof(double));
+  take(r.tets.data(), r.tets.size() * sizeof(int));
+  if (d.size() - pos ==
+      static_cast<std::size_t>(r.nattr * r.nt) * sizeof(double)) {
+    r.attrs.resize(static_cast<std::size_t>(r.nattr * r.nt));
+    take(r.attrs.data(), r.attrs.size() * sizeof(double));
+  } else {
+    r.nattr = 0;
+  }
+  return r;
+}
+
+//! Runs TetGen on in with switches sw in a child process.
+//! \throw BackendError when TetGen fails, crashes or exits
+RawMesh run_tetgen(tetgenio& in, std::string sw, bool verbose) {
+  TempFile result, log;
+  std::fflush(nullptr);  // nothing buffered may be written twice
+  const pid_t pid = ::fork();
+  if (pid < 0)
+    throw BackendError(std::string("TetGen: fork failed: ") +
+                       std::strerror(errno));
+  if (pid == 0) {  // child: never returns
+    if (!verbose) {
+      ::dup2(log.fd(), 1);
+      ::dup2(log.fd(), 2);
+    }
+    int code = 0;
+    tetgenio out;
+    try {
+      tetrahedralize(sw.data(), &in, &out);
+      code = write_raw(result.get(), out) ? 0 : kWriteFailed;
+    } catch (int c) {
+      code = c > 0 && c < kWriteFailed ? c : 2;
+    } catch (const std::bad_alloc&) {
+      code = 1;
+    } catch (...) {
+      code = kUnknownException;
+    }
+    std::fflush(stdout);
+    std::fflush(stderr);
+    ::_exit(code);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR)
+      throw BackendError(std::string("TetGen: waitpid failed: ") +
+                         std::strerror(errno));
+  auto failure = [&](const std::string& what) {
+    std::string msg = "TetGen (-" + sw + ") failed: " + what;
+    if (const std::string t = tail(log.read_all()); !t.empty())
+      msg += " [TetGen: " + t + "]";
+    return BackendError(msg);
+  };
+  if (WIFSIGNALED(status))
+    throw failure(std::string("crashed with signal ") +
+                  std::to_string(WTERMSIG(status)) + " (" +
+                  ::strsignal(WTERMSIG(status)) +
+                  "); the input is probably self-intersecting or degenerate");
+  if (!WIFEXITED(status)) throw failure("stopped abnormally");
+  if (WEXITSTATUS(status) != 0) throw failure(tetgen_error(WEXITSTATUS(status)));
+  return read_raw(result.read_all(), sw);
+}
+
+void validate(const TriSurface& s, const TetOptions& opt) {
+  if (s.triangles.empty())
+    throw InvalidInput("tetrahedralize: the surface has no triangles");
+  for (std::size_t t = 0; t < s.triangles.size(); ++t)
+    for (std::uint32_t v : s.triangles[t])
+      if (v >= s.points.size())
+        throw InvalidInput("tetrahedralize: triangle " + std::to_string(t) +
+                           ": vertex index " + std::to_string(v) +
+                           " out of range");
+  for (std::size_t v = 0; v < s.points.size(); ++v)
+    if (!s.points[v].allFinite())
+      throw InvalidInput("tetrahedralize: vertex " + std::to_string(v) +
+                         ": non-finite coordinate");
+  if (s.points.size() > 0x7ffffff0u || s.triangles.size() > 0x7ffffff0u)
+    throw InvalidInput("tetrahedralize: surface too large for TetGen");
+  auto bad = [](double x) { return !std::isfinite(x) || x < 0; };
+  if (bad(opt.max_volume) || bad(opt.edge_size) || bad(opt.radius_edge) ||
+      bad(opt.min_dihedral))
+    throw InvalidInput(
+        "tetrahedralize: options must be finite and non-negative");
+  if (opt.radius_edge > 0 && opt.radius_edge < 1.0)
+    throw InvalidInput("tetrahedralize: radius-edge ratio " +
+                       fmt(opt.radius_edge) +
+                       " below 1.0 (TetGen may not terminate)");
+  if (opt.min_dihedral >= 70)
+    throw InvalidInput("tetrahedralize: minimum dihedral angle " +
+                       fmt(opt.min_dihedral) + " is unreachable");
+  if (opt.optimize_level < 0 || opt.optimize_level > 10)
+    throw InvalidInput("tetrahedralize: optimize level " +
+                       std::to_string(opt.optimize_level) + " outside 0-10");
+}
+
+double volume_bound(const TetOptions& opt) {
+  if (opt.max_volume > 0) return opt.max_volume;
+  if (opt.edge_size > 0)
+    return std::pow(opt.edge_size, 3) / (6.0 * std::sqrt(2.0));
+  return 0;
+}
+
+//! The TetGen input: only the points that triangles use (TetGen would insert
+//! any other point inside the solid as a node), facets numbered from 0.
+void fill_input(const TriSurface& s, tetgenio& in) {
+  std::vector<int> new_id(s.points.size(), -1);
+  std::vector<std::uint32_t> old_id;
+  for (const auto& t : s.triangles)
+    for (std::uint32_t v : t)
+      if (new_id[v] < 0) {
+        new_id[v] = static_cast<int>(old_id.size());
+        old_id.push_back(v);
+      }
+  in.firstnumber = 0;
+  in.numberofpoints = static_cast<int>(old_id.size());
+  in.pointlist = new REAL[3 * old_id.size()];
+  for (std::size_t i = 0; i < old_id.size(); ++i)
+    for (int c = 0; c < 3; ++c)
+      in.pointlist[3 * i + c] = s.points[old_id[i]][c];
+  in.numberoffacets = static_cast<int>(s.triangles.size());
+  in.facetlist = new tetgenio::facet[s.triangles.size()];
+  in.facetmarkerlist = new int[s.triangles.size()];
+  for (std::size_t f = 0; f < s.triangles.size(); ++f) {
+    tetgenio::facet& fc = in.facetlist[f];
+    tetgenio::init(&fc);
+    fc.numberofpolygons = 1;
+    fc.polygonlist = new tetgenio::polygon[1];
+    tetgenio::init(&fc.polygonlist[0]);
+    fc.polygonlist[0].numberofvertices = 3;
+    fc.polygonlist[0].vertexlist = new int[3];
+    for (int k = 0; k < 3; ++k)
+      fc.polygonlist[0].vertexlist[k] = new_id[s.triangles[f][k]];
+    in.facetmarkerlist[f] = 1;
+  }
+}
+
+//! Builds the TetMesh: referenced nodes only, in TetGen's order (input
+//! points first), every tet positive.
+TetMesh to_tet_mesh(const RawMesh& r, const std::string& sw) {
+  const auto np = static_cast<std::size_t>(r.np);
+  const auto nt = static_cast<std::size_t>(r.nt);
+  std::vector<std::uint32_t> node(np, NodeId::kInvalid);
+  for (int& v : const_cast<std::vector<int>&>(r.tets)) {
+    v -= static_cast<int>(r.first);
+    if (v < 0 || static_cast<std::size_t>(v) >= np)
+      throw BackendError("TetGen (-" + sw + ") produced a node index " +
+                         std::to_string(v + r.first) + " out of range");
+    node[static_cast<std::size_t>(v)] = 0;
+  }
+  TetMesh m;
+  m.reserve(np, nt);
+  for (std::size_t v = 0; v < np; ++v)
+    if (node[v] != NodeId::kInvalid)
+      node[v] = m.add_node(Point(r.points[3 * v], r.points[3 * v + 1],
+                                 r.points[3 * v + 2]))
+                    .idx();
+  const auto na = static_cast<std::size_t>(r.nattr);
+  for (std::size_t t = 0; t < nt; ++t) {
+    TetCorners c;
+    for (std::size_t k = 0; k < 4; ++k)
+      c[k] = NodeId(node[static_cast<std::size_t>(r.tets[4 * t + k])]);
+    // TetGen's tets already have det[b-a, c-a, d-a] > 0 (checked on its
+    // .ele output); decide with the exact predicate regardless.
+    const int o = orient3d(m.point(c[0]), m.point(c[1]), m.point(c[2]),
+                           m.point(c[3]));
+    if (o == 0)
+      throw BackendError("TetGen (-" + sw + ") produced a flat tet (" +
+                         std::to_string(t) + ")");
+    if (o < 0) std::swap(c[2], c[3]);
+    const int material =
+        na > 0 ? static_cast<int>(std::lround(r.attrs[t * na])) : 0;
+    m.add_tet(c, material);
+  }
+  return m;
+}
+
+double max_tet_volume(const TetMesh& m) {
+  double v = 0;
+  for (std::size_t t = 0; t < m.num_tets(); ++t)
+    v = std::max(v, m.volume(TetId(t)));
+  return v;
+}
+
+}  // namespace
+
+std::string tetgen_switches(const TetOptions& opt) {
+  std::string sw = "pz";  // PLC input, zero-based numbering
+  if (opt.radius_edge > 0) {
+    sw.append(1, 'q').append(fmt(opt.radius_edge));
+    if (opt.min_dihedral > 0) sw.append(1, '/').append(fmt(opt.min_dihedral));
+  }
+  if (const double a = volume_bound(opt); a > 0)
+    sw.append(1, 'a').append(fmt(a));
+  sw.append(1, 'O').append(std::to_string(opt.optimize_level));
+  sw.append(1, opt.verbose ? 'V' : 'Q');
+  return sw;
+}
+
+TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt) {
+  validate(s, opt);
+  tetgenio in;
+  fill_input(s, in);
+  const double bound = volume_bound(opt);
+  TetOptions o = opt;
+  o.max_volume = bound;
+  for (int attempt = 0;; ++attempt) {
+    const std::string sw = tetgen_switches(o);
+    TetMesh m = to_tet_mesh(run_tetgen(in, sw, opt.verbose), sw);
+    if (bound <= 0) return m;
+    const double vmax = max_tet_volume(m);
+    if (vmax <= bound || o.optimize_level == 0) return m;
+    if (attempt < 2) {
+      o.max_volume *= std::min(0.95, 0.98 * bound / vmax);
+    } else {
+      o.max_volume = bound;  // no optimisation: the bound holds exactly
+      o.optimize_level = 0;
+    }
+  }
+}
+
+}  // namespace tthex
