@@ -1,0 +1,626 @@
+#include "hexmesh/coarsen.h"
+
+#include "core/error.h"
+#include "core/predicates.h"
+#include "hexmesh/quality.h"
+#include "hexmesh/transition.h"
+#include "surface/boundary_surface.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <unordered_map>
+
+namespace tthex {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+//! Corner of the reference hex across corner k along axis ax (0=r,1=s,2=t).
+int partner(int k, int ax) {
+  auto c = ref::kCornerRst[k];
+  c[ax] = -c[ax];
+  for (int a = 0; a < 8; ++a)
+    if (ref::kCornerRst[a] == c) return a;
+  return -1;
+}
+
+bool face_has(int f, int k) {
+  for (int x : ref::kFace[f])
+    if (x == k) return true;
+  return false;
+}
+
+int local_index(const HexCorners& c, NodeId v) {
+  for (int a = 0; a < 8; ++a)
+    if (c[a] == v) return a;
+  return -1;
+}
+
+// How far a pair got; the furthest refusal is reported.
+enum Stage {
+  kNone = 0,
+  kElementEdge,
+  kMaterial,
+  kFaceMatch,
+  kBinaryGrading,
+  kBoundaryMismatch,
+  kDimple,
+  kBoundaryPlane,
+  kGrading,
+  kBoundarySurface,
+  kInverted,
+  kWedge,
+};
+const char* stage_name(Stage s) {
+  switch (s) {
+    case kElementEdge: return "element-edge";
+    case kMaterial: return "material";
+    case kFaceMatch: return "face-match";
+    case kBinaryGrading: return "binary-grading";
+    case kBoundaryMismatch: return "boundary-mismatch";
+    case kDimple: return "dimple";
+    case kBoundaryPlane: return "boundary-plane";
+    case kGrading: return "grading";
+    case kBoundarySurface: return "boundary-surface";
+    case kInverted: return "verification: inverted";
+    case kWedge: return "verification: wedge";
+    default: return "no-pair";
+  }
+}
+
+struct Plan {
+  CellId a, b;
+  int fa = -1, fb = -1;
+  HexCorners corners{};
+  std::array<NodeId, 18> extra{};  // slots 8..25
+  std::vector<NodeId> shared;      // nodes of the shared face (moved ones)
+  std::vector<std::pair<NodeId, Point>> moves;
+};
+
+}  // namespace
+
+struct Coarsener::Impl {
+  HexMesh& m;
+  CoarsenOptions opt;
+  BoundarySurface surf;
+  double cos_edge, cos_wedge;
+
+  Impl(HexMesh& mesh, const CoarsenOptions& o)
+      : m(mesh), opt(o), surf(mesh),
+        cos_edge(std::cos(o.edge_angle_deg * kDeg)),
+        cos_wedge(std::cos(o.wedge_angle_deg * kDeg)) {}
+
+  [[nodiscard]] int free_face_count(CellId c) const {
+    int n = 0;
+    for (int lf = 0; lf < 6; ++lf) n += m.is_boundary(half_face(c, lf));
+    return n;
+  }
+
+  // 4.6: the node lies on a geometric edge (or has too few elements).
+  std::string edge_check(NodeId v) {
+    auto cells = m.cells_of(v);
+    if (cells.size() <= 2) return "edge-check: 2 or fewer elements";
+    for (CellId c : cells) {
+      // (2) an element edge where two free faces meet, through v
+      for (int f1 = 0; f1 < 6; ++f1) {
+        if (!m.is_boundary(half_face(c, f1))) continue;
+        for (int f2 = f1 + 1; f2 < 6; ++f2) {
+          if (f2 == ref::kOppositeFace[f1] ||
+              !m.is_boundary(half_face(c, f2)))
+            continue;
+          // the common edge of faces f1 and f2
+          int e0 = -1, e1 = -1;
+          for (int k : ref::kFace[f1])
+            if (face_has(f2, k)) (e0 < 0 ? e0 : e1) = k;
+          const auto& q = m.corners(c);
+          const int e = ref::edge_of(e0, e1);
+          if (q[e0] == v || q[e1] == v || m.slot(c, 8 + e) == v)
+            return "edge-check: on an element edge between two free faces";
+        }
+      }
+    }
+    // (3) normals of the free faces around v
+    const auto faces = surf.faces_at(v);
+    for (std::size_t i = 0; i < faces.size(); ++i)
+      for (std::size_t j = i + 1; j < faces.size(); ++j)
+        if (face_normal(m, faces[i]).dot(face_normal(m, faces[j])) <
+            cos_edge)
+          return "edge-check: free-face normals differ by more than " +
+                 std::to_string(static_cast<int>(opt.edge_angle_deg)) +
+                 " deg";
+    return "";
+  }
+
+  // 4.7.1: the element is part of a boundary edge.
+  bool element_on_edge(CellId c) {
+    for (int f1 = 0; f1 < 6; ++f1) {
+      const HalfFaceId h = half_face(c, f1);
+      if (!m.is_boundary(h)) continue;
+      for (int f2 = 0; f2 < 6; ++f2)
+        if (f2 != f1 && f2 != ref::kOppositeFace[f1] &&
+            m.is_boundary(half_face(c, f2)))
+          return true;  // two free faces sharing an element edge
+      const Point n = face_normal(m, h);
+      for (HalfFaceId g : surf.neighbours(h))
+        if (n.dot(face_normal(m, g)) < cos_edge) return true;
+    }
+    return false;
+  }
+
+  // Builds the parent of a and b across a's face fa (conforming).
+  Stage plan(CellId a, int fa, Plan& p) {
+    const HalfFaceId hb = m.opposite(half_face(a, fa));
+    p.a = a;
+    p.b = cell_of(hb);
+    p.fa = fa;
+    p.fb = local_face(hb);
+    const CellId b = p.b;
+    const HexCorners& ca = m.corners(a);
+    const HexCorners& cb = m.corners(b);
+    const int ax = fa / 2, bx = p.fb / 2;
+    const int oa = ref::kOppositeFace[fa];
+    const int ob = ref::kOppositeFace[p.fb];
+    if (m.slot(a, 20 + fa).is_valid() || m.slot(b, 20 + p.fb).is_valid())
+      return kBinaryGrading;  // the shared face's centre would be inside
+    std::array<int, 8> jb{};  // a's near corner k -> b's local index of it
+    p.extra.fill(NodeId());
+    for (int k : ref::kFace[fa]) {
+      const NodeId s = ca[k];
+      const int j = local_index(cb, s);
+      if (j < 0) return kFaceMatch;
+      jb[k] = j;
+      const int kf = partner(k, ax), jf = partner(j, bx);
+      p.corners[kf] = ca[kf];
+      p.corners[k] = cb[jf];
+      // 4.7.4: no midedge node on the edges perpendicular to the shared face
+      if (m.slot(a, 8 + ref::edge_of(k, kf)).is_valid() ||
+          m.slot(b, 8 + ref::edge_of(j, jf)).is_valid())
+        return kBinaryGrading;
+      p.extra[ref::edge_of(k, kf)] = s;
+      p.shared.push_back(s);
+    }
+    // far-side edges and midface carry over from a; near side from b
+    for (int e = 0; e < 12; ++e) {
+      const int k1 = ref::kEdge[e][0], k2 = ref::kEdge[e][1];
+      if (face_has(oa, k1) && face_has(oa, k2)) p.extra[e] = m.slot(a, 8 + e);
+      if (face_has(fa, k1) && face_has(fa, k2)) {
+        const int eb = ref::edge_of(partner(jb[k1], bx), partner(jb[k2], bx));
+        p.extra[e] = m.slot(b, 8 + eb);
+      }
+    }
+    p.extra[20 + oa - 8] = m.slot(a, 20 + oa);
+    p.extra[20 + fa - 8] = m.slot(b, 20 + ob);
+    // side faces
+    for (int lf = 0; lf < 6; ++lf) {
+      if (lf == fa || lf == oa) continue;
+      int k1 = -1, k2 = -1;
+      for (int k : ref::kFace[fa])
+        if (face_has(lf, k)) (k1 < 0 ? k1 : k2) = k;
+      const NodeId na = m.slot(a, 8 + ref::edge_of(k1, k2));
+      const NodeId nb = m.slot(b, 8 + ref::edge_of(jb[k1], jb[k2]));
+      if (na.is_valid() && nb.is_valid() && na != nb) return kGrading;
+      const NodeId n = na.is_valid() ? na : nb;
+      if (m.slot(a, 20 + lf).is_valid()) return kGrading;
+      // b's side face through the same shared edge
+      for (int g = 0; g < 6; ++g)
+        if (g != p.fb && face_has(g, jb[k1]) && face_has(g, jb[k2]) &&
+            m.slot(b, 20 + g).is_valid())
+          return kGrading;
+      // a side face that is half boundary cannot be represented
+      int gb = -1;
+      for (int g = 0; g < 6; ++g)
+        if (g != p.fb && face_has(g, jb[k1]) && face_has(g, jb[k2])) gb = g;
+      if (m.is_boundary(half_face(a, lf)) != m.is_boundary(half_face(b, gb)))
+        return kBoundaryMismatch;
+      if (n.is_valid()) {
+        p.extra[20 + lf - 8] = n;
+        p.shared.push_back(n);
+        // a midface node needs all 4 midedge nodes of its face
+        for (int e : ref::kFaceEdge[lf])
+          if (!p.extra[e].is_valid()) return kGrading;
+      }
+    }
+    if (opt.shift) {
+      for (int k : ref::kFace[fa]) {
+        const int kf = partner(k, ax);
+        p.moves.emplace_back(ca[k], 0.5 * (m.point(p.corners[k]) +
+                                           m.point(p.corners[kf])));
+      }
+      for (int lf = 0; lf < 6; ++lf) {
+        const NodeId n = p.extra[20 + lf - 8];
+        if (lf == fa || lf == oa || !n.is_valid()) continue;
+        Point c = Point::Zero();
+        for (int k : ref::kFace[lf]) c += 0.25 * m.point(p.corners[k]);
+        p.moves.emplace_back(n, c);
+      }
+    }
+    return kNone;
+  }
+
+  // 4.7.5 and the exact-boundary rule.
+  Stage dimple(const Plan& p) {
+    const bool sa = free_face_count(p.a) > 0, sb = free_face_count(p.b) > 0;
+    bool shared_on_surface = false;
+    for (NodeId s : p.shared) shared_on_surface |= surf.on_surface(s);
+    if (shared_on_surface && (sa != sb || (!sa && !sb))) return kDimple;
+    for (const auto& [v, target] : p.moves) {
+      if (!surf.on_surface(v)) continue;
+      if (!on_plane_of_star(v, target)) return kBoundaryPlane;
+    }
+    return kNone;
+  }
+
+  // All boundary polygons around v exactly coplanar, and target on that
+  // plane (to a few ulps: a midpoint is rounded).
+  bool on_plane_of_star(NodeId v, const Point& target) {
+    std::vector<Point> pts;
+    for (HalfFaceId h : surf.faces_at(v))
+      for (NodeId n : surf.polygon(h)) pts.push_back(m.point(n));
+    if (pts.size() < 3) return false;
+    const Point& p0 = pts[0];
+    std::size_t i1 = 1;
+    while (i1 < pts.size() && pts[i1] == p0) ++i1;
+    std::size_t i2 = i1 + 1;
+    while (i2 < pts.size() && collinear(p0, pts[i1], pts[i2])) ++i2;
+    if (i2 >= pts.size()) return false;
+    for (const Point& q : pts)
+      if (orient3d(p0, pts[i1], pts[i2], q) != 0) return false;
+    if (orient3d(p0, pts[i1], pts[i2], target) == 0) return true;
+    const Point n = (pts[i1] - p0).cross(pts[i2] - p0).normalized();
+    const double scale = std::max({p0.cwiseAbs().maxCoeff(),
+                                   target.cwiseAbs().maxCoeff(), 1e-300});
+    return std::abs(n.dot(target - p0)) <= 8e-16 * scale;
+  }
+
+  // Applies the plan inside an edit. Returns the failing stage or kNone and
+  // the quality; the caller commits or rolls back.
+  Stage apply(const Plan& p, std::vector<CellId>& touched, double& parent_sj,
+              double& min_sj) {
+    const CellId a = p.a, b = p.b;
+    // faces linked to a or b (other than each other) must stay linked
+    std::vector<HalfFaceId> partners;
+    for (CellId c : {a, b})
+      for (int lf = 0; lf < 6; ++lf) {
+        const HalfFaceId h = half_face(c, lf);
+        if (const NcFace* nc = m.nc_face(h)) {
+          for (int i = 0; i < nc->count; ++i) partners.push_back(nc->slaves[i]);
+        } else if (m.opposite(h).is_valid() && cell_of(m.opposite(h)) != a &&
+                   cell_of(m.opposite(h)) != b) {
+          partners.push_back(m.opposite(h));
+        }
+      }
+    std::vector<NodeId> bnodes;
+    for (int s = 0; s < 26; ++s)
+      if (m.slot(b, s).is_valid()) bnodes.push_back(m.slot(b, s));
+    m.set_corners(a, p.corners);
+    for (int s = 8; s < 26; ++s) m.set_slot(a, s, p.extra[s - 8]);
+    m.remove_cell(b);
+    for (NodeId v : bnodes) m.replace_incident(v, b, a);
+    std::vector<NodeId> moved;
+    for (const auto& [v, x] : p.moves) {
+      m.set_point(v, x);
+      moved.push_back(v);
+    }
+    // C6: nodes that are no element's corner any more are removed
+    touched = {a, b};
+    for (int s = 8; s < 26; ++s) {
+      const NodeId v = m.slot(a, s);
+      if (!v.is_valid()) continue;
+      bool corner = false;
+      for (CellId d : m.cells_of(v))
+        if (local_index(m.corners(d), v) >= 0) corner = true;
+      if (corner) continue;
+      std::vector<CellId> users(m.cells_of(v).begin(), m.cells_of(v).end());
+      for (CellId d : users) {
+        for (int k = 8; k < 26; ++k)
+          if (m.slot(d, k) == v) m.set_slot(d, k, NodeId());
+        m.remove_incident(v, d);
+        if (std::find(touched.begin(), touched.end(), d) == touched.end())
+          touched.push_back(d);
+      }
+      m.remove_node(v);
+    }
+    m.relink_cells(touched);
+    for (HalfFaceId h : partners)
+      if (m.is_boundary(h)) return kGrading;
+    for (CellId d : touched) {
+      if (!m.is_alive(d)) continue;
+      for (int lf = 0; lf < 6; ++lf) {
+        const HalfFaceId h = half_face(d, lf);
+        const HalfFaceId o = m.opposite(h);
+        // conforming faces carry the same optional nodes on both sides
+        if (o.is_valid() && !m.is_master(o) && !m.is_slave(h)) {
+          const CellId e = cell_of(o);
+          for (int i = 0; i < 4; ++i) {
+            const auto qh = m.face_corners(h);
+            const int k1 = local_index(m.corners(d), qh[i]);
+            const int k2 = local_index(m.corners(d), qh[(i + 1) % 4]);
+            const int l1 = local_index(m.corners(e), qh[i]);
+            const int l2 = local_index(m.corners(e), qh[(i + 1) % 4]);
+            if (m.slot(d, 8 + ref::edge_of(k1, k2)) !=
+                m.slot(e, 8 + ref::edge_of(l1, l2)))
+              return kGrading;
+          }
+          if (m.slot(d, 20 + lf) != m.slot(e, 20 + local_face(o)))
+            return kGrading;
+        }
+      }
+    }
+    // every other cell on a parent edge carries its midedge node
+    for (int e = 0; e < 12; ++e) {
+      const NodeId n1 = p.corners[ref::kEdge[e][0]];
+      const NodeId n2 = p.corners[ref::kEdge[e][1]];
+      const NodeId mid = m.slot(a, 8 + e);
+      for (CellId d : m.cells_of(n1)) {
+        if (d == a) continue;
+        const int k1 = local_index(m.corners(d), n1);
+        const int k2 = local_index(m.corners(d), n2);
+        if (k1 < 0 || k2 < 0) continue;
+        const int ed = ref::edge_of(k1, k2);
+        if (ed >= 0 && m.slot(d, 8 + ed) != mid) return kGrading;
+      }
+    }
+    if (!surf.update(m, touched)) return kBoundarySurface;
+    // A moved node may be a corner of an older parent: keep that parent's
+    // hanging nodes on its straight edges / face centres (a cascade).
+    if (opt.shift && !recentre(moved)) return kBoundaryPlane;
+    for (NodeId v : moved)
+      if (!hanging_in_place(v)) return kGrading;
+    // 4.7.7: verification of the parent and all its neighbours, and of every
+    // element around a node that moved
+    std::vector<CellId> check;
+    auto add_cells = [&](NodeId v) {
+      for (CellId d : m.cells_of(v))
+        if (std::find(check.begin(), check.end(), d) == check.end())
+          check.push_back(d);
+    };
+    for (int s = 0; s < 26; ++s)
+      if (m.slot(a, s).is_valid()) add_cells(m.slot(a, s));
+    for (NodeId v : moved) add_cells(v);
+    min_sj = 1;
+    parent_sj = 1;
+    for (CellId d : check) {
+      // the corner hex (thesis) and, for a transition element, each of its
+      // octants, which a solver integrates separately
+      const double dj = std::min(min_detj_centroid_gauss(m.cell_points(d)),
+                                 transition_min_detj(m, d));
+      if (!(dj > 0)) return kInverted;
+      if (is_wedge(d)) return kWedge;
+      const double sj = hex_scaled_jacobian(m.cell_points(d));
+      min_sj = std::min(min_sj, sj);
+      if (d == a) parent_sj = sj;
+    }
+    return kNone;
+  }
+
+  // Re-centres the hanging nodes of transition elements having a moved node
+  // as a corner; appends what moved. False when a boundary node would leave
+  // its plane or the cascade does not settle.
+  bool recentre(std::vector<NodeId>& moved) {
+    for (std::size_t w = 0; w < moved.size(); ++w) {
+      if (moved.size() > 256) return false;
+      const NodeId v = moved[w];
+      std::vector<CellId> cells(m.cells_of(v).begin(), m.cells_of(v).end());
+      for (CellId d : cells) {
+        if (!m.is_transition(d)) continue;
+        const int k = local_index(m.corners(d), v);
+        if (k < 0) continue;
+        auto place = [&](NodeId n, const Point& x) {
+          if (m.point(n) == x) return true;
+          if (surf.on_surface(n) && !on_plane_of_star(n, x)) return false;
+          m.set_point(n, x);
+          moved.push_back(n);
+          return true;
+        };
+        for (int e = 0; e < 12; ++e) {
+          const NodeId n = m.slot(d, 8 + e);
+          if (!n.is_valid() || (ref::kEdge[e][0] != k && ref::kEdge[e][1] != k))
+            continue;
+          const Point x = 0.5 * (m.point(m.corners(d)[ref::kEdge[e][0]]) +
+                                 m.point(m.corners(d)[ref::kEdge[e][1]]));
+          if (!place(n, x)) return false;
+        }
+        for (int f = 0; f < 6; ++f) {
+          const NodeId n = m.slot(d, 20 + f);
+          if (!n.is_valid() || !face_has(f, k)) continue;
+          Point x = Point::Zero();
+          for (int c : ref::kFace[f]) x += 0.25 * m.point(m.corners(d)[c]);
+          if (!place(n, x)) return false;
+        }
+      }
+    }
+    return true;
+  }
+
+  // Every element that has v as a hanging (optional) node still has it at
+  // its edge's midpoint / face's centre.
+  bool hanging_in_place(NodeId v) {
+    const Point& x = m.point(v);
+    for (CellId d : m.cells_of(v)) {
+      const HexCorners& q = m.corners(d);
+      for (int s = 8; s < 26; ++s) {
+        if (m.slot(d, s) != v) continue;
+        Point want = Point::Zero();
+        double len = 0;
+        if (s < 20) {
+          const auto& e = ref::kEdge[s - 8];
+          want = 0.5 * (m.point(q[e[0]]) + m.point(q[e[1]]));
+          len = (m.point(q[e[0]]) - m.point(q[e[1]])).norm();
+        } else {
+          const auto& f = ref::kFace[s - 20];
+          for (int k : f) want += 0.25 * m.point(q[k]);
+          len = (m.point(q[f[0]]) - m.point(q[f[2]])).norm();
+        }
+        if ((x - want).norm() > 1e-12 * len) return false;
+      }
+    }
+    return true;
+  }
+
+  // det J <= 0 at a corner whose two adjacent faces are nearly coplanar.
+  bool is_wedge(CellId d) {
+    const HexPoints x = m.cell_points(d);
+    const HexJacobian jac(x);
+    for (int k = 0; k < 8; ++k) {
+      const auto& c = ref::kCornerRst[k];
+      if (jac.det(c[0], c[1], c[2]) > 0) continue;
+      int fs[3], n = 0;
+      for (int f = 0; f < 6; ++f)
+        if (face_has(f, k)) fs[n++] = f;
+      for (int i = 0; i < 3; ++i)
+        for (int j = i + 1; j < 3; ++j)
+          if (face_normal(m, half_face(d, fs[i]))
+                  .dot(face_normal(m, half_face(d, fs[j]))) >= cos_wedge)
+            return true;
+    }
+    return false;
+  }
+
+  CoarsenAttempt run(NodeId v) {
+    CoarsenAttempt at;
+    at.node = v;
+    if (!v.is_valid() || v.idx() >= m.num_node_slots() || !m.is_alive(v)) {
+      at.rule = "no such node";
+      return at;
+    }
+    at.rule = edge_check(v);
+    if (!at.rule.empty()) return at;
+    std::vector<CellId> cells(m.cells_of(v).begin(), m.cells_of(v).end());
+    std::unordered_map<std::uint32_t, bool> on_edge;
+    auto edge_elem = [&](CellId c) {
+      auto it = on_edge.find(c.idx());
+      if (it != on_edge.end()) return it->second;
+      return on_edge[c.idx()] = element_on_edge(c);
+    };
+    Stage furthest = kNone;
+    auto note = [&](Stage s, CellId a, CellId b) {
+      if (s >= furthest) {
+        furthest = s;
+        at.a = a;
+        at.b = b;
+      }
+    };
+    bool have_best = false;
+    Plan best;
+    double best_q = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const CellId e1 = cells[i];
+      if (edge_elem(e1)) {
+        note(kElementEdge, e1, CellId());
+        continue;
+      }
+      for (std::size_t j = i + 1; j < cells.size(); ++j) {
+        const CellId e2 = cells[j];
+        if (edge_elem(e2)) {
+          note(kElementEdge, e1, e2);
+          continue;
+        }
+        if (m.material(e1) != m.material(e2)) {
+          note(kMaterial, e1, e2);
+          continue;
+        }
+        const CellId a = std::min(e1, e2), b = std::max(e1, e2);
+        int fa = -1;
+        for (int lf = 0; lf < 6; ++lf) {
+          const HalfFaceId o = m.opposite(half_face(a, lf));
+          if (o.is_valid() && cell_of(o) == b && !m.is_master(o) &&
+              !m.is_slave(half_face(a, lf)))
+            fa = lf;
+        }
+        if (fa < 0) {
+          note(kFaceMatch, a, b);
+          continue;
+        }
+        ++at.pairs_tried;
+        Plan p;
+        Stage s = plan(a, fa, p);
+        if (s == kNone) s = dimple(p);
+        if (s != kNone) {
+          note(s, a, b);
+          continue;
+        }
+        std::vector<CellId> touched;
+        double psj = 0, msj = 0;
+        m.begin_edit();
+        s = apply(p, touched, psj, msj);
+        if (s != kNone || opt.best_pair) {
+          m.rollback_edit();
+          surf.update(m, touched);
+        }
+        if (s != kNone) {
+          note(s, a, b);
+          continue;
+        }
+        if (!opt.best_pair) {
+          m.commit_edit();
+          at.merged = true;
+          at.rule.clear();
+          at.a = a;
+          at.b = b;
+          at.parent_scaled_jacobian = psj;
+          at.min_scaled_jacobian = msj;
+          return at;
+        }
+        if (msj > best_q) {
+          best_q = msj;
+          best = p;
+          have_best = true;
+          at.parent_scaled_jacobian = psj;
+          at.min_scaled_jacobian = msj;
+        }
+      }
+    }
+    if (have_best) {
+      std::vector<CellId> touched;
+      double psj = 0, msj = 0;
+      m.begin_edit();
+      const Stage s = apply(best, touched, psj, msj);
+      if (s != kNone) {  // cannot happen: the same plan passed before
+        m.rollback_edit();
+        surf.update(m, touched);
+        at.rule = stage_name(s);
+        return at;
+      }
+      m.commit_edit();
+      at.merged = true;
+      at.rule.clear();
+      at.a = best.a;
+      at.b = best.b;
+      return at;
+    }
+    at.rule = stage_name(furthest);
+    return at;
+  }
+};
+
+Coarsener::Coarsener(HexMesh& m, const CoarsenOptions& opt) : m_(m) {
+  if (!m.has_adjacency()) m.build_adjacency();
+  impl_ = std::make_unique<Impl>(m, opt);
+}
+
+Coarsener::~Coarsener() = default;
+
+CoarsenAttempt Coarsener::coarsen_at(NodeId v) { return impl_->run(v); }
+
+double Coarsener::boundary_area() const { return impl_->surf.area(m_); }
+
+std::string to_json(const CoarsenAttempt& a) {
+  auto id = [](auto x) {
+    return x.is_valid() ? std::to_string(x.idx() + 1) : std::string("null");
+  };
+  char q[96];
+  std::snprintf(q, sizeof q, "%.17g, \"min_scaled_jacobian\": %.17g",
+                a.parent_scaled_jacobian, a.min_scaled_jacobian);
+  std::string s = "{\"node\": " + id(a.node) + ", \"outcome\": \"" +
+                  (a.merged ? "merged" : "refused") + "\"";
+  if (!a.merged) s += ", \"rule\": \"" + a.rule + "\"";
+  s += ", \"elements\": [" + id(a.a) + ", " + id(a.b) + "]";
+  s += ", \"pairs_tried\": " + std::to_string(a.pairs_tried);
+  if (a.merged) s += std::string(", \"parent_scaled_jacobian\": ") + q;
+  return s + "}";
+}
+
+}  // namespace tthex

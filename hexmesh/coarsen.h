@@ -1,0 +1,70 @@
+// tthex -- selective 2-element h-coarsening of a hex mesh into 8- to 26-node
+// transition hexes (thesis chapter 4, rules C1-C6, checks of its Fig. 4.4).
+#pragma once
+
+#include "core/hex_mesh.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace tthex {
+
+struct CoarsenOptions {
+  //! Move hanging nodes to their parent edge's midpoint / face's centre
+  //! (thesis eqs 4.1-4.3). false leaves them where they are; the parent then
+  //! has the transition element's piecewise geometry.
+  bool shift = true;
+  //! Merge the legal pair whose worst quality (min scaled Jacobian over the
+  //! parent and its neighbours) is best; false = the first legal pair in the
+  //! thesis's nested-loop order.
+  bool best_pair = true;
+  //! Edge-check tolerance between boundary face normals (thesis: 20 deg).
+  double edge_angle_deg = 20.0;
+  //! Wedge test: adjacent faces within this angle (thesis: 3 deg).
+  double wedge_angle_deg = 3.0;
+};
+
+//! The outcome of one attempt at a node.
+struct CoarsenAttempt {
+  NodeId node;
+  bool merged = false;
+  //! For a refusal: the check that refused ("edge-check: ...",
+  //! "element-edge", "material", "face-match", "binary-grading", "dimple",
+  //! "boundary-plane", "grading", "verification: inverted",
+  //! "verification: wedge", "no-pair"), the furthest any pair got.
+  std::string rule;
+  CellId a, b;  //!< the merged (or last refused) pair; a is the parent
+  double parent_scaled_jacobian = 0;
+  double min_scaled_jacobian = 0;  //!< over the parent and its neighbours
+  int pairs_tried = 0;
+};
+
+//! Coarsens a hex mesh in place, one node at a time. Keeps the adjacency,
+//! incidence and boundary surface up to date locally: the cost of an attempt
+//! does not grow with the mesh.
+class Coarsener {
+ public:
+  //! Builds adjacency when missing and the boundary surface.
+  //! \throw TopologyError when the mesh's boundary is not manifold
+  Coarsener(HexMesh& m, const CoarsenOptions& opt = {});
+  ~Coarsener();
+
+  //! Tries to merge two of the hexes around node v.
+  CoarsenAttempt coarsen_at(NodeId v);
+
+  [[nodiscard]] const HexMesh& mesh() const { return m_; }
+  //! Area of the boundary surface (for the C5 invariant).
+  [[nodiscard]] double boundary_area() const;
+
+ private:
+  struct Impl;
+  HexMesh& m_;
+  std::unique_ptr<Impl> impl_;
+};
+
+//! JSON object (one line) describing an attempt; node and element ids are
+//! the file ids (id + 1).
+std::string to_json(const CoarsenAttempt& a);
+
+}  // namespace tthex

@@ -1,0 +1,89 @@
+#include "hexmesh/transition.h"
+
+namespace tthex {
+
+namespace {
+
+// 1-D factor f(s, c): hat at c = 0, linear L-/L+ at c = -1/+1.
+double factor(double s, int c) {
+  if (c == 0) return 1.0 - std::abs(s);
+  return c < 0 ? 0.5 * (1 - s) : 0.5 * (1 + s);
+}
+
+double base(const std::array<int, 3>& c, double r, double s, double t) {
+  return factor(r, c[0]) * factor(s, c[1]) * factor(t, c[2]);
+}
+
+}  // namespace
+
+std::array<Point, 27> transition_lattice(const HexMesh& m, CellId c) {
+  std::array<Point, 27> out;
+  std::array<Point, 26> x;
+  std::array<bool, 26> present{};
+  for (int s = 0; s < 26; ++s) {
+    const NodeId v = m.slot(c, s);
+    present[s] = v.is_valid();
+    if (present[s]) x[s] = m.point(v);
+  }
+  // surpluses
+  std::array<Point, 12> de;
+  for (int e = 0; e < 12; ++e)
+    de[e] = present[8 + e]
+                ? Point(x[8 + e] - 0.5 * (x[ref::kEdge[e][0]] + x[ref::kEdge[e][1]]))
+                : Point(Point::Zero());
+  std::array<Point, 6> df;
+  for (int f = 0; f < 6; ++f) {
+    df[f] = Point::Zero();
+    if (!present[20 + f]) continue;
+    Point avg = Point::Zero();
+    for (int k : ref::kFace[f]) avg += 0.25 * x[k];
+    df[f] = x[20 + f] - avg;
+    for (int e : ref::kFaceEdge[f])
+      if (present[8 + e]) df[f] -= 0.5 * de[e];
+  }
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) {
+        const double r = i - 1.0, s = j - 1.0, t = k - 1.0;
+        Point p = Point::Zero();
+        for (int a = 0; a < 8; ++a) p += base(ref::kCornerRst[a], r, s, t) * x[a];
+        for (int e = 0; e < 12; ++e)
+          if (present[8 + e]) p += base(ref::slot_rst(8 + e), r, s, t) * de[e];
+        for (int f = 0; f < 6; ++f)
+          if (present[20 + f]) p += base(ref::slot_rst(20 + f), r, s, t) * df[f];
+        out[lattice_index(i, j, k)] = p;
+      }
+  // present nodes exactly where they are (no rounding through the sums)
+  for (int s = 0; s < 26; ++s)
+    if (present[s]) {
+      const auto c3 = ref::slot_rst(s);
+      out[lattice_index(c3[0] + 1, c3[1] + 1, c3[2] + 1)] = x[s];
+    }
+  return out;
+}
+
+std::array<HexPoints, 8> transition_octants(const HexMesh& m, CellId c) {
+  const auto L = transition_lattice(m, c);
+  std::array<HexPoints, 8> oct;
+  for (int o = 0; o < 8; ++o) {
+    const int oi = o & 1, oj = (o >> 1) & 1, ok = (o >> 2) & 1;
+    for (int a = 0; a < 8; ++a) {
+      const auto& rc = ref::kCornerRst[a];
+      oct[o][a] = L[lattice_index(oi + (rc[0] + 1) / 2, oj + (rc[1] + 1) / 2,
+                                  ok + (rc[2] + 1) / 2)];
+    }
+  }
+  return oct;
+}
+
+double transition_min_detj(const HexMesh& m, CellId c) {
+  if (!m.is_transition(c)) return min_detj_centroid_gauss(m.cell_points(c));
+  double mn = std::numeric_limits<double>::infinity();
+  for (const auto& o : transition_octants(m, c)) {
+    const double d = min_detj_centroid_gauss(o);
+    if (!(d >= mn)) mn = d;
+  }
+  return mn;
+}
+
+}  // namespace tthex

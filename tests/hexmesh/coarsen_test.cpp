@@ -1,0 +1,212 @@
+#include "core/error.h"
+#include "fixtures.h"
+#include "hexmesh/coarsen.h"
+#include "hexmesh/dice.h"
+#include "hexmesh/quality.h"
+#include "hexmesh/transition.h"
+#include "surface/boundary_surface.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <map>
+#include <random>
+
+using namespace tthex;
+
+namespace {
+
+NodeId grid_node(int i, int j, int k, int nx, int ny) {
+  return NodeId((k * (ny + 1) + j) * (nx + 1) + i);
+}
+
+// Invariants that every coarsened mesh keeps.
+void expect_invariants(const HexMesh& m0, HexMesh& m, double area0,
+                       const Coarsener& co, bool shifted) {
+  (void)m0;
+  const auto r = check_topology(m);
+  EXPECT_TRUE(r.ok()) << (r.problems.empty() ? "" : r.problems[0]);
+  EXPECT_NEAR(co.boundary_area(), area0, 1e-12 * area0);
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
+    const CellId id(c);
+    if (!m.is_alive(id)) continue;
+    EXPECT_GT(transition_min_detj(m, id), 0) << "hex " << c;
+    EXPECT_GT(min_detj_centroid_gauss(m.cell_points(id)), 0) << "hex " << c;
+    if (!shifted || !m.is_transition(id)) continue;
+    // hanging nodes at their edge's midpoint / face's centre
+    for (int e = 0; e < 12; ++e) {
+      const NodeId v = m.slot(id, 8 + e);
+      if (!v.is_valid()) continue;
+      const Point mid = 0.5 * (m.point(m.corners(id)[ref::kEdge[e][0]]) +
+                               m.point(m.corners(id)[ref::kEdge[e][1]]));
+      EXPECT_LT((m.point(v) - mid).norm(), 1e-12) << "hex " << c << " edge " << e;
+    }
+    for (int f = 0; f < 6; ++f) {
+      const NodeId v = m.slot(id, 20 + f);
+      if (!v.is_valid()) continue;
+      Point ctr = Point::Zero();
+      for (int k : ref::kFace[f]) ctr += 0.25 * m.point(m.corners(id)[k]);
+      EXPECT_LT((m.point(v) - ctr).norm(), 1e-12);
+    }
+  }
+}
+
+double mesh_volume(const HexMesh& m) {
+  double v = 0;
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
+    if (m.is_alive(CellId(c)))
+      for (const auto& o : transition_octants(m, CellId(c)))
+        v += trilinear_volume(o);
+  return v;
+}
+
+}  // namespace
+
+// The thesis's plate (its 6.2): 6 x 10 x 1 hexes, 154 nodes; 24 steps take
+// 60 hexes to 36 with scaled Jacobian and DP 1 everywhere.
+TEST(Coarsen, ThesisPlate) {
+  const int nx = 6, ny = 10;
+  HexMesh m = test::hex_grid(nx, ny, 1);
+  ASSERT_EQ(m.num_nodes(), 154u);
+  const HexMesh m0 = m;
+  Coarsener co(m, {.best_pair = false});
+  const double area0 = co.boundary_area();
+  int merged = 0;
+  // round 1: pairs along x in columns 1-2 and 3-4 (node on the top face)
+  for (int x : {2, 4})
+    for (int y = 1; y <= 8; ++y) {
+      const auto at = co.coarsen_at(grid_node(x, y + 1, 1, nx, ny));
+      EXPECT_TRUE(at.merged) << "x " << x << " y " << y << ": " << at.rule;
+      merged += at.merged;
+    }
+  // round 2: parents along y
+  for (int x : {1, 5})
+    for (int y = 2; y <= 8; y += 2) {
+      const auto at = co.coarsen_at(grid_node(x, y, 1, nx, ny));
+      EXPECT_TRUE(at.merged) << "x " << x << " y " << y << ": " << at.rule;
+      merged += at.merged;
+    }
+  EXPECT_EQ(merged, 24);
+  EXPECT_EQ(m.num_cells(), 36u);
+  expect_invariants(m0, m, area0, co, true);
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
+    if (!m.is_alive(CellId(c))) continue;
+    const HexQuality q = hex_quality(m.cell_points(CellId(c)));
+    EXPECT_NEAR(q.scaled_jacobian, 1.0, 1e-12);
+    EXPECT_NEAR(q.dp, 1.0, 1e-12);
+  }
+  EXPECT_NEAR(mesh_volume(m), 60.0, 1e-12);
+  // nodes on the plate's rim are refused by the edge check
+  for (int y = 0; y <= ny; ++y) {
+    const auto at = co.coarsen_at(grid_node(0, y, 1, nx, ny));
+    EXPECT_FALSE(at.merged);
+    EXPECT_NE(at.rule.find("edge-check"), std::string::npos) << at.rule;
+  }
+  EXPECT_EQ(m.num_cells(), 36u);
+}
+
+TEST(Coarsen, RefusedAttemptRestoresTheMeshExactly) {
+  HexMesh m = test::hex_grid(4, 4, 4);
+  // a bump that makes merges around the centre invert a neighbour
+  Coarsener co(m);
+  const HexMesh before = m;
+  // a corner node of the block: edge check
+  const auto at = co.coarsen_at(NodeId(0));
+  EXPECT_FALSE(at.merged);
+  EXPECT_EQ(m.points(), before.points());
+}
+
+TEST(Coarsen, InteriorBlockAllNodes) {
+  for (bool shift : {true, false}) {
+    HexMesh m = test::hex_grid(4, 4, 4);
+    const HexMesh m0 = m;
+    Coarsener co(m, {.shift = shift});
+    const double area0 = co.boundary_area();
+    int merged = 0;
+    for (int pass = 0; pass < 3; ++pass)
+      for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+        if (m.is_alive(NodeId(v))) merged += co.coarsen_at(NodeId(v)).merged;
+    EXPECT_GT(merged, 0);
+    EXPECT_EQ(m.num_cells(), 64u - merged);
+    expect_invariants(m0, m, area0, co, shift);
+    EXPECT_NEAR(mesh_volume(m), 64.0, 1e-9);
+  }
+}
+
+TEST(Coarsen, DicedJitteredMesh) {
+  // dice a jittered tet grid, then coarsen at every node
+  TetMesh t;
+  {
+    const int n = 3;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-0.2, 0.2);
+    for (int k = 0; k <= n; ++k)
+      for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+          Point p(i, j, k);
+          if (i > 0 && i < n && j > 0 && j < n && k > 0 && k < n)
+            p += Point(u(rng), u(rng), u(rng));
+          t.add_node(p);
+        }
+    const TetMesh cube = test::cube_tets();
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          for (const auto& c : cube.tets()) {
+            TetCorners tc;
+            for (int a = 0; a < 4; ++a) {
+              const int v = static_cast<int>(c[a].idx());
+              tc[a] = NodeId(((k + v / 4) * (n + 1) + j + (v / 2) % 2) * (n + 1) +
+                             i + v % 2);
+            }
+            if (tet_volume(t.point(tc[0]), t.point(tc[1]), t.point(tc[2]),
+                           t.point(tc[3])) < 0)
+              std::swap(tc[2], tc[3]);
+            t.add_tet(tc);
+          }
+  }
+  HexMesh m = dice(t);
+  const double vol0 = mesh_volume(m);
+  const HexMesh m0 = m;
+  Coarsener co(m);
+  const double area0 = co.boundary_area();
+  int merged = 0, refused = 0;
+  auto same = [](const HexMesh& x, const HexMesh& y) {
+    if (x.points() != y.points() || x.num_cells() != y.num_cells())
+      return false;
+    for (std::size_t c = 0; c < x.num_cell_slots(); ++c) {
+      const CellId id(c);
+      if (x.is_alive(id) != y.is_alive(id)) return false;
+      for (int s = 0; s < 26; ++s)
+        if (x.slot(id, s) != y.slot(id, s)) return false;
+      for (int lf = 0; lf < 6; ++lf)
+        if (x.opposite(half_face(id, lf)) != y.opposite(half_face(id, lf)) ||
+            x.is_master(half_face(id, lf)) != y.is_master(half_face(id, lf)))
+          return false;
+    }
+    for (std::size_t v = 0; v < x.num_node_slots(); ++v) {
+      auto a = x.cells_of(NodeId(v));
+      auto b = y.cells_of(NodeId(v));
+      if (!std::equal(a.begin(), a.end(), b.begin(), b.end())) return false;
+    }
+    return true;
+  };
+  std::map<std::string, int> rules;
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
+    if (!m.is_alive(NodeId(v))) continue;
+    const HexMesh before = m;
+    const auto at = co.coarsen_at(NodeId(v));
+    merged += at.merged;
+    refused += !at.merged;
+    if (!at.merged) {
+      ++rules[at.rule];
+      EXPECT_TRUE(same(before, m)) << "refusal changed the mesh: " << at.rule;
+    }
+  }
+  EXPECT_GE(rules.size(), 3u);
+  for (const auto& [r, n] : rules) std::printf("  refused %-28s %d\n", r.c_str(), n);
+  EXPECT_GT(merged, 10);
+  EXPECT_GT(refused, 10);
+  expect_invariants(m0, m, area0, co, true);
+  EXPECT_NEAR(mesh_volume(m), vol0, 1e-9 * vol0);
+}
