@@ -249,6 +249,79 @@ void kerlick_klopfer(const Efg& e, HexQuality& q) {
   q.kk_skew_max_deg = amax;
 }
 
+// One Jacobian term of sj_kernel: a, b, c are the three edge vectors.
+template <int L, bool First>
+[[gnu::always_inline]] inline void sj_term(
+    const double* ax, const double* ay, const double* az, const double* bx,
+    const double* by, const double* bz, const double* cx, const double* cy,
+    const double* cz, double* s2, double* dg) {
+  for (int l = 0; l < L; ++l) {
+    const double la = (ax[l] * ax[l] + ay[l] * ay[l]) + az[l] * az[l];
+    const double lb = (bx[l] * bx[l] + by[l] * by[l]) + bz[l] * bz[l];
+    const double lc = (cx[l] * cx[l] + cy[l] * cy[l]) + cz[l] * cz[l];
+    const double kx = by[l] * cz[l] - bz[l] * cy[l];
+    const double ky = bz[l] * cx[l] - bx[l] * cz[l];
+    const double kz = bx[l] * cy[l] - by[l] * cx[l];
+    const double det = (ax[l] * kx + ay[l] * ky) + az[l] * kz;
+    const double t = det * std::fabs(det) / ((la * lb) * lc);
+    // branch-free, so that the lane loop vectorizes
+    const double shrt = (la <= kVerdictMin ? 1.0 : 0.0) +
+                        (lb <= kVerdictMin ? 1.0 : 0.0) +
+                        (lc <= kVerdictMin ? 1.0 : 0.0);
+    const double prev = First ? kVerdictMax * kVerdictMax : s2[l];
+    s2[l] = t < prev ? t : prev;
+    dg[l] = (First ? 0.0 : dg[l]) + shrt;
+  }
+}
+
+// Verdict's hex scaled Jacobian for L hexes at once, structure of arrays
+// x[corner][coord][lane], written lane-innermost so that it vectorizes; the
+// same operations in the same order for any L, so results do not depend on
+// the batch size (L = 1 is the scalar path).
+template <int L>
+[[gnu::always_inline]] inline void sj_kernel(const double (&x)[8][3][L], double (&out)[L]) {
+  double sj2[L], deg[L];
+  double e[3][3][L];  // principal axes e1..e3, per coordinate
+  for (int d = 0; d < 3; ++d)
+    for (int l = 0; l < L; ++l) {
+      e[0][d][l] = (((x[1][d][l] + x[2][d][l]) + x[5][d][l]) + x[6][d][l]) -
+                   (((x[0][d][l] + x[3][d][l]) + x[4][d][l]) + x[7][d][l]);
+      e[1][d][l] = (((x[2][d][l] + x[3][d][l]) + x[6][d][l]) + x[7][d][l]) -
+                   (((x[0][d][l] + x[1][d][l]) + x[4][d][l]) + x[5][d][l]);
+      e[2][d][l] = (((x[4][d][l] + x[5][d][l]) + x[6][d][l]) + x[7][d][l]) -
+                   (((x[0][d][l] + x[1][d][l]) + x[2][d][l]) + x[3][d][l]);
+    }
+  sj_term<L, true>(e[0][0], e[0][1], e[0][2], e[1][0], e[1][1], e[1][2],
+                   e[2][0], e[2][1], e[2][2], sj2, deg);
+  for (int i = 0; i < 8; ++i) {
+    double v[3][3][L];
+    for (int k = 0; k < 3; ++k)
+      for (int d = 0; d < 3; ++d)
+        for (int l = 0; l < L; ++l)
+          v[k][d][l] = x[kNbr[i][k]][d][l] - x[i][d][l];
+    sj_term<L, false>(v[0][0], v[0][1], v[0][2], v[1][0], v[1][1], v[1][2],
+                      v[2][0], v[2][1], v[2][2], sj2, deg);
+  }
+  for (int l = 0; l < L; ++l)
+    out[l] = deg[l] > 0 ? kVerdictMax : fix_nan(clamp_v(unsquare(sj2[l])));
+}
+
+inline double sj_one(const HexPoints& p) {
+  double x[8][3][1], out[1];
+  for (int a = 0; a < 8; ++a)
+    for (int d = 0; d < 3; ++d) x[a][d][0] = p[a][d];
+  sj_kernel<1>(x, out);
+  return out[0];
+}
+
+// A batch of hexes for the vectorized scaled Jacobian; built for AVX2 too
+// (selected at run time), with identical results (no FMA contraction).
+constexpr int kSjLanes = 8;
+[[gnu::target_clones("avx2", "default")]] void sj_batch(
+    const double (&x)[8][3][kSjLanes], double (&out)[kSjLanes]) {
+  sj_kernel<kSjLanes>(x, out);
+}
+
 }  // namespace
 
 HexQuality hex_quality(const HexPoints& x) {
@@ -305,8 +378,9 @@ HexQuality hex_quality(const HexPoints& x) {
     if (i == 0 || cc > cond) cond = cc;
   }
   q.jacobian = fix_nan(clamp_v(jac));
-  q.scaled_jacobian =
-      sj_degenerate ? kVerdictMax : fix_nan(clamp_v(unsquare(sj2)));
+  (void)sj_degenerate;
+  (void)sj2;
+  q.scaled_jacobian = sj_one(x);  // the batch kernel's exact arithmetic
   double shear = unsquare(shear2);
   if (shear_zero || shear <= kVerdictMin) shear = 0;
   q.shear = fix_nan(clamp_v(shear), 0);
@@ -359,31 +433,7 @@ HexQuality hex_quality(const HexPoints& x) {
   return q;
 }
 
-double hex_scaled_jacobian(const HexPoints& x) {
-  const V e1 = (x[1] + x[2] + x[5] + x[6]) - (x[0] + x[3] + x[4] + x[7]);
-  const V e2 = (x[2] + x[3] + x[6] + x[7]) - (x[0] + x[1] + x[4] + x[5]);
-  const V e3 = (x[4] + x[5] + x[6] + x[7]) - (x[0] + x[1] + x[2] + x[3]);
-  const double l1 = e1.squaredNorm(), l2 = e2.squaredNorm(),
-               l3 = e3.squaredNorm();
-  bool degenerate = l1 <= kVerdictMin || l2 <= kVerdictMin || l3 <= kVerdictMin;
-  double sj2 = kVerdictMax * kVerdictMax;
-  {
-    const double t = signed_sq_ratio(triple(e1, e2, e3), l1 * l2 * l3);
-    if (t < sj2) sj2 = t;
-  }
-  for (int i = 0; i < 8; ++i) {
-    const V a = x[kNbr[i][0]] - x[i];
-    const V b = x[kNbr[i][1]] - x[i];
-    const V c = x[kNbr[i][2]] - x[i];
-    const double la = a.squaredNorm(), lb = b.squaredNorm(),
-                 lc = c.squaredNorm();
-    degenerate |= la <= kVerdictMin || lb <= kVerdictMin || lc <= kVerdictMin;
-    const double t = signed_sq_ratio(triple(a, b, c), la * lb * lc);
-    if (t < sj2) sj2 = t;
-  }
-  if (degenerate) return kVerdictMax;
-  return fix_nan(clamp_v(unsquare(sj2)));
-}
+double hex_scaled_jacobian(const HexPoints& x) { return sj_one(x); }
 
 // ---- tets ---------------------------------------------------------------------
 
@@ -530,8 +580,27 @@ std::vector<HexQuality> compute_quality(const HexMesh& m,
 std::vector<double> compute_scaled_jacobian(const HexMesh& m,
                                             const QualityOptions& opt) {
   std::vector<double> out(m.num_cells());
-  for_live_cells(m, opt.threads, [&](std::size_t i, const HexPoints& x) {
-    out[i] = hex_scaled_jacobian(x);
+  std::vector<CellId> ids;
+  const bool dense = m.num_cells() == m.num_cell_slots();
+  if (!dense) ids = live_cells(m);
+  auto cell = [&](std::size_t i) { return dense ? CellId(i) : ids[i]; };
+  parallel_blocks(out.size(), opt.threads, [&](std::size_t lo, std::size_t hi) {
+    double x[8][3][kSjLanes], r[kSjLanes];
+    std::size_t i = lo;
+    for (; i + kSjLanes <= hi; i += kSjLanes) {
+      for (int l = 0; l < kSjLanes; ++l) {
+        const HexCorners& c = m.corners(cell(i + static_cast<std::size_t>(l)));
+        for (int a = 0; a < 8; ++a) {
+          const Point& p = m.point(c[a]);
+          x[a][0][l] = p.x();
+          x[a][1][l] = p.y();
+          x[a][2][l] = p.z();
+        }
+      }
+      sj_batch(x, r);
+      for (int l = 0; l < kSjLanes; ++l) out[i + static_cast<std::size_t>(l)] = r[l];
+    }
+    for (; i < hi; ++i) out[i] = sj_one(m.cell_points(cell(i)));
   });
   return out;
 }
