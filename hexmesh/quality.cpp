@@ -63,11 +63,9 @@ inline double fix_range(double v) {
 inline double fix_nan(double v, double repl = kVerdictMax) {
   return std::isnan(v) ? repl : v;
 }
-// det / sqrt(p), squared with det's sign: monotone in det / sqrt(p), so
-// minima can be taken without a square root per corner.
-inline double signed_sq_ratio(double det, double p) {
-  return det * std::fabs(det) / p;
-}
+// Scaled Jacobian terms are kept as det |det| / p (= (det / sqrt p)^2 with
+// det's sign, monotone in det / sqrt p), so minima need no square root per
+// corner; unsquare() turns the minimum back into det / sqrt p.
 inline double unsquare(double s) {
   return s < 0 ? -std::sqrt(-s) : std::sqrt(s);
 }
@@ -131,15 +129,26 @@ struct Frame {
   V a, b, c;
   double det, la, lb, lc;
 };
+// Explicit component formulas, the same as sj_term's (so the scaled
+// Jacobian from hex_quality() equals the batch kernel's to the bit).
+inline double sq3(const V& v) {
+  return (v.x() * v.x() + v.y() * v.y()) + v.z() * v.z();
+}
+inline double det3(const V& a, const V& b, const V& c) {
+  const double kx = b.y() * c.z() - b.z() * c.y();
+  const double ky = b.z() * c.x() - b.x() * c.z();
+  const double kz = b.x() * c.y() - b.y() * c.x();
+  return (a.x() * kx + a.y() * ky) + a.z() * kz;
+}
 inline Frame corner_frame(const HexPoints& x, int i) {
   Frame f;
   f.a = x[kNbr[i][0]] - x[i];
   f.b = x[kNbr[i][1]] - x[i];
   f.c = x[kNbr[i][2]] - x[i];
-  f.det = triple(f.a, f.b, f.c);
-  f.la = f.a.squaredNorm();
-  f.lb = f.b.squaredNorm();
-  f.lc = f.c.squaredNorm();
+  f.det = det3(f.a, f.b, f.c);
+  f.la = sq3(f.a);
+  f.lb = sq3(f.b);
+  f.lc = sq3(f.c);
   return f;
 }
 
@@ -331,16 +340,15 @@ HexQuality hex_quality(const HexPoints& x) {
   for (int i = 0; i < 8; ++i) f[i] = corner_frame(x, i);
 
   // ---- jacobian, scaled jacobian, shear, shape, condition, oddy ----------
-  const double det_c = triple(e.e1, e.e2, e.e3);
-  const double l1 = e.e1.squaredNorm(), l2 = e.e2.squaredNorm(),
-               l3 = e.e3.squaredNorm();
+  const double det_c = det3(e.e1, e.e2, e.e3);
+  const double l1 = sq3(e.e1), l2 = sq3(e.e2), l3 = sq3(e.e3);
   double jac = kVerdictMax;
   if (det_c / 64.0 < jac) jac = det_c / 64.0;
   bool sj_degenerate =
       l1 <= kVerdictMin || l2 <= kVerdictMin || l3 <= kVerdictMin;
   double sj2 = kVerdictMax * kVerdictMax;  // squared, Verdict starts at 1e30
   {
-    const double t = signed_sq_ratio(det_c, l1 * l2 * l3);
+    const double t = det_c * std::fabs(det_c) / ((l1 * l2) * l3);
     if (t < sj2) sj2 = t;
   }
   double oddy = 0;
@@ -360,7 +368,7 @@ HexQuality hex_quality(const HexPoints& x) {
       sj_degenerate = true;
       shear_zero = true;
     } else {
-      const double t = signed_sq_ratio(c.det, c.la * c.lb * c.lc);
+      const double t = c.det * std::fabs(c.det) / ((c.la * c.lb) * c.lc);
       if (t < sj2) sj2 = t;
       if (c.det < kVerdictMin) shear_zero = true;
       else shear2 = vmin(t, shear2);
@@ -378,9 +386,8 @@ HexQuality hex_quality(const HexPoints& x) {
     if (i == 0 || cc > cond) cond = cc;
   }
   q.jacobian = fix_nan(clamp_v(jac));
-  (void)sj_degenerate;
-  (void)sj2;
-  q.scaled_jacobian = sj_one(x);  // the batch kernel's exact arithmetic
+  q.scaled_jacobian =
+      sj_degenerate ? kVerdictMax : fix_nan(clamp_v(unsquare(sj2)));
   double shear = unsquare(shear2);
   if (shear_zero || shear <= kVerdictMin) shear = 0;
   q.shear = fix_nan(clamp_v(shear), 0);
