@@ -21,8 +21,8 @@ using P3 = K::Point_3;
 using Box = CGAL::Box_intersection_d::Box_with_info_d<
     double, 3, std::uint32_t, CGAL::Box_intersection_d::ID_FROM_BOX_ADDRESS>;
 
-//! True when triangles t and u (vertex indices, points p) meet in more than
-//! a shared vertex or edge.
+// True when triangles t and u (vertex indices, points p) meet in more than
+// a shared vertex or edge.
 bool faces_intersect(const std::array<std::uint32_t, 3>& t,
                      const std::array<std::uint32_t, 3>& u,
                      const std::vector<P3>& p) {
@@ -82,8 +82,8 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> self_intersecting_pairs(
     if (faces_intersect(s.triangles[i], s.triangles[j], p))
       out.emplace_back(std::min(i, j), std::max(i, j));
   };
-  CGAL::box_self_intersection_d<CGAL::Sequential_tag>(ptr.begin(), ptr.end(),
-                                                      callback, std::ptrdiff_t(2000));
+  CGAL::box_self_intersection_d<CGAL::Sequential_tag>(
+      ptr.begin(), ptr.end(), callback, std::ptrdiff_t(2000));
   std::sort(out.begin(), out.end());
   return out;
 }

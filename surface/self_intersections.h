@@ -2,11 +2,11 @@
 // CGAL-including translation unit of tthex::surface).
 #pragma once
 
-#include "surface/surface.h"
-
 #include <cstdint>
 #include <utility>
 #include <vector>
+
+#include "surface/surface.h"
 
 namespace tthex::detail {
 

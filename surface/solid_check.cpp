@@ -3,17 +3,16 @@
 // records and union-find (linear after one sort); degenerate triangles with
 // exact predicates; self-intersections through CGAL (self_intersections.cpp).
 
-#include "surface/surface.h"
-
-#include "core/error.h"
-#include "core/predicates.h"
-#include "surface/self_intersections.h"
-
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <numeric>
 #include <sstream>
+
+#include "core/error.h"
+#include "core/predicates.h"
+#include "surface/self_intersections.h"
+#include "surface/surface.h"
 
 namespace tthex {
 
@@ -38,8 +37,8 @@ class UnionFind {
   std::vector<std::uint32_t> parent_;
 };
 
-//! One triangle side: the undirected edge (lo, hi), its triangle and whether
-//! the triangle runs lo -> hi.
+// One triangle side: the undirected edge (lo, hi), its triangle and whether
+// the triangle runs lo -> hi.
 struct EdgeRec {
   std::uint32_t lo, hi, tri;
   std::uint8_t corner;  // local index of the side's start vertex
@@ -64,7 +63,7 @@ std::vector<EdgeRec> edge_records(const TriSurface& s) {
   return e;
 }
 
-//! Calls f(first, last) for every group of records on the same edge.
+// Calls f(first, last) for every group of records on the same edge.
 template <class F>
 void for_each_edge(const std::vector<EdgeRec>& e, F&& f) {
   for (std::size_t i = 0; i < e.size();) {
@@ -81,15 +80,15 @@ void validate_indices(const TriSurface& s) {
       if (v >= s.points.size())
         throw InvalidInput("surface triangle " + std::to_string(t) +
                            ": vertex index " + std::to_string(v) +
-                           " out of range (" +
-                           std::to_string(s.points.size()) + " vertices)");
+                           " out of range (" + std::to_string(s.points.size()) +
+                           " vertices)");
 }
 
 std::string plural(std::size_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
-//! Solid angle of triangle (a,b,c) seen from q (Van Oosterom & Strackee).
+// Solid angle of triangle (a,b,c) seen from q (Van Oosterom & Strackee).
 double solid_angle(const Point& q, const Point& a, const Point& b,
                    const Point& c) {
   const Point x = a - q, y = b - q, z = c - q;
@@ -100,10 +99,10 @@ double solid_angle(const Point& q, const Point& a, const Point& b,
   return 2.0 * std::atan2(num, den);
 }
 
-//! Orients every component consistently, then flips components so that the
-//! surface bounds a solid: a component nested inside an odd number of others
-//! (a cavity) gets negative volume, every other one positive. The surface
-//! must be closed, manifold and free of self-intersections.
+// Orients every component consistently, then flips components so that the
+// surface bounds a solid: a component nested inside an odd number of others
+// (a cavity) gets negative volume, every other one positive. The surface
+// must be closed, manifold and free of self-intersections.
 void orient_outward(TriSurface& s, const std::string& name) {
   const std::size_t nt = s.triangles.size();
   const auto e = edge_records(s);
@@ -191,8 +190,11 @@ double signed_volume(const TriSurface& s) {
   const Point o = s.points[s.triangles[0][0]];
   double sum = 0, comp = 0;  // Kahan
   for (const auto& v : s.triangles) {
-    const double y = (s.points[v[0]] - o).dot((s.points[v[1]] - o).cross(
-                         s.points[v[2]] - o)) / 6.0 - comp;
+    const double y =
+        (s.points[v[0]] - o)
+                .dot((s.points[v[1]] - o).cross(s.points[v[2]] - o)) /
+            6.0 -
+        comp;
     const double u = sum + y;
     comp = (u - sum) - y;
     sum = u;
@@ -208,7 +210,8 @@ SurfaceReport check_solid(const TriSurface& s) {
   std::vector<char> used(s.points.size(), 0);
   for (const auto& v : s.triangles)
     for (std::uint32_t i : v) used[i] = 1;
-  r.vertices = static_cast<std::size_t>(std::count(used.begin(), used.end(), 1));
+  r.vertices =
+      static_cast<std::size_t>(std::count(used.begin(), used.end(), 1));
   if (nt == 0) return r;
 
   std::vector<char> degenerate(nt, 0);
@@ -219,8 +222,8 @@ SurfaceReport check_solid(const TriSurface& s) {
       degenerate[t] = 1;
     r.area += 0.5 * (b - a).cross(c - a).norm();
   }
-  r.degenerate_triangles =
-      static_cast<std::size_t>(std::count(degenerate.begin(), degenerate.end(), 1));
+  r.degenerate_triangles = static_cast<std::size_t>(
+      std::count(degenerate.begin(), degenerate.end(), 1));
   r.volume = signed_volume(s);
 
   const auto e = edge_records(s);
@@ -270,8 +273,8 @@ std::string SurfaceReport::describe() const {
   if (ok()) {
     os << "closed solid: " << plural(vertices, "vertex", "vertices") << ", "
        << plural(triangles, "triangle", "triangles") << ", "
-       << plural(components, "component", "components") << ", volume "
-       << volume << ", area " << area;
+       << plural(components, "component", "components") << ", volume " << volume
+       << ", area " << area;
     return os.str();
   }
   std::vector<std::string> kinds, counts;
@@ -279,7 +282,8 @@ std::string SurfaceReport::describe() const {
     kinds.push_back("open");
     counts.push_back(plural(border_edges, "border edge", "border edges"));
   }
-  if (nonmanifold_edges || nonmanifold_vertices) kinds.push_back("non-manifold");
+  if (nonmanifold_edges || nonmanifold_vertices)
+    kinds.push_back("non-manifold");
   if (nonmanifold_edges)
     counts.push_back(
         plural(nonmanifold_edges, "non-manifold edge", "non-manifold edges") +

@@ -7,11 +7,6 @@
 // the files ourselves into a triangle soup whose exactly-equal vertices are
 // merged (hash map on the coordinate bits); nothing is ever dropped.
 
-#include "surface/surface.h"
-
-#include "core/error.h"
-#include "core/file_io.h"
-
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -19,6 +14,10 @@
 #include <cstring>
 #include <string_view>
 #include <unordered_map>
+
+#include "core/error.h"
+#include "core/file_io.h"
+#include "surface/surface.h"
 
 namespace tthex {
 
@@ -55,7 +54,7 @@ bool is_space(char c) {
          c == '\v';
 }
 
-//! Parses a whole token as a finite double; false on anything else.
+// Parses a whole token as a finite double; false on anything else.
 enum class NumStatus { kOk, kNotNumber, kNotFinite };
 NumStatus parse_double(std::string_view tok, double& v) {
   if (!tok.empty() && tok.front() == '+') tok.remove_prefix(1);
@@ -68,7 +67,7 @@ NumStatus parse_double(std::string_view tok, double& v) {
   return NumStatus::kOk;
 }
 
-//! Parses a whole token as a non-negative integer (up to 2^63).
+// Parses a whole token as a non-negative integer (up to 2^63).
 bool parse_count(std::string_view tok, std::uint64_t& v) {
   if (!tok.empty() && tok.front() == '+') tok.remove_prefix(1);
   const char* end = tok.data() + tok.size();
@@ -76,7 +75,7 @@ bool parse_count(std::string_view tok, std::uint64_t& v) {
   return !tok.empty() && r.ec == std::errc() && r.ptr == end;
 }
 
-//! Merges exactly-equal points (+0 and -0 are equal).
+// Merges exactly-equal points (+0 and -0 are equal).
 class PointMerger {
  public:
   explicit PointMerger(TriSurface& s) : s_(s) {}
@@ -105,11 +104,11 @@ class PointMerger {
   std::unordered_map<Key, std::uint32_t, Hash> map_;
 };
 
-//! Whitespace tokenizer that tracks line numbers.
+// Whitespace tokenizer that tracks line numbers.
 class Lexer {
  public:
   explicit Lexer(std::string_view text) : t_(text) {}
-  //! Next token, or empty at the end; line() is then the token's line.
+  // Next token, or empty at the end; line() is then the token's line.
   std::string_view next() {
     while (pos_ < t_.size() && is_space(t_[pos_])) {
       if (t_[pos_] == '\n') ++line_;
@@ -119,7 +118,7 @@ class Lexer {
     while (pos_ < t_.size() && !is_space(t_[pos_])) ++pos_;
     return t_.substr(b, pos_ - b);
   }
-  //! Skips to the end of the current line.
+  // Skips to the end of the current line.
   void skip_line() {
     while (pos_ < t_.size() && t_[pos_] != '\n') ++pos_;
   }
@@ -180,8 +179,8 @@ TriSurface read_stl_ascii(const std::string& file, std::string_view d) {
                     "' " + std::string(context));
     if (!iequals(tok, want))
       fail_line(file, lex.line(),
-                "expected '" + std::string(want) + "' " +
-                    std::string(context) + ", found " + quoted(tok));
+                "expected '" + std::string(want) + "' " + std::string(context) +
+                    ", found " + quoted(tok));
   };
   auto number = [&](const char* what) {
     const std::string_view tok = lex.next();
@@ -234,8 +233,7 @@ TriSurface read_stl_ascii(const std::string& file, std::string_view d) {
           if (parse_double(t, v) == NumStatus::kNotNumber)
             fail_line(file, lex.line(),
                       "expected normal component, found " +
-                          (t.empty() ? std::string("end of file")
-                                     : quoted(t)));
+                          (t.empty() ? std::string("end of file") : quoted(t)));
         }
         tok = lex.next();
       }
@@ -297,7 +295,8 @@ TriSurface read_stl(const std::string& path) {
     std::size_t b = 0;
     while (b < d.size() && is_space(d[b])) ++b;
     const bool solid = d.size() - b >= 5 && iequals(d.substr(b, 5), "solid");
-    if (b == d.size()) throw InvalidInput(path + ": empty file (only whitespace)");
+    if (b == d.size())
+      throw InvalidInput(path + ": empty file (only whitespace)");
     if (!solid || looks_binary(d)) {
       if (d.size() < 84)
         fail_byte(path, 0,
@@ -356,9 +355,10 @@ TriSurface read_off(const std::string& path) {
     std::transform(h.begin(), h.end(), h.begin(),
                    [](unsigned char c) { return std::toupper(c); });
     // [ST][C][N][4][n]OFF: texture, colour, normal prefixes are fine.
-    const bool ok_prefix = h.size() >= 3 && h.ends_with("OFF") &&
-                           h.substr(0, h.size() - 3).find_first_not_of(
-                               "STCN") == std::string::npos;
+    const bool ok_prefix =
+        h.size() >= 3 && h.ends_with("OFF") &&
+        h.substr(0, h.size() - 3).find_first_not_of("STCN") ==
+            std::string::npos;
     if (!ok_prefix) {
       if (h.ends_with("OFF"))
         fail_line(path, line_no,
@@ -405,8 +405,10 @@ TriSurface read_off(const std::string& path) {
                     " vertices, found " + std::to_string(v));
     if (toks.size() < 3)
       fail_line(path, line_no,
-                "vertex " + std::to_string(v) + ": expected 3 coordinates, "
-                "found " + std::to_string(toks.size()));
+                "vertex " + std::to_string(v) +
+                    ": expected 3 coordinates, "
+                    "found " +
+                    std::to_string(toks.size()));
     Point p;
     for (int c = 0; c < 3; ++c) {
       switch (parse_double(toks[c], p[c])) {
@@ -418,8 +420,10 @@ TriSurface read_off(const std::string& path) {
                         quoted(toks[c]));
         case NumStatus::kNotNumber:
           fail_line(path, line_no,
-                    "vertex " + std::to_string(v) + ": expected a number, "
-                    "found " + quoted(toks[c]));
+                    "vertex " + std::to_string(v) +
+                        ": expected a number, "
+                        "found " +
+                        quoted(toks[c]));
       }
     }
     s.points.push_back(p);

@@ -23,13 +23,8 @@
 // is set and violated, we mesh again with a proportionally smaller bound,
 // and as a last resort with -O0, which keeps the bound exactly.
 
-#include "tetmesh/tetrahedralize.h"
-
-#include "core/error.h"
-#include "core/predicates.h"
-
-#include <tetgen.h>
 #include <sys/wait.h>
+#include <tetgen.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -40,6 +35,10 @@
 #include <cstring>
 #include <new>
 #include <sstream>
+
+#include "core/error.h"
+#include "core/predicates.h"
+#include "tetmesh/tetrahedralize.h"
 
 namespace tthex {
 
@@ -54,7 +53,7 @@ std::string fmt(double v) {
   return std::string(buf, r.ptr);
 }
 
-//! An unnamed temporary file, closed on destruction.
+// An unnamed temporary file, closed on destruction.
 class TempFile {
  public:
   TempFile() : f_(std::tmpfile()) {
@@ -68,7 +67,7 @@ class TempFile {
   TempFile& operator=(const TempFile&) = delete;
   [[nodiscard]] std::FILE* get() const { return f_; }
   [[nodiscard]] int fd() const { return ::fileno(f_); }
-  //! Whole content (from the start).
+  // Whole content (from the start).
   [[nodiscard]] std::string read_all() const {
     std::string text;
     std::fseek(f_, 0, SEEK_SET);
@@ -82,7 +81,7 @@ class TempFile {
   std::FILE* f_;
 };
 
-//! The last few non-empty lines of text, joined by " | ".
+// The last few non-empty lines of text, joined by " | ".
 std::string tail(const std::string& text, std::size_t max_lines = 4) {
   std::vector<std::string> lines;
   std::istringstream is(text);
@@ -102,6 +101,7 @@ std::string tail(const std::string& text, std::size_t max_lines = 4) {
 
 constexpr int kWriteFailed = 120;  // child exit codes beyond TetGen's
 constexpr int kUnknownException = 121;
+constexpr std::int32_t kCodeMagic = 0x74677278;  // written before _exit(code)
 
 std::string tetgen_error(int code) {
   switch (code) {
@@ -127,7 +127,7 @@ std::string tetgen_error(int code) {
   }
 }
 
-//! TetGen's raw output, as the child process hands it over.
+// TetGen's raw output, as the child process hands it over.
 struct RawMesh {
   std::int64_t first = 0, np = 0, nt = 0, corners = 0, nattr = 0;
   std::vector<double> points, attrs;
@@ -147,8 +147,8 @@ bool write_raw(std::FILE* f, const tetgenio& out) {
   if (np && out.pointlist)
     ok = ok && std::fwrite(out.pointlist, sizeof(double), 3 * np, f) == 3 * np;
   if (nt && out.tetrahedronlist)
-    ok = ok && std::fwrite(out.tetrahedronlist, sizeof(int), nc * nt, f) ==
-                   nc * nt;
+    ok = ok &&
+         std::fwrite(out.tetrahedronlist, sizeof(int), nc * nt, f) == nc * nt;
   if (nt && na && out.tetrahedronattributelist)
     ok = ok && std::fwrite(out.tetrahedronattributelist, sizeof(double),
                            na * nt, f) == na * nt;
@@ -159,6 +159,7 @@ RawMesh read_raw(const std::string& d, const std::string& sw) {
   RawMesh r;
   std::size_t pos = 0;
   auto take = [&](void* dst, std::size_t bytes) {
+    if (bytes == 0) return;
     if (d.size() - pos < bytes)
       throw BackendError("TetGen (-" + sw + "): truncated result");
     std::memcpy(dst, d.data() + pos, bytes);
@@ -188,8 +189,8 @@ RawMesh read_raw(const std::string& d, const std::string& sw) {
   return r;
 }
 
-//! Runs TetGen on in with switches sw in a child process.
-//! \throw BackendError when TetGen fails, crashes or exits
+// Runs TetGen on in with switches sw in a child process.
+// \throw BackendError when TetGen fails, crashes or exits
 RawMesh run_tetgen(tetgenio& in, std::string sw, bool verbose) {
   TempFile result, log;
   std::fflush(nullptr);  // nothing buffered may be written twice
@@ -214,6 +215,12 @@ RawMesh run_tetgen(tetgenio& in, std::string sw, bool verbose) {
     } catch (...) {
       code = kUnknownException;
     }
+    if (code != 0) {  // the record that tells our exit from anyone else's
+      const std::int32_t rec[2] = {kCodeMagic, code};
+      std::fseek(result.get(), 0, SEEK_SET);
+      std::fwrite(rec, sizeof rec, 1, result.get());
+      std::fflush(result.get());
+    }
     std::fflush(stdout);
     std::fflush(stderr);
     ::_exit(code);
@@ -235,8 +242,17 @@ RawMesh run_tetgen(tetgenio& in, std::string sw, bool verbose) {
                   ::strsignal(WTERMSIG(status)) +
                   "); the input is probably self-intersecting or degenerate");
   if (!WIFEXITED(status)) throw failure("stopped abnormally");
-  if (WEXITSTATUS(status) != 0) throw failure(tetgen_error(WEXITSTATUS(status)));
-  return read_raw(result.read_all(), sw);
+  const std::string d = result.read_all();
+  if (const int code = WEXITSTATUS(status); code != 0) {
+    std::int32_t rec[2] = {0, 0};
+    if (d.size() >= sizeof rec) std::memcpy(rec, d.data(), sizeof rec);
+    if (rec[0] == kCodeMagic && rec[1] == code)
+      throw failure(tetgen_error(code));
+    // TetGen (or a sanitizer) called exit() itself
+    throw failure("the TetGen process exited with status " +
+                  std::to_string(code));
+  }
+  return read_raw(d, sw);
 }
 
 void validate(const TriSurface& s, const TetOptions& opt) {
@@ -278,8 +294,8 @@ double volume_bound(const TetOptions& opt) {
   return 0;
 }
 
-//! The TetGen input: only the points that triangles use (TetGen would insert
-//! any other point inside the solid as a node), facets numbered from 0.
+// The TetGen input: only the points that triangles use (TetGen would insert
+// any other point inside the solid as a node), facets numbered from 0.
 void fill_input(const TriSurface& s, tetgenio& in) {
   std::vector<int> new_id(s.points.size(), -1);
   std::vector<std::uint32_t> old_id;
@@ -312,8 +328,8 @@ void fill_input(const TriSurface& s, tetgenio& in) {
   }
 }
 
-//! Builds the TetMesh: referenced nodes only, in TetGen's order (input
-//! points first), every tet positive.
+// Builds the TetMesh: referenced nodes only, in TetGen's order (input
+// points first), every tet positive.
 TetMesh to_tet_mesh(const RawMesh& r, const std::string& sw) {
   const auto np = static_cast<std::size_t>(r.np);
   const auto nt = static_cast<std::size_t>(r.nt);
@@ -339,8 +355,8 @@ TetMesh to_tet_mesh(const RawMesh& r, const std::string& sw) {
       c[k] = NodeId(node[static_cast<std::size_t>(r.tets[4 * t + k])]);
     // TetGen's tets already have det[b-a, c-a, d-a] > 0 (checked on its
     // .ele output); decide with the exact predicate regardless.
-    const int o = orient3d(m.point(c[0]), m.point(c[1]), m.point(c[2]),
-                           m.point(c[3]));
+    const int o =
+        orient3d(m.point(c[0]), m.point(c[1]), m.point(c[2]), m.point(c[3]));
     if (o == 0)
       throw BackendError("TetGen (-" + sw + ") produced a flat tet (" +
                          std::to_string(t) + ")");

@@ -1,7 +1,7 @@
-#include "core/error.h"
 #include "surface/surface.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include <fstream>
 #include <limits>
 
-#include <unistd.h>
+#include "core/error.h"
 
 using namespace tthex;
 
@@ -20,12 +20,20 @@ std::string data(const std::string& f) {
   return std::string(TTHEX_DATA_DIR) + "/" + f;
 }
 
-//! A scratch file in a per-test temporary folder.
+// A scratch file in a temporary folder removed at exit.
 std::string scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("tthex_surface_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  struct Dir {
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() /
+        ("tthex_surface_test_" + std::to_string(::getpid()));
+    Dir() { std::filesystem::create_directories(path); }
+    ~Dir() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  static const Dir dir;
+  return (dir.path / name).string();
 }
 
 std::string write(const std::string& name, const std::string& content) {
@@ -34,10 +42,11 @@ std::string write(const std::string& name, const std::string& content) {
   return p;
 }
 
-//! Binary STL of s with the given 80-byte header text.
+// Binary STL of s with the given 80-byte header text.
 std::string binary_stl(const TriSurface& s, const std::string& header) {
   std::string d(80, ' ');
-  std::memcpy(d.data(), header.data(), std::min<std::size_t>(80, header.size()));
+  std::memcpy(d.data(), header.data(),
+              std::min<std::size_t>(80, header.size()));
   const auto n = static_cast<std::uint32_t>(s.triangles.size());
   d.append(reinterpret_cast<const char*>(&n), 4);
   for (const auto& t : s.triangles) {
@@ -55,7 +64,7 @@ std::string binary_stl(const TriSurface& s, const std::string& header) {
   return d;
 }
 
-//! The triangles of s as coordinate triples (for comparing two readings).
+// The triangles of s as coordinate triples (for comparing two readings).
 std::vector<std::array<Point, 3>> geometry(const TriSurface& s) {
   std::vector<std::array<Point, 3>> g;
   for (const auto& t : s.triangles)
@@ -70,8 +79,8 @@ std::string read_file_for_test(const std::string& p) {
 
 TriSurface unit_cube() { return read_off(data("cube.off")); }
 
-//! Expects f() to throw InvalidInput whose message names path and contains
-//! what.
+// Expects f() to throw InvalidInput whose message names path and contains
+// what.
 template <class F>
 void expect_invalid(F&& f, const std::string& path, const std::string& what) {
   try {
@@ -129,22 +138,24 @@ TEST(ReadOff, CubeCountsAndVolume) {
 TEST(ReadOff, QuadsAreFanSplit) {
   const TriSurface s = read_off(data("double-torus-example.off"));
   EXPECT_EQ(s.points.size(), 231u);
-  EXPECT_EQ(s.triangles.size(), 466u);  // 202 quads, 12 pentagons, 4 hexagons, 2 heptagons
+  EXPECT_EQ(s.triangles.size(),
+            466u);  // 202 quads, 12 pentagons, 4 hexagons, 2 heptagons
 }
 
 TEST(ReadOff, VariantsCommentsAndCountsOnHeaderLine) {
-  const std::string p = write(
-      "variants.off",
-      "# a comment\r\nCOFF 4 4 6 # counts on the header line\r\n"
-      "0 0 0 255 0 0 255\r\n1 0 0 0 255 0 255\n0 1 0 1 1 1 1\n"
-      "\n# blank and comment lines anywhere\n0 0 1 0 0 0 0\n"
-      "3 0 2 1 255 0 0\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
+  const std::string p =
+      write("variants.off",
+            "# a comment\r\nCOFF 4 4 6 # counts on the header line\r\n"
+            "0 0 0 255 0 0 255\r\n1 0 0 0 255 0 255\n0 1 0 1 1 1 1\n"
+            "\n# blank and comment lines anywhere\n0 0 1 0 0 0 0\n"
+            "3 0 2 1 255 0 0\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
   const TriSurface s = read_off(p);
   EXPECT_EQ(s.triangles.size(), 4u);
   EXPECT_TRUE(check_solid(s).ok()) << check_solid(s).describe();
   const std::string q =
-      write("noff.off", "NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n"
-                        "3 0 1 2\n");
+      write("noff.off",
+            "NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n"
+            "3 0 1 2\n");
   EXPECT_EQ(read_off(q).triangles.size(), 1u);
 }
 
@@ -163,8 +174,9 @@ TEST(ReadSurface, DispatchesByExtensionCaseInsensitive) {
 TEST(ReadStl, BinaryWithSolidHeaderEqualsAscii) {
   for (const char* f : {"hinge.stl", "part1.stl"}) {
     const TriSurface a = read_stl(data(f));
-    const std::string p = write(std::string("bin_") + f,
-                                binary_stl(a, "solid exported by some CAD tool"));
+    const std::string p =
+        write(std::string("bin_") + f,
+              binary_stl(a, "solid exported by some CAD tool"));
     const TriSurface b = read_stl(p);
     // the ASCII files hold floats printed with 7 digits: compare as floats
     ASSERT_EQ(a.triangles.size(), b.triangles.size()) << f;
@@ -180,7 +192,8 @@ TEST(ReadStl, BinaryWithSolidHeaderEqualsAscii) {
 
 TEST(ReadStl, BinaryCubeExact) {
   const TriSurface a = unit_cube();
-  const TriSurface b = read_stl(write("cube_bin.stl", binary_stl(a, "solid cube")));
+  const TriSurface b =
+      read_stl(write("cube_bin.stl", binary_stl(a, "solid cube")));
   EXPECT_EQ(b.points.size(), 8u);
   EXPECT_EQ(geometry(a), geometry(b));
   EXPECT_TRUE(check_solid(b).ok());
@@ -192,13 +205,13 @@ TEST(ReadStl, AsciiIsNotMistakenForBinary) {
   const TriSurface s = read_stl(data("hinge.stl"));
   EXPECT_GT(s.triangles.size(), 1000u);
   // Odd whitespace, CRLF, upper case, two solids, no names.
-  const std::string p = write(
-      "mixed.stl",
-      "SOLID\r\n\tFACET NORMAL 0 0 -1\r\n OUTER   LOOP\r\n VERTEX 0 0 0 "
-      "VERTEX 0 1 0\r\nVERTEX 1 0 0\r\n ENDLOOP ENDFACET\r\nENDSOLID\r\n"
-      "solid second part\nfacet normal nan nan nan outer loop\n"
-      "vertex 0 0 0\nvertex +1e0 0 0\nvertex 0 0 1.0\nendloop\nendfacet\n"
-      "endsolid second part\n");
+  const std::string p =
+      write("mixed.stl",
+            "SOLID\r\n\tFACET NORMAL 0 0 -1\r\n OUTER   LOOP\r\n VERTEX 0 0 0 "
+            "VERTEX 0 1 0\r\nVERTEX 1 0 0\r\n ENDLOOP ENDFACET\r\nENDSOLID\r\n"
+            "solid second part\nfacet normal nan nan nan outer loop\n"
+            "vertex 0 0 0\nvertex +1e0 0 0\nvertex 0 0 1.0\nendloop\nendfacet\n"
+            "endsolid second part\n");
   const TriSurface m = read_stl(p);
   EXPECT_EQ(m.triangles.size(), 2u);
   EXPECT_EQ(m.points.size(), 4u);  // (0,0,0) and (1,0,0) merged
@@ -216,7 +229,8 @@ TEST(ReadStl, AsciiSizeCannotSpellBinary) {
   EXPECT_GT(read_stl(data("part1.stl")).triangles.size(), 100u);
 }
 
-// ---- malformed input ---------------------------------------------------------
+// ---- malformed input
+// ---------------------------------------------------------
 
 TEST(ReadStl, MalformedInputIsRefusedWithFileName) {
   struct Case {
@@ -255,8 +269,8 @@ TEST(ReadStl, MalformedInputIsRefusedWithFileName) {
        "solid\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
        "vertex 0 1 0\nvertex 1 1 0\nendloop\nendfacet\nendsolid\n",
        "more than 3 vertices"},
-      {"word.stl",
-       "solid\nfacet normal 0 0 1\nouter loop\nvertex 0 zero 0\n", "line 4: "
+      {"word.stl", "solid\nfacet normal 0 0 1\nouter loop\nvertex 0 zero 0\n",
+       "line 4: "
        "expected coordinate, found 'zero'"},
       {"nan.stl",
        "solid\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 nan 0\n",
@@ -308,8 +322,7 @@ TEST(ReadOff, MalformedInputIsRefusedWithFileName) {
       {"onecount.off", "OFF\n3\n", "line 2: expected the counts"},
       {"badcount.off", "OFF\nthree 1 0\n", "line 2: bad vertex count"},
       {"negcount.off", "OFF\n-3 1 0\n", "line 2: bad vertex count"},
-      {"hugecount.off", "OFF\n4000000000 1 0\n0 0 0\n",
-       "more than a file of"},
+      {"hugecount.off", "OFF\n4000000000 1 0\n0 0 0\n", "more than a file of"},
       {"fewverts.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n",
        "line 4: unexpected end of file: expected 3 vertices, found 2"},
       {"twocoords.off", "OFF\n3 1 0\n0 0 0\n1 0\n0 1 0\n3 0 1 2\n",
@@ -344,7 +357,8 @@ TEST(ReadOff, MalformedInputIsRefusedWithFileName) {
   }
 }
 
-// ---- solid checks ------------------------------------------------------------
+// ---- solid checks
+// ------------------------------------------------------------
 
 TEST(CheckSolid, CylinderIsOpen) {
   const std::string p = data("cylinder.off");
@@ -359,7 +373,8 @@ TEST(CheckSolid, CylinderIsOpen) {
     require_solid(s, p);
     ADD_FAILURE() << "open surface accepted";
   } catch (const TopologyError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind(p + ": open surface: 136 border", 0), 0u)
+    EXPECT_EQ(std::string(e.what()).rfind(p + ": open surface: 136 border", 0),
+              0u)
         << e.what();
   }
 }
@@ -370,8 +385,10 @@ TEST(CheckSolid, BonesSelfIntersect) {
   const auto t0 = std::chrono::steady_clock::now();
   const SurfaceReport r = check_solid(s);
   const double sec =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("check_solid(bones.off): %.3f s, %s\n", sec, r.describe().c_str());
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+          .count();
+  std::printf("check_solid(bones.off): %.3f s, %s\n", sec,
+              r.describe().c_str());
   EXPECT_FALSE(r.ok());
   EXPECT_GT(r.self_intersections, 0u);
   EXPECT_EQ(r.components, 26u);
@@ -388,8 +405,10 @@ TEST(CheckSolid, FandiskTiming) {
   const auto t0 = std::chrono::steady_clock::now();
   const SurfaceReport r = check_solid(s);
   const double sec =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("check_solid(fandisk.off): %.3f s, %s\n", sec, r.describe().c_str());
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+          .count();
+  std::printf("check_solid(fandisk.off): %.3f s, %s\n", sec,
+              r.describe().c_str());
   EXPECT_TRUE(r.ok());
   EXPECT_LT(sec, 5.0);
 }
@@ -434,8 +453,8 @@ TEST(CheckSolid, CavityStaysInward) {
 TEST(CheckSolid, NonManifoldEdgeAndVertex) {
   // two tetrahedra sharing one edge: that edge has 4 triangles
   TriSurface s;
-  s.points = {Point(0, 0, 0), Point(0, 0, 1), Point(1, 0, 0), Point(0, 1, 0),
-              Point(-1, 0, 0), Point(0, -1, 0)};
+  s.points = {Point(0, 0, 0), Point(0, 0, 1),  Point(1, 0, 0),
+              Point(0, 1, 0), Point(-1, 0, 0), Point(0, -1, 0)};
   auto tet = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c,
                  std::uint32_t d) {
     s.triangles.push_back({a, c, b});
@@ -498,4 +517,39 @@ TEST(CheckSolid, InterpenetratingCubes) {
   EXPECT_GT(r.self_intersections, 0u);
   EXPECT_EQ(r.components, 2u);
   EXPECT_NE(r.describe().find("self-intersecting surface"), std::string::npos);
+}
+
+TEST(ReadSurface, TruncatedAndCorruptedFilesOnlyThrowInvalidInput) {
+  // Prefixes and random byte flips of small valid files: the
+  // readers either succeed or throw InvalidInput, never anything else.
+  const std::string off = read_file_for_test(data("cube.off"));
+  const std::string ascii = kTriStl;
+  const std::string binary = binary_stl(unit_cube(), "solid cube");
+  std::uint32_t seed = 12345;
+  auto rnd = [&] { return seed = seed * 1664525u + 1013904223u; };
+  std::size_t cases = 0, refused = 0;
+  auto check = [&](const std::string& name, const std::string& content) {
+    const std::string p = write(name, content);
+    ++cases;
+    try {
+      read_surface(p);
+    } catch (const InvalidInput& e) {
+      ++refused;
+      ASSERT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+    }
+  };
+  for (const auto& [name, text] : {std::pair{std::string("f.off"), off},
+                                   {std::string("f.stl"), ascii},
+                                   {std::string("b.stl"), binary}}) {
+    const std::size_t step = text.size() > 200 ? 13 : 1;
+    for (std::size_t n = 0; n < text.size(); n += step)
+      check(name, text.substr(0, n));
+    for (int k = 0; k < 150; ++k) {
+      std::string t = text;
+      for (int j = 0; j < 3; ++j)
+        t[rnd() % t.size()] = static_cast<char>(rnd() >> 24);
+      check(name, t);
+    }
+  }
+  EXPECT_GT(refused, cases / 4);
 }
