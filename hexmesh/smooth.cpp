@@ -1,0 +1,343 @@
+// tthex -- smoothing driver, the optimisation-based smoother/untangler, and
+// the report.
+#include "hexmesh/smooth.h"
+
+#include "core/error.h"
+#include "core/reference_hex.h"
+#include "hexmesh/quality.h"
+#include "hexmesh/smooth_detail.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <thread>
+
+namespace tthex {
+
+using namespace smooth_detail;
+
+std::string_view to_string(SmoothMethod m) {
+  switch (m) {
+    case SmoothMethod::iso: return "iso";
+    case SmoothMethod::skew: return "skew";
+    case SmoothMethod::ar: return "ar";
+    case SmoothMethod::thesis: return "thesis";
+    case SmoothMethod::opt: return "opt";
+  }
+  return "?";
+}
+
+SmoothMethod parse_smooth_method(std::string_view n) {
+  for (SmoothMethod m : {SmoothMethod::iso, SmoothMethod::skew, SmoothMethod::ar,
+                         SmoothMethod::thesis, SmoothMethod::opt})
+    if (n == to_string(m)) return m;
+  throw InvalidInput("unknown smoothing method '" + std::string(n) +
+                     "' (use iso, skew, ar, thesis or opt)");
+}
+
+SmoothQuality smooth_quality(const HexMesh& m, unsigned threads) {
+  const std::vector<HexQuality> q = compute_quality(m, {.threads = threads});
+  SmoothQuality r;
+  r.elements = q.size();
+  if (q.empty()) return r;
+  r.min_scaled_jacobian = std::numeric_limits<double>::infinity();
+  double sum = 0;
+  for (const HexQuality& h : q) {
+    r.min_scaled_jacobian = std::min(r.min_scaled_jacobian, h.scaled_jacobian);
+    sum += h.scaled_jacobian;
+    if (is_inverted(h)) ++r.inverted;
+    const bool dp = !(h.dp > 0);
+    if (dp) ++r.dp_nonpositive;
+    if (dp || !(h.kk_aspect_ratio_max < 2.5) || !(h.kk_skew_min_deg >= 45) ||
+        !(h.kk_skew_max_deg <= 135))
+      ++r.outside_tolerance;
+    if (h.scaled_jacobian < 0.2) ++r.scaled_jacobian_below_0_2;
+    r.volume += h.volume;
+  }
+  const double n = static_cast<double>(q.size());
+  r.mean_scaled_jacobian = sum / n;
+  r.dp_nonpositive_pct = 100.0 * static_cast<double>(r.dp_nonpositive) / n;
+  r.outside_tolerance_pct =
+      100.0 * static_cast<double>(r.outside_tolerance) / n;
+  return r;
+}
+
+namespace {
+
+// ---- the optimiser ----------------------------------------------------------
+//
+// Per node, minimise E(p) = sum over the incident hexes' corner matrices A
+// that depend on p (the node's own corner and its three edge neighbours) of
+// kappa(A)^2 / 9 = |A|^2 |A^-1|^2 / 9 (1 for a cube corner, +inf when
+// det A <= 0): the squared corner condition number of Mesquite's and Cubit's
+// condition-number smoothers. It is a barrier: it grows without bound as any
+// corner flattens, so it improves the worst corners first. Steepest descent
+// with a backtracking line search (projected onto the node's plane/line);
+// every accepted step goes through the guarded move.
+//
+// Untangling: when a touched hex is invalid, first maximise U(p) = the
+// smallest det J (centroid, Gauss points, corners) over the incident hexes,
+// by a numeric gradient and a line search, then continue as above.
+
+struct PatchCell {
+  HexPoints x;
+  int a;  // the node's corner
+};
+
+struct Patch {
+  std::vector<PatchCell> cells;
+  double len = 0;  // shortest edge at the node
+  bool tangled = false;
+};
+
+// kappa^2/9 of corner b and, if g, the gradient w.r.t. the corner matrix.
+double kappa2(const Mat3& A, Mat3* g) {
+  const double det = A.determinant();
+  if (!(det > 0)) return std::numeric_limits<double>::infinity();
+  const Mat3 inv = A.inverse();
+  const double fa = A.squaredNorm(), fi = inv.squaredNorm();
+  if (g) *g = (2.0 / 9.0) * (fi * A - fa * (inv.transpose() * inv * inv.transpose()));
+  return fa * fi / 9.0;
+}
+
+double energy(const Patch& pa, const Point& p, Point* grad) {
+  const CornerTables& t = corner_tables();
+  double e = 0;
+  if (grad) grad->setZero();
+  Mat3 g;
+  for (const PatchCell& pc : pa.cells) {
+    HexPoints x = pc.x;
+    x[pc.a] = p;
+    const int a = pc.a;
+    e += kappa2(corner_matrix(x, a), grad ? &g : nullptr);
+    if (!std::isfinite(e)) return e;
+    if (grad)
+      for (int k = 0; k < 3; ++k) *grad += ref::kCornerRst[a][k] * g.col(k);
+    for (int k = 0; k < 3; ++k) {
+      const int b = t.nbr[a][k];
+      e += kappa2(corner_matrix(x, b), grad ? &g : nullptr);
+      if (!std::isfinite(e)) return e;
+      if (grad) *grad -= ref::kCornerRst[b][k] * g.col(k);
+    }
+  }
+  return e;
+}
+
+double untangle_objective(const Patch& pa, const Point& p) {
+  double u = std::numeric_limits<double>::infinity();
+  for (const PatchCell& pc : pa.cells) {
+    HexPoints x = pc.x;
+    x[pc.a] = p;
+    u = std::min(u, min_detj_centroid_gauss(x));
+    for (int b = 0; b < 8; ++b) u = std::min(u, corner_matrix(x, b).determinant() / 8);
+  }
+  return u;
+}
+
+void gather(const HexMesh& m, const Engine& e, NodeId v, Patch& pa) {
+  pa.cells.clear();
+  pa.tangled = false;
+  pa.len = std::numeric_limits<double>::infinity();
+  const CornerTables& t = corner_tables();
+  const Point& p = m.point(v);
+  for (CellId c : m.cells_of(v)) {
+    if (!e.cell_ok(c)) pa.tangled = true;
+    const auto& q = m.corners(c);
+    int a = 0;
+    while (a < 8 && q[a] != v) ++a;
+    if (a == 8) continue;
+    pa.cells.push_back({m.cell_points(c), a});
+    for (int k = 0; k < 3; ++k)
+      pa.len = std::min(pa.len, (m.point(q[t.nbr[a][k]]) - p).norm());
+  }
+}
+
+void untangle_node(Engine& e, NodeId v, Patch& pa, Scratch& s, Counters& k) {
+  const HexMesh& m = e.mesh();
+  Point p = m.point(v);
+  double u = untangle_objective(pa, p);
+  const double h = 1e-3 * pa.len;
+  for (int it = 0; it < 20; ++it) {
+    Point g;
+    for (int i = 0; i < 3; ++i) {
+      Point a = p, b = p;
+      a[i] += h;
+      b[i] -= h;
+      g[i] = (untangle_objective(pa, a) - untangle_objective(pa, b)) / (2 * h);
+    }
+    g = e.project_dir(v, g);
+    if (!(g.norm() > 0)) break;
+    g.normalize();
+    double step = 0.5 * pa.len;
+    bool better = false;
+    for (int j = 0; j < 12; ++j, step *= 0.5) {
+      const Point q = p + step * g;
+      const double uq = untangle_objective(pa, q);
+      if (uq > u) {
+        p = q;
+        u = uq;
+        better = true;
+        break;
+      }
+    }
+    if (!better) break;
+    bool all_positive = true;
+    for (const PatchCell& pc : pa.cells) {
+      HexPoints x = pc.x;
+      x[pc.a] = p;
+      if (!(min_detj_centroid_gauss(x) > 0)) all_positive = false;
+    }
+    if (all_positive) break;
+  }
+  if (p != m.point(v)) e.try_move(&v, &p, 1, s, k);
+}
+
+void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
+              Patch& pa) {
+  const HexMesh& m = e.mesh();
+  gather(m, e, v, pa);
+  if (pa.cells.empty() || !(pa.len > 0)) return;
+  if (pa.tangled) {
+    untangle_node(e, v, pa, s, k);
+    gather(m, e, v, pa);
+  }
+  for (int it = 0; it < inner; ++it) {
+    const Point p = m.point(v);
+    Point g;
+    const double e0 = energy(pa, p, &g);
+    if (!std::isfinite(e0)) return;
+    g = e.project_dir(v, g);
+    const double gn = g.norm();
+    if (!(gn > 0)) return;
+    const Point d = -g / gn;
+    double step = 0.25 * pa.len;
+    bool moved = false;
+    for (int j = 0; j < 10; ++j, step *= 0.5) {
+      const Point q = p + step * d;
+      const double eq = energy(pa, q, nullptr);
+      if (eq < e0 - 1e-4 * step * gn) {
+        if (e.try_move(&v, &q, 1, s, k)) {
+          moved = true;
+          for (PatchCell& pc : pa.cells) pc.x[pc.a] = m.point(v);
+        }
+        break;
+      }
+    }
+    if (!moved) return;
+  }
+}
+
+unsigned resolve_threads(unsigned t) {
+  if (t == 0) t = std::max(1u, std::thread::hardware_concurrency());
+  return t;
+}
+
+}  // namespace
+
+SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
+  if (!m.has_adjacency())
+    throw InvalidInput("smooth: the mesh has no adjacency (build_adjacency())");
+  if (opt.iterations < 0) throw InvalidInput("smooth: iterations must be >= 0");
+  if (!(opt.weight >= 0 && opt.weight <= 1))
+    throw InvalidInput("smooth: weight must be in [0, 1]");
+  SmoothReport r;
+  r.method = opt.method;
+  r.before = smooth_quality(m, opt.threads);
+  const auto t0 = std::chrono::steady_clock::now();
+  Engine e(m, opt);
+  const auto colours = e.colour();
+  r.interior_nodes = e.count(Kind::interior);
+  r.plane_nodes = e.count(Kind::plane);
+  r.line_nodes = e.count(Kind::line);
+  r.hanging_nodes = e.count(Kind::hanging);
+  r.fixed_nodes = m.num_nodes() - r.interior_nodes - r.plane_nodes -
+                  r.line_nodes - r.hanging_nodes;
+  r.colours = colours.size();
+  const auto t1 = std::chrono::steady_clock::now();
+  r.classify_seconds = std::chrono::duration<double>(t1 - t0).count();
+
+  const unsigned nt = resolve_threads(opt.threads);
+  std::vector<Scratch> scratch(nt);
+  std::vector<Counters> counters(nt);
+  std::vector<Patch> patches(nt);
+  for (int it = 0; it < opt.iterations; ++it) {
+    std::size_t before = 0;
+    for (const auto& c : counters) before += c.accepted;
+    switch (opt.method) {
+      case SmoothMethod::iso:
+        iso_sweep(e, colours, opt.weight, scratch, counters);
+        break;
+      case SmoothMethod::skew:
+        skew_rotate_sweep(e, scratch[0], counters[0]);
+        break;
+      case SmoothMethod::ar:
+        ar_fix_sweep(e, scratch[0], counters[0]);
+        break;
+      case SmoothMethod::thesis:
+        skew_rotate_sweep(e, scratch[0], counters[0]);
+        ar_fix_sweep(e, scratch[0], counters[0]);
+        iso_sweep(e, colours, opt.weight, scratch, counters);
+        break;
+      case SmoothMethod::opt: {
+        // scratch index = thread block; patches follow the same index
+        for_colours(colours, nt, scratch, counters,
+                    [&](NodeId v, Scratch& s, Counters& k) {
+                      const std::size_t i =
+                          static_cast<std::size_t>(&s - scratch.data());
+                      opt_node(e, v, opt.inner_steps, s, k, patches[i]);
+                    });
+        break;
+      }
+    }
+    ++r.sweeps;
+    std::size_t after = 0;
+    for (const auto& c : counters) after += c.accepted;
+    if (after == before) break;
+  }
+  Counters total;
+  for (const auto& c : counters) total.add(c);
+  r.moves_tried = total.tried;
+  r.accepted = total.accepted;
+  r.reverted = total.reverted;
+  r.boundary_rejected = total.boundary_rejected;
+  const auto t2 = std::chrono::steady_clock::now();
+  r.sweep_seconds = std::chrono::duration<double>(t2 - t1).count();
+  r.seconds = std::chrono::duration<double>(t2 - t0).count();
+  r.after = smooth_quality(m, opt.threads);
+  r.volume_change = r.after.volume - r.before.volume;
+  r.volume_change_rel =
+      r.before.volume != 0 ? r.volume_change / r.before.volume : 0;
+  return r;
+}
+
+std::string format_smooth_report(const SmoothReport& r) {
+  char b[2048];
+  auto line = [](const char* what, const SmoothQuality& q) {
+    char l[400];
+    std::snprintf(l, sizeof l,
+                  "  %-7s scaled Jacobian min %.4f mean %.4f, < 0.2: %zu, "
+                  "DP <= 0: %zu (%.3f %%), outside thesis tolerances: %.2f %%, "
+                  "inverted: %zu\n",
+                  what, q.min_scaled_jacobian, q.mean_scaled_jacobian,
+                  q.scaled_jacobian_below_0_2, q.dp_nonpositive,
+                  q.dp_nonpositive_pct, q.outside_tolerance_pct, q.inverted);
+    return std::string(l);
+  };
+  std::snprintf(b, sizeof b,
+                "smooth (%s): %d sweeps, %zu moves accepted, %zu reverted "
+                "(would invert), %zu not exactly on the boundary; %.3f s "
+                "(classify %.3f s, sweeps %.3f s)\n"
+                "  nodes: %zu interior, %zu sliding in planes, %zu on edges, "
+                "%zu fixed, %zu hanging; %zu colours\n"
+                "  volume change %.3g (relative %.3g)\n",
+                std::string(to_string(r.method)).c_str(), r.sweeps, r.accepted,
+                r.reverted, r.boundary_rejected, r.seconds, r.classify_seconds,
+                r.sweep_seconds, r.interior_nodes, r.plane_nodes, r.line_nodes,
+                r.fixed_nodes, r.hanging_nodes, r.colours, r.volume_change,
+                r.volume_change_rel);
+  return std::string(b) + line("before", r.before) + line("after", r.after);
+}
+
+}  // namespace tthex

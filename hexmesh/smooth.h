@@ -1,0 +1,116 @@
+// tthex -- smoothing of a hex mesh: the thesis's three smoothers (3.1.3:
+// Skew Rotate, AR Fix, isoparametric smoothing of eq 3.1) and an
+// optimisation-based smoother/untangler (per-node condition-number
+// minimisation with an untangling phase, as Mesquite's and Cubit's
+// condition-number smoothers).
+//
+// Invariants of every method (docs/smoothing.md):
+//  - a node move is kept only if no touched element that was valid becomes
+//    inverted (det J <= 0 at the centroid or a Gauss point; for 8-26-node
+//    transition elements at the centroid or a Gauss point of any octant,
+//    transition_min_detj()); otherwise it is reverted;
+//  - interior nodes move freely; a boundary node slides only inside its
+//    planar boundary patch (all boundary faces around it exactly coplanar,
+//    exact orient3d) or along a straight feature edge (exactly collinear
+//    crease neighbours), and its new position is snapped so that it is
+//    EXACTLY on that plane/line (checked with the exact predicates; a move
+//    that cannot be snapped exactly is rejected unless
+//    SmoothOptions::boundary_tolerance > 0); all other boundary nodes are
+//    fixed, so the boundary surface is unchanged;
+//  - hanging (midedge/midface) nodes of transition elements are never moved
+//    on their own: they are re-placed at their edge midpoint / face centre
+//    whenever a corner they depend on moves.
+#pragma once
+
+#include "core/hex_mesh.h"
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace tthex {
+
+enum class SmoothMethod {
+  iso,     //!< thesis eq 3.1, node by node
+  skew,    //!< thesis Skew Rotate (KK skew angle outside [45, 135] deg)
+  ar,      //!< thesis AR Fix (KK aspect ratio > 2.5)
+  thesis,  //!< skew, ar, iso in the thesis's order, per iteration
+  opt,     //!< condition-number optimiser with untangling (the best)
+};
+
+//! "iso", "skew", "ar", "thesis", "opt".
+std::string_view to_string(SmoothMethod m);
+//! \throw InvalidInput for an unknown name
+SmoothMethod parse_smooth_method(std::string_view name);
+
+struct SmoothOptions {
+  SmoothMethod method = SmoothMethod::opt;
+  //! Sweeps over the nodes (thesis: rounds of the three routines). A sweep
+  //! that accepts no move ends the smoothing early.
+  int iterations = 10;
+  //! Weight w of eq 3.1 (0 = average of the opposite corners, 1 = average of
+  //! the edge neighbours). 0.7 is the thesis's value; the weight study in
+  //! bench/smooth_table.sh (docs/smoothing.md) kept it.
+  double weight = 0.7;
+  //! Let boundary nodes slide in exact planes / along exact straight edges.
+  bool boundary_slide = true;
+  //! 0: a sliding node must lie exactly on its plane/line (exact
+  //! predicates). > 0: a snapped position within this fraction of the
+  //! bounding-box diagonal of the plane/line is accepted too.
+  double boundary_tolerance = 0;
+  //! Worker threads for the node sweeps (iso and opt); 0 = all hardware
+  //! threads. Nodes are swept colour by colour (greedy colouring in node-id
+  //! order, no two nodes of a colour share a touched element), so the
+  //! result is bit-identical for every thread count.
+  unsigned threads = 0;
+  //! opt: gradient steps per node and sweep.
+  int inner_steps = 3;
+};
+
+//! Quality figures of one state of the mesh.
+struct SmoothQuality {
+  std::size_t elements = 0;
+  double min_scaled_jacobian = 0, mean_scaled_jacobian = 0;
+  std::size_t inverted = 0;        //!< det J <= 0 at centroid / Gauss point
+  std::size_t dp_nonpositive = 0;  //!< thesis DP <= 0
+  double dp_nonpositive_pct = 0;
+  //! Outside the thesis's tolerances: KK aspect ratio >= 2.5, a KK skew
+  //! angle outside [45, 135] deg, or DP <= 0.
+  std::size_t outside_tolerance = 0;
+  double outside_tolerance_pct = 0;
+  std::size_t scaled_jacobian_below_0_2 = 0;
+  double volume = 0;  //!< sum of the trilinear volumes of the corners' hexes
+};
+
+struct SmoothReport {
+  SmoothMethod method = SmoothMethod::opt;
+  SmoothQuality before, after;
+  int sweeps = 0;
+  std::size_t moves_tried = 0;
+  std::size_t accepted = 0;
+  std::size_t reverted = 0;  //!< rejected: an element would become inverted
+  std::size_t boundary_rejected = 0;  //!< could not be snapped exactly
+  // node classes
+  std::size_t interior_nodes = 0, plane_nodes = 0, line_nodes = 0,
+              fixed_nodes = 0, hanging_nodes = 0;
+  std::size_t colours = 0;
+  double volume_change = 0;      //!< after.volume - before.volume
+  double volume_change_rel = 0;  //!< relative to before.volume
+  double seconds = 0;            //!< smoothing alone (no quality figures)
+  double classify_seconds = 0;   //!< node classes and colouring
+  double sweep_seconds = 0;      //!< the sweeps (seconds - classify)
+};
+
+//! Quality figures of a mesh (threads as in SmoothOptions).
+SmoothQuality smooth_quality(const HexMesh& m, unsigned threads = 0);
+
+//! Smooths m in place. Node ids, cells and topology are unchanged.
+//! \pre m.has_adjacency()
+//! \throw InvalidInput for a bad option (iterations < 0, weight outside
+//! [0, 1]) or a mesh without adjacency
+SmoothReport smooth(HexMesh& m, const SmoothOptions& opt = {});
+
+//! One-line-per-figure text of a report (the CLI prints it).
+std::string format_smooth_report(const SmoothReport& r);
+
+}  // namespace tthex

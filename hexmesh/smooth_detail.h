@@ -1,0 +1,147 @@
+// tthex -- smoothing internals shared by smooth.cpp and smooth_thesis.cpp
+// (not installed API).
+#pragma once
+
+#include "core/hex_mesh.h"
+#include "hexmesh/smooth.h"
+
+#include <array>
+#include <cstdint>
+#include <unordered_map>
+#include <thread>
+#include <vector>
+
+namespace tthex::smooth_detail {
+
+//! Corner b = kNbr[a][k] is corner a with its k-th reference sign flipped.
+struct CornerTables {
+  int nbr[8][3];
+  int opp[8];
+};
+const CornerTables& corner_tables();
+
+//! Edge matrix of corner a: column k = d x / d(k-th parameter) direction,
+//! -s_k (x[nbr_k] - x[a]); det > 0 for a positive hex.
+Mat3 corner_matrix(const HexPoints& x, int a);
+
+enum class Kind : std::uint8_t { fixed, interior, plane, line, hanging };
+
+//! A sliding node's plane (p0, p1, p2) or line (p0, p1), copied from the
+//! positions at classification (they never change: every move keeps nodes
+//! exactly on them).
+struct Constraint {
+  Point p0, p1, p2;
+  Point dir;  //!< unit normal (plane) or unit direction (line)
+};
+
+struct Counters {
+  std::size_t tried = 0, accepted = 0, reverted = 0, boundary_rejected = 0;
+  void add(const Counters& o) {
+    tried += o.tried;
+    accepted += o.accepted;
+    reverted += o.reverted;
+    boundary_rejected += o.boundary_rejected;
+  }
+};
+
+//! Per-thread scratch.
+struct Scratch {
+  std::vector<NodeId> nodes;
+  std::vector<Point> old;
+  std::vector<CellId> cells;
+  std::vector<std::uint8_t> ok;
+};
+
+//! Node classes, the dependencies of hanging nodes, per-cell validity, and
+//! the guarded group move that every method uses.
+class Engine {
+ public:
+  Engine(HexMesh& m, const SmoothOptions& opt);
+
+  HexMesh& mesh() { return m_; }
+  [[nodiscard]] Kind kind(NodeId v) const { return kind_[v.idx()]; }
+  [[nodiscard]] bool movable(NodeId v) const {
+    const Kind k = kind_[v.idx()];
+    return k == Kind::interior || k == Kind::plane || k == Kind::line;
+  }
+  [[nodiscard]] const Constraint* constraint(NodeId v) const;
+  [[nodiscard]] bool cell_ok(CellId c) const { return cell_ok_[c.idx()]; }
+  //! The element check (centroid + Gauss points, octants of transitions).
+  [[nodiscard]] bool cell_valid(CellId c) const;
+
+  //! Projects a direction onto the node's freedom (plane / line).
+  [[nodiscard]] Point project_dir(NodeId v, const Point& d) const;
+  //! Projects a position onto the node's plane / line (not exact).
+  [[nodiscard]] Point project_point(NodeId v, const Point& q) const;
+
+  //! Moves nodes[i] to targets[i] (non-movable nodes are skipped), snaps
+  //! sliding nodes exactly onto their plane/line, re-places the hanging
+  //! nodes that depend on them, and keeps the move only if no touched cell
+  //! that was valid becomes invalid. Returns true when kept.
+  bool try_move(const NodeId* nodes, const Point* targets, int n, Scratch& s,
+                Counters& k);
+
+  //! Greedy colouring of the movable nodes in id order: no two nodes of one
+  //! colour touch a common cell.
+  [[nodiscard]] std::vector<std::vector<NodeId>> colour() const;
+
+  std::size_t count(Kind k) const;
+
+ private:
+  HexMesh& m_;
+  const SmoothOptions& opt_;
+  double diag_ = 1;
+  std::vector<Kind> kind_;
+  std::vector<std::uint32_t> cons_idx_;
+  std::vector<Constraint> cons_;
+  struct Parents {
+    std::array<NodeId, 4> p;
+    int n = 0;
+  };
+  std::unordered_map<std::uint32_t, Parents> parents_;
+  std::unordered_map<std::uint32_t, std::vector<NodeId>> deps_;
+  std::vector<std::uint8_t> cell_ok_;
+
+  void classify();
+  void classify_boundary(NodeId v);
+  bool snap(const Constraint& k, bool plane, Point& q) const;
+  void collect_deps(NodeId v, std::vector<NodeId>& out) const;
+  void roots(NodeId u, std::vector<NodeId>& out) const;
+};
+
+//! Runs f(node, scratch, counters) for every node, colour by colour; the
+//! nodes of one colour are split into contiguous blocks over the threads.
+//! Nodes of a colour are independent, so the result does not depend on the
+//! thread count.
+template <class F>
+void for_colours(const std::vector<std::vector<NodeId>>& colours,
+                 unsigned threads, std::vector<Scratch>& scratch,
+                 std::vector<Counters>& counters, F&& f) {
+  const unsigned t = static_cast<unsigned>(scratch.size());
+  (void)threads;
+  for (const auto& col : colours) {
+    const std::size_t n = col.size();
+    if (t <= 1 || n < 512) {
+      for (NodeId v : col) f(v, scratch[0], counters[0]);
+      continue;
+    }
+    std::vector<std::thread> pool;
+    pool.reserve(t);
+    for (unsigned b = 0; b < t; ++b) {
+      const std::size_t lo = n * b / t, hi = n * (b + 1) / t;
+      pool.emplace_back([&, b, lo, hi] {
+        for (std::size_t i = lo; i < hi; ++i)
+          f(col[i], scratch[b], counters[b]);
+      });
+    }
+    for (auto& th : pool) th.join();
+  }
+}
+
+//! Thesis routines (smooth_thesis.cpp); each returns the moves it made.
+void iso_sweep(Engine& e, const std::vector<std::vector<NodeId>>& colours,
+               double w, std::vector<Scratch>& s, std::vector<Counters>& k);
+void skew_rotate_sweep(Engine& e, Scratch& s, Counters& k);
+void ar_fix_sweep(Engine& e, Scratch& s, Counters& k);
+
+}  // namespace tthex::smooth_detail

@@ -1,0 +1,437 @@
+// tthex -- smoothing engine: node classes (interior, exact plane, exact
+// line, fixed, hanging), the guarded move, the colouring.
+#include "core/predicates.h"
+#include "core/reference_hex.h"
+#include "hexmesh/smooth_detail.h"
+#include "hexmesh/transition.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tthex::smooth_detail {
+
+const CornerTables& corner_tables() {
+  static const CornerTables t = [] {
+    CornerTables r{};
+    for (int a = 0; a < 8; ++a) {
+      const auto& ca = ref::kCornerRst[a];
+      for (int b = 0; b < 8; ++b) {
+        const auto& cb = ref::kCornerRst[b];
+        int diff = 0, axis = -1;
+        for (int k = 0; k < 3; ++k)
+          if (ca[k] != cb[k]) {
+            ++diff;
+            axis = k;
+          }
+        if (diff == 1) r.nbr[a][axis] = b;
+        if (diff == 3) r.opp[a] = b;
+      }
+    }
+    return r;
+  }();
+  return t;
+}
+
+Mat3 corner_matrix(const HexPoints& x, int a) {
+  const CornerTables& t = corner_tables();
+  Mat3 A;
+  for (int k = 0; k < 3; ++k)
+    A.col(k) = -ref::kCornerRst[a][k] * (x[t.nbr[a][k]] - x[a]);
+  return A;
+}
+
+Engine::Engine(HexMesh& m, const SmoothOptions& opt) : m_(m), opt_(opt) {
+  Point lo = Point::Constant(std::numeric_limits<double>::infinity());
+  Point hi = -lo;
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+    if (m.is_alive(NodeId(v))) {
+      lo = lo.cwiseMin(m.point(NodeId(v)));
+      hi = hi.cwiseMax(m.point(NodeId(v)));
+    }
+  diag_ = (hi - lo).norm();
+  if (!(diag_ > 0)) diag_ = 1;
+  classify();
+  cell_ok_.assign(m.num_cell_slots(), 0);
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
+    if (m.is_alive(CellId(c))) cell_ok_[c] = cell_valid(CellId(c));
+}
+
+bool Engine::cell_valid(CellId c) const {
+  const double d = m_.is_transition(c)
+                       ? transition_min_detj(m_, c)
+                       : min_detj_centroid_gauss(m_.cell_points(c));
+  return d > 0;
+}
+
+const Constraint* Engine::constraint(NodeId v) const {
+  const Kind k = kind_[v.idx()];
+  if (k != Kind::plane && k != Kind::line) return nullptr;
+  return &cons_[cons_idx_[v.idx()]];
+}
+
+std::size_t Engine::count(Kind k) const {
+  return static_cast<std::size_t>(std::count(kind_.begin(), kind_.end(), k));
+}
+
+void Engine::classify() {
+  const std::size_t n = m_.num_node_slots();
+  kind_.assign(n, Kind::fixed);
+  cons_idx_.assign(n, 0);
+  // hanging nodes: every node in an optional slot of a live cell
+  for (std::size_t ci = 0; ci < m_.num_cell_slots(); ++ci) {
+    const CellId c(ci);
+    if (!m_.is_alive(c) || !m_.is_transition(c)) continue;
+    const auto& q = m_.corners(c);
+    for (int s = ref::kFirstMidEdge; s < ref::kSlots; ++s) {
+      const NodeId u = m_.slot(c, s);
+      if (!u.is_valid() || parents_.count(u.idx())) continue;
+      Parents p;
+      if (s < ref::kFirstMidFace) {
+        p.n = 2;
+        for (int i = 0; i < 2; ++i) p.p[i] = q[ref::kEdge[s - 8][i]];
+      } else {
+        p.n = 4;
+        for (int i = 0; i < 4; ++i) p.p[i] = q[ref::kFace[s - 20][i]];
+      }
+      parents_[u.idx()] = p;
+    }
+  }
+  for (const auto& [u, p] : parents_)
+    for (int i = 0; i < p.n; ++i) deps_[p.p[i].idx()].push_back(NodeId(u));
+  for (auto& [v, d] : deps_) std::sort(d.begin(), d.end());
+
+  std::vector<std::uint8_t> on_boundary(n, 0);
+  for (std::size_t ci = 0; ci < m_.num_cell_slots(); ++ci) {
+    const CellId c(ci);
+    if (!m_.is_alive(c)) continue;
+    for (int lf = 0; lf < 6; ++lf)
+      if (m_.is_boundary(half_face(c, lf)))
+        for (NodeId u : m_.face_corners(c, lf)) on_boundary[u.idx()] = 1;
+  }
+  for (std::size_t vi = 0; vi < n; ++vi) {
+    const NodeId v(vi);
+    if (!m_.is_alive(v) || m_.cells_of(v).empty()) continue;
+    if (parents_.count(vi)) {
+      kind_[vi] = Kind::hanging;
+    } else if (!on_boundary[vi]) {
+      kind_[vi] = Kind::interior;
+    } else if (opt_.boundary_slide) {
+      classify_boundary(v);
+    }
+  }
+}
+
+namespace {
+
+bool contains(const std::array<NodeId, 4>& f, NodeId v) {
+  return std::find(f.begin(), f.end(), v) != f.end();
+}
+
+// Three non-collinear points among pts (indices), or false.
+bool base_triple(const std::vector<Point>& pts, std::array<Point, 3>& out) {
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    if (pts[i] == pts[0]) continue;
+    for (std::size_t j = i + 1; j < pts.size(); ++j)
+      if (!collinear(pts[0], pts[i], pts[j])) {
+        out = {pts[0], pts[i], pts[j]};
+        return true;
+      }
+  }
+  return false;
+}
+
+bool coplanar_all(const std::array<Point, 3>& b, const std::vector<Point>& p) {
+  for (const Point& q : p)
+    if (orient3d(b[0], b[1], b[2], q) != 0) return false;
+  return true;
+}
+
+}  // namespace
+
+void Engine::classify_boundary(NodeId v) {
+  std::vector<std::array<NodeId, 4>> faces;
+  for (CellId c : m_.cells_of(v))
+    for (int lf = 0; lf < 6; ++lf)
+      if (m_.is_boundary(half_face(c, lf))) {
+        const auto f = m_.face_corners(c, lf);
+        if (contains(f, v)) faces.push_back(f);
+      }
+  if (faces.empty()) return;  // on the boundary only through a slot
+  std::vector<Point> others, all;
+  for (const auto& f : faces)
+    for (NodeId u : f) {
+      all.push_back(m_.point(u));
+      if (u != v) others.push_back(m_.point(u));
+    }
+  std::array<Point, 3> b;
+  if (base_triple(others, b) && coplanar_all(b, all)) {
+    Constraint k;
+    k.p0 = b[0];
+    k.p1 = b[1];
+    k.p2 = b[2];
+    k.dir = (b[1] - b[0]).cross(b[2] - b[0]).normalized();
+    kind_[v.idx()] = Kind::plane;
+    cons_idx_[v.idx()] = static_cast<std::uint32_t>(cons_.size());
+    cons_.push_back(k);
+    return;
+  }
+  // two exact planes meeting in a straight crease through v?
+  std::vector<std::array<Point, 3>> groups;
+  std::vector<int> group_of(faces.size());
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    std::vector<Point> fp;
+    for (NodeId u : faces[i]) fp.push_back(m_.point(u));
+    int g = -1;
+    for (std::size_t j = 0; j < groups.size() && g < 0; ++j)
+      if (coplanar_all(groups[j], fp)) g = static_cast<int>(j);
+    if (g < 0) {
+      std::array<Point, 3> fb;
+      if (!base_triple(fp, fb) || !coplanar_all(fb, fp)) return;  // warped
+      groups.push_back(fb);
+      g = static_cast<int>(groups.size()) - 1;
+    }
+    if (groups.size() > 2) return;
+    group_of[i] = g;
+  }
+  if (groups.size() != 2) return;
+  // crease neighbours: edge (v,u) on faces of both groups
+  std::vector<std::pair<NodeId, int>> edge_groups;  // (u, group mask)
+  for (std::size_t i = 0; i < faces.size(); ++i) {
+    const auto& f = faces[i];
+    const int at = static_cast<int>(std::find(f.begin(), f.end(), v) - f.begin());
+    for (int d : {1, 3}) {
+      const NodeId u = f[(at + d) % 4];
+      auto it = std::find_if(edge_groups.begin(), edge_groups.end(),
+                             [&](const auto& e) { return e.first == u; });
+      if (it == edge_groups.end())
+        edge_groups.emplace_back(u, 1 << group_of[i]);
+      else
+        it->second |= 1 << group_of[i];
+    }
+  }
+  std::vector<NodeId> crease;
+  for (const auto& [u, mask] : edge_groups)
+    if (mask == 3) crease.push_back(u);
+  if (crease.size() != 2) return;
+  const Point a = m_.point(crease[0]), c = m_.point(crease[1]);
+  if (!collinear(a, m_.point(v), c) || a == c) return;
+  Constraint k;
+  k.p0 = a;
+  k.p1 = c;
+  k.p2 = a;
+  k.dir = (c - a).normalized();
+  kind_[v.idx()] = Kind::line;
+  cons_idx_[v.idx()] = static_cast<std::uint32_t>(cons_.size());
+  cons_.push_back(k);
+}
+
+Point Engine::project_dir(NodeId v, const Point& d) const {
+  const Kind k = kind_[v.idx()];
+  if (k == Kind::plane) {
+    const Point& n = cons_[cons_idx_[v.idx()]].dir;
+    return d - d.dot(n) * n;
+  }
+  if (k == Kind::line) {
+    const Point& u = cons_[cons_idx_[v.idx()]].dir;
+    return d.dot(u) * u;
+  }
+  return d;
+}
+
+Point Engine::project_point(NodeId v, const Point& q) const {
+  const Constraint* k = constraint(v);
+  if (!k) return q;
+  return k->p0 + project_dir(v, q - k->p0);
+}
+
+bool Engine::snap(const Constraint& k, bool plane, Point& q) const {
+  auto argmax = [](const Point& d) {
+    int a = 0;
+    for (int i = 1; i < 3; ++i)
+      if (std::abs(d[i]) > std::abs(d[a])) a = i;
+    return a;
+  };
+  if (plane) {
+    const Point n = (k.p1 - k.p0).cross(k.p2 - k.p0);
+    q -= ((q - k.p0).dot(n) / n.squaredNorm()) * n;
+    const int ax = argmax(n), i = (ax + 1) % 3, j = (ax + 2) % 3;
+    q[ax] = k.p0[ax] - (n[i] * (q[i] - k.p0[i]) + n[j] * (q[j] - k.p0[j])) / n[ax];
+    if (orient3d(k.p0, k.p1, k.p2, q) == 0) return true;
+    // the exact solution for q[ax] may be a neighbouring double
+    const double base = q[ax];
+    for (int step = 1; step <= 3; ++step)
+      for (double dir : {1.0, -1.0}) {
+        double z = base;
+        for (int s = 0; s < step; ++s)
+          z = std::nextafter(z, dir * std::numeric_limits<double>::infinity());
+        Point r = q;
+        r[ax] = z;
+        if (orient3d(k.p0, k.p1, k.p2, r) == 0) {
+          q = r;
+          return true;
+        }
+      }
+    if (opt_.boundary_tolerance > 0) {
+      const double dist = std::abs((q - k.p0).dot(n)) / std::sqrt(n.squaredNorm());
+      return dist <= opt_.boundary_tolerance * diag_;
+    }
+    return false;
+  }
+  const Point d = k.p1 - k.p0;
+  const int ax = argmax(d);
+  const double t = (q[ax] - k.p0[ax]) / d[ax];
+  for (int i = 0; i < 3; ++i)
+    if (i != ax) q[i] = k.p0[i] + t * d[i];
+  if (collinear(k.p0, k.p1, q)) return true;
+  const int i = (ax + 1) % 3, j = (ax + 2) % 3;
+  for (int di = -2; di <= 2; ++di)
+    for (int dj = -2; dj <= 2; ++dj) {
+      Point r = q;
+      for (int s = 0; s < std::abs(di); ++s)
+        r[i] = std::nextafter(r[i], di * std::numeric_limits<double>::infinity());
+      for (int s = 0; s < std::abs(dj); ++s)
+        r[j] = std::nextafter(r[j], dj * std::numeric_limits<double>::infinity());
+      if (collinear(k.p0, k.p1, r)) {
+        q = r;
+        return true;
+      }
+    }
+  if (opt_.boundary_tolerance > 0) {
+    const double dist = (q - k.p0).cross(d).norm() / d.norm();
+    return dist <= opt_.boundary_tolerance * diag_;
+  }
+  return false;
+}
+
+void Engine::collect_deps(NodeId v, std::vector<NodeId>& out) const {
+  if (deps_.empty()) return;
+  const std::size_t first = out.size();
+  auto it = deps_.find(v.idx());
+  if (it == deps_.end()) return;
+  for (NodeId d : it->second)
+    if (std::find(out.begin() + static_cast<long>(first), out.end(), d) ==
+        out.end())
+      out.push_back(d);
+  // deps of deps (a hanging node may be a corner of a coarser element)
+  for (std::size_t i = first; i < out.size(); ++i) {
+    auto jt = deps_.find(out[i].idx());
+    if (jt == deps_.end()) continue;
+    for (NodeId d : jt->second)
+      if (std::find(out.begin() + static_cast<long>(first), out.end(), d) ==
+          out.end())
+        out.push_back(d);
+  }
+}
+
+void Engine::roots(NodeId u, std::vector<NodeId>& out) const {
+  auto it = parents_.find(u.idx());
+  if (it == parents_.end()) {
+    out.push_back(u);
+    return;
+  }
+  for (int i = 0; i < it->second.n; ++i) roots(it->second.p[i], out);
+}
+
+bool Engine::try_move(const NodeId* nodes, const Point* targets, int n,
+                      Scratch& s, Counters& k) {
+  s.nodes.clear();
+  s.old.clear();
+  s.cells.clear();
+  ++k.tried;
+  for (int i = 0; i < n; ++i) {
+    const NodeId v = nodes[i];
+    if (!movable(v)) continue;
+    Point q = targets[i];
+    if (!q.allFinite()) continue;
+    const Kind kd = kind_[v.idx()];
+    if (kd == Kind::plane || kd == Kind::line) {
+      if (!snap(cons_[cons_idx_[v.idx()]], kd == Kind::plane, q)) {
+        ++k.boundary_rejected;
+        continue;
+      }
+    }
+    if (q == m_.point(v)) continue;
+    s.nodes.push_back(v);
+    s.old.push_back(m_.point(v));
+    m_.set_point(v, q);
+  }
+  if (s.nodes.empty()) return false;
+  const std::size_t moved = s.nodes.size();
+  // hanging nodes that follow (in dependency order)
+  if (!deps_.empty()) {
+    std::vector<NodeId> deps;
+    for (std::size_t i = 0; i < moved; ++i) collect_deps(s.nodes[i], deps);
+    for (NodeId d : deps) {
+      const Parents& p = parents_.at(d.idx());
+      Point x = Point::Zero();
+      for (int i = 0; i < p.n; ++i) x += m_.point(p.p[i]);
+      s.nodes.push_back(d);
+      s.old.push_back(m_.point(d));
+      m_.set_point(d, x / p.n);
+    }
+  }
+  for (NodeId v : s.nodes)
+    for (CellId c : m_.cells_of(v)) s.cells.push_back(c);
+  std::sort(s.cells.begin(), s.cells.end());
+  s.cells.erase(std::unique(s.cells.begin(), s.cells.end()), s.cells.end());
+  s.ok.resize(s.cells.size());
+  bool good = true;
+  for (std::size_t i = 0; i < s.cells.size() && good; ++i) {
+    s.ok[i] = cell_valid(s.cells[i]);
+    if (cell_ok_[s.cells[i].idx()] && !s.ok[i]) good = false;
+  }
+  if (!good) {
+    for (std::size_t i = s.nodes.size(); i-- > 0;)
+      m_.set_point(s.nodes[i], s.old[i]);
+    ++k.reverted;
+    return false;
+  }
+  for (std::size_t i = 0; i < s.cells.size(); ++i)
+    cell_ok_[s.cells[i].idx()] = s.ok[i];
+  ++k.accepted;
+  return true;
+}
+
+std::vector<std::vector<NodeId>> Engine::colour() const {
+  const std::size_t n = m_.num_node_slots();
+  std::vector<std::uint32_t> col(n, std::numeric_limits<std::uint32_t>::max());
+  std::vector<std::uint32_t> stamp;
+  std::vector<std::vector<NodeId>> out;
+  std::vector<NodeId> deps, rs;
+  std::vector<CellId> cells;
+  for (std::size_t vi = 0; vi < n; ++vi) {
+    const NodeId v(vi);
+    if (!movable(v)) continue;
+    cells.assign(m_.cells_of(v).begin(), m_.cells_of(v).end());
+    deps.clear();
+    collect_deps(v, deps);
+    for (NodeId d : deps)
+      for (CellId c : m_.cells_of(d)) cells.push_back(c);
+    for (CellId c : cells)
+      for (int sl = 0; sl < ref::kSlots; ++sl) {
+        const NodeId u = m_.slot(c, sl);
+        if (!u.is_valid()) continue;
+        rs.clear();
+        if (kind_[u.idx()] == Kind::hanging)
+          roots(u, rs);
+        else
+          rs.push_back(u);
+        for (NodeId r : rs) {
+          const std::uint32_t k = col[r.idx()];
+          if (k == std::numeric_limits<std::uint32_t>::max()) continue;
+          if (k >= stamp.size()) stamp.resize(k + 1, 0);
+          stamp[k] = static_cast<std::uint32_t>(vi + 1);
+        }
+        if (sl == 7 && !m_.is_transition(c)) break;
+      }
+    std::uint32_t k = 0;
+    while (k < stamp.size() && stamp[k] == vi + 1) ++k;
+    col[vi] = k;
+    if (k >= out.size()) out.resize(k + 1);
+    out[k].push_back(v);
+  }
+  return out;
+}
+
+}  // namespace tthex::smooth_detail
