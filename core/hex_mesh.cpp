@@ -27,8 +27,18 @@ struct HexMesh::Journal {
   std::vector<std::tuple<HalfFaceId, HalfFaceId, std::uint8_t>> hfs;
   std::vector<std::pair<std::uint32_t, std::optional<NcFace>>> ncs;
   std::vector<std::pair<NodeId, std::vector<CellId>>> incidence;
-  std::unordered_map<std::uint32_t, char> seen_point, seen_node, seen_cell,
-      seen_hf, seen_nc, seen_inc;
+  // An edit touches a few dozen entries: small sorted-free vectors beat
+  // hash maps here.
+  struct Seen {
+    std::vector<std::uint32_t> ids;
+    bool insert(std::uint32_t id) {
+      for (std::uint32_t x : ids)
+        if (x == id) return false;
+      ids.push_back(id);
+      return true;
+    }
+  };
+  Seen seen_point, seen_node, seen_cell, seen_hf, seen_nc, seen_inc;
   std::size_t live_nodes = 0, live_cells = 0, n_nodes = 0, n_cells = 0;
 };
 
@@ -66,33 +76,33 @@ void HexMesh::begin_edit() {
 void HexMesh::commit_edit() { journal_.reset(); }
 
 void HexMesh::log_point(NodeId v) {
-  if (journal_->seen_point.emplace(v.idx(), 1).second)
+  if (journal_->seen_point.insert(v.idx()))
     journal_->points.emplace_back(v, points_[v.idx()]);
 }
 void HexMesh::log_node_alive(NodeId v) {
-  if (journal_->seen_node.emplace(v.idx(), 1).second)
+  if (journal_->seen_node.insert(v.idx()))
     journal_->node_alive.emplace_back(v, node_alive_[v.idx()]);
 }
 void HexMesh::log_cell(CellId c) {
-  if (!journal_->seen_cell.emplace(c.idx(), 1).second) return;
+  if (!journal_->seen_cell.insert(c.idx())) return;
   Journal::CellSave s{c, corners_[c.idx()], material_[c.idx()],
                       cell_alive_[c.idx()], {}};
   for (int k = 8; k < 26; ++k) s.extra[k - 8] = slot(c, k);
   journal_->cells.push_back(s);
 }
 void HexMesh::log_hf(HalfFaceId h) {
-  if (journal_->seen_hf.emplace(h.idx(), 1).second)
+  if (journal_->seen_hf.insert(h.idx()))
     journal_->hfs.emplace_back(h, hf_opposite_[h.idx()], hf_orient_[h.idx()]);
 }
 void HexMesh::log_nc(HalfFaceId m) {
-  if (!journal_->seen_nc.emplace(m.idx(), 1).second) return;
+  if (!journal_->seen_nc.insert(m.idx())) return;
   auto it = nc_faces_.find(m.idx());
   journal_->ncs.emplace_back(
       m.idx(), it == nc_faces_.end() ? std::nullopt
                                      : std::optional<NcFace>(it->second));
 }
 void HexMesh::log_incidence(NodeId v) {
-  if (!journal_->seen_inc.emplace(v.idx(), 1).second) return;
+  if (!journal_->seen_inc.insert(v.idx())) return;
   auto l = cells_of(v);
   journal_->incidence.emplace_back(v, std::vector<CellId>(l.begin(), l.end()));
 }
@@ -360,9 +370,23 @@ std::array<NodeId, 4> sorted(std::array<NodeId, 4> q) {
 
 HalfFaceId HexMesh::find_face(const std::array<NodeId, 4>& q,
                               CellId except) const {
+  // candidates: the cells of the face node with the fewest cells, filtered
+  // by the diagonal node before the full comparison
+  int best = 0;
+  std::size_t bc = cells_of(q[0]).size();
+  for (int i = 1; i < 4; ++i) {
+    const std::size_t n = cells_of(q[i]).size();
+    if (n < bc) {
+      bc = n;
+      best = i;
+    }
+  }
+  const NodeId diag = q[(best + 2) % 4];
   const auto key = sorted(q);
-  for (CellId d : cells_of(key[0])) {
+  for (CellId d : cells_of(q[best])) {
     if (d == except || !cell_alive_[d.idx()]) continue;
+    const HexCorners& dc = corners_[d.idx()];
+    if (std::find(dc.begin(), dc.end(), diag) == dc.end()) continue;
     for (int lf = 0; lf < 6; ++lf)
       if (sorted(face_corners(d, lf)) == key) return half_face(d, lf);
   }

@@ -51,6 +51,7 @@ enum Stage {
   kBoundaryPlane,
   kGrading,
   kBoundarySurface,
+  kDistorted,
   kInverted,
   kWedge,
 };
@@ -65,6 +66,7 @@ const char* stage_name(Stage s) {
     case kBoundaryPlane: return "boundary-plane";
     case kGrading: return "grading";
     case kBoundarySurface: return "boundary-surface";
+    case kDistorted: return "verification: distorted";
     case kInverted: return "verification: inverted";
     case kWedge: return "verification: wedge";
     default: return "no-pair";
@@ -72,6 +74,8 @@ const char* stage_name(Stage s) {
 }
 
 struct Plan {
+  double parent_sj = 0;  // scaled Jacobian of the parent's corner hex
+  double estimate = 0;   // worst scaled Jacobian of parent and reshaped cells
   CellId a, b;
   int fa = -1, fb = -1;
   HexCorners corners{};
@@ -275,6 +279,35 @@ struct Coarsener::Impl {
     return std::abs(n.dot(target - p0)) <= 8e-16 * scale;
   }
 
+  // Verification of the neighbours that the plan's moves reshape, without
+  // editing the mesh: most refusals happen here, cheaply. Returns the stage
+  // and the worst scaled Jacobian among them (an estimate of the final one;
+  // apply() verifies again with the cascade and the octants).
+  Stage preverify(const Plan& p, double& worst) {
+    worst = p.parent_sj;
+    std::vector<CellId> seen;
+    for (const auto& [v, x] : p.moves) {
+      (void)x;
+      for (CellId d : m.cells_of(v)) {
+        if (d == p.a || d == p.b ||
+            std::find(seen.begin(), seen.end(), d) != seen.end())
+          continue;
+        seen.push_back(d);
+        HexPoints pts = m.cell_points(d);
+        const HexCorners& q = m.corners(d);
+        for (int k = 0; k < 8; ++k)
+          for (const auto& [u, y] : p.moves)
+            if (q[k] == u) pts[k] = y;
+        if (!(min_detj_centroid_gauss(pts) > 0)) return kInverted;
+        if (is_wedge(pts)) return kWedge;
+        const double sj = hex_scaled_jacobian(pts);
+        if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
+        worst = std::min(worst, sj);
+      }
+    }
+    return kNone;
+  }
+
   // Applies the plan inside an edit. Returns the failing stage or kNone and
   // the quality; the caller commits or rolls back.
   Stage apply(const Plan& p, std::vector<CellId>& touched, double& parent_sj,
@@ -369,27 +402,32 @@ struct Coarsener::Impl {
     if (opt.shift && !recentre(moved)) return kBoundaryPlane;
     for (NodeId v : moved)
       if (!hanging_in_place(v)) return kGrading;
-    // 4.7.7: verification of the parent and all its neighbours, and of every
-    // element around a node that moved
-    std::vector<CellId> check;
+    // 4.7.7: verification of the parent and of every neighbour whose shape
+    // changed: those around a moved node, and those whose optional nodes
+    // changed (their piecewise geometry). The others are as they were.
+    std::vector<CellId> check{a};
     auto add_cells = [&](NodeId v) {
       for (CellId d : m.cells_of(v))
         if (std::find(check.begin(), check.end(), d) == check.end())
           check.push_back(d);
     };
-    for (int s = 0; s < 26; ++s)
-      if (m.slot(a, s).is_valid()) add_cells(m.slot(a, s));
     for (NodeId v : moved) add_cells(v);
+    for (CellId d : touched)
+      if (m.is_alive(d) &&
+          std::find(check.begin(), check.end(), d) == check.end())
+        check.push_back(d);
     min_sj = 1;
     parent_sj = 1;
     for (CellId d : check) {
       // the corner hex (thesis) and, for a transition element, each of its
       // octants, which a solver integrates separately
-      const double dj = std::min(min_detj_centroid_gauss(m.cell_points(d)),
-                                 transition_min_detj(m, d));
+      const HexPoints x = m.cell_points(d);
+      double dj = min_detj_centroid_gauss(x);
+      if (m.is_transition(d)) dj = std::min(dj, transition_min_detj(m, d));
       if (!(dj > 0)) return kInverted;
-      if (is_wedge(d)) return kWedge;
-      const double sj = hex_scaled_jacobian(m.cell_points(d));
+      if (is_wedge(x)) return kWedge;
+      const double sj = hex_scaled_jacobian(x);
+      if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
       min_sj = std::min(min_sj, sj);
       if (d == a) parent_sj = sj;
     }
@@ -461,9 +499,14 @@ struct Coarsener::Impl {
   }
 
   // det J <= 0 at a corner whose two adjacent faces are nearly coplanar.
-  bool is_wedge(CellId d) {
-    const HexPoints x = m.cell_points(d);
+  bool is_wedge(const HexPoints& x) {
     const HexJacobian jac(x);
+    auto normal = [&x](int f) {
+      const auto& q = ref::kFace[f];
+      const Point n = (x[q[2]] - x[q[0]]).cross(x[q[3]] - x[q[1]]);
+      const double l = n.norm();
+      return l > 0 ? Point(n / l) : Point(Point::Zero());
+    };
     for (int k = 0; k < 8; ++k) {
       const auto& c = ref::kCornerRst[k];
       if (jac.det(c[0], c[1], c[2]) > 0) continue;
@@ -472,8 +515,7 @@ struct Coarsener::Impl {
         if (face_has(f, k)) fs[n++] = f;
       for (int i = 0; i < 3; ++i)
         for (int j = i + 1; j < 3; ++j)
-          if (face_normal(m, half_face(d, fs[i]))
-                  .dot(face_normal(m, half_face(d, fs[j]))) >= cos_wedge)
+          if (normal(fs[i]).dot(normal(fs[j])) >= cos_wedge)
             return true;
     }
     return false;
@@ -503,9 +545,7 @@ struct Coarsener::Impl {
         at.b = b;
       }
     };
-    bool have_best = false;
-    Plan best;
-    double best_q = -std::numeric_limits<double>::infinity();
+    std::vector<Plan> cands;
     for (std::size_t i = 0; i < cells.size(); ++i) {
       const CellId e1 = cells[i];
       if (edge_elem(e1)) {
@@ -534,50 +574,77 @@ struct Coarsener::Impl {
           note(kFaceMatch, a, b);
           continue;
         }
-        ++at.pairs_tried;
         Plan p;
         Stage s = plan(a, fa, p);
         if (s == kNone) s = dimple(p);
+        if (s == kNone) {
+          HexPoints x;
+          for (int k = 0; k < 8; ++k) x[k] = m.point(p.corners[k]);
+          p.parent_sj = hex_scaled_jacobian(x);
+          // the parent's own verification, before any edit (its corners
+          // do not move)
+          if (!(p.parent_sj > opt.min_scaled_jacobian) || p.parent_sj > 1.0)
+            s = kDistorted;  // > 1 only for degenerate (Verdict's 1e30)
+          else if (!(min_detj_centroid_gauss(x) > 0))
+            s = kInverted;
+          else if (is_wedge(x))
+            s = kWedge;
+          else
+            s = preverify(p, p.estimate);
+        }
         if (s != kNone) {
           note(s, a, b);
           continue;
         }
-        std::vector<CellId> touched;
-        double psj = 0, msj = 0;
-        m.begin_edit();
-        s = apply(p, touched, psj, msj);
-        if (s != kNone || opt.best_pair) {
-          m.rollback_edit();
-          surf.update(m, touched);
-        }
-        if (s != kNone) {
-          note(s, a, b);
-          continue;
-        }
-        if (!opt.best_pair) {
-          m.commit_edit();
-          at.merged = true;
-          at.rule.clear();
-          at.a = a;
-          at.b = b;
-          at.parent_scaled_jacobian = psj;
-          at.min_scaled_jacobian = msj;
-          return at;
-        }
-        if (msj > best_q) {
-          best_q = msj;
-          best = p;
-          have_best = true;
-          at.parent_scaled_jacobian = psj;
-          at.min_scaled_jacobian = msj;
-        }
+        cands.push_back(std::move(p));
       }
     }
-    if (have_best) {
+    // Best pair: branch and bound on the parent's own scaled Jacobian, an
+    // upper bound of the worst quality around it.
+    if (opt.best_pair)
+      std::stable_sort(cands.begin(), cands.end(),
+                       [](const Plan& x, const Plan& y) {
+                         return x.estimate > y.estimate;
+                       });
+    int best = -1;
+    double best_q = -std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < cands.size(); ++c) {
+      const Plan& p = cands[c];
+      if (best >= 0 && p.estimate <= best_q) break;
+      ++at.pairs_tried;
       std::vector<CellId> touched;
       double psj = 0, msj = 0;
       m.begin_edit();
-      const Stage s = apply(best, touched, psj, msj);
+      const Stage s = apply(p, touched, psj, msj);
+      if (s == kNone && !opt.best_pair) {
+        m.commit_edit();
+        at.merged = true;
+        at.rule.clear();
+        at.a = p.a;
+        at.b = p.b;
+        at.parent_scaled_jacobian = psj;
+        at.min_scaled_jacobian = msj;
+        return at;
+      }
+      m.rollback_edit();
+      surf.update(m, touched);
+      if (s != kNone) {
+        note(s, p.a, p.b);
+        continue;
+      }
+      if (msj > best_q) {
+        best_q = msj;
+        best = static_cast<int>(c);
+        at.parent_scaled_jacobian = psj;
+        at.min_scaled_jacobian = msj;
+      }
+    }
+    if (best >= 0) {
+      const Plan& p = cands[static_cast<std::size_t>(best)];
+      std::vector<CellId> touched;
+      double psj = 0, msj = 0;
+      m.begin_edit();
+      const Stage s = apply(p, touched, psj, msj);
       if (s != kNone) {  // cannot happen: the same plan passed before
         m.rollback_edit();
         surf.update(m, touched);
@@ -587,8 +654,8 @@ struct Coarsener::Impl {
       m.commit_edit();
       at.merged = true;
       at.rule.clear();
-      at.a = best.a;
-      at.b = best.b;
+      at.a = p.a;
+      at.b = p.b;
       return at;
     }
     at.rule = stage_name(furthest);

@@ -23,6 +23,12 @@ struct CoarsenOptions {
   double edge_angle_deg = 20.0;
   //! Wedge test: adjacent faces within this angle (thesis: 3 deg).
   double wedge_angle_deg = 3.0;
+  //! Rule C2/C3 beyond the thesis's checks: the parent and every element
+  //! whose shape changed must keep a scaled Jacobian above this. 0 forbids
+  //! only a negative corner Jacobian (DP <= 0, the thesis's "severely
+  //! distorted"); the default 0.05 also refuses near-flat parents, which
+  //! pass the thesis's checks with a scaled Jacobian of 1e-29.
+  double min_scaled_jacobian = 0.05;
 };
 
 //! The outcome of one attempt at a node.
@@ -32,7 +38,8 @@ struct CoarsenAttempt {
   //! For a refusal: the check that refused ("edge-check: ...",
   //! "element-edge", "material", "face-match", "binary-grading", "dimple",
   //! "boundary-plane", "grading", "verification: inverted",
-  //! "verification: wedge", "no-pair"), the furthest any pair got.
+  //! "verification: wedge", "verification: distorted", "no-pair"), the
+  //! furthest any pair got.
   std::string rule;
   CellId a, b;  //!< the merged (or last refused) pair; a is the parent
   double parent_scaled_jacobian = 0;

@@ -113,12 +113,16 @@ int run(int argc, char** argv) {
         if (h.is_alive(NodeId(v))) b.add(h.point(NodeId(v)));
       std::map<int, std::size_t> mats;
       std::size_t transition = 0;
-      double vol = 0;
+      double vol = 0, comp = 0;
       for (std::size_t c = 0; c < h.num_cell_slots(); ++c) {
         if (!h.is_alive(CellId(c))) continue;
         ++mats[h.material(CellId(c))];
         transition += h.is_transition(CellId(c));
-        vol += trilinear_volume(h.cell_points(CellId(c)));
+        // Kahan sum: the dicing invariant is checked to 1e-12
+        const double y = trilinear_volume(h.cell_points(CellId(c))) - comp;
+        const double t = vol + y;
+        comp = (t - vol) - y;
+        vol = t;
       }
       std::printf("  hex mesh       %zu hexes (%zu transition), %zu nodes\n",
                   h.num_cells(), transition, h.num_nodes());

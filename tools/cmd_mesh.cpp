@@ -4,6 +4,7 @@
 #include "core/progress.h"
 #include "hexmesh/dice.h"
 #include "hexmesh/mesh_io.h"
+#include "hexmesh/quality.h"
 #include "surface/surface.h"
 #include "tetmesh/tetrahedralize.h"
 #include "tools/cli.h"
@@ -47,9 +48,32 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
             count(r.interior_faces, "interior faces") + ", " +
                 count(r.boundary_faces, "boundary faces") + ", " +
                 count(r.inverted, "inverted"));
+  Timer tq;
+  const std::vector<HexQuality> q = compute_quality(hexes, {.threads = 0});
+  const QualitySummary qs = summarize(hexes, q);
+  sum.stage("quality", tq.seconds(), "21 metrics per hex");
+  WriteOptions wo;
+  if (extension(out) == ".vtu") wo.cell_fields = quality_cell_fields(q);
   Timer tw;
-  write_hex_mesh(hexes, out);
+  write_hex_mesh(hexes, out, wo);
   sum.stage("write", tw.seconds(), out);
+  std::printf("%s", format_summary_short(qs).c_str());
+  auto stat = [&](const char* name) {
+    for (const auto& ms : qs.metrics)
+      if (ms.name == name) return ms;
+    return MetricStats{};
+  };
+  const MetricStats sj = stat("scaled_jacobian");
+  Json jq;
+  jq.add("scaled_jacobian_min", sj.min)
+      .add("scaled_jacobian_mean", sj.mean)
+      .add("scaled_jacobian_max", sj.max)
+      .add("inverted", qs.inverted)
+      .add("dp_nonpositive", qs.dp_nonpositive)
+      .add("dp_nonpositive_pct", qs.dp_nonpositive_pct)
+      .add("aspect_out", qs.aspect_out)
+      .add("skew_out", qs.skew_out);
+  sum.json().add_raw("quality", jq.str(2));
   sum.json()
       .add("hexes", hexes.num_cells())
       .add("nodes", hexes.num_nodes())

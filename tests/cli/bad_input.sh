@@ -27,7 +27,7 @@ expect_refusal "open surface" "$O" "cylinder\.off.*(open|border).*136" -- "$TTHE
 expect_refusal "self-intersecting surface" "$O" "bones\.off.*self-intersect" -- "$TTHEX" mesh "$DATA/bones.off" -o "$O"
 expect_refusal "output folder missing" "" "nodir" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/nodir/out.vtu"
 expect_refusal "bad number" "$O" "max-volume" -- "$TTHEX" mesh "$DATA/cube.off" -o "$O" --max-volume abc
-expect_refusal "unknown option" "$O" "--frobnicate" -- "$TTHEX" mesh "$DATA/cube.off" -o "$O" --frobnicate
+expect_refusal "unknown option" "$O" "frobnicate" -- "$TTHEX" mesh "$DATA/cube.off" -o "$O" --frobnicate
 expect_refusal "dice a surface" "$O" "cube\.off" -- "$TTHEX" dice "$DATA/cube.off" -o "$O"
 expect_refusal "info missing file" "" "nosuch\.vtu" -- "$TTHEX" info "$WORK/nosuch.vtu"
 # an existing output file is not clobbered by a failed run
