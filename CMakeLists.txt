@@ -24,6 +24,7 @@ find_package(Threads REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(OpenMesh REQUIRED CONFIG)
 find_package(TetGen REQUIRED)
+find_package(ZLIB REQUIRED)
 
 add_library(tthex_warnings INTERFACE)
 target_compile_options(tthex_warnings INTERFACE -Wall -Wextra
@@ -62,7 +63,9 @@ endfunction()
 tthex_module(core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE CGAL::CGAL)
 tthex_module(surface PUBLIC tthex::core PRIVATE CGAL::CGAL OpenMeshCore)
 tthex_module(tetmesh PUBLIC tthex::core tthex::surface PRIVATE TetGen::TetGen CGAL::CGAL)
-tthex_module(hexmesh PUBLIC tthex::core tthex::surface tthex::tetmesh)
+tthex_module(hexmesh PUBLIC tthex::core tthex::surface tthex::tetmesh
+  PRIVATE ZLIB::ZLIB)
+target_compile_definitions(tthex_hexmesh PRIVATE TTHEX_HAVE_ZLIB)
 
 add_library(tthex_all INTERFACE)
 add_library(tthex::tthex ALIAS tthex_all)
