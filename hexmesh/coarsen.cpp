@@ -298,10 +298,12 @@ struct Coarsener::Impl {
         for (int k = 0; k < 8; ++k)
           for (const auto& [u, y] : p.moves)
             if (q[k] == u) pts[k] = y;
-        if (!(min_detj_centroid_gauss(pts) > 0)) return kInverted;
-        if (is_wedge(pts)) return kWedge;
+        // scaled Jacobian first: when it is positive every corner det J is,
+        // and the wedge test (det J <= 0 at a corner) cannot fire
         const double sj = hex_scaled_jacobian(pts);
+        if (!(sj > 0) && is_wedge(pts)) return kWedge;
         if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
+        if (!(min_detj_centroid_gauss(pts) > 0)) return kInverted;
         worst = std::min(worst, sj);
       }
     }
@@ -422,12 +424,12 @@ struct Coarsener::Impl {
       // the corner hex (thesis) and, for a transition element, each of its
       // octants, which a solver integrates separately
       const HexPoints x = m.cell_points(d);
+      const double sj = hex_scaled_jacobian(x);
+      if (!(sj > 0) && is_wedge(x)) return kWedge;  // see preverify()
+      if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
       double dj = min_detj_centroid_gauss(x);
       if (m.is_transition(d)) dj = std::min(dj, transition_min_detj(m, d));
       if (!(dj > 0)) return kInverted;
-      if (is_wedge(x)) return kWedge;
-      const double sj = hex_scaled_jacobian(x);
-      if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
       min_sj = std::min(min_sj, sj);
       if (d == a) parent_sj = sj;
     }
@@ -545,77 +547,87 @@ struct Coarsener::Impl {
         at.b = b;
       }
     };
+    // Pairs of the node's elements that share a full face, in the thesis's
+    // nested-loop order (i < j in the element list), found through the
+    // adjacency rather than by testing every pair.
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    bool any_pair = false;
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      for (int lf = 0; lf < 6; ++lf) {
+        const HalfFaceId h = half_face(cells[i], lf);
+        const HalfFaceId o = m.opposite(h);
+        if (!o.is_valid() || m.is_master(o) || m.is_slave(h)) continue;
+        const auto it = std::find(cells.begin(), cells.end(), cell_of(o));
+        if (it == cells.end()) continue;
+        const auto j = static_cast<std::size_t>(it - cells.begin());
+        if (j > i) pairs.emplace_back(i, j);
+      }
+    std::sort(pairs.begin(), pairs.end());
     std::vector<Plan> cands;
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      const CellId e1 = cells[i];
-      if (edge_elem(e1)) {
-        note(kElementEdge, e1, CellId());
+    for (const auto& [i, j] : pairs) {
+      any_pair = true;
+      const CellId e1 = cells[i], e2 = cells[j];
+      if (edge_elem(e1) || edge_elem(e2)) {
+        note(kElementEdge, e1, e2);
         continue;
       }
-      for (std::size_t j = i + 1; j < cells.size(); ++j) {
-        const CellId e2 = cells[j];
-        if (edge_elem(e2)) {
-          note(kElementEdge, e1, e2);
-          continue;
-        }
-        if (m.material(e1) != m.material(e2)) {
-          note(kMaterial, e1, e2);
-          continue;
-        }
-        const CellId a = std::min(e1, e2), b = std::max(e1, e2);
-        int fa = -1;
-        for (int lf = 0; lf < 6; ++lf) {
-          const HalfFaceId o = m.opposite(half_face(a, lf));
-          if (o.is_valid() && cell_of(o) == b && !m.is_master(o) &&
-              !m.is_slave(half_face(a, lf)))
-            fa = lf;
-        }
-        if (fa < 0) {
-          note(kFaceMatch, a, b);
-          continue;
-        }
-        Plan p;
-        Stage s = plan(a, fa, p);
-        if (s == kNone) s = dimple(p);
-        if (s == kNone) {
-          HexPoints x;
-          for (int k = 0; k < 8; ++k) x[k] = m.point(p.corners[k]);
-          p.parent_sj = hex_scaled_jacobian(x);
-          // the parent's own verification, before any edit (its corners
-          // do not move)
-          if (!(p.parent_sj > opt.min_scaled_jacobian) || p.parent_sj > 1.0)
-            s = kDistorted;  // > 1 only for degenerate (Verdict's 1e30)
-          else if (!(min_detj_centroid_gauss(x) > 0))
-            s = kInverted;
-          else if (is_wedge(x))
-            s = kWedge;
-          else
-            s = preverify(p, p.estimate);
-        }
-        if (s != kNone) {
-          note(s, a, b);
-          continue;
-        }
-        cands.push_back(std::move(p));
+      if (m.material(e1) != m.material(e2)) {
+        note(kMaterial, e1, e2);
+        continue;
       }
+      const CellId a = std::min(e1, e2), b = std::max(e1, e2);
+      int fa = -1;
+      for (int lf = 0; lf < 6; ++lf) {
+        const HalfFaceId o = m.opposite(half_face(a, lf));
+        if (o.is_valid() && cell_of(o) == b) fa = lf;
+      }
+      Plan p;
+      Stage s = plan(a, fa, p);
+      if (s == kNone) {
+        HexPoints x;
+        for (int k = 0; k < 8; ++k) x[k] = m.point(p.corners[k]);
+        p.parent_sj = hex_scaled_jacobian(x);
+        // the parent's own verification, before any edit (its corners do
+        // not move)
+        if (!(p.parent_sj > 0) && is_wedge(x))
+          s = kWedge;
+        else if (!(p.parent_sj > opt.min_scaled_jacobian) || p.parent_sj > 1.0)
+          s = kDistorted;  // > 1 only for degenerate (Verdict's 1e30)
+        else if (!(min_detj_centroid_gauss(x) > 0))
+          s = kInverted;
+      }
+      if (s == kNone) s = dimple(p);
+      if (s != kNone) {
+        note(s, a, b);
+        continue;
+      }
+      cands.push_back(std::move(p));
     }
-    // Best pair: branch and bound on the parent's own scaled Jacobian, an
-    // upper bound of the worst quality around it.
+    if (!any_pair) note(kFaceMatch, CellId(), CellId());
+    // Best pair: branch and bound. The parent's own scaled Jacobian bounds
+    // the worst quality around it from above, and so does the estimate of
+    // preverify(); apply() is the exact, final check.
     if (opt.best_pair)
       std::stable_sort(cands.begin(), cands.end(),
                        [](const Plan& x, const Plan& y) {
-                         return x.estimate > y.estimate;
+                         return x.parent_sj > y.parent_sj;
                        });
     int best = -1;
     double best_q = -std::numeric_limits<double>::infinity();
     for (std::size_t c = 0; c < cands.size(); ++c) {
-      const Plan& p = cands[c];
-      if (best >= 0 && p.estimate <= best_q) break;
+      Plan& p = cands[c];
+      if (best >= 0 && p.parent_sj <= best_q) break;
+      Stage s = preverify(p, p.estimate);
+      if (s != kNone) {
+        note(s, p.a, p.b);
+        continue;
+      }
+      if (best >= 0 && p.estimate <= best_q) continue;
       ++at.pairs_tried;
       std::vector<CellId> touched;
       double psj = 0, msj = 0;
       m.begin_edit();
-      const Stage s = apply(p, touched, psj, msj);
+      s = apply(p, touched, psj, msj);
       if (s == kNone && !opt.best_pair) {
         m.commit_edit();
         at.merged = true;

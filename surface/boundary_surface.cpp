@@ -23,8 +23,11 @@ struct BoundarySurface::Impl {
   OMesh om;
   OpenMesh::FPropHandleT<std::uint32_t> f_hf;
   OpenMesh::VPropHandleT<std::uint32_t> v_node;
-  std::unordered_map<std::uint32_t, OMesh::VertexHandle> vertex_of;
-  std::unordered_map<std::uint32_t, OMesh::FaceHandle> face_of;
+  // Dense maps (node id -> vertex, half-face id -> face): O(1) without
+  // hashing, which matters on big meshes.
+  std::vector<OMesh::VertexHandle> vertex_of;
+  std::vector<OMesh::FaceHandle> face_of;
+  std::size_t n_faces = 0;
 
   Impl() {
     om.add_property(f_hf);
@@ -32,14 +35,14 @@ struct BoundarySurface::Impl {
   }
 
   OMesh::VertexHandle vertex(const HexMesh& m, NodeId v) {
-    auto it = vertex_of.find(v.idx());
-    if (it != vertex_of.end()) return it->second;
+    if (v.idx() >= vertex_of.size()) vertex_of.resize(m.num_node_slots());
+    if (vertex_of[v.idx()].is_valid()) return vertex_of[v.idx()];
     const Point& p = m.point(v);
     auto vh = om.add_vertex(OMesh::Point(static_cast<float>(p.x()),
                                          static_cast<float>(p.y()),
                                          static_cast<float>(p.z())));
     om.property(v_node, vh) = v.idx();
-    vertex_of.emplace(v.idx(), vh);
+    vertex_of[v.idx()] = vh;
     return vh;
   }
 
@@ -62,15 +65,27 @@ struct BoundarySurface::Impl {
     const auto fh = om.add_face(vs);
     if (!fh.is_valid()) return false;
     om.property(f_hf, fh) = h.idx();
+    if (h.idx() >= face_of.size())
+      face_of.resize(std::max<std::size_t>(h.idx() + 1, m.num_cell_slots() * 6));
     face_of[h.idx()] = fh;
+    ++n_faces;
     return true;
   }
 
+  [[nodiscard]] OMesh::FaceHandle face(HalfFaceId h) const {
+    return h.idx() < face_of.size() ? face_of[h.idx()] : OMesh::FaceHandle();
+  }
+  [[nodiscard]] OMesh::VertexHandle vert(NodeId v) const {
+    return v.idx() < vertex_of.size() ? vertex_of[v.idx()]
+                                      : OMesh::VertexHandle();
+  }
+
   void remove(HalfFaceId h) {
-    auto it = face_of.find(h.idx());
-    if (it == face_of.end()) return;
-    om.delete_face(it->second, false);
-    face_of.erase(it);
+    const auto fh = face(h);
+    if (!fh.is_valid()) return;
+    om.delete_face(fh, false);
+    face_of[h.idx()] = OMesh::FaceHandle();
+    --n_faces;
   }
 };
 
@@ -111,9 +126,9 @@ bool BoundarySurface::update(const HexMesh& m,
 }
 
 bool BoundarySurface::on_surface(NodeId v) const {
-  auto it = impl_->vertex_of.find(v.idx());
-  if (it == impl_->vertex_of.end()) return false;
-  for (auto f : impl_->om.vf_range(it->second)) {
+  const auto vh = impl_->vert(v);
+  if (!vh.is_valid()) return false;
+  for (auto f : impl_->om.vf_range(vh)) {
     (void)f;
     return true;
   }
@@ -122,18 +137,18 @@ bool BoundarySurface::on_surface(NodeId v) const {
 
 std::vector<HalfFaceId> BoundarySurface::faces_at(NodeId v) const {
   std::vector<HalfFaceId> r;
-  auto it = impl_->vertex_of.find(v.idx());
-  if (it == impl_->vertex_of.end()) return r;
-  for (auto f : impl_->om.vf_range(it->second))
+  const auto vh = impl_->vert(v);
+  if (!vh.is_valid()) return r;
+  for (auto f : impl_->om.vf_range(vh))
     r.push_back(HalfFaceId(impl_->om.property(impl_->f_hf, f)));
   return r;
 }
 
 std::vector<HalfFaceId> BoundarySurface::neighbours(HalfFaceId h) const {
   std::vector<HalfFaceId> r;
-  auto it = impl_->face_of.find(h.idx());
-  if (it == impl_->face_of.end()) return r;
-  for (auto f : impl_->om.ff_range(it->second)) {
+  const auto fh = impl_->face(h);
+  if (!fh.is_valid()) return r;
+  for (auto f : impl_->om.ff_range(fh)) {
     const HalfFaceId g(impl_->om.property(impl_->f_hf, f));
     if (std::find(r.begin(), r.end(), g) == r.end()) r.push_back(g);
   }
@@ -142,23 +157,23 @@ std::vector<HalfFaceId> BoundarySurface::neighbours(HalfFaceId h) const {
 
 std::vector<NodeId> BoundarySurface::polygon(HalfFaceId h) const {
   std::vector<NodeId> r;
-  auto it = impl_->face_of.find(h.idx());
-  if (it == impl_->face_of.end()) return r;
-  for (auto v : impl_->om.fv_range(it->second))
+  const auto fh = impl_->face(h);
+  if (!fh.is_valid()) return r;
+  for (auto v : impl_->om.fv_range(fh))
     r.push_back(NodeId(impl_->om.property(impl_->v_node, v)));
   return r;
 }
 
 bool BoundarySurface::has_face(HalfFaceId h) const {
-  return impl_->face_of.count(h.idx()) != 0;
+  return impl_->face(h).is_valid();
 }
 
-std::size_t BoundarySurface::num_faces() const { return impl_->face_of.size(); }
+std::size_t BoundarySurface::num_faces() const { return impl_->n_faces; }
 
 double BoundarySurface::area(const HexMesh& m) const {
   double a = 0;
-  for (const auto& [h, fh] : impl_->face_of) {
-    (void)fh;
+  for (std::size_t h = 0; h < impl_->face_of.size(); ++h) {
+    if (!impl_->face_of[h].is_valid()) continue;
     const auto p = Impl::polygon_of(m, HalfFaceId(h));
     for (std::size_t i = 1; i + 1 < p.size(); ++i)
       a += 0.5 * (m.point(p[i]) - m.point(p[0]))
@@ -169,8 +184,8 @@ double BoundarySurface::area(const HexMesh& m) const {
 }
 
 bool BoundarySurface::is_closed() const {
-  for (const auto& [h, fh] : impl_->face_of) {
-    (void)h;
+  for (const auto& fh : impl_->face_of) {
+    if (!fh.is_valid()) continue;
     for (auto he : impl_->om.fh_range(fh))
       if (impl_->om.is_boundary(impl_->om.opposite_halfedge_handle(he)))
         return false;

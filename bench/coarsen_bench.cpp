@@ -1,0 +1,89 @@
+// Coarsening cost per attempt on diced meshes of about 30k, 1M and 4M hexes:
+// 10,000 attempts at random nodes each. The cost must not grow with the mesh.
+//   build/bench/coarsen_bench --benchmark_counters_tabular=true
+#include "core/hex_mesh.h"
+#include "core/tet_mesh.h"
+#include "hexmesh/coarsen.h"
+#include "hexmesh/dice.h"
+
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+#include <random>
+
+namespace {
+
+// A jittered n^3 grid of cubes split into 6 Kuhn tets, diced: 24 n^3 hexes.
+tthex::HexMesh diced_grid(int n) {
+  using namespace tthex;
+  TetMesh m;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  auto id = [n](int i, int j, int k) {
+    return NodeId((k * (n + 1) + j) * (n + 1) + i);
+  };
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) {
+        Point p(i, j, k);
+        if (i > 0 && i < n && j > 0 && j < n && k > 0 && k < n)
+          p += Point(u(rng), u(rng), u(rng));
+        m.add_node(p);
+      }
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
+                           {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        for (const auto& p : perms) {
+          int x[3] = {i, j, k};
+          TetCorners t;
+          t[0] = id(x[0], x[1], x[2]);
+          for (int s = 0; s < 3; ++s) {
+            ++x[p[s]];
+            t[s + 1] = id(x[0], x[1], x[2]);
+          }
+          if (tet_volume(m.point(t[0]), m.point(t[1]), m.point(t[2]),
+                         m.point(t[3])) < 0)
+            std::swap(t[2], t[3]);
+          m.add_tet(t);
+        }
+  return dice(m);
+}
+
+void BM_CoarsenAttempts(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  const int attempts = 10000;
+  std::size_t merged = 0, hexes = 0;
+  for (auto _ : st) {
+    st.PauseTiming();
+    auto m = std::make_unique<tthex::HexMesh>(diced_grid(n));
+    hexes = m->num_cells();
+    tthex::Coarsener co(*m);
+    std::mt19937 rng(11);
+    std::uniform_int_distribution<std::size_t> pick(0, m->num_node_slots() - 1);
+    std::vector<tthex::NodeId> nodes(attempts);
+    for (auto& v : nodes) v = tthex::NodeId(pick(rng));
+    st.ResumeTiming();
+    merged = 0;
+    for (tthex::NodeId v : nodes)
+      if (m->is_alive(v)) merged += co.coarsen_at(v).merged;
+    st.PauseTiming();
+    m.reset();
+    st.ResumeTiming();
+  }
+  st.counters["hexes"] = static_cast<double>(hexes);
+  st.counters["merged"] = static_cast<double>(merged);
+  st.counters["us/attempt"] = benchmark::Counter(
+      static_cast<double>(attempts) * 1e-6,
+      benchmark::Counter::kIsIterationInvariantRate |
+          benchmark::Counter::kInvert);
+}
+// 24 n^3 hexes: n=11 -> 32k, n=35 -> 1.03M, n=56 -> 4.2M
+BENCHMARK(BM_CoarsenAttempts)->Arg(11)->Arg(35)->Arg(56)
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
