@@ -4,6 +4,7 @@
 
 #include "core/file_io.h"
 #include "hexmesh/mesh_io_detail.h"
+#include "tetmesh/tet_io.h"
 
 #include <algorithm>
 
@@ -150,15 +151,37 @@ std::uint32_t TagMap::find_sorted(std::int64_t tag) const {
 
 namespace {
 
-enum class Format { kVtu, kMsh, kTth };
+enum class Format { kVtu, kMsh, kTth, kTet };
 
 Format format_of(const std::string& path) {
   const std::string e = extension(path);
   if (e == ".vtu") return Format::kVtu;
   if (e == ".msh") return Format::kMsh;
   if (e == ".tth") return Format::kTth;
+  if (is_tet_file_extension(e)) return Format::kTet;
   throw InvalidInput(path + ": unknown mesh format '" + e +
-                     "' (expected .vtu, .msh or .tth)");
+                     "' (expected .vtu, .msh, .tth, .node/.ele, .unv, .inp, "
+                     ".cdb, .ans, .mesh or .vtk)");
+}
+
+Format writable_format_of(const std::string& path) {
+  const Format f = format_of(path);
+  if (f == Format::kTet)
+    throw InvalidInput(path + ": cannot write '" + extension(path) +
+                       "' (meshes are written as .vtu, .msh or .tth)");
+  return f;
+}
+
+MeshContents contents_of(TetFile&& f) {
+  MeshContents c;
+  c.points = std::move(f.points);
+  c.node_ids = std::move(f.node_ids);
+  c.tets = std::move(f.tets);
+  c.tet_materials = std::move(f.materials);
+  c.material_names = std::move(f.material_names);
+  c.skipped_elements = f.skipped_elements;
+  c.warnings = std::move(f.warnings);
+  return c;
 }
 
 // Node ids for the points of c: the file's ids when present, unique and
@@ -233,6 +256,7 @@ TetMesh to_tet_mesh(MeshContents&& c) {
 
 MeshContents read_mesh_contents(const std::string& path) {
   const Format f = format_of(path);
+  if (f == Format::kTet) return contents_of(read_tet_file(path));
   const std::string text = read_file(path);
   switch (f) {
     case Format::kVtu:
@@ -240,14 +264,43 @@ MeshContents read_mesh_contents(const std::string& path) {
     case Format::kMsh:
       return io::read_msh(path, text);
     case Format::kTth:
+    case Format::kTet:
       break;
   }
   return io::read_tth(path, text);
 }
 
+TetFile read_tet_contents(const std::string& path) {
+  const Format f = format_of(path);
+  if (f == Format::kTet) return read_tet_file(path);
+  MeshContents c = read_mesh_contents(path);
+  if (!c.hexes.empty())
+    throw InvalidInput(path + ": holds hexes, a tet mesh was expected");
+  if (c.tets.empty()) throw InvalidInput(path + ": holds no tets");
+  TetFile t;
+  t.format = f == Format::kMsh ? "msh" : f == Format::kVtu ? "vtu" : "tth";
+  t.points = std::move(c.points);
+  t.node_ids = std::move(c.node_ids);
+  if (t.node_ids.size() != t.points.size()) {
+    t.node_ids.resize(t.points.size());
+    for (std::size_t i = 0; i < t.points.size(); ++i)
+      t.node_ids[i] = static_cast<std::int64_t>(i);
+  }
+  t.tets = std::move(c.tets);
+  t.materials = std::move(c.tet_materials);
+  t.tet_ids.resize(t.tets.size());
+  for (std::size_t i = 0; i < t.tets.size(); ++i)
+    t.tet_ids[i] = static_cast<std::int64_t>(i);
+  t.material_names = std::move(c.material_names);
+  t.skipped_elements = c.skipped_elements;
+  t.warnings = std::move(c.warnings);
+  return t;
+}
+
 MeshFile read_mesh(const std::string& path) {
   MeshContents c = read_mesh_contents(path);
   MeshFile r;
+  r.warnings = c.warnings;
   if (!c.hexes.empty() && !c.tets.empty())
     throw InvalidInput(path + ": mixed tets and hexes not supported (" +
                        std::to_string(c.tets.size()) + " tets, " +
@@ -278,7 +331,7 @@ TetMesh read_tet_mesh(const std::string& path) {
 
 void write_hex_mesh(const HexMesh& m, const std::string& path,
                     const WriteOptions& opt) {
-  switch (format_of(path)) {
+  switch (writable_format_of(path)) {
     case Format::kVtu:
       return write_vtu(m, path, opt);
     case Format::kMsh:
@@ -289,17 +342,21 @@ void write_hex_mesh(const HexMesh& m, const std::string& path,
       if (!opt.cell_fields.empty())
         throw InvalidInput(path + ": .tth cannot hold cell fields; use .vtu");
       return write_tth(m, path);
+    case Format::kTet:
+      break;
   }
 }
 
 void write_tet_mesh(const TetMesh& m, const std::string& path) {
-  switch (format_of(path)) {
+  switch (writable_format_of(path)) {
     case Format::kVtu:
       return io::write_vtu_tets(m, path);
     case Format::kMsh:
       return io::write_msh_tets(m, path);
     case Format::kTth:
       throw InvalidInput(path + ": .tth holds hex meshes only");
+    case Format::kTet:
+      break;
   }
 }
 

@@ -1,10 +1,13 @@
-// tthex -- mesh files: .vtu (VTK XML), .msh (Gmsh 4.1; 2.2 read), .tth
-// (native 8- to 26-node hexes, docs/formats.md). Format by extension,
-// confirmed by content. Writers write to a temporary and rename.
+// tthex -- mesh files: .vtu (VTK XML), .msh (Gmsh 4.1; 2.2 read, ASCII and
+// binary), .tth (native 8- to 26-node hexes, docs/formats.md), and the tet
+// formats of tetmesh/tet_io.h (.node/.ele, .unv, .inp, .cdb, .ans, .mesh,
+// .vtk; read only). Format by extension, confirmed by content. Writers write
+// to a temporary and rename.
 #pragma once
 
 #include "core/hex_mesh.h"
 #include "core/tet_mesh.h"
+#include "tetmesh/tet_io.h"
 
 #include <array>
 #include <cstdint>
@@ -45,6 +48,7 @@ void write_tet_mesh(const TetMesh& m, const std::string& path);
 struct MeshFile {
   std::optional<TetMesh> tets;   //!< set when the file holds tets only
   std::optional<HexMesh> hexes;  //!< set when the file holds hexes only
+  std::vector<std::string> warnings;  //!< e.g. quadratic tets read as corners
 };
 
 //! Everything a reader found in a file, before it becomes a TetMesh or a
@@ -66,6 +70,7 @@ struct MeshContents {
   std::map<int, std::string> material_names;
   //! Elements of other kinds (points, lines, triangles, quads, ...) skipped.
   std::size_t skipped_elements = 0;
+  std::vector<std::string> warnings;  //!< what the reader changed or dropped
   static constexpr std::uint32_t kNoPoint = 0xffffffffu;
 };
 
@@ -82,5 +87,12 @@ MeshFile read_mesh(const std::string& path);
 //! read_mesh(), requiring hexes / tets. \throw InvalidInput otherwise
 HexMesh read_hex_mesh(const std::string& path);
 TetMesh read_tet_mesh(const std::string& path);
+
+//! A tet mesh file of any supported format with what the reader kept beside
+//! the mesh (file node and element ids, source lines, warnings); see
+//! tetmesh/tet_io.h. For .msh the node ids are tag - 1, for .vtu the point
+//! data "node_id" or the point index. \throw InvalidInput as read_mesh, and
+//! when the file holds hexes or no tets
+TetFile read_tet_contents(const std::string& path);
 
 }  // namespace tthex
