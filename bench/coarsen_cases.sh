@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# The thesis's chapter-6 coarsening cases, rebuilt with our own generators:
+#   bench/coarsen_cases.sh
+# plate (its 6.2: 60 hexes, 24 chosen steps), a graded O-grid cylinder
+# (~4.9k hexes), diced platen-like parts (coarse ~1.7k and fine ~30-50k
+# hexes, made by gmsh from bench/geo/platen.geo), diced fandisk and hinge.
+# Prints per case: hexes before -> after, merges, refusals by rule, scaled
+# Jacobian min/mean before -> after, time and microseconds per attempt.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+T="${TTHEX:-$root/build/tthex}"
+w="${WORK:-$(mktemp -d)}"
+q() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(d$2)" "$1"; }
+
+# plate: the 24 nodes of the thesis's steps (round 1 pairs along x, round 2
+# the parents along y); node id = (11 (ny+1) + y) * 7 + x + 1 on the top face
+"$T" generate plate -o "$w/plate.tth" >/dev/null
+: > "$w/plate.nodes"
+for x in 2 4; do for y in 1 2 3 4 5 6 7 8; do echo $(( (11 + y + 1) * 7 + x + 1 )) >> "$w/plate.nodes"; done; done
+for x in 1 5; do for y in 2 4 6 8; do echo $(( (11 + y) * 7 + x + 1 )) >> "$w/plate.nodes"; done; done
+"$T" generate cylinder -o "$w/cylinder.tth" >/dev/null
+gmsh -2 "$root/bench/geo/platen.geo" -clscale 6 -format stl -o "$w/platen_coarse.stl" >/dev/null 2>&1
+gmsh -2 "$root/bench/geo/platen.geo" -clscale 1.3 -format stl -o "$w/platen_fine.stl" >/dev/null 2>&1
+"$T" mesh "$w/platen_coarse.stl" --radius-edge 0 -o "$w/platen_coarse.tth" >/dev/null
+"$T" mesh "$w/platen_fine.stl" -o "$w/platen_fine.tth" >/dev/null
+"$T" mesh "$root/data/fandisk.off" -o "$w/fandisk.tth" >/dev/null
+"$T" mesh "$root/data/hinge.stl" -o "$w/hinge.tth" >/dev/null
+
+printf "%-15s %15s %7s %8s %9s %9s %8s %8s  %s\n" case hexes merged refused "SJmin" "SJmean" "s" "us/try" "refused by (top 4)"
+for c in plate cylinder platen_coarse platen_fine fandisk hinge; do
+  sel=(--all --passes 3)
+  [ $c = plate ] && sel=(--nodes "$w/plate.nodes")
+  "$T" quality "$w/$c.tth" --json "$w/$c.q0.json" >/dev/null
+  "$T" coarsen "$w/$c.tth" -o "$w/${c}_c.tth" "${sel[@]}" --json "$w/$c.json" --log "$w/$c.jsonl" >/dev/null
+  python3 - "$w" "$c" <<'PY'
+import json, sys
+w, c = sys.argv[1], sys.argv[2]
+d = json.load(open(f"{w}/{c}.json")); q0 = json.load(open(f"{w}/{c}.q0.json"))
+def sj(q):
+    m = q["metrics"]["scaled_jacobian"]
+    return m["min"], m["mean"]
+mn0, me0 = sj(q0)
+tries = d["merged"] + d["refused"]
+top = sorted(d["refused_by"].items(), key=lambda kv: -kv[1])[:4]
+print(f"{c:15} {d['hexes_before']:>7}->{d['hexes']:<7} {d['merged']:7} {d['refused']:8} "
+      f"{mn0:.2f}->{d['scaled_jacobian_min']:.2f} {me0:.2f}->{d['scaled_jacobian_mean']:.2f} "
+      f"{d['seconds']['coarsen']:8.2f} {1e6*d['seconds']['coarsen']/max(tries,1):8.1f}  "
+      + ", ".join(f"{k} {v}" for k, v in top))
+PY
+done
