@@ -219,7 +219,10 @@ class AnsysReader {
       return;
     }
     b_.check_elem_id(id, ln);
-    if (quad) ++b_.out().quadratic_tets;
+    if (quad) {
+      ++b_.out().quadratic_tets;
+      b_.add_midside(n.begin() + (k == 10 ? 4 : 8), n.end());
+    }
     pending_.push_back({id, c, static_cast<int>(mat), ln});
     next_elem_ = std::max(next_elem_, id + 1);
   }

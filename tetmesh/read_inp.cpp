@@ -193,7 +193,10 @@ class InpReader {
       b_.check_elem_id(rec[0], rec_line);
       pending_.push_back(
           {rec[0], {rec[1], rec[2], rec[3], rec[4]}, elset, rec_line});
-      if (nn == 10) ++b_.out().quadratic_tets;
+      if (nn == 10) {
+        ++b_.out().quadratic_tets;
+        b_.add_midside(rec.begin() + 5, rec.end());
+      }
       add_member(elset, rec[0]);
     });
     if (cont)

@@ -83,7 +83,10 @@ TetFile read_tetgen(const std::string& node_path, std::string_view node_text,
         if (!out.has_node(v))
           t.fail("tet " + std::to_string(id) + " names missing node " +
                  std::to_string(v));
-        if (a < 4) q[static_cast<std::size_t>(a)] = out.node(v, id, line);
+        if (a < 4)
+          q[static_cast<std::size_t>(a)] = out.node(v, id, line);
+        else
+          out.add_midside(v);
       }
       int mat = 0;
       for (std::int64_t a = 0; a < nattr; ++a) {

@@ -273,10 +273,38 @@ void Builder::add_tet(std::int64_t id, const std::array<std::uint32_t, 4>& q,
 
 TetFile Builder::take(const char* format) {
   out_.format = format;
+  std::size_t dropped = 0;
+  if (!midside_.empty()) {  // drop midside nodes that no corner uses
+    const std::size_t n = out_.points.size();
+    std::vector<std::uint8_t> keep(n, 1);
+    for (std::int64_t id : midside_) {
+      auto it = index_.find(id);
+      if (it != index_.end()) keep[it->second] = 0;
+    }
+    for (const auto& q : out_.tets)
+      for (std::uint32_t v : q) keep[v] = 1;
+    std::vector<std::uint32_t> to(n);
+    std::size_t k = 0;
+    for (std::size_t v = 0; v < n; ++v) {
+      to[v] = static_cast<std::uint32_t>(k);
+      if (!keep[v]) continue;
+      out_.points[k] = out_.points[v];
+      out_.node_ids[k] = out_.node_ids[v];
+      out_.node_lines[k] = out_.node_lines[v];
+      ++k;
+    }
+    dropped = n - k;
+    out_.points.resize(k);
+    out_.node_ids.resize(k);
+    out_.node_lines.resize(k);
+    for (auto& q : out_.tets)
+      for (std::uint32_t& v : q) v = to[v];
+  }
   if (out_.quadratic_tets)
     out_.warnings.push_back(std::to_string(out_.quadratic_tets) +
                             " quadratic (10-node) tets read as their 4 "
-                            "corners; midside nodes are unused");
+                            "corners; " + std::to_string(dropped) +
+                            " midside nodes dropped");
   return std::move(out_);
 }
 

@@ -141,6 +141,13 @@ class Builder {
                int material, std::size_t line);
   //! Checks the element id (negative or duplicate fails).
   void check_elem_id(std::int64_t id, std::size_t line);
+  //! Notes a midside node of a quadratic tet: take() drops it unless a
+  //! corner uses it.
+  void add_midside(std::int64_t id) { midside_.push_back(id); }
+  template <class It>
+  void add_midside(It b, It e) {
+    midside_.insert(midside_.end(), b, e);
+  }
   TetFile& out() { return out_; }
   TetFile take(const char* format);
   void reserve_nodes(std::size_t n) { index_.reserve(n); }
@@ -150,6 +157,7 @@ class Builder {
   TetFile out_;
   std::unordered_map<std::int64_t, std::uint32_t> index_;
   std::unordered_map<std::int64_t, std::uint32_t> elem_lines_;
+  std::vector<std::int64_t> midside_;
 };
 
 }  // namespace tthex::tetio

@@ -152,6 +152,7 @@ class UnvReader {
         if (fe == 118) {  // c1 m12 c2 m23 c3 m31 m14 m24 m34 c4
           p.nodes = {nodes[0], nodes[2], nodes[4], nodes[9]};
           ++b_.out().quadratic_tets;
+          for (int k : {1, 3, 5, 6, 7, 8}) b_.add_midside(nodes[static_cast<std::size_t>(k)]);
         }
         pending_.push_back(p);
       } else {

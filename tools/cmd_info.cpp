@@ -4,10 +4,13 @@
 #include "core/predicates.h"
 #include "hexmesh/mesh_io.h"
 #include "surface/surface.h"
+#include "tetmesh/tet_io.h"
+#include "tetmesh/validate.h"
 #include "tools/cli.h"
 
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <string>
 
 namespace tthex::cli {
@@ -82,28 +85,63 @@ int run(int argc, char** argv) {
         .add("components", r.components).add("volume", r.volume)
         .add("area", r.area);
   } else {
-    MeshFile f = read_mesh(in);
+    std::optional<TetFile> tf;
+    MeshFile f;
+    if (is_tet_file_extension(ext)) {
+      tf = read_tet_contents(in);
+      f.tets = to_tet_mesh(*tf);
+    } else {
+      f = read_mesh(in);
+    }
     if (f.tets) {
       const TetMesh& t = *f.tets;
       Box b;
       for (const auto& p : t.points()) b.add(p);
       std::map<int, std::size_t> mats;
-      std::size_t inverted = 0, flat = 0;
-      for (std::size_t i = 0; i < t.num_tets(); ++i) {
-        ++mats[t.material(TetId(i))];
-        const auto& c = t.tet(TetId(i));
-        const int o = orient3d(t.point(c[0]), t.point(c[1]), t.point(c[2]), t.point(c[3]));
-        if (o < 0) ++inverted;
-        if (o == 0) ++flat;
+      for (std::size_t i = 0; i < t.num_tets(); ++i) ++mats[t.material(TetId(i))];
+      TetCheckOptions opt;
+      if (tf) {
+        opt.tet_ids = &tf->tet_ids;
+        opt.node_ids = &tf->node_ids;
       }
-      std::printf("  tet mesh       %zu tets, %zu nodes\n", t.num_tets(), t.num_nodes());
+      const TetProblems r = check_tet_mesh(t, opt);
+      std::printf("  tet mesh       %zu tets, %zu nodes%s%s\n", t.num_tets(),
+                  t.num_nodes(), tf ? ", format " : "", tf ? tf->format.c_str() : "");
       b.print();
       print_materials(mats, t.material_names());
-      std::printf("  volume         %.10g\n  inverted tets  %zu\n  flat tets      %zu\n",
-                  t.total_volume(), inverted, flat);
+      const std::vector<std::string>& warn = tf ? tf->warnings : f.warnings;
+      for (const auto& w : warn) std::printf("  warning        %s\n", w.c_str());
+      if (tf && tf->skipped_elements)
+        std::printf("  skipped        %zu elements of other kinds\n", tf->skipped_elements);
+      std::printf("  volume         %.10g\n  min norm. vol. %.4g (1 = regular tet)\n",
+                  t.total_volume(), r.min_normalized_volume);
+      std::printf("  faces          %zu interior, %zu boundary\n", r.interior_faces,
+                  r.boundary_faces);
+      std::printf("  problems       %zu inverted, %zu zero-volume, %zu slivers, "
+                  "%zu duplicate nodes, %zu unused nodes, %zu faces in >2 tets, "
+                  "%zu non-manifold nodes, %zu non-manifold edges, %zu parts\n",
+                  r.inverted.size(), r.zero_volume.size(), r.slivers.size(),
+                  r.duplicate_nodes.size(), r.unused_nodes.size(),
+                  r.overshared_faces.size(), r.nonmanifold_nodes.size(),
+                  r.nonmanifold_edges.size(), r.components);
+      std::printf("  status         %s%s\n",
+                  r.ok() ? "ok" : r.unrepairable() ? "refused: " : "repairable: ",
+                  r.ok() ? "" : r.describe(opt).c_str());
       j.add("kind", "tets").add("tets", t.num_tets()).add("nodes", t.num_nodes())
           .add_raw("bounding_box", b.json()).add_raw("materials", materials_json(mats))
-          .add("volume", t.total_volume()).add("inverted", inverted).add("flat", flat);
+          .add("volume", t.total_volume()).add("inverted", r.inverted.size())
+          .add("flat", r.zero_volume.size()).add("zero_volume", r.zero_volume.size())
+          .add("slivers", r.slivers.size())
+          .add("min_normalized_volume", r.min_normalized_volume)
+          .add("duplicate_nodes", r.duplicate_nodes.size())
+          .add("unused_nodes", r.unused_nodes.size())
+          .add("overshared_faces", r.overshared_faces.size())
+          .add("nonmanifold_nodes", r.nonmanifold_nodes.size())
+          .add("nonmanifold_edges", r.nonmanifold_edges.size())
+          .add("components", r.components).add("boundary_faces", r.boundary_faces)
+          .add("interior_faces", r.interior_faces).add("ok", r.ok())
+          .add("repairable", !r.ok() && !r.unrepairable());
+      if (tf) j.add("format", tf->format).add("skipped_elements", tf->skipped_elements);
     } else {
       HexMesh& h = *f.hexes;
       h.build_adjacency();
