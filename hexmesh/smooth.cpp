@@ -125,13 +125,20 @@ double energy(const Patch& pa, const Point& p, Point* grad) {
   return e;
 }
 
+// Knupp-style untangling objective (to maximise, <= 0): the sum over the
+// incident hexes of min(d_c - delta, 0), d_c the hex's smallest det J
+// (centroid, Gauss points, corners), delta a small positive target. Unlike
+// the smallest d_c alone, it is not blocked by a valid but poor neighbour.
 double untangle_objective(const Patch& pa, const Point& p) {
-  double u = std::numeric_limits<double>::infinity();
+  const double delta = 1e-3 * pa.len * pa.len * pa.len;
+  double u = 0;
   for (const PatchCell& pc : pa.cells) {
     HexPoints x = pc.x;
     x[pc.a] = p;
-    u = std::min(u, min_detj_centroid_gauss(x));
-    for (int b = 0; b < 8; ++b) u = std::min(u, corner_matrix(x, b).determinant() / 8);
+    double d = min_detj_centroid_gauss(x);
+    for (int b = 0; b < 8; ++b)
+      d = std::min(d, corner_matrix(x, b).determinant() / 8);
+    u += std::min(d - delta, 0.0);
   }
   return u;
 }
@@ -182,20 +189,16 @@ void untangle_node(Engine& e, NodeId v, Patch& pa, Scratch& s, Counters& k) {
         break;
       }
     }
-    if (!better) break;
-    bool all_positive = true;
-    for (const PatchCell& pc : pa.cells) {
-      HexPoints x = pc.x;
-      x[pc.a] = p;
-      if (!(min_detj_centroid_gauss(x) > 0)) all_positive = false;
-    }
-    if (all_positive) break;
+    if (!better || u >= 0) break;
   }
   if (p != m.point(v)) e.try_move(&v, &p, 1, s, k);
 }
 
+// `step` is the node's step length from the last sweep (0 = unknown): it
+// grows after a success and shrinks after a failure, so most line searches
+// end at their first trial.
 void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
-              Patch& pa) {
+              Patch& pa, float& step_memory) {
   const HexMesh& m = e.mesh();
   gather(m, e, v, pa);
   if (pa.cells.empty() || !(pa.len > 0)) return;
@@ -212,20 +215,25 @@ void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
     const double gn = g.norm();
     if (!(gn > 0)) return;
     const Point d = -g / gn;
-    double step = 0.25 * pa.len;
+    double step = step_memory > 0 ? std::min<double>(step_memory, 0.5 * pa.len)
+                                  : 0.25 * pa.len;
     bool moved = false;
-    for (int j = 0; j < 10; ++j, step *= 0.5) {
+    for (int j = 0; j < 6; ++j, step *= 0.5) {
       const Point q = p + step * d;
       const double eq = energy(pa, q, nullptr);
       if (eq < e0 - 1e-4 * step * gn) {
         if (e.try_move(&v, &q, 1, s, k)) {
           moved = true;
+          step_memory = static_cast<float>(2 * step);
           for (PatchCell& pc : pa.cells) pc.x[pc.a] = m.point(v);
         }
         break;
       }
     }
-    if (!moved) return;
+    if (!moved) {
+      step_memory = static_cast<float>(0.25 * step);
+      return;
+    }
   }
 }
 
@@ -262,6 +270,8 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
   std::vector<Scratch> scratch(nt);
   std::vector<Counters> counters(nt);
   std::vector<Patch> patches(nt);
+  std::vector<float> step_memory(opt.method == SmoothMethod::opt
+                                     ? m.num_node_slots() : 0, 0.0f);
   for (int it = 0; it < opt.iterations; ++it) {
     std::size_t before = 0;
     for (const auto& c : counters) before += c.accepted;
@@ -286,7 +296,8 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
                     [&](NodeId v, Scratch& s, Counters& k) {
                       const std::size_t i =
                           static_cast<std::size_t>(&s - scratch.data());
-                      opt_node(e, v, opt.inner_steps, s, k, patches[i]);
+                      opt_node(e, v, opt.inner_steps, s, k, patches[i],
+                               step_memory[v.idx()]);
                     });
         break;
       }

@@ -1,0 +1,282 @@
+#include "core/error.h"
+#include "core/predicates.h"
+#include "fixtures.h"
+#include "hexmesh/dice.h"
+#include "hexmesh/quality.h"
+#include "hexmesh/smooth.h"
+#include "surface/surface.h"
+#include "tetmesh/tetrahedralize.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <string>
+
+using namespace tthex;
+
+namespace {
+
+constexpr SmoothMethod kAll[] = {SmoothMethod::iso, SmoothMethod::skew,
+                                 SmoothMethod::ar, SmoothMethod::thesis,
+                                 SmoothMethod::opt};
+
+std::size_t count_inverted(const HexMesh& m) {
+  std::size_t n = 0;
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
+    if (m.is_alive(CellId(c)) &&
+        !(min_detj_centroid_gauss(m.cell_points(CellId(c))) > 0))
+      ++n;
+  return n;
+}
+
+bool on_grid_boundary(const Point& p, int n) {
+  for (int a = 0; a < 3; ++a)
+    if (p[a] == 0 || p[a] == n) return true;
+  return false;
+}
+
+// An n^3 grid whose interior nodes are moved at random by up to `amp`
+// (valid when amp < 0.5 would not guarantee it; invalid moves are undone).
+HexMesh distorted_grid(int n, double amp, unsigned seed, bool allow_inverted) {
+  HexMesh m = test::hex_grid(n, n, n);
+  m.build_adjacency();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-amp, amp);
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
+    const NodeId id(v);
+    const Point p = m.point(id);
+    if (on_grid_boundary(p, n)) continue;
+    m.set_point(id, p + Point(u(rng), u(rng), u(rng)));
+    if (allow_inverted) continue;
+    for (CellId c : m.cells_of(id))
+      if (!(min_detj_centroid_gauss(m.cell_points(c)) > 0)) {
+        m.set_point(id, p);
+        break;
+      }
+  }
+  return m;
+}
+
+// Jittered cube of Kuhn tets, diced: planar boundary faces on the 6 sides.
+HexMesh diced_cube(int n, double jitter, unsigned seed) {
+  TetMesh t;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-jitter, jitter);
+  auto id = [n](int i, int j, int k) {
+    return NodeId((k * (n + 1) + j) * (n + 1) + i);
+  };
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) {
+        Point p(i, j, k);
+        const int c[3] = {i, j, k};
+        for (int a = 0; a < 3; ++a)
+          if (c[a] > 0 && c[a] < n) p[a] += u(rng);
+        t.add_node(p);
+      }
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
+                           {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        for (const auto& p : perms) {
+          int x[3] = {i, j, k};
+          TetCorners tc;
+          tc[0] = id(i, j, k);
+          for (int s = 0; s < 3; ++s) {
+            ++x[p[s]];
+            tc[s + 1] = id(x[0], x[1], x[2]);
+          }
+          if (tet_volume(t.point(tc[0]), t.point(tc[1]), t.point(tc[2]),
+                         t.point(tc[3])) < 0)
+            std::swap(tc[2], tc[3]);
+          t.add_tet(tc);
+        }
+  return dice(t);
+}
+
+// Every boundary node is either where it was, or on the same exact
+// boundary plane(s) of the axis-aligned box [0,n]^3.
+void expect_box_boundary_kept(const HexMesh& before, const HexMesh& after,
+                              int n) {
+  for (std::size_t v = 0; v < before.num_node_slots(); ++v) {
+    const Point& p = before.point(NodeId(v));
+    const Point& q = after.point(NodeId(v));
+    for (int a = 0; a < 3; ++a) {
+      if (p[a] == 0 || p[a] == n) {
+        EXPECT_EQ(q[a], p[a]) << "node " << v << " left its boundary plane";
+      }
+    }
+    if (!on_grid_boundary(p, n)) {
+      EXPECT_FALSE(on_grid_boundary(q, n) && q != p) << "node " << v;
+    }
+  }
+}
+
+}  // namespace
+
+TEST(Smooth, ParseMethod) {
+  for (SmoothMethod m : kAll) EXPECT_EQ(parse_smooth_method(to_string(m)), m);
+  EXPECT_THROW(parse_smooth_method("laplace"), Error);
+}
+
+TEST(Smooth, RejectsBadOptions) {
+  HexMesh m = test::hex_grid(2, 2, 2);
+  EXPECT_THROW(smooth(m), Error);  // no adjacency
+  m.build_adjacency();
+  EXPECT_THROW(smooth(m, {.iterations = -1}), Error);
+  EXPECT_THROW(smooth(m, {.weight = 1.5}), Error);
+}
+
+TEST(Smooth, PerfectGridStaysValid) {
+  for (SmoothMethod meth : kAll) {
+    HexMesh m = test::hex_grid(3, 3, 3);
+    m.build_adjacency();
+    const HexMesh orig = m;
+    const SmoothReport r = smooth(m, {.method = meth});
+    EXPECT_EQ(r.after.inverted, 0u);
+    EXPECT_GE(r.after.min_scaled_jacobian, 0.99) << to_string(meth);
+    expect_box_boundary_kept(orig, m, 3);
+  }
+}
+
+// Property test: random distortions, every method, never an inversion, the
+// boundary planes kept, the volume unchanged.
+TEST(Smooth, RandomDistortedGridsNeverInvert) {
+  for (unsigned seed = 1; seed <= 6; ++seed)
+    for (SmoothMethod meth : kAll) {
+      HexMesh m = distorted_grid(4, 0.45, seed, false);
+      ASSERT_EQ(count_inverted(m), 0u);
+      const HexMesh orig = m;
+      const SmoothReport r =
+          smooth(m, {.method = meth, .iterations = 5, .weight = 0.1 * seed});
+      EXPECT_EQ(count_inverted(m), 0u) << to_string(meth) << " seed " << seed;
+      EXPECT_EQ(r.after.inverted, 0u);
+      EXPECT_NEAR(r.volume_change_rel, 0, 1e-12);
+      EXPECT_NEAR(r.after.volume, 64.0, 1e-9);
+      expect_box_boundary_kept(orig, m, 4);
+      if (meth == SmoothMethod::opt) {
+        EXPECT_GT(r.after.mean_scaled_jacobian, r.before.mean_scaled_jacobian);
+      }
+    }
+}
+
+TEST(Smooth, DicedCubeEveryMethod) {
+  for (SmoothMethod meth : kAll) {
+    HexMesh m = diced_cube(3, 0.25, 7);
+    const HexMesh orig = m;
+    const SmoothReport r = smooth(m, {.method = meth, .iterations = 5});
+    EXPECT_EQ(r.before.inverted, 0u);
+    EXPECT_EQ(r.after.inverted, 0u) << to_string(meth);
+    EXPECT_NEAR(r.volume_change_rel, 0, 1e-12);
+    EXPECT_GT(r.plane_nodes, 0u);
+    EXPECT_GT(r.line_nodes, 0u);
+    EXPECT_EQ(r.fixed_nodes, 8u);  // the cube's corners
+    expect_box_boundary_kept(orig, m, 3);
+    EXPECT_TRUE(check_topology(m).ok());
+  }
+}
+
+TEST(Smooth, OptImprovesDicedMesh) {
+  HexMesh m = diced_cube(4, 0.3, 3);
+  const SmoothReport r = smooth(m, {.method = SmoothMethod::opt});
+  EXPECT_GT(r.after.mean_scaled_jacobian, r.before.mean_scaled_jacobian + 0.03);
+  EXPECT_GE(r.after.min_scaled_jacobian, r.before.min_scaled_jacobian);
+  EXPECT_GT(r.accepted, 0u);
+  EXPECT_GE(r.moves_tried, r.accepted + r.reverted);
+}
+
+// A tilted box: no boundary plane is axis-aligned, so sliding nodes are
+// kept only when they are exactly on their plane (exact orient3d).
+TEST(Smooth, TiltedBoundaryStaysExactlyOnItsPlanes) {
+  HexMesh m = diced_cube(3, 0.2, 11);
+  const double c = std::cos(0.3), s = std::sin(0.3);
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
+    const Point p = m.point(NodeId(v));
+    m.set_point(NodeId(v), Point(c * p.x() - s * p.y(), s * p.x() + c * p.y(),
+                                 p.z() + 0.1 * p.x()));
+  }
+  const HexMesh orig = m;
+  const SmoothReport r = smooth(m, {.method = SmoothMethod::opt});
+  EXPECT_EQ(r.after.inverted, 0u);
+  // every boundary face of the result lies exactly in the plane of the same
+  // face before smoothing
+  for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci)
+    for (int lf = 0; lf < 6; ++lf) {
+      const HalfFaceId h = half_face(CellId(ci), lf);
+      if (!m.is_boundary(h)) continue;
+      const auto f = orig.face_corners(h);
+      const Point &a = orig.point(f[0]), &b = orig.point(f[1]),
+                  &d = orig.point(f[2]);
+      if (collinear(a, b, d)) continue;
+      for (NodeId u : f) {
+        if (orient3d(a, b, d, orig.point(u)) != 0) continue;  // warped face
+        EXPECT_EQ(orient3d(a, b, d, m.point(u)), 0) << "node " << u.idx();
+      }
+    }
+  EXPECT_NEAR(r.volume_change_rel, 0, 1e-12);
+}
+
+// Untangling: interior nodes thrown around until elements invert; opt must
+// not invert any valid element and here recovers a valid mesh.
+TEST(Smooth, OptUntanglesInvertedStarts) {
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    HexMesh m = distorted_grid(5, 0.9, seed, true);
+    const std::size_t inv0 = count_inverted(m);
+    ASSERT_GT(inv0, 0u) << "seed " << seed;
+    const SmoothReport r =
+        smooth(m, {.method = SmoothMethod::opt, .iterations = 30});
+    EXPECT_EQ(r.before.inverted, inv0);
+    EXPECT_EQ(count_inverted(m), 0u) << "seed " << seed << ": from " << inv0;
+    EXPECT_NEAR(r.after.volume, 125.0, 1e-9);
+  }
+}
+
+// The thesis smoothers must never make a tangled mesh worse.
+TEST(Smooth, ThesisMethodsNeverAddInversions) {
+  for (SmoothMethod meth : kAll) {
+    HexMesh m = distorted_grid(4, 0.8, 5, true);
+    const std::size_t inv0 = count_inverted(m);
+    smooth(m, {.method = meth, .iterations = 3});
+    EXPECT_LE(count_inverted(m), inv0) << to_string(meth);
+  }
+}
+
+TEST(Smooth, ParallelSweepsMatchSerial) {
+  for (SmoothMethod meth : {SmoothMethod::opt, SmoothMethod::iso}) {
+    HexMesh a = diced_cube(6, 0.3, 5), b = a;
+    smooth(a, {.method = meth, .iterations = 3, .threads = 1});
+    smooth(b, {.method = meth, .iterations = 3, .threads = 4});
+    for (std::size_t v = 0; v < a.num_node_slots(); ++v)
+      ASSERT_EQ(a.point(NodeId(v)), b.point(NodeId(v))) << to_string(meth);
+  }
+}
+
+TEST(Smooth, NoSlideKeepsEveryBoundaryNode) {
+  HexMesh m = diced_cube(3, 0.25, 2);
+  const HexMesh orig = m;
+  const SmoothReport r =
+      smooth(m, {.method = SmoothMethod::opt, .boundary_slide = false});
+  EXPECT_EQ(r.plane_nodes + r.line_nodes, 0u);
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+    if (on_grid_boundary(orig.point(NodeId(v)), 3)) {
+      EXPECT_EQ(m.point(NodeId(v)), orig.point(NodeId(v)));
+    }
+}
+
+// The bundled samples (small ones; the CLI test and the bench do the rest).
+TEST(Smooth, EveryMethodOnSamples) {
+  for (const char* name : {"cube.off", "cross.off"}) {
+    const TriSurface s = read_surface(std::string(TTHEX_DATA_DIR) + "/" + name);
+    const HexMesh diced = dice(tetrahedralize(s));
+    for (SmoothMethod meth : kAll) {
+      HexMesh m = diced;
+      const SmoothReport r = smooth(m, {.method = meth, .iterations = 3});
+      EXPECT_EQ(r.after.inverted, 0u) << name << " " << to_string(meth);
+      EXPECT_NEAR(r.volume_change_rel, 0, 1e-12) << name;
+      if (meth == SmoothMethod::opt) {
+        EXPECT_GT(r.after.mean_scaled_jacobian, r.before.mean_scaled_jacobian);
+      }
+    }
+  }
+}
