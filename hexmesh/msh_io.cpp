@@ -1,9 +1,11 @@
-// tthex -- Gmsh .msh: writes 4.1 ASCII, reads 4.1 and 2.2 ASCII.
+// tthex -- Gmsh .msh: writes 4.1 ASCII, reads 4.1 and 2.2, ASCII and binary
+// (either byte order, as the leading binary 1 tells).
 #include "core/file_io.h"
 #include "hexmesh/mesh_io.h"
 #include "hexmesh/mesh_io_detail.h"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <unordered_map>
 
@@ -177,7 +179,7 @@ class MshReader {
     const std::size_t at = cur_.pos();
     const std::string_view ver = cur_.token("version");
     const std::int64_t type = cur_.integer("file type", 0, 1);
-    cur_.integer("data size");
+    const std::int64_t dsize = cur_.integer("data size");
     if (ver == "4.1")
       v4_ = true;
     else if (ver == "2.2" || ver == "2.1" || ver == "2")
@@ -185,9 +187,19 @@ class MshReader {
     else
       cur_.fail_at(at, "unsupported .msh version '" + std::string(ver) +
                            "' (4.1 and 2.2 are read)");
-    if (type != 0)
-      cur_.fail_at(at, "binary .msh is not supported; save as ASCII "
-                       "(gmsh -format msh41 without -bin)");
+    if (type == 1) {
+      binary_ = true;
+      if (dsize != 8)
+        cur_.fail_at(at, "binary .msh with data size " +
+                             std::to_string(dsize) + " (8 is read)");
+      cur_.skip_line();
+      const std::uint32_t one = raw<std::uint32_t>("the binary 1");
+      if (one != 1) {
+        swap_ = true;
+        if (swap_bytes(one) != 1)
+          cur_.fail("binary .msh: bad endianness marker");
+      }
+    }
     cur_.expect("$EndMeshFormat");
     while (!cur_.at_end()) {
       const std::size_t sec = cur_.pos();
@@ -199,11 +211,12 @@ class MshReader {
       if (n == "PhysicalNames")
         physical_names();
       else if (n == "Entities" && v4_)
-        entities();
+        binary_ ? entities_bin() : entities();
       else if (n == "Nodes")
-        v4_ ? nodes4() : nodes2();
+        binary_ ? (v4_ ? nodes4_bin() : nodes2_bin()) : (v4_ ? nodes4() : nodes2());
       else if (n == "Elements")
-        v4_ ? elements4() : elements2();
+        binary_ ? (v4_ ? elements4_bin() : elements2_bin())
+                : (v4_ ? elements4() : elements2());
       else {
         skip_section(n, sec);
         continue;
@@ -447,7 +460,239 @@ class MshReader {
     }
   }
 
+  // ---- binary ------------------------------------------------------------
+
+  static std::uint32_t swap_bytes(std::uint32_t v) {
+    return (v >> 24) | ((v >> 8) & 0xff00u) | ((v << 8) & 0xff0000u) | (v << 24);
+  }
+  template <class T>
+  T raw(const char* what) {
+    const std::string_view t = cur_.text();
+    if (cur_.pos() + sizeof(T) > t.size())
+      cur_.fail(std::string("unexpected end of file in binary data, expected ") +
+                what);
+    T v;
+    std::memcpy(&v, t.data() + cur_.pos(), sizeof v);
+    if (swap_) {
+      auto* b = reinterpret_cast<unsigned char*>(&v);
+      std::reverse(b, b + sizeof v);
+    }
+    cur_.set_pos(cur_.pos() + sizeof v);
+    return v;
+  }
+  // binary section data start after the header line's newline
+  void to_binary() {
+    const std::string_view t = cur_.text();
+    std::size_t p = cur_.pos();
+    while (p < t.size() && (t[p] == ' ' || t[p] == '\r')) ++p;
+    if (p < t.size() && t[p] == '\n') ++p;
+    cur_.set_pos(p);
+  }
+  std::int64_t size_field(const char* what) {
+    const std::uint64_t v = raw<std::uint64_t>(what);
+    if (v > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+      cur_.fail(std::string(what) + " out of range");
+    return static_cast<std::int64_t>(v);
+  }
+  int int_field(const char* what) { return raw<std::int32_t>(what); }
+  double real_field(const char* what) {
+    const double v = raw<double>(what);
+    if (!std::isfinite(v)) cur_.fail(std::string(what) + " is not finite");
+    return v;
+  }
+  // nodes per element of the gmsh element types (0 = unknown)
+  static int nodes_of_type(int type) {
+    static const int n[] = {0, 2, 3, 4, 4, 8, 6, 5, 3, 6, 9, 10, 27, 18, 14,
+                            1, 8, 20, 15, 13, 9, 10, 12, 15, 15, 21, 4, 5, 6,
+                            20, 35, 56};
+    if (type >= 0 && type < static_cast<int>(sizeof n / sizeof n[0]))
+      return n[type];
+    if (type == 92) return 64;
+    if (type == 93) return 125;
+    return 0;
+  }
+
+  void entities_bin() {
+    to_binary();
+    std::int64_t num[4];
+    for (auto& k : num) {
+      k = size_field("number of entities");
+      cur_.check_count(k, 8, "entity");
+    }
+    for (int dim = 0; dim < 4; ++dim)
+      for (std::int64_t i = 0; i < num[dim]; ++i) {
+        const int tag = int_field("entity tag");
+        for (int k = 0; k < (dim == 0 ? 3 : 6); ++k) real_field("coordinate");
+        const std::int64_t np = size_field("number of physical tags");
+        cur_.check_count(np, 4, "physical tag");
+        for (std::int64_t p = 0; p < np; ++p) {
+          const int ph = int_field("physical tag");
+          if (p == 0 && dim == 3) volume_phys_[tag] = ph;
+        }
+        if (dim > 0) {
+          const std::int64_t nb = size_field("number of bounding entities");
+          cur_.check_count(nb, 4, "bounding entity");
+          for (std::int64_t b = 0; b < nb; ++b) int_field("bounding entity");
+        }
+      }
+  }
+
+  void nodes4_bin() {
+    to_binary();
+    const std::size_t at = cur_.pos();
+    const std::int64_t blocks = size_field("number of node blocks");
+    const std::int64_t n = size_field("number of nodes");
+    size_field("min node tag");
+    size_field("max node tag");
+    cur_.check_count(blocks, 20, "node block");
+    begin_nodes(n);
+    for (std::int64_t b = 0; b < blocks; ++b) {
+      const int dim = int_field("entity dimension");
+      int_field("entity tag");
+      const int param = int_field("parametric flag");
+      const std::int64_t k = size_field("nodes in block");
+      if (dim < 0 || dim > 3 || param < 0 || param > 1)
+        cur_.fail("bad node block header");
+      if (static_cast<std::uint64_t>(k) >
+          static_cast<std::uint64_t>(n) - out_.points.size())
+        cur_.fail("node blocks hold more than the " + std::to_string(n) +
+                  " nodes announced");
+      for (std::int64_t i = 0; i < k; ++i) {
+        const std::int64_t t = size_field("node tag");
+        if (t < 1) cur_.fail("node tag " + std::to_string(t) + " out of range");
+        out_.node_ids.push_back(t);
+      }
+      for (std::int64_t i = 0; i < k; ++i) {
+        Point p;
+        for (int c = 0; c < 3; ++c) p[c] = real_field("coordinate");
+        out_.points.push_back(p);
+        if (param)
+          for (int d = 0; d < dim; ++d) real_field("parametric coordinate");
+      }
+    }
+    if (out_.points.size() != static_cast<std::size_t>(n))
+      cur_.fail("node blocks hold " + std::to_string(out_.points.size()) +
+                " nodes, the header announced " + std::to_string(n));
+    end_nodes(at);
+  }
+
+  std::uint32_t node_ref_bin(std::int64_t elem, std::int64_t t) {
+    const std::uint32_t p = tags_.find(t);
+    if (p == MeshContents::kNoPoint)
+      cur_.fail("element " + std::to_string(elem) + " names missing node " +
+                std::to_string(t));
+    return p;
+  }
+
+  void elements4_bin() {
+    if (!have_nodes_) cur_.fail("$Elements before $Nodes");
+    to_binary();
+    const std::int64_t blocks = size_field("number of element blocks");
+    const std::int64_t n = size_field("number of elements");
+    size_field("min element tag");
+    size_field("max element tag");
+    cur_.check_count(blocks, 20, "element block");
+    cur_.check_count(n, 16, "element");
+    std::int64_t total = 0;
+    for (std::int64_t b = 0; b < blocks; ++b) {
+      int_field("entity dimension");
+      const int entity = int_field("entity tag");
+      const int type = int_field("element type");
+      const std::int64_t k = size_field("elements in block");
+      if (k > n - total)
+        cur_.fail("element blocks hold more than the " + std::to_string(n) +
+                  " elements announced");
+      total += k;
+      const int nn = nodes_of_type(type);
+      if (nn == 0) cur_.fail("unknown element type " + std::to_string(type));
+      cur_.check_count(k, static_cast<std::size_t>(8 * (nn + 1)), "element");
+      if (type != kMshHex && type != kMshTet) {
+        cur_.set_pos(cur_.pos() + static_cast<std::size_t>(k) *
+                                      static_cast<std::size_t>(8 * (nn + 1)));
+        if (cur_.pos() > cur_.text().size())
+          cur_.fail("unexpected end of file in an element block");
+        out_.skipped_elements += static_cast<std::size_t>(k);
+        continue;
+      }
+      auto it = volume_phys_.find(entity);
+      const int mat = it != volume_phys_.end() ? it->second : entity;
+      reserve(type, k);
+      for (std::int64_t i = 0; i < k; ++i) {
+        const std::int64_t e = size_field("element tag");
+        if (type == kMshHex) {
+          auto& q = out_.hexes.emplace_back();
+          for (auto& v : q) v = node_ref_bin(e, size_field("node tag"));
+          out_.hex_materials.push_back(mat);
+        } else {
+          auto& q = out_.tets.emplace_back();
+          for (auto& v : q) v = node_ref_bin(e, size_field("node tag"));
+          out_.tet_materials.push_back(mat);
+        }
+      }
+    }
+    if (total != n)
+      cur_.fail("element blocks hold " + std::to_string(total) +
+                " elements, the header announced " + std::to_string(n));
+  }
+
+  void nodes2_bin() {
+    const std::size_t at = cur_.pos();
+    const std::int64_t n = cur_.integer("number of nodes");
+    to_binary();
+    begin_nodes(n);
+    for (std::int64_t i = 0; i < n; ++i) {
+      const int t = int_field("node tag");
+      if (t < 1) cur_.fail("node tag " + std::to_string(t) + " out of range");
+      out_.node_ids.push_back(t);
+      Point p;
+      for (int c = 0; c < 3; ++c) p[c] = real_field("coordinate");
+      out_.points.push_back(p);
+    }
+    end_nodes(at);
+  }
+
+  void elements2_bin() {
+    if (!have_nodes_) cur_.fail("$Elements before $Nodes");
+    const std::int64_t n = cur_.integer("number of elements");
+    cur_.check_count(n, 12, "element");
+    to_binary();
+    std::int64_t got = 0;
+    while (got < n) {
+      const int type = int_field("element type");
+      const int k = int_field("elements following");
+      const int nt = int_field("number of tags");
+      const int nn = nodes_of_type(type);
+      if (nn == 0) cur_.fail("unknown element type " + std::to_string(type));
+      if (k < 0 || k > n - got || nt < 0 || nt > 64)
+        cur_.fail("bad element block header");
+      got += k;
+      for (int i = 0; i < k; ++i) {
+        const int e = int_field("element tag");
+        int phys = 0, elementary = 0;
+        for (int t = 0; t < nt; ++t) {
+          const int v = int_field("tag");
+          if (t == 0) phys = v;
+          if (t == 1) elementary = v;
+        }
+        const int mat = phys != 0 ? phys : elementary;
+        if (type == kMshHex) {
+          auto& q = out_.hexes.emplace_back();
+          for (auto& v : q) v = node_ref_bin(e, int_field("node tag"));
+          out_.hex_materials.push_back(mat);
+        } else if (type == kMshTet) {
+          auto& q = out_.tets.emplace_back();
+          for (auto& v : q) v = node_ref_bin(e, int_field("node tag"));
+          out_.tet_materials.push_back(mat);
+        } else {
+          for (int v = 0; v < nn; ++v) int_field("node tag");
+          ++out_.skipped_elements;
+        }
+      }
+    }
+  }
+
   TextCursor cur_;
+  bool binary_ = false, swap_ = false;
   bool v4_ = true;
   bool have_nodes_ = false;
   io::TagMap tags_;
