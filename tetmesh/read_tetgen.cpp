@@ -122,6 +122,9 @@ std::size_t check_tetgen_faces(const TetFile& f, const std::string& path,
         t.fail("face " + std::to_string(id) + " names missing node " +
                std::to_string(v));
     }
+    // quadratic meshes (-o2) list the 3 midside nodes after the corners
+    if (f.quadratic_tets)
+      for (int a = 0; a < 3; ++a) t.integer("midside node id");
     if (nbm) t.integer("boundary marker");
     end_of_record(t, "face line");
   }
