@@ -254,11 +254,12 @@ std::array<NodeId, 4> HexMesh::face_corners(CellId c, int lf) const {
 }
 
 bool HexMesh::is_slave(HalfFaceId h) const {
-  const HalfFaceId o = hf_opposite_[h.idx()];
+  const HalfFaceId o = opposite(h);
   return o.is_valid() && is_master(o);
 }
 
 const NcFace* HexMesh::nc_face(HalfFaceId master) const {
+  if (!is_master(master)) return nullptr;
   auto it = nc_faces_.find(master.idx());
   return it == nc_faces_.end() ? nullptr : &it->second;
 }
@@ -427,13 +428,17 @@ void HexMesh::set_nc(HalfFaceId master, const NcFace& f) {
     for (int i = 0; i < f.count; ++i) log_hf(f.slaves[i]);
   }
   nc_faces_[master.idx()] = f;
-  hf_opposite_[master.idx()] = HalfFaceId();
+  hf_opposite_[master.idx()] = HalfFaceId(kMasterMark);
   for (int i = 0; i < f.count; ++i) hf_opposite_[f.slaves[i].idx()] = master;
 }
 
 void HexMesh::clear_nc(HalfFaceId master) {
-  if (journal_) log_nc(master);
+  if (journal_) {
+    log_nc(master);
+    log_hf(master);
+  }
   nc_faces_.erase(master.idx());
+  hf_opposite_[master.idx()] = HalfFaceId();
 }
 
 namespace {
@@ -565,7 +570,7 @@ void HexMesh::relink_cells(const std::vector<CellId>& cells) {
         for (int i = 0; i < nc->count; ++i) add(nc->slaves[i]);
         continue;
       }
-      const HalfFaceId o = hf_opposite_[h.idx()];
+      const HalfFaceId o = opposite(h);
       if (!o.is_valid()) continue;
       add(o);
       if (const NcFace* nc = nc_face(o))  // h is a slave: its siblings too
@@ -578,8 +583,7 @@ void HexMesh::relink_cells(const std::vector<CellId>& cells) {
   }
   std::unordered_map<std::uint32_t, char> matched;
   auto free_face = [&](HalfFaceId g) {
-    return !matched.count(g.idx()) && !hf_opposite_[g.idx()].is_valid() &&
-           !is_master(g);
+    return !matched.count(g.idx()) && !hf_opposite_[g.idx()].is_valid();
   };
   // 3. conforming matches
   for (HalfFaceId h : faces) {

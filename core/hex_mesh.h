@@ -91,14 +91,16 @@ class HexMesh {
   //! of a graded face, the coarse master half-face. Invalid on the boundary
   //! and on a master (see nc_face()).
   [[nodiscard]] HalfFaceId opposite(HalfFaceId h) const {
-    return hf_opposite_[h.idx()];
+    const HalfFaceId o = hf_opposite_[h.idx()];
+    return o.idx() == kMasterMark ? HalfFaceId() : o;
   }
+  //! A master's link holds a mark, so these tests need no hash lookup.
   [[nodiscard]] bool is_master(HalfFaceId h) const {
-    return nc_faces_.count(h.idx()) != 0;
+    return hf_opposite_[h.idx()].idx() == kMasterMark;
   }
   [[nodiscard]] bool is_slave(HalfFaceId h) const;
   [[nodiscard]] bool is_boundary(HalfFaceId h) const {
-    return !hf_opposite_[h.idx()].is_valid() && !is_master(h);
+    return !hf_opposite_[h.idx()].is_valid();
   }
   [[nodiscard]] const NcFace* nc_face(HalfFaceId master) const;
   //! Orientation of a conforming link: opposite face corner k equals this
@@ -149,6 +151,7 @@ class HexMesh {
 
  private:
   static constexpr std::uint32_t kNone = 0xffffffffu;
+  static constexpr std::uint32_t kMasterMark = 0xfffffffeu;
   using Extra = std::array<NodeId, 18>;  // slots 8..25
 
   std::vector<Point> points_;

@@ -303,7 +303,7 @@ struct Coarsener::Impl {
         const double sj = hex_scaled_jacobian(pts);
         if (!(sj > 0) && is_wedge(pts)) return kWedge;
         if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
-        if (!(min_detj_centroid_gauss(pts) > 0)) return kInverted;
+        // (det J at the Gauss points is checked by apply(), for survivors)
         worst = std::min(worst, sj);
       }
     }
