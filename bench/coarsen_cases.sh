@@ -26,7 +26,7 @@ gmsh -2 "$root/bench/geo/platen.geo" -clscale 1.3 -format stl -o "$w/platen_fine
 "$T" mesh "$root/data/fandisk.off" -o "$w/fandisk.tth" >/dev/null
 "$T" mesh "$root/data/hinge.stl" -o "$w/hinge.tth" >/dev/null
 
-printf "%-15s %15s %7s %8s %9s %9s %8s %8s  %s\n" case hexes merged refused "SJmin" "SJmean" "s" "us/try" "refused by (top 4)"
+printf "%-14s %15s %6s %7s %11s %11s %13s %13s %7s %7s  %s\n" case hexes merged refused "SJmin" "SJmean" "region" "region SJmin" "s" "us/try" "refused by (top 4)"
 for c in plate cylinder platen_coarse platen_fine fandisk hinge; do
   sel=(--all --passes 3)
   [ $c = plate ] && sel=(--nodes "$w/plate.nodes")
@@ -42,9 +42,11 @@ def sj(q):
 mn0, me0 = sj(q0)
 tries = d["merged"] + d["refused"]
 top = sorted(d["refused_by"].items(), key=lambda kv: -kv[1])[:4]
-print(f"{c:15} {d['hexes_before']:>7}->{d['hexes']:<7} {d['merged']:7} {d['refused']:8} "
-      f"{mn0:.2f}->{d['scaled_jacobian_min']:.2f} {me0:.2f}->{d['scaled_jacobian_mean']:.2f} "
-      f"{d['seconds']['coarsen']:8.2f} {1e6*d['seconds']['coarsen']/max(tries,1):8.1f}  "
+r = d["region"]
+print(f"{c:14} {d['hexes_before']:>7}->{d['hexes']:<7} {d['merged']:6} {d['refused']:7} "
+      f"{mn0:5.2f}->{d['scaled_jacobian_min']:.2f} {me0:5.2f}->{d['scaled_jacobian_mean']:.2f} "
+      f"{r['hexes_before']:6}->{r['hexes_after']:<6} {r['scaled_jacobian_min_before']:5.2f}->{r['scaled_jacobian_min_after']:.2f} "
+      f"{d['seconds']['coarsen']:7.2f} {1e6*d['seconds']['coarsen']/max(tries,1):7.1f}  "
       + ", ".join(f"{k} {v}" for k, v in top))
 PY
 done

@@ -8,6 +8,7 @@
 #include "tools/cli.h"
 #include "tools/summary.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <map>
@@ -117,6 +118,18 @@ int run(int argc, char** argv) {
   sum.stage("read", t.seconds(), std::to_string(cells0) + " hexes, " +
                                      std::to_string(nodes0) + " nodes");
   const std::vector<NodeId> nodes = select_nodes(a, m);
+  // quality of the coarsened region before (the merged cells and their face
+  // neighbours in the input) and after (the parents and theirs)
+  std::vector<double> sj0(m.num_cell_slots(), 0);
+  {
+    const auto v = compute_scaled_jacobian(m, {.threads = 0});
+    std::size_t k = 0;
+    for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
+      if (m.is_alive(CellId(c))) sj0[c] = v[k++];
+  }
+  HexMesh input = m;
+  if (!input.has_adjacency()) input.build_adjacency();
+  std::vector<CellId> merged_cells, parents;
   Timer tc;
   CoarsenOptions copt;
   copt.shift = !a.has("no-shift");
@@ -138,6 +151,9 @@ int run(int argc, char** argv) {
       if (at.merged) {
         ++merged;
         ++merged_this_pass;
+        for (CellId c : {at.a, at.b})
+          if (c.idx() < input.num_cell_slots()) merged_cells.push_back(c);
+        parents.push_back(at.a);
       } else {
         ++refused;
         ++rules[at.rule];
@@ -170,7 +186,46 @@ int run(int argc, char** argv) {
   }
   if (!sj.empty()) mean /= static_cast<double>(sj.size());
   std::printf("  scaled Jacobian min %.4g mean %.4g, inverted %zu\n", mn, mean, r.inverted);
+  auto region = [](const HexMesh& mesh, std::vector<CellId> cells) {
+    std::vector<CellId> r;
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    for (CellId c : cells) {
+      if (!mesh.is_alive(c)) continue;
+      r.push_back(c);
+      for (int lf = 0; lf < 6; ++lf) {
+        const HalfFaceId h = half_face(c, lf);
+        if (mesh.opposite(h).is_valid()) r.push_back(cell_of(mesh.opposite(h)));
+        if (const NcFace* nc = mesh.nc_face(h))
+          for (int i = 0; i < nc->count; ++i) r.push_back(cell_of(nc->slaves[i]));
+      }
+    }
+    std::sort(r.begin(), r.end());
+    r.erase(std::unique(r.begin(), r.end()), r.end());
+    return r;
+  };
+  auto stats = [](const std::vector<double>& v) {
+    double mn = v.empty() ? 0 : 1e300, me = 0;
+    for (double x : v) {
+      mn = std::min(mn, x);
+      me += x;
+    }
+    return std::pair<double, double>(mn, v.empty() ? 0 : me / static_cast<double>(v.size()));
+  };
+  std::vector<double> before, after;
+  for (CellId c : region(input, merged_cells)) before.push_back(sj0[c.idx()]);
+  for (CellId c : region(m, parents)) after.push_back(hex_scaled_jacobian(m.cell_points(c)));
+  const auto [b_min, b_mean] = stats(before);
+  const auto [a_min, a_mean] = stats(after);
+  if (merged)
+    std::printf("  coarsened region: %zu -> %zu hexes, scaled Jacobian min %.4g -> %.4g, mean %.4g -> %.4g\n",
+                before.size(), after.size(), b_min, a_min, b_mean, a_mean);
   if (a.has("json")) {
+    Json jreg;
+    jreg.add("hexes_before", before.size()).add("hexes_after", after.size())
+        .add("scaled_jacobian_min_before", b_min).add("scaled_jacobian_min_after", a_min)
+        .add("scaled_jacobian_mean_before", b_mean).add("scaled_jacobian_mean_after", a_mean);
+    sum.json().add_raw("region", jreg.str(2));
     sum.json().add("input", in).add("hexes_before", cells0).add("hexes", m.num_cells())
         .add("nodes_before", nodes0).add("nodes", m.num_nodes()).add("merged", merged)
         .add("refused", refused).add_raw("refused_by", jr.str(2))
