@@ -33,8 +33,12 @@ void require_hex_output(const std::string& out) {
 }
 
 //! Dices, checks and writes; shared by `mesh` and `dice`.
+struct Output {
+  bool full_quality = false;  //!< every metric even when not written
+};
+
 void dice_and_write(const TetMesh& tets, const std::string& out,
-                    Summary& sum) {
+                    Summary& sum, const Output& opt) {
   Timer t;
   DiceStats st;
   HexMesh hexes = dice(tets, {}, &st);
@@ -48,31 +52,50 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
             count(r.interior_faces, "interior faces") + ", " +
                 count(r.boundary_faces, "boundary faces") + ", " +
                 count(r.inverted, "inverted"));
+  // Every metric when they go into the file (.vtu cell data) or when asked;
+  // otherwise the scaled Jacobian alone (the fast path) and the check's
+  // inverted count.
   Timer tq;
-  const std::vector<HexQuality> q = compute_quality(hexes, {.threads = 0});
-  const QualitySummary qs = summarize(hexes, q);
-  sum.stage("quality", tq.seconds(), "21 metrics per hex");
+  const bool full = opt.full_quality || extension(out) == ".vtu";
   WriteOptions wo;
-  if (extension(out) == ".vtu") wo.cell_fields = quality_cell_fields(q);
+  Json jq;
+  if (full) {
+    const std::vector<HexQuality> q = compute_quality(hexes, {.threads = 0});
+    const QualitySummary qs = summarize(hexes, q);
+    sum.stage("quality", tq.seconds(), "21 metrics per hex");
+    if (extension(out) == ".vtu") wo.cell_fields = quality_cell_fields(q);
+    std::printf("%s", format_summary_short(qs).c_str());
+    MetricStats sj;
+    for (const auto& ms : qs.metrics)
+      if (ms.name == "scaled_jacobian") sj = ms;
+    jq.add("scaled_jacobian_min", sj.min)
+        .add("scaled_jacobian_mean", sj.mean)
+        .add("scaled_jacobian_max", sj.max)
+        .add("inverted", qs.inverted)
+        .add("dp_nonpositive", qs.dp_nonpositive)
+        .add("dp_nonpositive_pct", qs.dp_nonpositive_pct)
+        .add("aspect_out", qs.aspect_out)
+        .add("skew_out", qs.skew_out);
+  } else {
+    const std::vector<double> sjv = compute_scaled_jacobian(hexes, {.threads = 0});
+    double mn = sjv.empty() ? 0 : sjv[0], mx = mn, me = 0;
+    for (double x : sjv) {
+      mn = std::min(mn, x);
+      mx = std::max(mx, x);
+      me += x;
+    }
+    if (!sjv.empty()) me /= static_cast<double>(sjv.size());
+    sum.stage("quality", tq.seconds(), "scaled Jacobian (--quality for all metrics)");
+    std::printf("quality: %zu hexes, scaled Jacobian min %g mean %g max %g, inverted %zu\n",
+                sjv.size(), mn, me, mx, r.inverted);
+    jq.add("scaled_jacobian_min", mn)
+        .add("scaled_jacobian_mean", me)
+        .add("scaled_jacobian_max", mx)
+        .add("inverted", r.inverted);
+  }
   Timer tw;
   write_hex_mesh(hexes, out, wo);
   sum.stage("write", tw.seconds(), out);
-  std::printf("%s", format_summary_short(qs).c_str());
-  auto stat = [&](const char* name) {
-    for (const auto& ms : qs.metrics)
-      if (ms.name == name) return ms;
-    return MetricStats{};
-  };
-  const MetricStats sj = stat("scaled_jacobian");
-  Json jq;
-  jq.add("scaled_jacobian_min", sj.min)
-      .add("scaled_jacobian_mean", sj.mean)
-      .add("scaled_jacobian_max", sj.max)
-      .add("inverted", qs.inverted)
-      .add("dp_nonpositive", qs.dp_nonpositive)
-      .add("dp_nonpositive_pct", qs.dp_nonpositive_pct)
-      .add("aspect_out", qs.aspect_out)
-      .add("skew_out", qs.skew_out);
   sum.json().add_raw("quality", jq.str(2));
   sum.json()
       .add("hexes", hexes.num_cells())
@@ -86,7 +109,7 @@ int run_mesh(int argc, char** argv) {
   const Args a = parse(argc, argv, 2,
                        {"output", "max-volume", "edge-size", "radius-edge",
                         "min-dihedral", "tets", "json"},
-                       {"verbose"});
+                       {"verbose", "quality"});
   if (a.positional.size() != 1 || !a.has("output"))
     throw InvalidInput("usage: tthex mesh INPUT(.stl|.off) -o OUT");
   const std::string in = a.positional[0];
@@ -132,13 +155,13 @@ int run_mesh(int argc, char** argv) {
       .add("surface_triangles", s.triangles.size())
       .add("tets", tets.num_tets())
       .add("tet_volume", tets.total_volume());
-  dice_and_write(tets, out, sum);
+  dice_and_write(tets, out, sum, {.full_quality = a.has("quality")});
   if (a.has("json")) sum.write_json(a.get("json"));
   return 0;
 }
 
 int run_dice(int argc, char** argv) {
-  const Args a = parse(argc, argv, 2, {"output", "json"}, {});
+  const Args a = parse(argc, argv, 2, {"output", "json"}, {"quality"});
   if (a.positional.size() != 1 || !a.has("output"))
     throw InvalidInput("usage: tthex dice TETS -o OUT");
   const std::string in = a.positional[0];
@@ -152,7 +175,7 @@ int run_dice(int argc, char** argv) {
             count(tets.num_tets(), "tets") + ", " +
                 count(tets.num_nodes(), "nodes"));
   sum.json().add("input", in).add("tets", tets.num_tets());
-  dice_and_write(tets, out, sum);
+  dice_and_write(tets, out, sum, {.full_quality = a.has("quality")});
   if (a.has("json")) sum.write_json(a.get("json"));
   return 0;
 }
@@ -161,9 +184,9 @@ const Register reg_mesh(
     "mesh", run_mesh,
     "mesh INPUT(.stl|.off) -o OUT(.vtu|.msh|.tth) [--max-volume V | "
     "--edge-size H] [--radius-edge Q] [--min-dihedral DEG] [--tets TETS.vtu] "
-    "[--json SUMMARY.json] [--verbose]");
+    "[--json SUMMARY.json] [--quality] [--verbose]");
 const Register reg_dice("dice", run_dice,
-                        "dice TETS(.vtu|.msh) -o OUT(.vtu|.msh|.tth) "
+                        "dice TETS -o OUT(.vtu|.msh|.tth) [--quality] "
                         "[--json SUMMARY.json]");
 
 }  // namespace
