@@ -35,23 +35,28 @@ void require_hex_output(const std::string& out) {
 //! Dices, checks and writes; shared by `mesh` and `dice`.
 struct Output {
   bool full_quality = false;  //!< every metric even when not written
+  bool check = true;          //!< adjacency and check_topology()
 };
 
 void dice_and_write(const TetMesh& tets, const std::string& out,
                     Summary& sum, const Output& opt) {
   Timer t;
   DiceStats st;
-  HexMesh hexes = dice(tets, {}, &st);
+  HexMesh hexes = dice(tets, {.build_adjacency = opt.check}, &st);
   sum.stage("dice", t.seconds(),
             count(hexes.num_cells(), "hexes") + ", " +
                 count(hexes.num_nodes(), "nodes"));
-  Timer tc;
-  const TopologyReport r = check_topology(hexes);
-  if (!r.ok()) throw TopologyError("diced mesh failed its check: " + r.problems[0]);
-  sum.stage("check", tc.seconds(),
-            count(r.interior_faces, "interior faces") + ", " +
-                count(r.boundary_faces, "boundary faces") + ", " +
-                count(r.inverted, "inverted"));
+  TopologyReport r;
+  if (opt.check) {
+    Timer tc;
+    r = check_topology(hexes);
+    if (!r.ok())
+      throw TopologyError("diced mesh failed its check: " + r.problems[0]);
+    sum.stage("check", tc.seconds(),
+              count(r.interior_faces, "interior faces") + ", " +
+                  count(r.boundary_faces, "boundary faces") + ", " +
+                  count(r.inverted, "inverted"));
+  }
   // Every metric when they go into the file (.vtu cell data) or when asked;
   // otherwise the scaled Jacobian alone (the fast path) and the check's
   // inverted count.
@@ -86,12 +91,11 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
     }
     if (!sjv.empty()) me /= static_cast<double>(sjv.size());
     sum.stage("quality", tq.seconds(), "scaled Jacobian (--quality for all metrics)");
-    std::printf("quality: %zu hexes, scaled Jacobian min %g mean %g max %g, inverted %zu\n",
-                sjv.size(), mn, me, mx, r.inverted);
+    std::printf("quality: %zu hexes, scaled Jacobian min %g mean %g max %g\n",
+                sjv.size(), mn, me, mx);
     jq.add("scaled_jacobian_min", mn)
         .add("scaled_jacobian_mean", me)
-        .add("scaled_jacobian_max", mx)
-        .add("inverted", r.inverted);
+        .add("scaled_jacobian_max", mx);
   }
   Timer tw;
   write_hex_mesh(hexes, out, wo);
@@ -100,9 +104,12 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
   sum.json()
       .add("hexes", hexes.num_cells())
       .add("nodes", hexes.num_nodes())
-      .add("boundary_faces", r.boundary_faces)
-      .add("inverted", r.inverted)
       .add("output", out);
+  if (opt.check)
+    sum.json()
+        .add("boundary_faces", r.boundary_faces)
+        .add("inverted", r.inverted)
+        .add("checked", true);
 }
 
 int run_mesh(int argc, char** argv) {
@@ -155,13 +162,13 @@ int run_mesh(int argc, char** argv) {
       .add("surface_triangles", s.triangles.size())
       .add("tets", tets.num_tets())
       .add("tet_volume", tets.total_volume());
-  dice_and_write(tets, out, sum, {.full_quality = a.has("quality")});
+  dice_and_write(tets, out, sum, {.full_quality = a.has("quality"), .check = true});
   if (a.has("json")) sum.write_json(a.get("json"));
   return 0;
 }
 
 int run_dice(int argc, char** argv) {
-  const Args a = parse(argc, argv, 2, {"output", "json"}, {"quality"});
+  const Args a = parse(argc, argv, 2, {"output", "json"}, {"quality", "check"});
   if (a.positional.size() != 1 || !a.has("output"))
     throw InvalidInput("usage: tthex dice TETS -o OUT");
   const std::string in = a.positional[0];
@@ -175,7 +182,8 @@ int run_dice(int argc, char** argv) {
             count(tets.num_tets(), "tets") + ", " +
                 count(tets.num_nodes(), "nodes"));
   sum.json().add("input", in).add("tets", tets.num_tets());
-  dice_and_write(tets, out, sum, {.full_quality = a.has("quality")});
+  dice_and_write(tets, out, sum,
+                 {.full_quality = a.has("quality"), .check = a.has("check")});
   if (a.has("json")) sum.write_json(a.get("json"));
   return 0;
 }
@@ -186,7 +194,7 @@ const Register reg_mesh(
     "--edge-size H] [--radius-edge Q] [--min-dihedral DEG] [--tets TETS.vtu] "
     "[--json SUMMARY.json] [--quality] [--verbose]");
 const Register reg_dice("dice", run_dice,
-                        "dice TETS -o OUT(.vtu|.msh|.tth) [--quality] "
+                        "dice TETS -o OUT(.vtu|.msh|.tth) [--check] [--quality] "
                         "[--json SUMMARY.json]");
 
 }  // namespace

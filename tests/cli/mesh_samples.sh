@@ -26,7 +26,7 @@ h=json.load(open('$WORK/$n.info.json'))['volume']; t=json.load(open('$WORK/$n.ti
 sys.exit(0 if abs(h-t) <= 1e-12*abs(t) else 1)"
   # dice from the written tets gives the same mesh, in .msh and .tth
   for ext in msh tth; do
-    if "$TTHEX" dice "$WORK/${n}_tets.vtu" -o "$WORK/$n.$ext" --json "$WORK/$n.$ext.json" >/dev/null 2>"$WORK/err"; then
+    if "$TTHEX" dice "$WORK/${n}_tets.vtu" -o "$WORK/$n.$ext" --check --json "$WORK/$n.$ext.json" >/dev/null 2>"$WORK/err"; then
       check "dice $n -> .$ext: $hexes hexes" [ "$(json_get "$WORK/$n.$ext.json" hexes)" -eq "$hexes" ]
     else bad "dice $n -> .$ext: $(cat "$WORK/err")"; fi
   done
