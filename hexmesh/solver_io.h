@@ -1,0 +1,111 @@
+// tthex -- solver-ready output of graded hex meshes: Abaqus/CalculiX .inp,
+// LS-DYNA .k, Exodus II .exo, Medit .mesh (docs/solvers.md), and the checks
+// every writer makes first.
+//
+// No solver format has the 8- to 26-node transition hex. Two exports:
+//  - Constraints: every hex is a plain 8-node hex on its corners; every
+//    hanging node (a node in an optional slot that is a corner of a finer
+//    neighbour) is tied to its parent edge (u_m = (u_a + u_b)/2) or face
+//    (u_f = mean of the 4 corners). Chains (a parent corner that hangs on a
+//    coarser element) are resolved, so every equation's other terms are free
+//    nodes. This is the conventional hanging-node model (the transition
+//    element with every surplus forced to 0).
+//  - Exact: every transition hex becomes the 8 trilinear hexes of its 3x3x3
+//    lattice; lattice points with no node get a new node tied to the
+//    element's own interpolation. Equal to the transition element
+//    (transition-element.md, check 8).
+// In both, the first term of an equation is the dependent one, with
+// coefficient 1, and no dependent node is in the boundary node set.
+#pragma once
+
+#include "core/hex_mesh.h"
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace tthex {
+
+//! What check_solver_mesh() found: one message per problem (the first 50)
+//! and the cells involved (1-based ids in the messages, as written).
+struct SolverMeshCheck {
+  std::vector<std::string> problems;
+  std::size_t inverted = 0, illegal_slots = 0, broken_grading = 0;
+  [[nodiscard]] bool ok() const {
+    return inverted + illegal_slots + broken_grading == 0;
+  }
+};
+
+//! Checks what a solver needs: no inverted element (det J <= 0 at the
+//! centroid or a Gauss point of any octant), legal slot masks (a midface
+//! node needs its face's 4 midedge nodes), and 2:1 grading that conforms:
+//! every hex on an edge agrees on its midedge node, the two hexes on a face
+//! agree on its midface node, a graded face meets 2 or 4 finer faces whose
+//! corners are the coarse face's corners and slot nodes.
+//! \pre m.has_adjacency()
+SolverMeshCheck check_solver_mesh(const HexMesh& m);
+//! \throw TopologyError naming the elements when check_solver_mesh() fails
+void require_solver_mesh(const HexMesh& m, const std::string& what);
+
+//! Nodes on the boundary: corners and slot nodes of boundary half-faces.
+//! \pre m.has_adjacency()
+std::vector<NodeId> boundary_nodes(const HexMesh& m);
+
+enum class TransitionExport { Constraints, Exact };
+
+//! A homogeneous linear equation over the 3 displacement dofs (one per dof
+//! direction in the files): u_dep - sum w_i u_i = 0.
+struct NodeEquation {
+  std::uint32_t dependent;  //!< index into SolverMesh::points
+  std::vector<std::pair<std::uint32_t, double>> terms;  //!< independents, w_i
+};
+
+//! A mesh of plain 8-node hexes plus equations: what every writer writes.
+struct SolverMesh {
+  std::vector<Point> points;
+  std::vector<std::int64_t> labels;  //!< node label (id + 1; new nodes after)
+  std::vector<std::array<std::uint32_t, 8>> hexes;  //!< corners, DESIGN order
+  std::vector<int> materials;                       //!< per hex
+  std::vector<std::int64_t> parent;                 //!< source cell id + 1
+  std::vector<NodeEquation> equations;
+  std::vector<std::uint32_t> boundary;   //!< boundary nodes, none dependent
+  std::vector<std::uint32_t> hanging;    //!< dependent nodes
+  std::map<int, std::string> material_names;
+  std::size_t transition_cells = 0;
+};
+
+//! \pre m.has_adjacency(); \throw TopologyError when check_solver_mesh fails
+SolverMesh make_solver_mesh(const HexMesh& m, TransitionExport mode);
+
+struct SolverWriteOptions {
+  TransitionExport transition = TransitionExport::Constraints;
+  //! Write the hanging-node equations (false only for the tests that show a
+  //! deck without them fails the patch test).
+  bool equations = true;
+  double young = 210000.0;  //!< written for every material
+  double poisson = 0.3;
+  double density = 7.85e-9;
+};
+
+//! Writes a solver mesh by extension: .inp, .k (.key), .exo (.e), .mesh.
+//! Builds adjacency on a copy when m has none. Atomic (temporary + rename).
+//! \throw TopologyError for a mesh check failure, InvalidInput for an
+//! unknown extension, IoError on write failure
+void write_solver_mesh(const HexMesh& m, const std::string& path,
+                       const SolverWriteOptions& opt = {});
+bool is_solver_extension(const std::string& ext);
+
+//! MAT<id>[_NAME]: the material's name as .inp/.k/.exo write it.
+std::string solver_material_name(const SolverMesh& s, int material);
+
+void write_inp(const SolverMesh& s, const std::string& path,
+               const SolverWriteOptions& opt);
+void write_k(const SolverMesh& s, const std::string& path,
+             const SolverWriteOptions& opt);
+void write_medit(const SolverMesh& s, const std::string& path);
+//! \throw BackendError when tthex was built without Exodus II
+void write_exo(const SolverMesh& s, const std::string& path);
+
+}  // namespace tthex

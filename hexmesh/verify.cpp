@@ -1,0 +1,264 @@
+#include "hexmesh/verify.h"
+
+#include "core/error.h"
+#include "core/reference_hex.h"
+#include "hexmesh/shape.h"
+#include "hexmesh/solver_io.h"
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <chrono>
+#include <functional>
+
+namespace tthex {
+
+namespace {
+
+using SpMat = Eigen::SparseMatrix<double>;
+using Vec = Eigen::VectorXd;
+
+// The linear fields of the patch tests, in coordinates scaled to the mesh:
+// x' = (x - centre) / size.
+struct Fields {
+  Point centre;
+  double size = 1;
+  Eigen::Matrix3d g;  // elasticity: u = u0 + g x'
+  Point u0;
+  Point tg;           // heat: T = 1 + tg . x'
+  Fields(const HexMesh& m, const VerifyOptions& opt) {
+    Point lo = Point::Constant(1e300), hi = Point::Constant(-1e300);
+    for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+      if (m.is_alive(NodeId(v))) {
+        lo = lo.cwiseMin(m.point(NodeId(v)));
+        hi = hi.cwiseMax(m.point(NodeId(v)));
+      }
+    centre = 0.5 * (lo + hi);
+    size = std::max((hi - lo).maxCoeff(), 1e-300);
+    u0 = Point(0.01, -0.02, 0.03);
+    if (!opt.free_z) {
+      g << 0.10, 0.03, -0.02, 0.05, -0.07, 0.04, -0.03, 0.02, 0.06;
+      tg = Point(0.3, -0.2, 0.5);
+    } else {
+      // plane stress: eps_xz = eps_yz = 0, sigma_zz = 0, plus a rotation
+      // about z; the +-z faces are traction free
+      const double nu = opt.poisson, exx = 0.10, eyy = -0.07, exy = 0.04, w = 0.02;
+      const double ezz = -nu / (1 - nu) * (exx + eyy);
+      g << exx, exy - w, 0, exy + w, eyy, 0, 0, 0, ezz;
+      tg = Point(0.3, -0.2, 0);
+    }
+  }
+  [[nodiscard]] Point xs(const Point& x) const { return (x - centre) / size; }
+  [[nodiscard]] double temp(const Point& x) const { return 1.0 + tg.dot(xs(x)); }
+  [[nodiscard]] Point disp(const Point& x) const { return u0 + g * xs(x); }
+};
+
+struct Solved {
+  Vec x;
+  int iterations = 0;
+};
+
+Solved solve(const SpMat& k, const Vec& b, const VerifyOptions& opt, const char* what) {
+  Solved r;
+  if (k.rows() == 0) return r;
+  if (opt.solver == VerifyOptions::Solver::Direct) {
+    Eigen::SimplicialLDLT<SpMat> ldlt(k);
+    if (ldlt.info() != Eigen::Success)
+      throw BackendError(std::string(what) + ": sparse LDLT factorisation failed (singular stiffness?)");
+    r.x = ldlt.solve(b);
+    // one step of iterative refinement
+    const Vec res = b - k * r.x;
+    r.x += ldlt.solve(res);
+  } else {
+    Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper> cg;
+    cg.setTolerance(opt.cg_tolerance);
+    cg.setMaxIterations(std::max<Eigen::Index>(1000, 10 * k.rows()));
+    cg.compute(k);
+    r.x = cg.solve(b);
+    r.iterations = static_cast<int>(cg.iterations());
+    if (cg.info() != Eigen::Success)
+      throw BackendError(std::string(what) + ": CG did not converge (error " +
+                         std::to_string(cg.error()) + ")");
+  }
+  return r;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+VerifyReport verify_patch(const HexMesh& m0, const VerifyOptions& opt) {
+  HexMesh copy;
+  const HexMesh* mp = &m0;
+  if (!m0.has_adjacency()) {
+    copy = m0;
+    copy.build_adjacency();
+    mp = &copy;
+  }
+  const HexMesh& m = *mp;
+  require_solver_mesh(m, "verify");
+  VerifyReport rep;
+  const Fields fld(m, opt);
+
+  // nodes of the elements, element bases
+  std::vector<std::int32_t> dof(m.num_node_slots(), -1);
+  std::vector<NodeId> nodes;
+  std::vector<ElementBasis> basis;
+  std::vector<std::uint8_t> slot_only(m.num_node_slots(), 0);
+  for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
+    const CellId c(ci);
+    if (!m.is_alive(c)) continue;
+    ++rep.cells;
+    rep.transition_cells += m.is_transition(c);
+    basis.push_back(element_basis(m, c));
+    rep.quadrature_points += basis.back().qp.size();
+    for (int i = 0; i < basis.back().n; ++i) {
+      const NodeId v = basis.back().node[i];
+      if (dof[v.idx()] < 0) {
+        dof[v.idx()] = static_cast<std::int32_t>(nodes.size());
+        nodes.push_back(v);
+      }
+      if (basis.back().slot[i] >= 8) slot_only[v.idx()] = 1;
+    }
+  }
+  rep.nodes = nodes.size();
+  for (NodeId v : nodes) rep.hanging_nodes += slot_only[v.idx()];
+
+  // fixed nodes
+  std::vector<std::uint8_t> fixed(nodes.size(), 0);
+  const auto bnodes = boundary_nodes(m);
+  rep.boundary_nodes = bnodes.size();
+  if (!opt.free_z) {
+    for (NodeId v : bnodes) fixed[dof[v.idx()]] = 1;
+  } else {
+    for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
+      const CellId c(ci);
+      if (!m.is_alive(c)) continue;
+      for (int f = 0; f < 6; ++f) {
+        if (!m.is_boundary(half_face(c, f))) continue;
+        const auto q = m.face_corners(c, f);
+        const Point n = (m.point(q[2]) - m.point(q[0])).cross(m.point(q[3]) - m.point(q[1]));
+        if (std::abs(n.normalized().z()) > 0.999) continue;  // a +-z face stays free
+        for (NodeId v : q) fixed[dof[v.idx()]] = 1;
+        for (int e : ref::kFaceEdge[f])
+          if (NodeId v = m.slot(c, 8 + e); v.is_valid()) fixed[dof[v.idx()]] = 1;
+        if (NodeId v = m.slot(c, 20 + f); v.is_valid()) fixed[dof[v.idx()]] = 1;
+      }
+    }
+  }
+  for (auto f : fixed) rep.fixed_nodes += f;
+
+  // one scalar/vector problem: ncomp components per node
+  auto run = [&](int ncomp, const std::function<double(const Point&, int)>& exact,
+                 const std::function<void(const ElementBasis::Point_&, int, Eigen::MatrixXd&)>& ke_add,
+                 const std::function<Eigen::MatrixXd(const Point&)>& exact_grad, PatchResult& res,
+                 const char* what) {
+    const auto t0 = std::chrono::steady_clock::now();
+    res.run = true;
+    const std::size_t nn = nodes.size();
+    std::vector<std::int32_t> eq(nn * ncomp, -1);
+    std::int32_t nfree = 0;
+    for (std::size_t i = 0; i < nn; ++i)
+      if (!fixed[i])
+        for (int d = 0; d < ncomp; ++d) eq[i * ncomp + d] = nfree++;
+    res.dofs = nn * ncomp;
+    res.free_dofs = static_cast<std::size_t>(nfree);
+    Vec ub(nn * ncomp);
+    for (std::size_t i = 0; i < nn; ++i)
+      for (int d = 0; d < ncomp; ++d) ub[i * ncomp + d] = exact(m.point(nodes[i]), d);
+    std::vector<Eigen::Triplet<double>> trip;
+    Vec rhs = Vec::Zero(nfree);
+    Eigen::MatrixXd ke;
+    for (const auto& b : basis) {
+      const int ne = b.n * ncomp;
+      ke.setZero(ne, ne);
+      for (const auto& q : b.qp) ke_add(q, b.n, ke);
+      for (int a = 0; a < ne; ++a) {
+        const std::size_t ga = dof[b.node[a / ncomp].idx()] * ncomp + a % ncomp;
+        const std::int32_t ra = eq[ga];
+        if (ra < 0) continue;
+        for (int c = 0; c < ne; ++c) {
+          const std::size_t gc = dof[b.node[c / ncomp].idx()] * ncomp + c % ncomp;
+          const std::int32_t rc = eq[gc];
+          if (rc >= 0)
+            trip.emplace_back(ra, rc, ke(a, c));
+          else
+            rhs[ra] -= ke(a, c) * ub[gc];
+        }
+      }
+    }
+    SpMat k(nfree, nfree);
+    k.setFromTriplets(trip.begin(), trip.end());
+    trip.clear();
+    trip.shrink_to_fit();
+    const Solved sol = solve(k, rhs, opt, what);
+    res.iterations = sol.iterations;
+    Vec u = ub;
+    for (std::size_t g = 0; g < eq.size(); ++g)
+      if (eq[g] >= 0) u[g] = sol.x[eq[g]];
+    for (std::size_t i = 0; i < nn; ++i) {
+      double e2 = 0, v2 = 0;
+      for (int d = 0; d < ncomp; ++d) {
+        e2 += std::pow(u[i * ncomp + d] - ub[i * ncomp + d], 2);
+        v2 += std::pow(ub[i * ncomp + d], 2);
+      }
+      if (std::sqrt(e2) > res.max_error) {
+        res.max_error = std::sqrt(e2);
+        res.worst_node = nodes[i];
+      }
+      res.max_value = std::max(res.max_value, std::sqrt(v2));
+    }
+    res.rel_error = res.max_value > 0 ? res.max_error / res.max_value : res.max_error;
+    // gradients at the quadrature points
+    const Eigen::MatrixXd g_exact = exact_grad(Point::Zero());
+    const double gnorm = std::max(g_exact.norm(), 1e-300);
+    for (const auto& b : basis)
+      for (const auto& q : b.qp) {
+        Eigen::MatrixXd g = Eigen::MatrixXd::Zero(ncomp, 3);
+        for (int i = 0; i < b.n; ++i)
+          for (int d = 0; d < ncomp; ++d)
+            for (int j = 0; j < 3; ++j)
+              g(d, j) += u[dof[b.node[i].idx()] * ncomp + d] * q.dndx[i][j];
+        res.max_gradient_error = std::max(res.max_gradient_error, (g - g_exact).norm() / gnorm);
+      }
+    res.seconds = seconds_since(t0);
+  };
+
+  if (opt.heat) {
+    run(
+        1, [&](const Point& x, int) { return fld.temp(x); },
+        [](const ElementBasis::Point_& q, int n, Eigen::MatrixXd& ke) {
+          for (int a = 0; a < n; ++a)
+            for (int b = 0; b < n; ++b)
+              ke(a, b) += q.wdet * (q.dndx[a][0] * q.dndx[b][0] + q.dndx[a][1] * q.dndx[b][1] +
+                                    q.dndx[a][2] * q.dndx[b][2]);
+        },
+        [&](const Point&) { return Eigen::MatrixXd(fld.tg.transpose() / fld.size); }, rep.heat,
+        "heat");
+  }
+  if (opt.elasticity) {
+    const double nu = opt.poisson, e = 1.0;
+    const double lambda = e * nu / ((1 + nu) * (1 - 2 * nu)), mu = e / (2 * (1 + nu));
+    run(
+        3, [&](const Point& x, int d) { return fld.disp(x)[d]; },
+        [lambda, mu](const ElementBasis::Point_& q, int n, Eigen::MatrixXd& ke) {
+          for (int a = 0; a < n; ++a)
+            for (int b = 0; b < n; ++b) {
+              const auto& ga = q.dndx[a];
+              const auto& gb = q.dndx[b];
+              const double dot = ga[0] * gb[0] + ga[1] * gb[1] + ga[2] * gb[2];
+              for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j)
+                  ke(3 * a + i, 3 * b + j) +=
+                      q.wdet * (lambda * ga[i] * gb[j] + mu * ga[j] * gb[i] + (i == j ? mu * dot : 0.0));
+            }
+        },
+        [&](const Point&) { return Eigen::MatrixXd(fld.g / fld.size); }, rep.elasticity,
+        "elasticity");
+  }
+  return rep;
+}
+
+}  // namespace tthex

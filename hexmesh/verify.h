@@ -1,0 +1,59 @@
+// tthex -- the patch test: proof that a graded mesh of 8- to 26-node
+// transition hexes is a valid (conforming, linearly complete) finite-element
+// mesh. Heat conduction and linear elasticity are assembled with the
+// transition element (hexmesh/shape.h, sub-cell quadrature); a linear field
+// is imposed on the boundary nodes; the solution must reproduce it at every
+// node. Hanging nodes are degrees of freedom of the transition elements, so
+// no constraint is needed.
+#pragma once
+
+#include "core/hex_mesh.h"
+
+#include <string>
+
+namespace tthex {
+
+struct VerifyOptions {
+  enum class Solver { Direct, ConjugateGradient };
+  //! Direct = Eigen SimplicialLDLT; ConjugateGradient = Eigen CG with a
+  //! diagonal preconditioner (for large meshes).
+  Solver solver = Solver::Direct;
+  double cg_tolerance = 1e-14;  //!< relative residual for CG
+  double poisson = 0.3;         //!< elasticity (E = 1)
+  //! Impose the field only on boundary faces that do not face +-z, and use
+  //! fields with zero flux / zero traction on +-z faces (a linear plane-
+  //! stress field): the patch test for plates one element thick, where
+  //! every node is on the boundary.
+  bool free_z = false;
+  bool heat = true, elasticity = true;
+};
+
+struct PatchResult {
+  bool run = false;
+  std::size_t dofs = 0, free_dofs = 0;
+  double max_error = 0;     //!< largest nodal |u - u_exact| (vector norm)
+  double max_value = 0;     //!< largest |u_exact| at a node
+  double rel_error = 0;     //!< max_error / max_value
+  double max_gradient_error = 0;  //!< largest |grad u - exact| at a
+                                  //!< quadrature point, relative to |grad|
+  NodeId worst_node;        //!< where max_error is
+  int iterations = 0;       //!< CG only
+  double seconds = 0;
+};
+
+struct VerifyReport {
+  std::size_t cells = 0, transition_cells = 0, nodes = 0;
+  std::size_t boundary_nodes = 0, fixed_nodes = 0, hanging_nodes = 0;
+  std::size_t quadrature_points = 0;
+  PatchResult heat, elasticity;
+  [[nodiscard]] double worst() const {
+    return std::max(heat.rel_error, elasticity.rel_error);
+  }
+};
+
+//! Runs the patch tests. Builds adjacency on a copy when m has none.
+//! \throw TopologyError when check_solver_mesh() fails (inverted elements,
+//! broken grading), BackendError when the solver fails
+VerifyReport verify_patch(const HexMesh& m, const VerifyOptions& opt = {});
+
+}  // namespace tthex
