@@ -24,6 +24,18 @@ for f in "$DATA"/cube.off "$DATA"/cross.off "$DATA"/joint.off "$DATA"/fandisk.of
 import json,sys
 h=json.load(open('$WORK/$n.info.json'))['volume']; t=json.load(open('$WORK/$n.tinfo.json'))['volume']
 sys.exit(0 if abs(h-t) <= 1e-12*abs(t) else 1)"
+  # quality report on the diced mesh: every metric, no NaN, none inverted
+  if "$TTHEX" quality "$WORK/$n.vtu" --json "$WORK/$n.q.json" --cells "$WORK/$n.csv" >/dev/null 2>"$WORK/err"; then
+    check "quality $n: report without NaN, none inverted" /usr/bin/python3 -c "
+import json,math,sys
+d=json.load(open('$WORK/$n.q.json'))
+assert d['inverted']==0 and d['dp_nonpositive']==0, d['inverted']
+for k,m in d['metrics'].items():
+    for f in ('min','mean','max'): assert m[f] is not None and math.isfinite(m[f]), (k,f)
+rows=sum(1 for _ in open('$WORK/$n.csv'))-1
+assert rows==$hexes, rows
+"
+  else bad "quality $n: $(cat "$WORK/err")"; fi
   # dice from the written tets gives the same mesh, in .msh and .tth
   for ext in msh tth; do
     if "$TTHEX" dice "$WORK/${n}_tets.vtu" -o "$WORK/$n.$ext" --check --json "$WORK/$n.$ext.json" >/dev/null 2>"$WORK/err"; then
