@@ -61,7 +61,9 @@ struct Solved {
 Solved solve(const SpMat& k, const Vec& b, const VerifyOptions& opt, const char* what) {
   Solved r;
   if (k.rows() == 0) return r;
-  if (opt.solver == VerifyOptions::Solver::Direct) {
+  const bool direct = opt.solver == VerifyOptions::Solver::Direct ||
+                      (opt.solver == VerifyOptions::Solver::Auto && k.rows() <= 20000);
+  if (direct) {
     Eigen::SimplicialLDLT<SpMat> ldlt(k);
     if (ldlt.info() != Eigen::Success)
       throw BackendError(std::string(what) + ": sparse LDLT factorisation failed (singular stiffness?)");

@@ -14,10 +14,11 @@
 namespace tthex {
 
 struct VerifyOptions {
-  enum class Solver { Direct, ConjugateGradient };
+  enum class Solver { Auto, Direct, ConjugateGradient };
   //! Direct = Eigen SimplicialLDLT; ConjugateGradient = Eigen CG with a
-  //! diagonal preconditioner (for large meshes).
-  Solver solver = Solver::Direct;
+  //! diagonal preconditioner; Auto = Direct up to 20,000 free dofs, CG above
+  //! (SimplicialLDLT took 207 s on 86k elasticity dofs, CG a few seconds).
+  Solver solver = Solver::Auto;
   double cg_tolerance = 1e-14;  //!< relative residual for CG
   double poisson = 0.3;         //!< elasticity (E = 1)
   //! Impose the field only on boundary faces that do not face +-z, and use

@@ -26,14 +26,16 @@ int run(int argc, char** argv) {
   const Args a = parse(argc, argv, 2, {"solver", "tol", "json", "poisson"},
                        {"free-z", "heat-only", "elasticity-only"});
   if (a.positional.size() != 1)
-    throw InvalidInput("usage: tthex verify FILE [--solver direct|cg] [--free-z] [--tol T] [--json OUT]");
+    throw InvalidInput("usage: tthex verify FILE [--solver auto|direct|cg] [--free-z] [--tol T] [--json OUT]");
   const std::string in = a.positional[0];
   VerifyOptions opt;
-  const std::string solver = a.get("solver", "direct");
+  const std::string solver = a.get("solver", "auto");
   if (solver == "cg")
     opt.solver = VerifyOptions::Solver::ConjugateGradient;
-  else if (solver != "direct")
-    throw InvalidInput("--solver: expected direct or cg, got '" + solver + "'");
+  else if (solver == "direct")
+    opt.solver = VerifyOptions::Solver::Direct;
+  else if (solver != "auto")
+    throw InvalidInput("--solver: expected auto, direct or cg, got '" + solver + "'");
   opt.free_z = a.has("free-z");
   opt.poisson = a.number("poisson", opt.poisson);
   opt.heat = !a.has("elasticity-only");
@@ -82,7 +84,7 @@ int run(int argc, char** argv) {
 }
 
 const Register reg("verify", run,
-                   "verify FILE [--solver direct|cg] [--free-z] [--heat-only|--elasticity-only] "
+                   "verify FILE [--solver auto|direct|cg] [--free-z] [--heat-only|--elasticity-only] "
                    "[--poisson NU] [--tol T] [--json OUT]   (patch test; exit 3 when it fails)");
 
 }  // namespace
