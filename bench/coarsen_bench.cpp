@@ -8,6 +8,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <map>
 #include <memory>
 #include <random>
@@ -61,10 +62,22 @@ void BM_CoarsenAttempts(benchmark::State& st) {
     auto m = std::make_unique<tthex::HexMesh>(diced_grid(n));
     hexes = m->num_cells();
     tthex::Coarsener co(*m);
-    std::mt19937 rng(11);
-    std::uniform_int_distribution<std::size_t> pick(0, m->num_node_slots() - 1);
     std::vector<tthex::NodeId> nodes(attempts);
-    for (auto& v : nodes) v = tthex::NodeId(pick(rng));
+    if (st.range(1) == 1) {  // random nodes anywhere
+      std::mt19937 rng(11);
+      std::uniform_int_distribution<std::size_t> pick(0, m->num_node_slots() - 1);
+      for (auto& v : nodes) v = tthex::NodeId(pick(rng));
+    } else {  // a region: the 10,000 nodes nearest the centre, in id order
+      const tthex::Point c = tthex::Point::Constant(n / 2.0);
+      std::vector<std::pair<double, std::uint32_t>> d;
+      for (std::size_t v = 0; v < m->num_node_slots(); ++v)
+        d.emplace_back((m->point(tthex::NodeId(v)) - c).squaredNorm(),
+                       static_cast<std::uint32_t>(v));
+      std::nth_element(d.begin(), d.begin() + attempts, d.end());
+      std::sort(d.begin(), d.begin() + attempts,
+                [](auto& x, auto& y) { return x.second < y.second; });
+      for (int i = 0; i < attempts; ++i) nodes[i] = tthex::NodeId(d[i].second);
+    }
     st.ResumeTiming();
     merged = 0;
     for (tthex::NodeId v : nodes)
@@ -80,8 +93,12 @@ void BM_CoarsenAttempts(benchmark::State& st) {
       benchmark::Counter::kIsIterationInvariantRate |
           benchmark::Counter::kInvert);
 }
-// 24 n^3 hexes: n=11 -> 32k, n=35 -> 1.03M, n=56 -> 4.2M
-BENCHMARK(BM_CoarsenAttempts)->Arg(11)->Arg(35)->Arg(56)
+// 24 n^3 hexes: n=11 -> 32k, n=35 -> 1.03M, n=56 -> 4.2M; second argument:
+// 0 = a region of 10,000 nodes around the centre (selective coarsening, the
+// thesis's use), 1 = 10,000 random nodes (every attempt in cold memory).
+BENCHMARK(BM_CoarsenAttempts)
+    ->ArgsProduct({{11, 35, 56}, {0, 1}})
+    ->ArgNames({"n", "random"})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace

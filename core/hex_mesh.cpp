@@ -581,24 +581,29 @@ void HexMesh::relink_cells(const std::vector<CellId>& cells) {
     if (is_master(h)) clear_nc(h);
     set_boundary(h);
   }
-  std::unordered_map<std::uint32_t, char> matched;
+  std::vector<std::uint32_t> matched_ids;  // a few dozen faces
+  auto is_matched = [&](HalfFaceId g) {
+    return std::find(matched_ids.begin(), matched_ids.end(), g.idx()) !=
+           matched_ids.end();
+  };
   auto free_face = [&](HalfFaceId g) {
-    return !matched.count(g.idx()) && !hf_opposite_[g.idx()].is_valid();
+    return !is_matched(g) && !hf_opposite_[g.idx()].is_valid();
   };
   // 3. conforming matches
   for (HalfFaceId h : faces) {
     const CellId c = cell_of(h);
-    if (!cell_alive_[c.idx()] || matched.count(h.idx())) continue;
+    if (!cell_alive_[c.idx()] || is_matched(h)) continue;
     const HalfFaceId g = find_face(face_corners(h), c);
     if (g.is_valid() && free_face(g)) {
       link(h, g);
-      matched[h.idx()] = matched[g.idx()] = 1;
+      matched_ids.push_back(h.idx());
+      matched_ids.push_back(g.idx());
     }
   }
   // 4. graded faces, as master
   for (HalfFaceId h : faces) {
     const CellId c = cell_of(h);
-    if (!cell_alive_[c.idx()] || matched.count(h.idx())) continue;
+    if (!cell_alive_[c.idx()] || is_matched(h)) continue;
     for (const auto& subs : sub_faces(c, local_face(h))) {
       NcFace nc;
       for (const auto& sf : subs) {
@@ -608,8 +613,8 @@ void HexMesh::relink_cells(const std::vector<CellId>& cells) {
       }
       if (nc.count != static_cast<int>(subs.size())) continue;
       set_nc(h, nc);
-      matched[h.idx()] = 1;
-      for (int i = 0; i < nc.count; ++i) matched[nc.slaves[i].idx()] = 1;
+      matched_ids.push_back(h.idx());
+      for (int i = 0; i < nc.count; ++i) matched_ids.push_back(nc.slaves[i].idx());
       break;
     }
   }

@@ -283,7 +283,8 @@ struct Coarsener::Impl {
   // editing the mesh: most refusals happen here, cheaply. Returns the stage
   // and the worst scaled Jacobian among them (an estimate of the final one;
   // apply() verifies again with the cascade and the octants).
-  Stage preverify(const Plan& p, double& worst) {
+  Stage preverify(const Plan& p, double& worst,
+                  double cutoff = -std::numeric_limits<double>::infinity()) {
     worst = p.parent_sj;
     std::vector<CellId> seen;
     for (const auto& [v, x] : p.moves) {
@@ -305,6 +306,8 @@ struct Coarsener::Impl {
         if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
         // (det J at the Gauss points is checked by apply(), for survivors)
         worst = std::min(worst, sj);
+        // cannot beat the best pair found so far: stop (not a refusal)
+        if (worst <= cutoff) return kNone;
       }
     }
     return kNone;
@@ -533,11 +536,13 @@ struct Coarsener::Impl {
     at.rule = edge_check(v);
     if (!at.rule.empty()) return at;
     std::vector<CellId> cells(m.cells_of(v).begin(), m.cells_of(v).end());
-    std::unordered_map<std::uint32_t, bool> on_edge;
+    std::vector<std::pair<CellId, bool>> on_edge;  // a few dozen cells
     auto edge_elem = [&](CellId c) {
-      auto it = on_edge.find(c.idx());
-      if (it != on_edge.end()) return it->second;
-      return on_edge[c.idx()] = element_on_edge(c);
+      for (const auto& [d, e] : on_edge)
+        if (d == c) return e;
+      const bool e = element_on_edge(c);
+      on_edge.emplace_back(c, e);
+      return e;
     };
     Stage furthest = kNone;
     auto note = [&](Stage s, CellId a, CellId b) {
@@ -617,12 +622,12 @@ struct Coarsener::Impl {
     for (std::size_t c = 0; c < cands.size(); ++c) {
       Plan& p = cands[c];
       if (best >= 0 && p.parent_sj <= best_q) break;
-      Stage s = preverify(p, p.estimate);
+      Stage s = preverify(p, p.estimate, best >= 0 ? best_q : -1e300);
       if (s != kNone) {
         note(s, p.a, p.b);
         continue;
       }
-      if (best >= 0 && p.estimate <= best_q) continue;
+      if (best >= 0 && p.estimate <= best_q) continue;  // dominated
       ++at.pairs_tried;
       std::vector<CellId> touched;
       double psj = 0, msj = 0;
