@@ -43,11 +43,17 @@ struct SolverMeshCheck {
 //! node needs its face's 4 midedge nodes), and 2:1 grading that conforms:
 //! every hex on an edge agrees on its midedge node, the two hexes on a face
 //! agree on its midface node, a graded face meets 2 or 4 finer faces whose
-//! corners are the coarse face's corners and slot nodes.
+//! corners are the coarse face's corners and slot nodes. With
+//! `element_traces` (the transition element's view: verify, exact export)
+//! also: the coarse element's trace on a graded face equals the finer
+//! faces' traces (no midedge node parallel to a 2:1 split without the
+//! matching midface node, say). The constraints export does not need that:
+//! its coarse hexes are trilinear and the hanging nodes are tied to them.
 //! \pre m.has_adjacency()
-SolverMeshCheck check_solver_mesh(const HexMesh& m);
+SolverMeshCheck check_solver_mesh(const HexMesh& m, bool element_traces = true);
 //! \throw TopologyError naming the elements when check_solver_mesh() fails
-void require_solver_mesh(const HexMesh& m, const std::string& what);
+void require_solver_mesh(const HexMesh& m, const std::string& what,
+                         bool element_traces = true);
 
 //! Nodes on the boundary: corners and slot nodes of boundary half-faces.
 //! \pre m.has_adjacency()

@@ -100,7 +100,7 @@ VerifyReport verify_patch(const HexMesh& m0, const VerifyOptions& opt) {
     mp = &copy;
   }
   const HexMesh& m = *mp;
-  require_solver_mesh(m, "verify");
+  if (opt.check_mesh) require_solver_mesh(m, "verify");
   VerifyReport rep;
   const Fields fld(m, opt);
 

@@ -27,6 +27,9 @@ struct VerifyOptions {
   //! every node is on the boundary.
   bool free_z = false;
   bool heat = true, elasticity = true;
+  //! Refuse meshes that fail check_solver_mesh() (false: run the patch test
+  //! anyway, to see what a non-conforming mesh does to it).
+  bool check_mesh = true;
 };
 
 struct PatchResult {

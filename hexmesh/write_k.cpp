@@ -45,7 +45,7 @@ void write_k(const SolverMesh& s, const std::string& path, const SolverWriteOpti
   w << "*NODE\n$#   nid               x               y               z      tc      rc\n";
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     w << i8(s.labels[i]);
-    for (int d = 0; d < 3; ++d) w << fixed("%16.9e", s.points[i][d]);
+    for (int d = 0; d < 3; ++d) w << fixed("%16.8e", s.points[i][d]);
     w << "       0       0\n";
   }
   std::map<int, int> part;  // material -> part id
@@ -81,9 +81,10 @@ void write_k(const SolverMesh& s, const std::string& path, const SolverWriteOpti
     for (const auto& eq : s.equations)
       for (int d = 1; d <= 3; ++d) {
         w << "*CONSTRAINED_LINEAR_GLOBAL\n" << i10(++lcid) << "\n";
-        w << i10(s.labels[eq.dependent]) << i10(d) << fixed("%10.7f", 1.0) << "\n";
+        // free format (commas) keeps every digit of the weights
+        w << s.labels[eq.dependent] << ", " << d << ", 1.0\n";
         for (const auto& [v, c] : eq.terms)
-          w << i10(s.labels[v]) << i10(d) << fixed("%10.7f", -c) << "\n";
+          w << s.labels[v] << ", " << d << ", " << fixed("%.14g", -c) << "\n";
       }
   }
   w << "*END\n";

@@ -98,7 +98,7 @@ void check_traces(const HexMesh& m, HalfFaceId master, const NcFace& nc, SolverM
 
 }  // namespace
 
-SolverMeshCheck check_solver_mesh(const HexMesh& m) {
+SolverMeshCheck check_solver_mesh(const HexMesh& m, bool element_traces) {
   SolverMeshCheck r;
   std::unordered_map<std::uint64_t, std::pair<NodeId, CellId>> edges;
   std::map<std::array<std::uint32_t, 4>, std::pair<NodeId, CellId>> faces;
@@ -164,13 +164,13 @@ SolverMeshCheck check_solver_mesh(const HexMesh& m) {
                hex_name(cell_of(nc.slaves[i])) + ": " + node_name(v) + " hangs on face " +
                    std::to_string(lf) + " of " + hex_name(c) + " but is not one of its slot nodes");
         }
-    if (nodes_ok) check_traces(m, h, nc, r);
+    if (nodes_ok && element_traces) check_traces(m, h, nc, r);
   }
   return r;
 }
 
-void require_solver_mesh(const HexMesh& m, const std::string& what) {
-  const SolverMeshCheck r = check_solver_mesh(m);
+void require_solver_mesh(const HexMesh& m, const std::string& what, bool element_traces) {
+  const SolverMeshCheck r = check_solver_mesh(m, element_traces);
   if (r.ok()) return;
   std::string msg = what + ": the mesh is not fit for a solver (" + std::to_string(r.inverted) +
                     " inverted, " + std::to_string(r.illegal_slots) + " illegal slot sets, " +
@@ -203,49 +203,71 @@ namespace {
 
 using Terms = std::map<std::uint32_t, double>;  // mesh node idx -> weight
 
-// Hanging-node equations for the constraints export, chains resolved.
+// Hanging-node equations for the constraints export, chains resolved. A
+// node in the slots of several cells has a parent set per cell (its edge's
+// ends or its face's corners); a parent set that leads back to the node
+// (anisotropic 2:1 neighbours) is skipped for another one.
 class Hanging {
  public:
-  explicit Hanging(const HexMesh& m) : m_(m) {
+  explicit Hanging(const HexMesh& m) {
     for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
       const CellId c(ci);
       if (!m.is_alive(c) || !m.is_transition(c)) continue;
       const auto& cc = m.corners(c);
       for (int s = 8; s < 26; ++s) {
         const NodeId v = m.slot(c, s);
-        if (!v.is_valid() || parent_.count(v.idx())) continue;
+        if (!v.is_valid()) continue;
         Terms t;
         if (s < 20) {
           for (int k : ref::kEdge[s - 8]) t[cc[k].idx()] += 0.5;
         } else {
           for (int k : ref::kFace[s - 20]) t[cc[k].idx()] += 0.25;
         }
-        parent_.emplace(v.idx(), std::move(t));
+        auto& cand = parents_[v.idx()];
+        if (std::find(cand.begin(), cand.end(), t) == cand.end()) cand.push_back(std::move(t));
       }
     }
   }
-  [[nodiscard]] bool hangs(std::uint32_t v) const { return parent_.count(v) != 0; }
+  [[nodiscard]] bool hangs(std::uint32_t v) const { return parents_.count(v) != 0; }
   //! v in terms of free nodes only.
   const Terms& resolved(std::uint32_t v) {
-    if (auto it = done_.find(v); it != done_.end()) return it->second;
-    if (!active_.insert(v).second)
+    const Terms* r = try_resolve(v);
+    if (!r)
       throw TopologyError("hanging node " + std::to_string(v + 1) +
-                          " depends on itself through its parents");
-    Terms out;
-    for (const auto& [p, w] : parent_.at(v)) {
-      if (!hangs(p)) {
-        out[p] += w;
-      } else {
-        for (const auto& [q, w2] : resolved(p)) out[q] += w * w2;
-      }
-    }
-    active_.erase(v);
-    return done_.emplace(v, std::move(out)).first->second;
+                          " depends on itself through every choice of parents (staggered edges: "
+                          "broken 2:1 grading)");
+    return *r;
   }
 
  private:
-  const HexMesh& m_;
-  std::unordered_map<std::uint32_t, Terms> parent_;
+  const Terms* try_resolve(std::uint32_t v) {
+    if (auto it = done_.find(v); it != done_.end()) return &it->second;
+    if (active_.count(v)) return nullptr;
+    active_.insert(v);
+    for (const Terms& cand : parents_.at(v)) {
+      Terms out;
+      bool ok = true;
+      for (const auto& [p, w] : cand) {
+        if (!hangs(p)) {
+          out[p] += w;
+          continue;
+        }
+        const Terms* sub = try_resolve(p);
+        if (!sub) {
+          ok = false;
+          break;
+        }
+        for (const auto& [q, w2] : *sub) out[q] += w * w2;
+      }
+      if (ok) {
+        active_.erase(v);
+        return &done_.emplace(v, std::move(out)).first->second;
+      }
+    }
+    active_.erase(v);
+    return nullptr;
+  }
+  std::unordered_map<std::uint32_t, std::vector<Terms>> parents_;
   std::unordered_map<std::uint32_t, Terms> done_;
   std::set<std::uint32_t> active_;
 };
@@ -254,7 +276,9 @@ class Hanging {
 
 SolverMesh make_solver_mesh(const HexMesh& m, TransitionExport mode) {
   TTHEX_CHECK(m.has_adjacency(), "make_solver_mesh: the mesh has no adjacency");
-  require_solver_mesh(m, "solver export");
+  require_solver_mesh(m, std::string("solver export (") +
+                           (mode == TransitionExport::Exact ? "exact" : "constraints") + ")",
+                      mode == TransitionExport::Exact);
   SolverMesh s;
   s.material_names = m.material_names();
   const bool exact = mode == TransitionExport::Exact;

@@ -24,7 +24,7 @@ Json patch_json(const PatchResult& r) {
 
 int run(int argc, char** argv) {
   const Args a = parse(argc, argv, 2, {"solver", "tol", "json", "poisson"},
-                       {"free-z", "heat-only", "elasticity-only"});
+                       {"free-z", "heat-only", "elasticity-only", "no-check"});
   if (a.positional.size() != 1)
     throw InvalidInput("usage: tthex verify FILE [--solver auto|direct|cg] [--free-z] [--tol T] [--json OUT]");
   const std::string in = a.positional[0];
@@ -37,6 +37,7 @@ int run(int argc, char** argv) {
   else if (solver != "auto")
     throw InvalidInput("--solver: expected auto, direct or cg, got '" + solver + "'");
   opt.free_z = a.has("free-z");
+  opt.check_mesh = !a.has("no-check");
   opt.poisson = a.number("poisson", opt.poisson);
   opt.heat = !a.has("elasticity-only");
   opt.elasticity = !a.has("heat-only");
@@ -85,7 +86,7 @@ int run(int argc, char** argv) {
 
 const Register reg("verify", run,
                    "verify FILE [--solver auto|direct|cg] [--free-z] [--heat-only|--elasticity-only] "
-                   "[--poisson NU] [--tol T] [--json OUT]   (patch test; exit 3 when it fails)");
+                   "[--poisson NU] [--tol T] [--no-check] [--json OUT]   (patch test; exit 3 when it fails)");
 
 }  // namespace
 
