@@ -22,7 +22,7 @@ constexpr int kMshHex = 5;
 // Uniform access to the two mesh kinds for the writer.
 struct HexAccess {
   const HexMesh& m;
-  static constexpr int kNodes = 8;
+  [[maybe_unused]] static constexpr int kNodes = 8;
   static constexpr int kType = kMshHex;
   [[nodiscard]] std::size_t node_slots() const { return m.num_node_slots(); }
   [[nodiscard]] bool node_alive(std::size_t v) const {
@@ -42,7 +42,7 @@ struct HexAccess {
 
 struct TetAccess {
   const TetMesh& m;
-  static constexpr int kNodes = 4;
+  [[maybe_unused]] static constexpr int kNodes = 4;
   static constexpr int kType = kMshTet;
   [[nodiscard]] std::size_t node_slots() const { return m.num_nodes(); }
   [[nodiscard]] bool node_alive(std::size_t) const { return true; }
