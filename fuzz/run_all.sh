@@ -7,6 +7,7 @@ set -euo pipefail
 src=$(cd "$(dirname "$0")/.." && pwd)
 secs=${1:-20}
 build=$src/build-fuzz
+mkdir -p "$build"
 if ! command -v clang++ > /dev/null; then
   echo "fuzz/run_all.sh: clang++ not found (apt-get install clang libclang-rt-14-dev)" >&2
   exit 1
@@ -14,7 +15,7 @@ fi
 cmake -S "$src" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DTTHEX_BUILD_FUZZ=ON \
   -DTTHEX_SANITIZE=ON -DTTHEX_BUILD_TESTS=OFF -DTTHEX_BUILD_TOOLS=OFF \
-  -DTTHEX_BUILD_BENCH=OFF > "$build.cmake.log" 2>&1 || { cat "$build.cmake.log" >&2; exit 1; }
+  -DTTHEX_BUILD_BENCH=OFF > "$build/cmake.log" 2>&1 || { cat "$build/cmake.log" >&2; exit 1; }
 targets=(inp unv cdb ans medit vtk tetgen msh)
 ninja -C "$build" -j"${JOBS:-2}" "${targets[@]/#/fuzz_}"
 status=0
