@@ -531,6 +531,15 @@ std::vector<std::vector<std::array<NodeId, 4>>> HexMesh::sub_faces(
   return out;
 }
 
+bool HexMesh::legal_master_pattern(CellId c, int lf) const {
+  bool m[4];
+  for (int i = 0; i < 4; ++i)
+    m[i] = slot(c, 8 + ref::kFaceEdge[lf][i]).is_valid();
+  const bool f = slot(c, 20 + lf).is_valid();
+  if (f) return m[0] && m[1] && m[2] && m[3];
+  return (m[0] && m[2] && !m[1] && !m[3]) || (m[1] && m[3] && !m[0] && !m[2]);
+}
+
 void HexMesh::match_graded_faces(std::vector<std::uint8_t>& matched) {
   for (std::size_t c = 0; c < corners_.size(); ++c) {
     if (!cell_alive_[c] || transition_[c] == kNone) continue;
@@ -668,6 +677,12 @@ void check_cells(const HexMesh& m, std::size_t begin, std::size_t end,
       const HalfFaceId h = half_face(c, lf);
       if (m.is_master(h)) {
         ++r.graded_faces;
+        if (!m.legal_master_pattern(c, lf)) {
+          ++r.nonreciprocal;
+          problem("graded face " + std::to_string(lf) + " of hex " +
+                  std::to_string(ci) +
+                  " has optional nodes beyond its 2- or 4-way split");
+        }
         const NcFace* nc = m.nc_face(h);
         for (int i = 0; i < nc->count; ++i)
           if (m.opposite(nc->slaves[i]) != h) {

@@ -139,6 +139,12 @@ class HexMesh {
   //! cost depends only on the cells' neighbourhood. Journaled.
   void relink_cells(const std::vector<CellId>& cells);
 
+  //! True when face lf of c, a master, has a legal graded pattern: split in
+  //! 2 (midedge nodes on one pair of opposite edges, nothing else) or in 4
+  //! (all 4 midedge nodes and the midface node). Any other optional node on
+  //! a master face makes the coarse side kink where the fine side does not.
+  [[nodiscard]] bool legal_master_pattern(CellId c, int lf) const;
+
   //! Outward-ordered corners of face lf of cell c.
   [[nodiscard]] std::array<NodeId, 4> face_corners(CellId c, int lf) const;
   [[nodiscard]] std::array<NodeId, 4> face_corners(HalfFaceId h) const {

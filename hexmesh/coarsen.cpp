@@ -364,6 +364,12 @@ struct Coarsener::Impl {
     m.relink_cells(touched);
     for (HalfFaceId h : partners)
       if (m.is_boundary(h)) return kGrading;
+    // every graded face around keeps a legal 2- or 4-way pattern
+    for (CellId d : touched)
+      if (m.is_alive(d))
+        for (int lf = 0; lf < 6; ++lf)
+          if (m.is_master(half_face(d, lf)) && !m.legal_master_pattern(d, lf))
+            return kGrading;
     for (CellId d : touched) {
       if (!m.is_alive(d)) continue;
       for (int lf = 0; lf < 6; ++lf) {

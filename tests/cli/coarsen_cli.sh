@@ -55,6 +55,13 @@ for opt in "" --no-shift; do
   check "joint $opt: topology ok" [ "$(json_get "$WORK/jci.json" topology_ok)" = True ]
 done
 
+# the coarsened meshes are valid finite-element meshes: patch test
+"$TTHEX" generate box --n 40,4,4 -o "$WORK/box.tth" >/dev/null
+"$TTHEX" coarsen "$WORK/box.tth" -o "$WORK/box_c.tth" --all --passes 3 >/dev/null
+for f in box_c cyl_c joint_c; do
+  check "patch test on coarsened $f" "$TTHEX" verify "$WORK/$f.tth" --tol 1e-9 --solver cg
+done
+
 # bad arguments
 O="$WORK/bad.tth"
 expect_refusal "no selection" "$O" "where to coarsen" -- "$TTHEX" coarsen "$WORK/plate.tth" -o "$O"

@@ -133,6 +133,28 @@ TEST(Coarsen, InteriorBlockAllNodes) {
   }
 }
 
+// A long box coarsened everywhere made 2-way graded faces with a third
+// midedge node (non-conforming) before the pattern check; check_topology
+// reports such faces.
+TEST(Coarsen, LongBoxGradedFacesStayLegal) {
+  HexMesh m = test::hex_grid(40, 4, 4);
+  const HexMesh m0 = m;
+  Coarsener co(m);
+  const double area0 = co.boundary_area();
+  int merged = 0;
+  for (int pass = 0; pass < 3; ++pass)
+    for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+      if (m.is_alive(NodeId(v))) merged += co.coarsen_at(NodeId(v)).merged;
+  EXPECT_GT(merged, 200);
+  expect_invariants(m0, m, area0, co, true);
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
+    for (int lf = 0; lf < 6; ++lf) {
+      if (m.is_alive(CellId(c)) && m.is_master(half_face(CellId(c), lf))) {
+        EXPECT_TRUE(m.legal_master_pattern(CellId(c), lf));
+      }
+    }
+}
+
 TEST(Coarsen, DicedJitteredMesh) {
   // dice a jittered tet grid, then coarsen at every node
   TetMesh t;
