@@ -7,6 +7,7 @@
 #include "hexmesh/quality.h"
 #include "surface/surface.h"
 #include "tetmesh/tetrahedralize.h"
+#include "tetmesh/validate.h"
 #include "tools/cli.h"
 #include "tools/summary.h"
 
@@ -168,7 +169,8 @@ int run_mesh(int argc, char** argv) {
 }
 
 int run_dice(int argc, char** argv) {
-  const Args a = parse(argc, argv, 2, {"output", "json"}, {"quality", "check"});
+  const Args a = parse(argc, argv, 2, {"output", "json"},
+                       {"quality", "check", "repair"});
   if (a.positional.size() != 1 || !a.has("output"))
     throw InvalidInput("usage: tthex dice TETS -o OUT");
   const std::string in = a.positional[0];
@@ -181,6 +183,20 @@ int run_dice(int argc, char** argv) {
   sum.stage("read", t.seconds(),
             count(tets.num_tets(), "tets") + ", " +
                 count(tets.num_nodes(), "nodes"));
+  // Validate the tets (issue 4): refuse with every problem named, or repair
+  // what can be repaired without changing the domain (--repair).
+  Timer tv;
+  const TetProblems pr = check_tet_mesh(tets);
+  if (!pr.ok()) {
+    if (!a.has("repair"))
+      throw InvalidInput(in + ": " + pr.describe() +
+                         (pr.unrepairable() ? "" : " (--repair fixes this)"));
+    const TetRepairReport rep = repair_tet_mesh(tets);
+    sum.stage("repair", tv.seconds(), rep.describe());
+    sum.json().add("repaired", rep.describe());
+  } else {
+    sum.stage("validate", tv.seconds(), "ok");
+  }
   sum.json().add("input", in).add("tets", tets.num_tets());
   dice_and_write(tets, out, sum,
                  {.full_quality = a.has("quality"), .check = a.has("check")});
@@ -194,7 +210,8 @@ const Register reg_mesh(
     "--edge-size H] [--radius-edge Q] [--min-dihedral DEG] [--tets TETS.vtu] "
     "[--json SUMMARY.json] [--quality] [--verbose]");
 const Register reg_dice("dice", run_dice,
-                        "dice TETS -o OUT(.vtu|.msh|.tth) [--check] [--quality] "
+                        "dice TETS(.vtu .msh .node/.ele .unv .inp .cdb .ans .mesh .vtk) "
+                        "-o OUT(.vtu|.msh|.tth) [--repair] [--check] [--quality] "
                         "[--json SUMMARY.json]");
 
 }  // namespace
