@@ -26,7 +26,9 @@ namespace tthex {
 struct TetCheckOptions {
   //! A tet is a sliver when 6 sqrt(2) |V| / l_rms^3 (1 for a regular tet,
   //! l_rms = root mean square edge length) is below this, and V != 0.
-  double sliver_threshold = 1e-4;
+  //! 1e-6: TetGen's own -q2 meshes reach 3e-6 (double-torus sample), and
+  //! their hexes are valid; below 1e-6 a tet is flat for every purpose.
+  double sliver_threshold = 1e-6;
   //! Nodes closer than this times the bounding-box diagonal are duplicates.
   double merge_tolerance = 1e-10;
   //! File ids for messages (TetFile::tet_ids / node_ids); indices if null.
