@@ -66,6 +66,19 @@ tthex_module(tetmesh PUBLIC tthex::core tthex::surface PRIVATE TetGen::TetGen CG
 tthex_module(hexmesh PUBLIC tthex::core tthex::surface tthex::tetmesh
   PRIVATE ZLIB::ZLIB)
 target_compile_definitions(tthex_hexmesh PRIVATE TTHEX_HAVE_ZLIB)
+# Exodus II output (Debian libexodusii-dev): optional, found by hand (no
+# CMake config); without it `tthex export x.exo` says so.
+find_path(EXODUS_INCLUDE_DIR exodusII.h)
+find_library(EXODUS_LIBRARY exoIIv2c)
+find_library(NETCDF_LIBRARY netcdf)
+if(EXODUS_INCLUDE_DIR AND EXODUS_LIBRARY AND NETCDF_LIBRARY)
+  target_include_directories(tthex_hexmesh PRIVATE ${EXODUS_INCLUDE_DIR})
+  target_link_libraries(tthex_hexmesh PRIVATE ${EXODUS_LIBRARY} ${NETCDF_LIBRARY})
+  target_compile_definitions(tthex_hexmesh PRIVATE TTHEX_HAVE_EXODUS)
+  message(STATUS "Exodus II output: yes (${EXODUS_LIBRARY})")
+else()
+  message(STATUS "Exodus II output: no (install libexodusii-dev)")
+endif()
 
 add_library(tthex_all INTERFACE)
 add_library(tthex::tthex ALIAS tthex_all)
