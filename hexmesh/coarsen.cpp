@@ -186,6 +186,25 @@ struct Coarsener::Impl {
       p.extra[ref::edge_of(k, kf)] = s;
       p.shared.push_back(s);
     }
+    // No staggered edges: a new parent edge (x, y) with midedge s must not
+    // overlap another element's edge (s, z) whose midedge is x or y (two
+    // coarse edges offset by one fine edge). The transition elements stay
+    // conforming, but hanging-node constraints would depend on each other in
+    // a loop, so no solver deck with equations could be written.
+    for (int k : ref::kFace[fa]) {
+      const int kf = partner(k, ax);
+      const NodeId s = ca[k], x = p.corners[k], y = p.corners[kf];
+      for (CellId e : m.cells_of(s)) {
+        if (e == a || e == b) continue;
+        const int ks = local_index(m.corners(e), s);
+        if (ks < 0) continue;
+        for (int ed = 0; ed < 12; ++ed) {
+          if (ref::kEdge[ed][0] != ks && ref::kEdge[ed][1] != ks) continue;
+          const NodeId mid = m.slot(e, 8 + ed);
+          if (mid.is_valid() && (mid == x || mid == y)) return kGrading;
+        }
+      }
+    }
     // far-side edges and midface carry over from a; near side from b
     for (int e = 0; e < 12; ++e) {
       const int k1 = ref::kEdge[e][0], k2 = ref::kEdge[e][1];

@@ -162,6 +162,38 @@ def main():
         run(TTHEX, "mesh", os.path.join(SRC, "data", "cube.off"), "-o", cube, "--edge-size", "0.7")
         run(TTHEX, "coarsen", cube, "-o", os.path.join(work, "cube_c.tth"), "--all")
         samples.append(("diced cube --all", os.path.join(work, "cube_c.tth"), False))
+        cross = os.path.join(work, "cross.tth")   # a diced CAD-like part (24k hexes)
+        run(TTHEX, "mesh", os.path.join(SRC, "data", "cross.off"), "-o", cross, "--edge-size", "0.08")
+        run(TTHEX, "coarsen", cross, "-o", os.path.join(work, "cross_c.tth"), "--all")
+        samples.append(("diced cross --all", os.path.join(work, "cross_c.tth"), False))
+        cyl = os.path.join(work, "cyl.tth")
+        run(TTHEX, "generate", "cylinder", "-o", cyl)
+        run(TTHEX, "coarsen", cyl, "-o", os.path.join(work, "cyl_c.tth"), "--all", "--passes", "2")
+        samples.append(("graded cylinder --all", os.path.join(work, "cyl_c.tth"), False))
+        box = os.path.join(work, "box.tth")
+        run(TTHEX, "generate", "box", "--n", "40,4,4", "-o", box)
+        run(TTHEX, "coarsen", box, "-o", os.path.join(work, "box_c.tth"), "--all", "--passes", "3")
+        samples.append(("40x4x4 box --all", os.path.join(work, "box_c.tth"), False))
+        # the Exodus II file opens in VTK with every hex
+        exo = os.path.join(work, "cyl_c.exo")
+        info = run(TTHEX, "export", os.path.join(work, "cyl_c.tth"), "-o", exo)
+        try:
+            import vtk
+            r = vtk.vtkExodusIIReader()
+            r.SetFileName(exo)
+            r.UpdateInformation()
+            r.SetAllArrayStatus(vtk.vtkExodusIIReader.ELEM_BLOCK, 1)
+            r.Update()
+            it = r.GetOutput().NewIterator()
+            it.InitTraversal()
+            cells = 0
+            while not it.IsDoneWithTraversal():
+                cells += it.GetCurrentDataObject().GetNumberOfCells()
+                it.GoToNextItem()
+            n = int(re.search(r"(\d+) hexes", info).group(1))
+            check("Exodus II file opens in VTK with every hex", cells == n, f"({cells} of {n})")
+        except ImportError:
+            check("Exodus II file opens in VTK (python3-vtk9)", False, "(no vtk module)")
         for name, mesh, ps in samples:
             out = run(TTHEX, "verify", mesh, *(["--free-z"] if ps else []))
             rel = max(float(x) for x in re.findall(r"= ([0-9.e+-]+) relative", out))
