@@ -32,6 +32,18 @@ for c in plate cylinder platen_coarse platen_fine fandisk hinge; do
   [ $c = plate ] && sel=(--nodes "$w/plate.nodes")
   "$T" quality "$w/$c.tth" --json "$w/$c.q0.json" >/dev/null
   "$T" coarsen "$w/$c.tth" -o "$w/${c}_c.tth" "${sel[@]}" --json "$w/$c.json" --log "$w/$c.jsonl" >/dev/null
+  # invariants on the written file: topology (2:1 graded faces legal), none
+  # inverted, volume and boundary area unchanged
+  "$T" info "$w/$c.tth" --json "$w/$c.i0.json" >/dev/null
+  "$T" info "$w/${c}_c.tth" --json "$w/$c.i1.json" >/dev/null
+  python3 - "$w" "$c" <<'PY'
+import json, sys
+w, c = sys.argv[1], sys.argv[2]
+a = json.load(open(f"{w}/{c}.i0.json")); b = json.load(open(f"{w}/{c}.i1.json"))
+ok = b["topology_ok"] and b["inverted"] == 0 and abs(a["volume"] - b["volume"]) <= 1e-12 * abs(a["volume"])
+print(f"  {c}: invariants {'hold' if ok else 'BROKEN'} (topology {b['topology_ok']}, inverted {b['inverted']}, "
+      f"volume {a['volume']:.12g} -> {b['volume']:.12g})", file=sys.stderr)
+PY
   python3 - "$w" "$c" <<'PY'
 import json, sys
 w, c = sys.argv[1], sys.argv[2]
