@@ -5,6 +5,7 @@
 #include "hexmesh/dice.h"
 #include "hexmesh/mesh_io.h"
 #include "hexmesh/quality.h"
+#include "hexmesh/smooth.h"
 #include "surface/surface.h"
 #include "tetmesh/tetrahedralize.h"
 #include "tetmesh/validate.h"
@@ -37,6 +38,8 @@ void require_hex_output(const std::string& out) {
 struct Output {
   bool full_quality = false;  //!< every metric even when not written
   bool check = true;          //!< adjacency and check_topology()
+  std::string smooth;         //!< smoothing method, empty = none
+  int iterations = 10;
 };
 
 void dice_and_write(const TetMesh& tets, const std::string& out,
@@ -47,6 +50,20 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
   sum.stage("dice", t.seconds(),
             count(hexes.num_cells(), "hexes") + ", " +
                 count(hexes.num_nodes(), "nodes"));
+  if (!opt.smooth.empty()) {
+    if (!hexes.has_adjacency()) hexes.build_adjacency();
+    SmoothOptions so;
+    so.method = parse_smooth_method(opt.smooth);
+    so.iterations = opt.iterations;
+    const SmoothReport sr = smooth(hexes, so);
+    char what[200];
+    std::snprintf(what, sizeof what,
+                  "%s: scaled Jacobian min %.3g -> %.3g, mean %.3g -> %.3g",
+                  opt.smooth.c_str(), sr.before.min_scaled_jacobian,
+                  sr.after.min_scaled_jacobian, sr.before.mean_scaled_jacobian,
+                  sr.after.mean_scaled_jacobian);
+    sum.stage("smooth", sr.seconds, what);
+  }
   TopologyReport r;
   if (opt.check) {
     Timer tc;
@@ -116,7 +133,7 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
 int run_mesh(int argc, char** argv) {
   const Args a = parse(argc, argv, 2,
                        {"output", "max-volume", "edge-size", "radius-edge",
-                        "min-dihedral", "tets", "json"},
+                        "min-dihedral", "tets", "json", "smooth", "iterations"},
                        {"verbose", "quality"});
   if (a.positional.size() != 1 || !a.has("output"))
     throw InvalidInput("usage: tthex mesh INPUT(.stl|.off) -o OUT");
@@ -163,7 +180,10 @@ int run_mesh(int argc, char** argv) {
       .add("surface_triangles", s.triangles.size())
       .add("tets", tets.num_tets())
       .add("tet_volume", tets.total_volume());
-  dice_and_write(tets, out, sum, {.full_quality = a.has("quality"), .check = true});
+  dice_and_write(tets, out, sum,
+                 {.full_quality = a.has("quality"), .check = true,
+                  .smooth = a.get("smooth"),
+                  .iterations = static_cast<int>(a.integer("iterations", 10))});
   if (a.has("json")) sum.write_json(a.get("json"));
   return 0;
 }
@@ -199,7 +219,8 @@ int run_dice(int argc, char** argv) {
   }
   sum.json().add("input", in).add("tets", tets.num_tets());
   dice_and_write(tets, out, sum,
-                 {.full_quality = a.has("quality"), .check = a.has("check")});
+                 {.full_quality = a.has("quality"), .check = a.has("check"),
+                  .smooth = "", .iterations = 0});
   if (a.has("json")) sum.write_json(a.get("json"));
   return 0;
 }
@@ -208,7 +229,8 @@ const Register reg_mesh(
     "mesh", run_mesh,
     "mesh INPUT(.stl|.off) -o OUT(.vtu|.msh|.tth) [--max-volume V | "
     "--edge-size H] [--radius-edge Q] [--min-dihedral DEG] [--tets TETS.vtu] "
-    "[--json SUMMARY.json] [--quality] [--verbose]");
+    "[--smooth iso|skew|ar|thesis|opt [--iterations N]] [--json SUMMARY.json] "
+    "[--quality] [--verbose]");
 const Register reg_dice("dice", run_dice,
                         "dice TETS(.vtu .msh .node/.ele .unv .inp .cdb .ans .mesh .vtk) "
                         "-o OUT(.vtu|.msh|.tth) [--repair] [--check] [--quality] "
