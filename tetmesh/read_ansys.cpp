@@ -70,8 +70,12 @@ class AnsysReader {
     for (std::string_view item : f_) {
       std::size_t i = 0;
       std::int64_t rep = 0;
-      while (i < item.size() && item[i] >= '0' && item[i] <= '9')
-        rep = rep * 10 + (item[i++] - '0');
+      // digits beyond 1000 are read but no longer accumulated (no overflow;
+      // found by fuzz_cdb): the count is refused below
+      while (i < item.size() && item[i] >= '0' && item[i] <= '9') {
+        if (rep < 1000) rep = rep * 10 + (item[i] - '0');
+        ++i;
+      }
       if (i == 0) rep = 1;
       if (i >= item.size() || rep < 1 || rep > 64)
         lines_.fail("bad format item '" + tetio::printable(item) + "'");
