@@ -27,7 +27,8 @@ for t in "${targets[@]}"; do
   mkdir -p "$work/corpus" "$work/artifacts"
   cp "$src/fuzz/corpus/$t/"* "$work/corpus/" 2> /dev/null || true
   set +e
-  (cd "$work" && "$build/fuzz/fuzz_$t" -max_total_time="$secs" -timeout=10 \
+  # a fixed seed: CI explores the same inputs as the runs made here before
+  (cd "$work" && "$build/fuzz/fuzz_$t" -seed="${FUZZ_SEED:-1}" -max_total_time="$secs" -timeout=10 \
       -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
       -artifact_prefix="$work/artifacts/" corpus > log.txt 2>&1)
   rc=$?
