@@ -205,12 +205,6 @@ HexPoints HexMesh::cell_points(CellId c) const {
   return x;
 }
 
-NodeId HexMesh::slot(CellId c, int s) const {
-  if (s < 8) return corners_[c.idx()][s];
-  const std::uint32_t t = transition_[c.idx()];
-  if (t == kNone) return NodeId();
-  return extra_[t][s - 8];
-}
 
 void HexMesh::set_slot(CellId c, int s, NodeId v) {
   assert(s >= 8 && s < 26);

@@ -64,7 +64,11 @@ class HexMesh {
   [[nodiscard]] HexPoints cell_points(CellId c) const;
 
   //! Node in slot s (0-25, reference_hex.h) or invalid if the slot is empty.
-  [[nodiscard]] NodeId slot(CellId c, int s) const;
+  [[nodiscard]] NodeId slot(CellId c, int s) const {
+    if (s < 8) return corners_[c.idx()][s];
+    const std::uint32_t t = transition_[c.idx()];
+    return t == kNone ? NodeId() : extra_[t][s - 8];
+  }
   //! Sets an optional slot (8-25); an invalid id clears it. A cell whose
   //! optional slots are all empty stops being a transition element.
   void set_slot(CellId c, int s, NodeId v);

@@ -19,13 +19,20 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 //! Corner of the reference hex across corner k along axis ax (0=r,1=s,2=t).
-int partner(int k, int ax) {
+constexpr int partner_slow(int k, int ax) {
   auto c = ref::kCornerRst[k];
   c[ax] = -c[ax];
   for (int a = 0; a < 8; ++a)
     if (ref::kCornerRst[a] == c) return a;
   return -1;
 }
+constexpr auto kPartner = [] {
+  std::array<std::array<int, 3>, 8> t{};
+  for (int k = 0; k < 8; ++k)
+    for (int ax = 0; ax < 3; ++ax) t[k][ax] = partner_slow(k, ax);
+  return t;
+}();
+inline int partner(int k, int ax) { return kPartner[k][ax]; }
 
 bool face_has(int f, int k) {
   for (int x : ref::kFace[f])
