@@ -11,8 +11,8 @@
 #        -setnumber Mesh.SecondOrderLinear 1 -o hexes_gmsh.msh
 # and prints wall time, peak memory (RSS), the ratios, the dicing stage alone
 # (hexes per second), and tthex's memory per output hex beyond the tet mesh
-# (peak of `tthex dice` minus peak of `tthex info tets.msh`, which reads the
-# same tets and nothing more).
+# (peak of `tthex dice` minus peak of `tthex convert tets.msh copy.msh`, which
+# reads the same tets and writes them, nothing more).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 tthex="${TTHEX:-$root/build/tthex}"
@@ -34,7 +34,7 @@ measure() {  # measure NAME CMD... -> prints "wall_s rss_kib"
     echo "failed: $*"; cat "$work/stderr.txt"; exit 1; }
   cat "$log"
 }
-read -r t_info m_info < <(measure info "$tthex" info "$work/tets.msh")
+read -r t_info m_info < <(measure info "$tthex" convert "$work/tets.msh" "$work/tets_copy.msh")
 read -r t_ours m_ours < <(measure tthex "$tthex" dice "$work/tets.msh" -o "$work/hexes.msh" --json "$work/dice.json")
 read -r t_gmsh m_gmsh < <(measure gmsh gmsh "$work/tets.msh" -3 -setnumber Mesh.SubdivisionAlgorithm 2 \
   -setnumber Mesh.SecondOrderLinear 1 -o "$work/hexes_gmsh.msh")
