@@ -59,8 +59,11 @@ struct FaceRec {
   std::array<std::uint32_t, 3> key;
   std::uint32_t tet;
   std::uint8_t local;
-  bool operator<(const FaceRec& o) const {
-    return key != o.key ? key < o.key : tet < o.tet;
+  bool operator<(const FaceRec& o) const {  // plain integer compares
+    if (key[0] != o.key[0]) return key[0] < o.key[0];
+    if (key[1] != o.key[1]) return key[1] < o.key[1];
+    if (key[2] != o.key[2]) return key[2] < o.key[2];
+    return tet < o.tet;
   }
 };
 
