@@ -13,6 +13,8 @@
 #include "tools/summary.h"
 
 #include <cstdio>
+#include <functional>
+#include <future>
 #include <filesystem>
 #include <string>
 
@@ -40,13 +42,22 @@ struct Output {
   bool check = true;          //!< adjacency and check_topology()
   std::string smooth;         //!< smoothing method, empty = none
   int iterations = 10;
+  //! Called before anything is written, and before a dicing error is
+  //! reported: `dice` validates the tets concurrently and throws from here.
+  std::function<void()> gate = [] {};
 };
 
 void dice_and_write(const TetMesh& tets, const std::string& out,
                     Summary& sum, const Output& opt) {
   Timer t;
   DiceStats st;
-  HexMesh hexes = dice(tets, {.build_adjacency = opt.check}, &st);
+  HexMesh hexes;
+  try {
+    hexes = dice(tets, {.build_adjacency = opt.check}, &st);
+  } catch (const Error&) {
+    opt.gate();  // the validation's full report wins over dice's first error
+    throw;
+  }
   sum.stage("dice", t.seconds(),
             count(hexes.num_cells(), "hexes") + ", " +
                 count(hexes.num_nodes(), "nodes"));
@@ -115,6 +126,7 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
         .add("scaled_jacobian_mean", me)
         .add("scaled_jacobian_max", mx);
   }
+  opt.gate();
   Timer tw;
   write_hex_mesh(hexes, out, wo);
   sum.stage("write", tw.seconds(), out);
@@ -204,23 +216,48 @@ int run_dice(int argc, char** argv) {
             count(tets.num_tets(), "tets") + ", " +
                 count(tets.num_nodes(), "nodes"));
   // Validate the tets (issue 4): refuse with every problem named, or repair
-  // what can be repaired without changing the domain (--repair).
-  Timer tv;
-  const TetProblems pr = check_tet_mesh(tets);
-  if (!pr.ok()) {
-    if (!a.has("repair"))
-      throw InvalidInput(in + ": " + pr.describe() +
-                         (pr.unrepairable() ? "" : " (--repair fixes this)"));
-    const TetRepairReport rep = repair_tet_mesh(tets);
-    sum.stage("repair", tv.seconds(), rep.describe());
-    sum.json().add("repaired", rep.describe());
+  // what can be repaired without changing the domain (--repair). Without
+  // --repair the check runs on the second core while the tets are diced
+  // (dice() itself refuses what it cannot dice), and nothing is written
+  // until it has passed.
+  if (a.has("repair")) {
+    Timer tv;
+    const TetProblems pr = check_tet_mesh(tets);
+    if (!pr.ok()) {
+      const TetRepairReport rep = repair_tet_mesh(tets);
+      sum.stage("repair", tv.seconds(), rep.describe());
+      sum.json().add("repaired", rep.describe());
+    } else {
+      sum.stage("validate", tv.seconds(), "ok");
+    }
+    sum.json().add("input", in).add("tets", tets.num_tets());
+    dice_and_write(tets, out, sum,
+                   {.full_quality = a.has("quality"), .check = a.has("check"),
+                    .smooth = "", .iterations = 0, .gate = [] {}});
   } else {
-    sum.stage("validate", tv.seconds(), "ok");
+    Timer tv;
+    auto pending = std::async(std::launch::async,
+                              [&tets] { return check_tet_mesh(tets); });
+    bool checked = false;
+    auto gate = [&] {
+      if (checked) return;
+      checked = true;
+      const TetProblems pr = pending.get();
+      if (!pr.ok())
+        throw InvalidInput(in + ": " + pr.describe() +
+                           (pr.unrepairable() ? "" : " (--repair fixes this)"));
+      sum.stage("validate", tv.seconds(), "ok (alongside dicing)");
+    };
+    sum.json().add("input", in).add("tets", tets.num_tets());
+    try {
+      dice_and_write(tets, out, sum,
+                     {.full_quality = a.has("quality"), .check = a.has("check"),
+                      .smooth = "", .iterations = 0, .gate = gate});
+    } catch (...) {
+      if (pending.valid()) pending.wait();  // never leave the thread running
+      throw;
+    }
   }
-  sum.json().add("input", in).add("tets", tets.num_tets());
-  dice_and_write(tets, out, sum,
-                 {.full_quality = a.has("quality"), .check = a.has("check"),
-                  .smooth = "", .iterations = 0});
   if (a.has("json")) sum.write_json(a.get("json"));
   return 0;
 }
