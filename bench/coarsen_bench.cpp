@@ -5,6 +5,7 @@
 #include "core/tet_mesh.h"
 #include "hexmesh/coarsen.h"
 #include "hexmesh/dice.h"
+#include "hexmesh/generate.h"
 
 #include <benchmark/benchmark.h>
 
@@ -17,40 +18,7 @@ namespace {
 
 // A jittered n^3 grid of cubes split into 6 Kuhn tets, diced: 24 n^3 hexes.
 tthex::HexMesh diced_grid(int n) {
-  using namespace tthex;
-  TetMesh m;
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-0.2, 0.2);
-  auto id = [n](int i, int j, int k) {
-    return NodeId((k * (n + 1) + j) * (n + 1) + i);
-  };
-  for (int k = 0; k <= n; ++k)
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) {
-        Point p(i, j, k);
-        if (i > 0 && i < n && j > 0 && j < n && k > 0 && k < n)
-          p += Point(u(rng), u(rng), u(rng));
-        m.add_node(p);
-      }
-  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
-                           {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-        for (const auto& p : perms) {
-          int x[3] = {i, j, k};
-          TetCorners t;
-          t[0] = id(x[0], x[1], x[2]);
-          for (int s = 0; s < 3; ++s) {
-            ++x[p[s]];
-            t[s + 1] = id(x[0], x[1], x[2]);
-          }
-          if (tet_volume(m.point(t[0]), m.point(t[1]), m.point(t[2]),
-                         m.point(t[3])) < 0)
-            std::swap(t[2], t[3]);
-          m.add_tet(t);
-        }
-  return dice(m);
+  return tthex::dice(tthex::kuhn_tets(n, 0.2, 7));
 }
 
 void BM_CoarsenAttempts(benchmark::State& st) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <random>
 
 namespace tthex {
 
@@ -96,6 +97,46 @@ HexMesh cylinder_mesh(double r, double h, int n, int nr, int nz,
       m.add_hex(c);
     }
   m.build_adjacency();
+  return m;
+}
+
+TetMesh kuhn_tets(int n, double jitter, unsigned seed, bool two_materials) {
+  if (n < 1 || !(jitter >= 0) || jitter >= 0.5)
+    throw InvalidInput("kuhn_tets: n must be >= 1 and jitter in [0, 0.5)");
+  TetMesh m;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-jitter, jitter);
+  auto id = [n](int i, int j, int k) {
+    return NodeId((static_cast<std::size_t>(k) * (n + 1) + j) * (n + 1) + i);
+  };
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) {
+        Point p(i, j, k);
+        const int c[3] = {i, j, k};
+        for (int a = 0; a < 3; ++a)
+          if (jitter > 0 && c[a] > 0 && c[a] < n) p[a] += u(rng);
+        m.add_node(p);
+      }
+  // paths from the cube's corner (0,0,0) to (1,1,1) along the 6 orders
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
+                           {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        for (const auto& p : perms) {
+          int x[3] = {i, j, k};
+          TetCorners t;
+          t[0] = id(x[0], x[1], x[2]);
+          for (int s = 0; s < 3; ++s) {
+            ++x[p[s]];
+            t[s + 1] = id(x[0], x[1], x[2]);
+          }
+          if (tet_volume(m.point(t[0]), m.point(t[1]), m.point(t[2]),
+                         m.point(t[3])) < 0)
+            std::swap(t[2], t[3]);
+          m.add_tet(t, two_materials ? (i < n / 2 ? 1 : 2) : 0);
+        }
   return m;
 }
 

@@ -2,6 +2,7 @@
 #include "fixtures.h"
 #include "hexmesh/coarsen.h"
 #include "hexmesh/dice.h"
+#include "hexmesh/generate.h"
 #include "hexmesh/quality.h"
 #include "hexmesh/transition.h"
 #include "surface/boundary_surface.h"
@@ -157,36 +158,7 @@ TEST(Coarsen, LongBoxGradedFacesStayLegal) {
 
 TEST(Coarsen, DicedJitteredMesh) {
   // dice a jittered tet grid, then coarsen at every node
-  TetMesh t;
-  {
-    const int n = 3;
-    std::mt19937 rng(5);
-    std::uniform_real_distribution<double> u(-0.2, 0.2);
-    for (int k = 0; k <= n; ++k)
-      for (int j = 0; j <= n; ++j)
-        for (int i = 0; i <= n; ++i) {
-          Point p(i, j, k);
-          if (i > 0 && i < n && j > 0 && j < n && k > 0 && k < n)
-            p += Point(u(rng), u(rng), u(rng));
-          t.add_node(p);
-        }
-    const TetMesh cube = test::cube_tets();
-    for (int k = 0; k < n; ++k)
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i)
-          for (const auto& c : cube.tets()) {
-            TetCorners tc;
-            for (int a = 0; a < 4; ++a) {
-              const int v = static_cast<int>(c[a].idx());
-              tc[a] = NodeId(((k + v / 4) * (n + 1) + j + (v / 2) % 2) * (n + 1) +
-                             i + v % 2);
-            }
-            if (tet_volume(t.point(tc[0]), t.point(tc[1]), t.point(tc[2]),
-                           t.point(tc[3])) < 0)
-              std::swap(tc[2], tc[3]);
-            t.add_tet(tc);
-          }
-  }
+  const TetMesh t = kuhn_tets(3, 0.2, 5);
   HexMesh m = dice(t);
   const double vol0 = mesh_volume(m);
   const HexMesh m0 = m;

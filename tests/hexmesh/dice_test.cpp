@@ -2,6 +2,7 @@
 #include "core/predicates.h"
 #include "fixtures.h"
 #include "hexmesh/dice.h"
+#include "hexmesh/generate.h"
 
 #include <gtest/gtest.h>
 
@@ -14,41 +15,7 @@ namespace {
 
 // A jittered n^3 grid of cubes, each split into 6 Kuhn tets; materials by x.
 TetMesh jittered_tets(int n, double jitter, unsigned seed) {
-  TetMesh m;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-jitter, jitter);
-  auto id = [n](int i, int j, int k) {
-    return NodeId((k * (n + 1) + j) * (n + 1) + i);
-  };
-  for (int k = 0; k <= n; ++k)
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) {
-        Point p(i, j, k);
-        for (int a = 0; a < 3; ++a) {
-          const int c = a == 0 ? i : (a == 1 ? j : k);
-          if (c > 0 && c < n) p[a] += u(rng);
-        }
-        m.add_node(p);
-      }
-  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
-                           {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-        for (const auto& p : perms) {
-          int x[3] = {i, j, k};
-          TetCorners t;
-          t[0] = id(x[0], x[1], x[2]);
-          for (int s = 0; s < 3; ++s) {
-            ++x[p[s]];
-            t[s + 1] = id(x[0], x[1], x[2]);
-          }
-          if (tet_volume(m.point(t[0]), m.point(t[1]), m.point(t[2]),
-                         m.point(t[3])) < 0)
-            std::swap(t[2], t[3]);
-          m.add_tet(t, i < n / 2 ? 1 : 2);
-        }
-  return m;
+  return kuhn_tets(n, jitter, seed, true);
 }
 
 std::size_t count_unique_edges(const TetMesh& m) {

@@ -2,6 +2,7 @@
 #include "core/predicates.h"
 #include "fixtures.h"
 #include "hexmesh/dice.h"
+#include "hexmesh/generate.h"
 #include "hexmesh/quality.h"
 #include "hexmesh/smooth.h"
 #include "surface/surface.h"
@@ -59,40 +60,7 @@ HexMesh distorted_grid(int n, double amp, unsigned seed, bool allow_inverted) {
 
 // Jittered cube of Kuhn tets, diced: planar boundary faces on the 6 sides.
 HexMesh diced_cube(int n, double jitter, unsigned seed) {
-  TetMesh t;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-jitter, jitter);
-  auto id = [n](int i, int j, int k) {
-    return NodeId((k * (n + 1) + j) * (n + 1) + i);
-  };
-  for (int k = 0; k <= n; ++k)
-    for (int j = 0; j <= n; ++j)
-      for (int i = 0; i <= n; ++i) {
-        Point p(i, j, k);
-        const int c[3] = {i, j, k};
-        for (int a = 0; a < 3; ++a)
-          if (c[a] > 0 && c[a] < n) p[a] += u(rng);
-        t.add_node(p);
-      }
-  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
-                           {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-        for (const auto& p : perms) {
-          int x[3] = {i, j, k};
-          TetCorners tc;
-          tc[0] = id(i, j, k);
-          for (int s = 0; s < 3; ++s) {
-            ++x[p[s]];
-            tc[s + 1] = id(x[0], x[1], x[2]);
-          }
-          if (tet_volume(t.point(tc[0]), t.point(tc[1]), t.point(tc[2]),
-                         t.point(tc[3])) < 0)
-            std::swap(tc[2], tc[3]);
-          t.add_tet(tc);
-        }
-  return dice(t);
+  return dice(kuhn_tets(n, jitter, seed));
 }
 
 // Every boundary node is either where it was, or on the same exact
