@@ -4,6 +4,7 @@
 
 #include "core/file_io.h"
 #include "hexmesh/mesh_io_detail.h"
+#include "tetmesh/read_text.h"
 #include "tetmesh/tet_io.h"
 
 #include <algorithm>
@@ -38,17 +39,7 @@ std::string_view TextCursor::peek() {
   return text_.substr(pos_, e - pos_);
 }
 
-namespace {
-std::string printable(std::string_view t) {
-  std::string s;
-  for (char c : t.substr(0, 40)) {
-    const auto u = static_cast<unsigned char>(c);
-    s += (u >= 0x20 && u < 0x7f) ? c : '?';
-  }
-  if (t.size() > 40) s += "...";
-  return s;
-}
-}  // namespace
+using tetio::printable;
 
 void TextCursor::expect(std::string_view tok) {
   const std::size_t at = (skip_space(), pos_);

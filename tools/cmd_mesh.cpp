@@ -157,6 +157,9 @@ int run_mesh(int argc, char** argv) {
     if (e != ".vtu" && e != ".msh")
       throw InvalidInput(a.get("tets") + ": tets are written as .vtu or .msh");
   }
+  if (a.has("smooth")) (void)parse_smooth_method(a.get("smooth"));  // early
+  if (a.integer("iterations", 10) < 0)
+    throw InvalidInput("--iterations must be >= 0");
   TetOptions opt;
   opt.max_volume = a.number("max-volume", 0);
   opt.edge_size = a.number("edge-size", 0);

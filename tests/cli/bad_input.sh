@@ -28,6 +28,14 @@ expect_refusal "self-intersecting surface" "$O" "bones\.off.*self-intersect" -- 
 expect_refusal "output folder missing" "" "nodir" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/nodir/out.vtu"
 expect_refusal "bad number" "$O" "max-volume" -- "$TTHEX" mesh "$DATA/cube.off" -o "$O" --max-volume abc
 expect_refusal "unknown option" "$O" "frobnicate" -- "$TTHEX" mesh "$DATA/cube.off" -o "$O" --frobnicate
+expect_refusal "unknown smoothing method" "$O" "banana" -- "$TTHEX" mesh "$DATA/cube.off" -o "$O" --smooth banana
+expect_refusal "negative iterations" "$O" "iterations" -- "$TTHEX" mesh "$DATA/cube.off" -o "$O" --smooth opt --iterations -1
+G="$WORK/gen.tth"
+expect_refusal "generate: unknown kind" "$G" "sphere" -- "$TTHEX" generate sphere -o "$G"
+expect_refusal "generate: bad --n" "$G" "NX,NY,NZ" -- "$TTHEX" generate box --n 3,x,3 -o "$G"
+expect_refusal "generate: zero count" "$G" "counts" -- "$TTHEX" generate box --n 0,3,3 -o "$G"
+expect_refusal "generate: zero rings" "$G" "counts" -- "$TTHEX" generate cylinder --rings 0 -o "$G"
+expect_refusal "generate: negative radius" "$G" "sizes" -- "$TTHEX" generate cylinder --radius -1 -o "$G"
 expect_refusal "dice a surface" "$O" "cube\.off" -- "$TTHEX" dice "$DATA/cube.off" -o "$O"
 expect_refusal "info missing file" "" "nosuch\.vtu" -- "$TTHEX" info "$WORK/nosuch.vtu"
 # an existing output file is not clobbered by a failed run

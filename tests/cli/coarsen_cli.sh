@@ -68,5 +68,8 @@ expect_refusal "no selection" "$O" "where to coarsen" -- "$TTHEX" coarsen "$WORK
 expect_refusal "missing node" "$O" "node 99999 does not exist" -- "$TTHEX" coarsen "$WORK/plate.tth" -o "$O" --node 99999
 expect_refusal "bad region" "$O" "region" -- "$TTHEX" coarsen "$WORK/plate.tth" -o "$O" --region box:1,2,3
 expect_refusal "bad node list" "$O" "bad\.nodes: line 2" -- bash -c "printf '5\nxyz\n' > '$WORK/bad.nodes'; '$TTHEX' coarsen '$WORK/plate.tth' -o '$O' --nodes '$WORK/bad.nodes'"
+expect_refusal "bad quality floor" "$O" "min-quality" -- "$TTHEX" coarsen "$WORK/plate.tth" -o "$O" --all --min-quality abc
+expect_refusal "zero passes" "$O" "passes" -- "$TTHEX" coarsen "$WORK/plate.tth" -o "$O" --all --passes 0
+expect_refusal "unknown output format" "$WORK/bad.foo" "bad\.foo" -- "$TTHEX" coarsen "$WORK/plate.tth" -o "$WORK/bad.foo" --all
 expect_refusal "input is tets" "$O" "" -- "$TTHEX" coarsen "$DATA/cube.off" -o "$O" --all
 finish
