@@ -21,10 +21,10 @@ for x in 1 5; do for y in 2 4 6 8; do echo $(( (11 + y) * 7 + x + 1 )) >> "$w/pl
 "$T" generate cylinder -o "$w/cylinder.tth" >/dev/null
 gmsh -2 "$root/bench/geo/platen.geo" -clscale 6 -format stl -o "$w/platen_coarse.stl" >/dev/null 2>&1
 gmsh -2 "$root/bench/geo/platen.geo" -clscale 1.3 -format stl -o "$w/platen_fine.stl" >/dev/null 2>&1
-"$T" mesh "$w/platen_coarse.stl" --radius-edge 0 -o "$w/platen_coarse.tth" >/dev/null
-"$T" mesh "$w/platen_fine.stl" -o "$w/platen_fine.tth" >/dev/null
-"$T" mesh "$root/data/fandisk.off" -o "$w/fandisk.tth" >/dev/null
-"$T" mesh "$root/data/hinge.stl" -o "$w/hinge.tth" >/dev/null
+"$T" mesh "$w/platen_coarse.stl" --radius-edge 0 -o "$w/platen_coarse.tth" --no-smooth >/dev/null
+"$T" mesh "$w/platen_fine.stl" -o "$w/platen_fine.tth" --no-smooth >/dev/null
+"$T" mesh "$root/data/fandisk.off" -o "$w/fandisk.tth" --no-smooth >/dev/null
+"$T" mesh "$root/data/hinge.stl" -o "$w/hinge.tth" --no-smooth >/dev/null
 
 printf "%-14s %15s %6s %7s %11s %11s %13s %13s %7s %7s  %s\n" case hexes merged refused "SJmin" "SJmean" "region" "region SJmin" "s" "us/try" "refused by (top 4)"
 for c in plate cylinder platen_coarse platen_fine fandisk hinge; do

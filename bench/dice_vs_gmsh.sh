@@ -23,7 +23,7 @@ command -v gmsh >/dev/null || { echo "gmsh is not installed (apt-get install gms
 [ -x /usr/bin/time ] || { echo "/usr/bin/time is not installed (apt-get install time)"; exit 1; }
 
 echo "# making tets from $(basename "$surf") (tetgen -q$q) ..."
-"$tthex" mesh "$surf" --radius-edge "$q" --tets "$work/tets.msh" -o "$work/unused.tth" \
+"$tthex" mesh "$surf" --no-smooth --radius-edge "$q" --tets "$work/tets.msh" -o "$work/unused.tth" \
   --json "$work/mesh.json" >/dev/null
 tets=$(python3 -c "import json;print(json.load(open('$work/mesh.json'))['tets'])")
 echo "# $tets tets"

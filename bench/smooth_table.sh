@@ -32,9 +32,9 @@ PY
 printf "%-22s %9s %8s %8s %8s %9s %8s %8s\n" sample/method hexes sj_min sj_mean "dp<=0%" "outtol%" inverted seconds
 for f in "${SAMPLES[@]}"; do
   n=$(basename "$f"); n=${n%.*}
-  "$T" mesh "$f" -o "$W/$n.tth" --tets "$W/${n}_tets.msh" >/dev/null 2>&1 || { echo "$n: mesh failed"; continue; }
+  "$T" mesh "$f" -o "$W/$n.tth" --tets "$W/${n}_tets.msh" --no-smooth >/dev/null 2>&1 || { echo "$n: mesh failed"; continue; }
   first=1
-  for m in iso skew ar thesis opt; do
+  for m in iso skew ar thesis cond opt; do
     "$T" smooth "$W/$n.tth" -o "$W/${n}_$m.tth" --method $m --iterations $ITER --json "$W/$n.$m.json" >/dev/null 2>&1 \
       || { echo "$n $m: smooth failed"; continue; }
     [ $first = 1 ] && { row "$n raw dicing" "$W/$n.$m.json" before x; first=0; }
@@ -54,7 +54,7 @@ echo
 echo "weight study (eq 3.1, method iso, ${WSAMPLE:-joint}, $ITER sweeps)"
 WS=${WSAMPLE:-$SRC/data/joint.off}
 wn=$(basename "$WS"); wn=${wn%.*}
-[ -f "$W/$wn.tth" ] || "$T" mesh "$WS" -o "$W/$wn.tth" >/dev/null 2>&1
+[ -f "$W/$wn.tth" ] || "$T" mesh "$WS" -o "$W/$wn.tth" --no-smooth >/dev/null 2>&1
 printf "%5s %8s %8s %8s %9s %8s\n" w sj_min sj_mean "dp<=0%" "outtol%" seconds
 for w in 0 0.1 0.2 0.3 0.4 0.5 0.6 0.7 0.8 0.9 1; do
   "$T" smooth "$W/$wn.tth" -o "$W/w.tth" --method iso --weight $w --iterations $ITER --json "$W/w.json" >/dev/null 2>&1
@@ -63,12 +63,20 @@ import json; j=json.load(open('$W/w.json')); q=j['after']
 print('%5s %8.4f %8.4f %8.3f %9.2f %8.2f' % ('$w', q['scaled_jacobian_min'], q['scaled_jacobian_mean'], q['dp_nonpositive_pct'], q['outside_tolerance_pct'], j['seconds']))"
 done
 echo
-if [ -f "$W/fandisk.tth" ]; then
-  echo "speed: one optimiser sweep on fandisk"
+# the largest mesh of the table (femur, ~2M hexes; fandisk ~0.94M)
+big=""; bn=0
+for f in "$W"/*.tth; do
+  case "$f" in *_*) continue;; esac
+  h=$("$T" info "$f" --json "$W/i.json" >/dev/null 2>&1 && python3 -c "import json; print(json.load(open('$W/i.json'))['hexes'])")
+  [ -n "$h" ] && [ "$h" -gt "$bn" ] && { bn=$h; big=$f; }
+done
+if [ -n "$big" ]; then
+  echo "speed: one optimiser sweep on $(basename "$big") ($bn hexes)"
   for th in 1 2; do
-    "$T" smooth "$W/fandisk.tth" -o "$W/f1.tth" --method opt --iterations 1 --threads $th --json "$W/f1.json" >/dev/null 2>&1
+    "$T" smooth "$big" -o "$W/f$th.tth" --method opt --iterations 1 --threads $th --json "$W/f1.json" >/dev/null 2>&1
     python3 -c "
 import json; j=json.load(open('$W/f1.json'))
-print('threads $th: %d hexes, %d nodes moved, sweep %.2f s (classify+colour %.2f s, %d colours)' % (j['before']['elements'], j['accepted'], j['sweep_seconds'], j['seconds']-j['sweep_seconds'], j['colours']))"
+print('threads $th: %d hexes, %d nodes moved, sweep %.2f s = %.2f us per node (classify+colour %.2f s, %d colours)' % (j['before']['elements'], j['accepted'], j['sweep_seconds'], 1e6*j['sweep_seconds']/max(1,j['interior_nodes']+j['plane_nodes']+j['line_nodes']), j['seconds']-j['sweep_seconds'], j['colours']))"
   done
+  cmp -s "$W/f1.tth" "$W/f2.tth" && echo "1 and 2 threads: identical output" || echo "1 and 2 threads: outputs DIFFER"
 fi

@@ -8,9 +8,11 @@
 #include "hexmesh/smooth_detail.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <limits>
 #include <thread>
 
@@ -25,16 +27,18 @@ std::string_view to_string(SmoothMethod m) {
     case SmoothMethod::ar: return "ar";
     case SmoothMethod::thesis: return "thesis";
     case SmoothMethod::opt: return "opt";
+    case SmoothMethod::cond: return "cond";
   }
   return "?";
 }
 
 SmoothMethod parse_smooth_method(std::string_view n) {
   for (SmoothMethod m : {SmoothMethod::iso, SmoothMethod::skew, SmoothMethod::ar,
-                         SmoothMethod::thesis, SmoothMethod::opt})
+                         SmoothMethod::thesis, SmoothMethod::opt,
+                         SmoothMethod::cond})
     if (n == to_string(m)) return m;
   throw InvalidInput("unknown smoothing method '" + std::string(n) +
-                     "' (use iso, skew, ar, thesis or opt)");
+                     "' (use iso, skew, ar, thesis, opt or cond)");
 }
 
 SmoothQuality smooth_quality(const HexMesh& m, unsigned threads) {
@@ -84,6 +88,9 @@ namespace {
 struct PatchCell {
   HexPoints x;
   int a;  // the node's corner
+  // opt: sum of exp(-beta sj) over the 4 corners that do not depend on the
+  // node (they are constant while it moves)
+  double fixed_exp = 0;
 };
 
 struct Patch {
@@ -125,6 +132,89 @@ double energy(const Patch& pa, const Point& p, Point* grad) {
   return e;
 }
 
+// Scaled-Jacobian objective (to maximise): sum over the incident hexes of
+// phi(S_h), S_h = soft-min over the hex's 8 corners of the corner scaled
+// Jacobian det(A) / (|a0| |a1| |a2|), phi(S) = -exp(-k S) / k (k > 0 weighs
+// the poor hexes more; k = 0: phi(S) = S). Gradient analytic.
+struct SjParams {
+  double beta;  // soft-min sharpness
+  double k;     // barrier steepness (0: none)
+  double s0;    // barrier floor
+};
+
+double sj_corner(const Mat3& A, Mat3* g) {
+  const Point c0 = A.col(0), c1 = A.col(1), c2 = A.col(2);
+  const double l0 = c0.squaredNorm(), l1 = c1.squaredNorm(), l2 = c2.squaredNorm();
+  if (!(l0 > 0 && l1 > 0 && l2 > 0)) return -1;
+  const double inv = 1.0 / std::sqrt(l0 * l1 * l2);
+  const Point x12 = c1.cross(c2);
+  const double det = c0.dot(x12);
+  const double sj = det * inv;
+  if (g) {
+    g->col(0) = x12 * inv - (sj / l0) * c0;
+    g->col(1) = c2.cross(c0) * inv - (sj / l1) * c1;
+    g->col(2) = c0.cross(c1) * inv - (sj / l2) * c2;
+  }
+  return sj;
+}
+
+// Corner matrix of corner b of x with x[a] replaced by p.
+Mat3 corner_matrix_at(const HexPoints& x, int a, const Point& p, int b) {
+  const CornerTables& t = corner_tables();
+  const Point& xb = b == a ? p : x[b];
+  Mat3 A;
+  for (int k = 0; k < 3; ++k) {
+    const int n = t.nbr[b][k];
+    A.col(k) = -ref::kCornerRst[b][k] * ((n == a ? p : x[n]) - xb);
+  }
+  return A;
+}
+
+// The 4 corners of pc that do not depend on its node.
+double fixed_corner_exp(const PatchCell& pc, double beta) {
+  const CornerTables& t = corner_tables();
+  const int a = pc.a;
+  double s = 0;
+  for (int b = 0; b < 8; ++b)
+    if (b != a && b != t.nbr[a][0] && b != t.nbr[a][1] && b != t.nbr[a][2])
+      s += std::exp(-beta * sj_corner(corner_matrix(pc.x, b), nullptr));
+  return s;
+}
+
+// sj in [-1, 1] and beta <= ~300 keep exp(-beta sj) finite, so the soft-min
+// S = -log(sum_c exp(-beta sj_c)) / beta needs no shift.
+double sj_objective(const Patch& pa, const Point& p, Point* grad,
+                    const SjParams& sp) {
+  const CornerTables& t = corner_tables();
+  double f = 0;
+  if (grad) grad->setZero();
+  std::array<double, 4> w;
+  std::array<Mat3, 4> g;
+  for (const PatchCell& pc : pa.cells) {
+    const int a = pc.a;
+    const int cb[4] = {a, t.nbr[a][0], t.nbr[a][1], t.nbr[a][2]};
+    double sum = pc.fixed_exp;
+    for (int i = 0; i < 4; ++i) {
+      const double sj =
+          sj_corner(corner_matrix_at(pc.x, a, p, cb[i]), grad ? &g[i] : nullptr);
+      sum += (w[i] = std::exp(-sp.beta * sj));
+    }
+    const double S = -std::log(sum) / sp.beta;
+    const double ex = sp.k > 0 ? std::exp(-sp.k * (S - sp.s0)) : 0.0;
+    f += S - (sp.k > 0 ? ex / sp.k : 0.0);
+    if (grad) {
+      const double dph = (1.0 + ex) / sum;
+      for (int k = 0; k < 3; ++k)
+        *grad += dph * w[0] * ref::kCornerRst[a][k] * g[0].col(k);
+      for (int k = 0; k < 3; ++k) {
+        const int b = cb[k + 1];
+        *grad -= dph * w[k + 1] * ref::kCornerRst[b][k] * g[k + 1].col(k);
+      }
+    }
+  }
+  return f;
+}
+
 // Knupp-style untangling objective (to maximise, <= 0): the sum over the
 // incident hexes of min(d_c - delta, 0), d_c the hex's smallest det J
 // (centroid, Gauss points, corners), delta a small positive target. Unlike
@@ -143,7 +233,8 @@ double untangle_objective(const Patch& pa, const Point& p) {
   return u;
 }
 
-void gather(const HexMesh& m, const Engine& e, NodeId v, Patch& pa) {
+void gather(const HexMesh& m, const Engine& e, NodeId v, Patch& pa,
+            double beta) {
   pa.cells.clear();
   pa.tangled = false;
   pa.len = std::numeric_limits<double>::infinity();
@@ -156,6 +247,7 @@ void gather(const HexMesh& m, const Engine& e, NodeId v, Patch& pa) {
     while (a < 8 && q[a] != v) ++a;
     if (a == 8) continue;
     pa.cells.push_back({m.cell_points(c), a});
+    if (beta > 0) pa.cells.back().fixed_exp = fixed_corner_exp(pa.cells.back(), beta);
     for (int k = 0; k < 3; ++k)
       pa.len = std::min(pa.len, (m.point(q[t.nbr[a][k]]) - p).norm());
   }
@@ -196,20 +288,21 @@ void untangle_node(Engine& e, NodeId v, Patch& pa, Scratch& s, Counters& k) {
 
 // `step` is the node's step length from the last sweep (0 = unknown): it
 // grows after a success and shrinks after a failure, so most line searches
-// end at their first trial.
+// end at their first trial. Returns the decrease of the objective.
+template <class Obj>
 void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
-              Patch& pa, float& step_memory) {
+              Patch& pa, float& step_memory, double beta, Obj&& obj) {
   const HexMesh& m = e.mesh();
-  gather(m, e, v, pa);
+  gather(m, e, v, pa, beta);
   if (pa.cells.empty() || !(pa.len > 0)) return;
   if (pa.tangled) {
     untangle_node(e, v, pa, s, k);
-    gather(m, e, v, pa);
+    gather(m, e, v, pa, beta);
   }
   for (int it = 0; it < inner; ++it) {
     const Point p = m.point(v);
     Point g;
-    const double e0 = energy(pa, p, &g);
+    const double e0 = obj(pa, p, &g);
     if (!std::isfinite(e0)) return;
     g = e.project_dir(v, g);
     const double gn = g.norm();
@@ -220,7 +313,7 @@ void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
     bool moved = false;
     for (int j = 0; j < 6; ++j, step *= 0.5) {
       const Point q = p + step * d;
-      const double eq = energy(pa, q, nullptr);
+      const double eq = obj(pa, q, nullptr);
       if (eq < e0 - 1e-4 * step * gn) {
         if (e.try_move(&v, &q, 1, s, k)) {
           moved = true;
@@ -270,8 +363,10 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
   std::vector<Scratch> scratch(nt);
   std::vector<Counters> counters(nt);
   std::vector<Patch> patches(nt);
-  std::vector<float> step_memory(opt.method == SmoothMethod::opt
+  std::vector<float> step_memory(opt.method == SmoothMethod::opt ||
+                                         opt.method == SmoothMethod::cond
                                      ? m.num_node_slots() : 0, 0.0f);
+  const SjParams sp{opt.sj_sharpness, opt.sj_barrier, opt.sj_floor};
   for (int it = 0; it < opt.iterations; ++it) {
     std::size_t before = 0;
     for (const auto& c : counters) before += c.accepted;
@@ -290,14 +385,25 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
         ar_fix_sweep(e, scratch[0], counters[0]);
         iso_sweep(e, colours, opt.weight, scratch, counters);
         break;
-      case SmoothMethod::opt: {
+      case SmoothMethod::opt:
+      case SmoothMethod::cond: {
+        const bool sj = opt.method == SmoothMethod::opt;
+        const auto sj_obj = [&sp](const Patch& pa, const Point& p, Point* g) {
+          const double f = -sj_objective(pa, p, g, sp);
+          if (g) *g = -*g;
+          return f;
+        };
         // scratch index = thread block; patches follow the same index
         for_colours(colours, nt, scratch, counters,
                     [&](NodeId v, Scratch& s, Counters& k) {
                       const std::size_t i =
                           static_cast<std::size_t>(&s - scratch.data());
-                      opt_node(e, v, opt.inner_steps, s, k, patches[i],
-                               step_memory[v.idx()]);
+                      if (sj)
+                        opt_node(e, v, opt.inner_steps, s, k, patches[i],
+                                 step_memory[v.idx()], sp.beta, sj_obj);
+                      else
+                        opt_node(e, v, opt.inner_steps, s, k, patches[i],
+                                 step_memory[v.idx()], 0.0, energy);
                     });
         break;
       }

@@ -35,7 +35,8 @@ enum class SmoothMethod {
   skew,    //!< thesis Skew Rotate (KK skew angle outside [45, 135] deg)
   ar,      //!< thesis AR Fix (KK aspect ratio > 2.5)
   thesis,  //!< skew, ar, iso in the thesis's order, per iteration
-  opt,     //!< condition-number optimiser with untangling (the best)
+  opt,     //!< scaled-Jacobian optimiser with untangling (the best)
+  cond,    //!< condition-number optimiser with untangling (Mesquite/Cubit)
 };
 
 //! "iso", "skew", "ar", "thesis", "opt".
@@ -63,8 +64,15 @@ struct SmoothOptions {
   //! order, no two nodes of a colour share a touched element), so the
   //! result is bit-identical for every thread count.
   unsigned threads = 0;
-  //! opt: gradient steps per node and sweep.
-  int inner_steps = 3;
+  //! opt/cond: gradient steps per node and sweep (more sweeps pay more
+  //! than more steps: docs/smoothing.md).
+  int inner_steps = 1;
+  //! opt: per node, maximise sum over its hexes of phi(S), S the soft-min
+  //! (sharpness sj_sharpness) of the hex's 8 corner scaled Jacobians, phi(S)
+  //! = S - exp(-sj_barrier (S - sj_floor)) / sj_barrier: the mean scaled
+  //! Jacobian plus a barrier that lifts the hexes below about sj_floor
+  //! (sj_barrier = 0: the mean alone). docs/smoothing.md has the study.
+  double sj_sharpness = 60, sj_barrier = 30, sj_floor = 0.35;
 };
 
 //! Quality figures of one state of the mesh.

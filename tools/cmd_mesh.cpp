@@ -74,6 +74,12 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
                   sr.after.min_scaled_jacobian, sr.before.mean_scaled_jacobian,
                   sr.after.mean_scaled_jacobian);
     sum.stage("smooth", sr.seconds, what);
+    sum.json()
+        .add("smooth_method", opt.smooth)
+        .add("smooth_sweeps", sr.sweeps)
+        .add("smooth_min_scaled_jacobian_before", sr.before.min_scaled_jacobian)
+        .add("smooth_mean_scaled_jacobian_before", sr.before.mean_scaled_jacobian)
+        .add("smooth_volume_change_rel", sr.volume_change_rel);
   }
   TopologyReport r;
   if (opt.check) {
@@ -146,9 +152,11 @@ int run_mesh(int argc, char** argv) {
   const Args a = parse(argc, argv, 2,
                        {"output", "max-volume", "edge-size", "radius-edge",
                         "min-dihedral", "tets", "json", "smooth", "iterations"},
-                       {"verbose", "quality"});
+                       {"verbose", "quality", "no-smooth"});
   if (a.positional.size() != 1 || !a.has("output"))
     throw InvalidInput("usage: tthex mesh INPUT(.stl|.off) -o OUT");
+  if (a.has("no-smooth") && (a.has("smooth") || a.has("iterations")))
+    throw InvalidInput("--no-smooth cannot be combined with --smooth or --iterations");
   const std::string in = a.positional[0];
   const std::string out = a.get("output");
   require_hex_output(out);
@@ -197,7 +205,7 @@ int run_mesh(int argc, char** argv) {
       .add("tet_volume", tets.total_volume());
   dice_and_write(tets, out, sum,
                  {.full_quality = a.has("quality"), .check = true,
-                  .smooth = a.get("smooth"),
+                  .smooth = a.has("no-smooth") ? "" : a.get("smooth", "opt"),
                   .iterations = static_cast<int>(a.integer("iterations", 10))});
   if (a.has("json")) sum.write_json(a.get("json"));
   return 0;
@@ -269,7 +277,8 @@ const Register reg_mesh(
     "mesh", run_mesh,
     "mesh INPUT(.stl|.off) -o OUT(.vtu|.msh|.tth) [--max-volume V | "
     "--edge-size H] [--radius-edge Q] [--min-dihedral DEG] [--tets TETS.vtu] "
-    "[--smooth iso|skew|ar|thesis|opt [--iterations N]] [--json SUMMARY.json] "
+    "[--smooth opt|cond|iso|skew|ar|thesis [--iterations N] | --no-smooth] "
+    "[--json SUMMARY.json] "
     "[--quality] [--verbose]");
 const Register reg_dice("dice", run_dice,
                         "dice TETS(.vtu .msh .node/.ele .unv .inp .cdb .ans .mesh .vtk) "

@@ -33,7 +33,7 @@ int run(int argc, char** argv) {
                        {"no-slide"});
   if (a.positional.size() != 1 || !a.has("output"))
     throw InvalidInput(
-        "usage: tthex smooth IN -o OUT [--method iso|skew|ar|thesis|opt] "
+        "usage: tthex smooth IN -o OUT [--method opt|cond|iso|skew|ar|thesis] "
         "[--iterations N] [--weight W] [--threads N] [--no-slide] [--json OUT]");
   const std::string in = a.positional[0], out = a.get("output");
   SmoothOptions opt;
@@ -78,7 +78,7 @@ int run(int argc, char** argv) {
 }
 
 const Register reg("smooth", run,
-                   "smooth IN -o OUT [--method iso|skew|ar|thesis|opt] "
+                   "smooth IN -o OUT [--method opt|cond|iso|skew|ar|thesis] "
                    "[--iterations N] [--weight W] [--threads N] [--no-slide] "
                    "[--json OUT]   smooth a hex mesh; no element is ever "
                    "inverted and the boundary stays where it is");

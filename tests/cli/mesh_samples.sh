@@ -9,7 +9,7 @@ for f in "$DATA"/cube.off "$DATA"/cross.off "$DATA"/joint.off "$DATA"/fandisk.of
   n=$(basename "$f"); n=${n%.*}
   extra=()
   [ "$n" = double-torus-example ] && extra=(--radius-edge 2)
-  if ! "$TTHEX" mesh "$f" -o "$WORK/$n.vtu" --tets "$WORK/${n}_tets.vtu" --json "$WORK/$n.json" "${extra[@]}" >"$WORK/$n.log" 2>&1; then
+  if ! "$TTHEX" mesh "$f" -o "$WORK/$n.vtu" --tets "$WORK/${n}_tets.vtu" --json "$WORK/$n.json" --no-smooth "${extra[@]}" >"$WORK/$n.log" 2>&1; then
     bad "mesh $n: $(tail -1 "$WORK/$n.log")"; continue
   fi
   tets=$(json_get "$WORK/$n.json" tets); hexes=$(json_get "$WORK/$n.json" hexes)

@@ -6,10 +6,10 @@ source "$(dirname "$0")/lib.sh"
 jq_after() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]][sys.argv[3]])" "$@"; }
 for f in "$DATA"/cube.off "$DATA"/cross.off "$DATA"/joint.off "$DATA"/part1.stl; do
   n=$(basename "$f"); n=${n%.*}
-  if ! "$TTHEX" mesh "$f" -o "$WORK/$n.tth" >"$WORK/$n.log" 2>&1; then
+  if ! "$TTHEX" mesh "$f" -o "$WORK/$n.tth" --no-smooth >"$WORK/$n.log" 2>&1; then
     bad "mesh $n: $(tail -1 "$WORK/$n.log")"; continue
   fi
-  for m in iso skew ar thesis opt; do
+  for m in iso skew ar thesis opt cond; do
     it=5; [ "$n" = joint ] && it=2
     if ! "$TTHEX" smooth "$WORK/$n.tth" -o "$WORK/${n}_$m.vtu" --method $m --iterations $it \
          --json "$WORK/$n.$m.json" >"$WORK/$n.$m.log" 2>&1; then
@@ -26,6 +26,14 @@ sys.exit(0 if j['after']['scaled_jacobian_mean'] > j['before']['scaled_jacobian_
   "$TTHEX" info "$WORK/${n}_opt.vtu" --json "$WORK/$n.info.json" >/dev/null
   check "info ${n}_opt.vtu: topology ok" [ "$(json_get "$WORK/$n.info.json" topology_ok)" = True ]
 done
+# `tthex mesh` smooths with opt by default: the issue-5 floor on the joint
+"$TTHEX" mesh "$DATA/joint.off" -o "$WORK/jd.tth" --json "$WORK/jd.json" >"$WORK/jd.log" 2>&1 || bad "mesh joint (default smoothing): $(tail -1 "$WORK/jd.log")"
+check "mesh joint: smoothed by default with opt" [ "$(json_get "$WORK/jd.json" smooth_method)" = opt ]
+check "mesh joint: smoothed min scaled Jacobian >= 0.2, raw < 0.2, none inverted" /usr/bin/python3 -c "
+import json,sys; j=json.load(open('$WORK/jd.json'))
+q=j['quality']; ok=q['scaled_jacobian_min']>=0.2 and j['smooth_min_scaled_jacobian_before']<0.2 and j['inverted']==0 and abs(j['smooth_volume_change_rel'])<1e-12
+sys.exit(0 if ok else 1)"
+expect_refusal "no-smooth with smooth" "$WORK/x.tth" "no-smooth" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --no-smooth --smooth opt
 expect_refusal "unknown method" "$WORK/x.tth" "method" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --method laplace
 expect_refusal "weight out of range" "$WORK/x.tth" "weight" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --weight 2
 expect_refusal "missing input" "$WORK/x.tth" "." -- "$TTHEX" smooth "$WORK/none.tth" -o "$WORK/x.tth"

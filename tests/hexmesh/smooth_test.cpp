@@ -19,7 +19,7 @@ namespace {
 
 constexpr SmoothMethod kAll[] = {SmoothMethod::iso, SmoothMethod::skew,
                                  SmoothMethod::ar, SmoothMethod::thesis,
-                                 SmoothMethod::opt};
+                                 SmoothMethod::opt, SmoothMethod::cond};
 
 std::size_t count_inverted(const HexMesh& m) {
   std::size_t n = 0;
@@ -152,6 +152,23 @@ TEST(Smooth, OptImprovesDicedMesh) {
   EXPECT_GE(r.after.min_scaled_jacobian, r.before.min_scaled_jacobian);
   EXPECT_GT(r.accepted, 0u);
   EXPECT_GE(r.moves_tried, r.accepted + r.reverted);
+}
+
+// opt maximises the scaled Jacobian itself (soft-min per hex, barrier below
+// 0.35): on diced jittered grids it lifts the worst hex above 0.2 and ends
+// with a better minimum and mean than the condition-number smoother.
+TEST(Smooth, OptLiftsTheFloorAndBeatsConditionNumber) {
+  for (unsigned seed : {3u, 8u, 21u}) {
+    HexMesh a = diced_cube(5, 0.3, seed), b = a;
+    const SmoothReport ra = smooth(a, {.method = SmoothMethod::opt});
+    const SmoothReport rb = smooth(b, {.method = SmoothMethod::cond});
+    ASSERT_LT(ra.before.min_scaled_jacobian, 0.2) << "seed " << seed;
+    EXPECT_GE(ra.after.min_scaled_jacobian, 0.2) << "seed " << seed;
+    EXPECT_GT(ra.after.min_scaled_jacobian, rb.after.min_scaled_jacobian);
+    EXPECT_GT(ra.after.mean_scaled_jacobian, rb.after.mean_scaled_jacobian);
+    EXPECT_EQ(ra.after.inverted, 0u);
+    EXPECT_NEAR(ra.volume_change_rel, 0, 1e-12);
+  }
 }
 
 // A tilted box: no boundary plane is axis-aligned, so sliding nodes are
