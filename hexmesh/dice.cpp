@@ -3,14 +3,23 @@
 #include "core/error.h"
 #include "core/predicates.h"
 #include "core/progress.h"
+#include "hexmesh/quality.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
+#include <string>
 
 namespace tthex {
 
 namespace {
+
+// Verdict's corner frames (quality.cpp): at corner i the edges to kNbr[i].
+constexpr int kNbr[8][3] = {{1, 3, 4}, {2, 0, 5}, {3, 1, 6}, {0, 2, 7},
+                            {7, 5, 0}, {4, 6, 1}, {5, 7, 2}, {6, 4, 3}};
 
 // Local tet edges (i<j) and their index.
 constexpr int kTetEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
@@ -60,7 +69,271 @@ std::uint32_t number_unique(std::size_t n_items, std::size_t n_vertices,
   return next;
 }
 
+
+// ---- centroid placement by shape (thesis footnote 5) ----------------------
+//
+// In each of a tet's 4 hexes the centroid T is corner 6. Of the 9 terms of
+// Verdict's scaled Jacobian (quality.cpp: the principal axes and the frames
+// at the 8 corners, frame i = edges to kNbr[i]) T enters 5: the principal
+// axes (each has +x6), the frame at 6 (edges to 5, 7, 2) and one edge of the
+// frames at 2, 5 and 7. The frames at 0, 1, 3, 4 do not depend on T. Each
+// term is det(u,v,w) / sqrt(|u|^2 |v|^2 |w|^2) with every vector an affine
+// function p + s T, s in {-1, 0, 1}.
+struct SjTerm {
+  Point p[3];
+  double s[3];
+};
+constexpr int kShapeTerms = 20;  // 5 per hex
+
+class CentroidObjective {
+ public:
+  //! x: the tet's 4 hexes; corner 6 (the centroid) is not read.
+  explicit CentroidObjective(const std::array<HexPoints, 4>& x) {
+    int k = 0;
+    for (const HexPoints& h : x) {
+      // principal axes without x6 (sj_kernel's e1, e2, e3)
+      terms_[k++] = {{(h[1] + h[2] + h[5]) - (h[0] + h[3] + h[4] + h[7]),
+                      (h[2] + h[3] + h[7]) - (h[0] + h[1] + h[4] + h[5]),
+                      (h[4] + h[5] + h[7]) - (h[0] + h[1] + h[2] + h[3])},
+                     {1, 1, 1}};
+      terms_[k++] = {{h[5], h[7], h[2]}, {-1, -1, -1}};       // corner 6
+      terms_[k++] = {{h[3] - h[2], h[1] - h[2], -h[2]}, {0, 0, 1}};  // 2
+      terms_[k++] = {{h[4] - h[5], -h[5], h[1] - h[5]}, {0, 1, 0}};  // 5
+      terms_[k++] = {{-h[7], h[4] - h[7], h[3] - h[7]}, {1, 0, 0}};  // 7
+    }
+    for (int i = 0; i < 4; ++i) {
+      double m = std::numeric_limits<double>::infinity();
+      for (int a : {0, 1, 3, 4}) {
+        const HexPoints& h = x[static_cast<std::size_t>(i)];
+        const SjTerm q = {{h[kNbr[a][0]] - h[a], h[kNbr[a][1]] - h[a],
+                           h[kNbr[a][2]] - h[a]},
+                          {0, 0, 0}};
+        m = std::min(m, term(q, Point::Zero(), nullptr));
+      }
+      cap_[i] = m;
+    }
+  }
+
+  //! True when in every hex some fixed term (corners 0, 1, 3, 4) is at or
+  //! below every term that T enters: then no move of T can raise any hex's
+  //! scaled Jacobian.
+  [[nodiscard]] bool all_capped(const double (&v)[kShapeTerms]) const {
+    for (int i = 0; i < 4; ++i)
+      for (int k = 5 * i; k < 5 * i + 5; ++k)
+        if (v[k] < cap_[i]) return false;
+    return true;
+  }
+
+  //! Smallest term at T.
+  [[nodiscard]] double value(const Point& t) const {
+    double m = std::numeric_limits<double>::infinity();
+    for (const SjTerm& q : terms_) m = std::min(m, term(q, t, nullptr));
+    return m;
+  }
+
+  //! Every term and its gradient at T; returns the smallest.
+  double evaluate(const Point& t, double (&v)[kShapeTerms],
+                  Point (&g)[kShapeTerms]) const {
+    double m = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kShapeTerms; ++i) {
+      v[i] = term(terms_[i], t, &g[i]);
+      m = std::min(m, v[i]);
+    }
+    return m;
+  }
+
+ private:
+  static double term(const SjTerm& q, const Point& t, Point* grad) {
+    const Point u[3] = {q.p[0] + q.s[0] * t, q.p[1] + q.s[1] * t,
+                        q.p[2] + q.s[2] * t};
+    const double l[3] = {u[0].squaredNorm(), u[1].squaredNorm(),
+                         u[2].squaredNorm()};
+    const double len = std::sqrt((l[0] * l[1]) * l[2]);
+    const Point d[3] = {u[1].cross(u[2]), u[2].cross(u[0]), u[0].cross(u[1])};
+    const double det = u[0].dot(d[0]);
+    if (!(len > kVerdictMin) || !std::isfinite(det)) {
+      if (grad) *grad = Point::Zero();
+      return -std::numeric_limits<double>::infinity();
+    }
+    const double val = det / len;
+    if (grad) {
+      Point g = Point::Zero();
+      for (int k = 0; k < 3; ++k)
+        if (q.s[k] != 0) g += q.s[k] * (d[k] / len - (val / l[k]) * u[k]);
+      *grad = g;
+    }
+    return val;
+  }
+
+  std::array<SjTerm, kShapeTerms> terms_;
+  double cap_[4];  //!< per hex: smallest term that does not depend on T
+};
+
+//! Minimum-norm point of the convex hull of g[i], i in idx: the steepest
+//! ascent direction d of min_i g_i . d. Exact for up to 5 points (the
+//! projections of the origin onto every vertex, edge and triangle; the
+//! nearest one that satisfies the optimality condition d . g_i >= d . d for
+//! all i; zero if the origin is inside the hull), else approximate
+//! (Gilbert's algorithm).
+Point min_norm_point(const Point (&g)[kShapeTerms], const int* idx, int n) {
+  auto optimal = [&](const Point& d) {
+    const double dd = d.squaredNorm(), tol = 1e-12 * dd;
+    for (int k = 0; k < n; ++k)
+      if (d.dot(g[idx[k]]) < dd - tol) return false;
+    return true;
+  };
+  if (n <= 5) {
+    Point best = Point::Zero();
+    double best2 = std::numeric_limits<double>::infinity();
+    auto consider = [&](const Point& d) {
+      const double d2 = d.squaredNorm();
+      if (d2 < best2 && optimal(d)) best = d, best2 = d2;
+    };
+    for (int i = 0; i < n; ++i) {
+      const Point& a = g[idx[i]];
+      consider(a);
+      for (int j = i + 1; j < n; ++j) {
+        const Point e = g[idx[j]] - a;
+        const double ee = e.squaredNorm();
+        if (!(ee > 0)) continue;
+        const double l = -a.dot(e) / ee;
+        if (l > 0 && l < 1) consider(a + l * e);
+        for (int k = j + 1; k < n; ++k) {
+          const Point f = g[idx[k]] - a;
+          // minimise |a + s e + t f|^2: the 2x2 normal equations
+          const double ef = e.dot(f), ff = f.squaredNorm();
+          const double det = ee * ff - ef * ef;
+          if (!(det > 1e-14 * ee * ff)) continue;
+          const double ae = a.dot(e), af = a.dot(f);
+          const double s1 = (-ae * ff + af * ef) / det;
+          const double t1 = (-af * ee + ae * ef) / det;
+          if (s1 > 0 && t1 > 0 && s1 + t1 < 1) consider(a + s1 * e + t1 * f);
+        }
+      }
+    }
+    return best;  // zero: the origin is in the hull (or no candidate held)
+  }
+  Point x = g[idx[0]];
+  for (int it = 0; it < 32; ++it) {
+    int j = idx[0];
+    double low = x.dot(g[j]);
+    for (int k = 1; k < n; ++k) {
+      const double d = x.dot(g[idx[k]]);
+      if (d < low) low = d, j = idx[k];
+    }
+    const double xx = x.squaredNorm();
+    const double gap = xx - low;
+    if (gap <= 1e-10 * xx) break;
+    const Point step = g[j] - x;
+    const double s2 = step.squaredNorm();
+    if (!(s2 > 0)) break;
+    x += std::min(1.0, gap / s2) * step;
+  }
+  return x;
+}
+
+//! Strictly inside the tet v (positively oriented), in floating point.
+bool inside_approx(const Point (&v)[4], const Point& t) {
+  return tet_volume(t, v[1], v[2], v[3]) > 0 &&
+         tet_volume(v[0], t, v[2], v[3]) > 0 &&
+         tet_volume(v[0], v[1], t, v[3]) > 0 &&
+         tet_volume(v[0], v[1], v[2], t) > 0;
+}
+
+//! CentroidPlacement::shape for one tet: vertices v, its 4 hexes x (corner 6
+//! not read), centre of volume c. A max-min ascent: the steepest ascent
+//! direction of the terms within delta of the smallest, a backtracking step
+//! that must raise the smallest term, delta shrunk where stationary.
+Point shape_centroid(const Point (&v)[4], std::array<HexPoints, 4> x,
+                     const Point& c) {
+  const CentroidObjective obj(x);
+  // length scale: the centre's distance to the nearest face plane
+  double r = std::numeric_limits<double>::infinity();
+  for (int f = 0; f < 4; ++f) {
+    const Point& a = v[(f + 1) % 4];
+    const Point n = (v[(f + 2) % 4] - a).cross(v[(f + 3) % 4] - a);
+    const double nn = n.norm();
+    if (nn > 0) r = std::min(r, std::abs(n.dot(c - a)) / nn);
+  }
+  if (!(r > 0) || !std::isfinite(r)) return c;
+
+  double val[kShapeTerms];
+  Point grad[kShapeTerms];
+  int active[kShapeTerms];
+  Point t = c;
+  const double f0 = obj.value(c);
+  double f = f0;
+  double h = 0.25 * r, delta = 0.05;
+  const double h_min = 1e-7 * r, h_max = 2 * r;
+  // 8 ascent steps: on the samples' tets more gain under 1e-3 in mean SJ
+  for (int it = 0; it < 8 && h > h_min; ++it) {
+    f = obj.evaluate(t, val, grad);
+    if (obj.all_capped(val)) break;  // nothing left to gain
+    int n = 0;
+    for (int i = 0; i < kShapeTerms; ++i)
+      if (val[i] <= f + delta) active[n++] = i;
+    const Point d = min_norm_point(grad, active, n);
+    double slope = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < n; ++k) slope = std::min(slope, d.dot(grad[active[k]]));
+    if (!(slope > 0)) {  // stationary within delta: look closer
+      if (delta < 1e-4) break;
+      delta *= 0.25;
+      continue;
+    }
+    const Point dir = d / d.norm();
+    // backtracking: the first of h, h/2, h/4, h/8 that raises the minimum;
+    // a full step that succeeds doubles h for the next iteration
+    bool moved = false, converged = false;
+    for (int ls = 0; ls < 4; ++ls) {
+      const Point tn = t + h * dir;
+      if (inside_approx(v, tn)) {
+        const double fn = obj.value(tn);
+        if (fn > f) {
+          converged = fn - f < 1e-4;  // in scaled Jacobian
+          t = tn;
+          f = fn;
+          moved = true;
+          if (ls == 0) h = std::min(2 * h, h_max);
+          break;
+        }
+      }
+      h *= 0.5;
+    }
+    if (converged) break;
+    if (!moved) delta = std::max(delta * 0.25, 1e-6);
+  }
+  if (!(f > f0 + 1e-9)) return c;
+
+  // Keep t only if it is strictly inside (exact), inverts nothing, and does
+  // not lower the smallest scaled Jacobian of the 4 hexes.
+  for (int k = 0; k < 4; ++k) {
+    Point w[4] = {v[0], v[1], v[2], v[3]};
+    w[k] = t;
+    if (orient3d(w[0], w[1], w[2], w[3]) <= 0) return c;
+  }
+  double sj_c = kVerdictMax, sj_t = kVerdictMax;
+  for (HexPoints& h4 : x) {
+    h4[6] = c;
+    sj_c = std::min(sj_c, hex_scaled_jacobian(h4));
+    h4[6] = t;
+    sj_t = std::min(sj_t, hex_scaled_jacobian(h4));
+    if (!(min_detj_centroid_gauss(h4) > 0)) return c;
+  }
+  return sj_t >= sj_c ? t : c;
+}
+
 }  // namespace
+
+const char* to_string(CentroidPlacement p) {
+  return p == CentroidPlacement::shape ? "shape" : "volume";
+}
+
+CentroidPlacement parse_centroid_placement(std::string_view name) {
+  for (CentroidPlacement p : {CentroidPlacement::volume, CentroidPlacement::shape})
+    if (name == to_string(p)) return p;
+  throw InvalidInput("unknown centroid placement '" + std::string(name) +
+                     "' (use volume or shape)");
+}
 
 HexMesh dice(const TetMesh& tm, const DiceOptions& opt, DiceStats* stats) {
   const std::size_t nv = tm.num_nodes();
@@ -152,10 +425,32 @@ HexMesh dice(const TetMesh& tm, const DiceOptions& opt, DiceStats* stats) {
   const std::uint32_t first_edge = static_cast<std::uint32_t>(nv);
   const std::uint32_t first_face = first_edge + ne;
   const std::uint32_t first_cent = first_face + nf;
+  const bool by_shape = opt.centroid == CentroidPlacement::shape;
   for (std::size_t t = 0; t < nt; ++t) {
     const auto& c = tets[t];
-    hm.add_node(0.25 * (pts[c[0].idx()] + pts[c[1].idx()] + pts[c[2].idx()] +
-                        pts[c[3].idx()]));
+    const Point centre = 0.25 * (pts[c[0].idx()] + pts[c[1].idx()] +
+                                 pts[c[2].idx()] + pts[c[3].idx()]);
+    if (!by_shape) {
+      hm.add_node(centre);
+      continue;
+    }
+    // the 4 hexes as below, from the nodes' stored positions
+    const Point v[4] = {pts[c[0].idx()], pts[c[1].idx()], pts[c[2].idx()],
+                        pts[c[3].idx()]};
+    auto E = [&](int i, int j) {
+      return hm.point(NodeId(first_edge + edge_id[t * 6 + tet_edge(i, j)]));
+    };
+    auto F = [&](int i, int j, int k) {
+      return hm.point(NodeId(first_face + face_id[t * 4 + (6 - i - j - k)]));
+    };
+    std::array<HexPoints, 4> x;
+    for (int k = 0; k < 4; ++k) {
+      const int a = kEven[k][0], b = kEven[k][1], cc = kEven[k][2],
+                d = kEven[k][3];
+      x[k] = {v[a], E(a, b), F(a, b, cc), E(a, cc), E(a, d), F(a, b, d),
+              centre, F(a, cc, d)};
+    }
+    hm.add_node(shape_centroid(v, x, centre));
   }
 
   Progress progress("dicing", nt);

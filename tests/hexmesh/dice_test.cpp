@@ -3,6 +3,7 @@
 #include "fixtures.h"
 #include "hexmesh/dice.h"
 #include "hexmesh/generate.h"
+#include "hexmesh/quality.h"
 
 #include <gtest/gtest.h>
 
@@ -52,9 +53,9 @@ double hex_volume_sum(const HexMesh& h) {
   return s;
 }
 
-void expect_dicing_invariants(const TetMesh& tm) {
+void expect_dicing_invariants(const TetMesh& tm, const DiceOptions& opt = {}) {
   DiceStats st;
-  const HexMesh h = dice(tm, {}, &st);
+  const HexMesh h = dice(tm, opt, &st);
   EXPECT_EQ(st.edges, count_unique_edges(tm));
   EXPECT_EQ(st.faces, count_unique_faces(tm));
   EXPECT_EQ(h.num_nodes(),
@@ -162,4 +163,158 @@ TEST(Dice, MissingNodeIsRefused) {
 TEST(Dice, EmptyMesh) {
   const HexMesh h = dice(TetMesh{});
   EXPECT_EQ(h.num_cells(), 0u);
+}
+
+// ---- centroid placement (CentroidPlacement::shape) -------------------------
+
+namespace {
+
+TetMesh one_tet(Point a, Point b, Point c, Point d) {
+  if (tet_volume(a, b, c, d) < 0) std::swap(c, d);
+  TetMesh t;
+  for (const Point& p : {a, b, c, d}) t.add_node(p);
+  t.add_tet({NodeId(0), NodeId(1), NodeId(2), NodeId(3)});
+  return t;
+}
+
+double min_sj(const HexMesh& h) {
+  double m = kVerdictMax;
+  for (std::size_t c = 0; c < h.num_cells(); ++c)
+    m = std::min(m, hex_scaled_jacobian(h.cell_points(CellId(c))));
+  return m;
+}
+
+double mean_sj(const HexMesh& h) {
+  double s = 0;
+  for (std::size_t c = 0; c < h.num_cells(); ++c)
+    s += hex_scaled_jacobian(h.cell_points(CellId(c)));
+  return s / static_cast<double>(h.num_cells());
+}
+
+// Badly shaped tets: needles, caps, slivers, wedges, spindles.
+std::vector<std::pair<std::string, TetMesh>> bad_tets() {
+  std::vector<std::pair<std::string, TetMesh>> v;
+  v.emplace_back("needle", one_tet({0, 0, 0}, {1, 0, 0}, {0.5, 0.8, 0},
+                                   {0.5, 0.3, 12}));
+  v.emplace_back("needle2", one_tet({0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0},
+                                    {3, 2, 1}));
+  v.emplace_back("cap", one_tet({0, 0, 0}, {1, 0, 0}, {0.5, 0.9, 0},
+                                {0.5, 0.3, 0.05}));
+  v.emplace_back("cap2", one_tet({0, 0, 0}, {4, 0, 0}, {1, 3, 0},
+                                 {1.6, 1.1, 0.2}));
+  v.emplace_back("sliver", one_tet({0, 0, 0}, {1, 0, 0.05}, {1, 1, 0},
+                                   {0, 1, 0.05}));
+  v.emplace_back("sliver2", one_tet({0, 0, 0}, {2, 0, 0.2}, {2, 1, 0},
+                                    {0, 1, 0.2}));
+  v.emplace_back("wedge", one_tet({0, 0, 0}, {0.05, 0.02, 0}, {1, 1, 0},
+                                  {0.3, 0.8, 1}));
+  v.emplace_back("wedge2", one_tet({0, 0, 0}, {1, 0, 0}, {0.5, 0, 1},
+                                   {0.5, 0.15, 0.5}));
+  v.emplace_back("spindle", one_tet({0, 0, 0}, {10, 0, 0}, {5, 0.5, 0},
+                                    {5, 0, 0.5}));
+  return v;
+}
+
+// Random tets (vertices in the unit cube), not too flat.
+std::vector<std::pair<std::string, TetMesh>> random_tets(int n) {
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<std::pair<std::string, TetMesh>> v;
+  while (static_cast<int>(v.size()) < n) {
+    Point p[4];
+    for (Point& q : p) q = Point(u(rng), u(rng), u(rng));
+    if (std::abs(tet_volume(p[0], p[1], p[2], p[3])) < 1e-4) continue;
+    v.emplace_back("random " + std::to_string(v.size()),
+                   one_tet(p[0], p[1], p[2], p[3]));
+  }
+  return v;
+}
+
+void expect_shape_no_worse(const std::string& name, const TetMesh& tm) {
+  SCOPED_TRACE(name);
+  const HexMesh hv = dice(tm, {.centroid = CentroidPlacement::volume});
+  const HexMesh hs = dice(tm, {.centroid = CentroidPlacement::shape});
+  ASSERT_EQ(hs.num_cells(), 4u);
+  EXPECT_GE(min_sj(hs), min_sj(hv));
+  const double vt = tm.total_volume();
+  EXPECT_NEAR(hex_volume_sum(hs), vt, 1e-12 * vt);
+  for (std::size_t c = 0; c < 4; ++c) {
+    const HexPoints x = hs.cell_points(CellId(c));
+    EXPECT_GT(min_detj_centroid_gauss(x), 0) << "hex " << c;
+    for (int a = 0; a < 8; ++a) {
+      const auto& r = ref::kCornerRst[a];
+      EXPECT_GT(trilinear_jacobian(x, r[0], r[1], r[2]).determinant(), 0)
+          << "hex " << c << " corner " << a;
+    }
+  }
+  // the centroid node (id 14) strictly inside the tet
+  const Point t = hs.point(NodeId(14));
+  const auto& q = tm.tet(TetId(0));
+  for (int k = 0; k < 4; ++k) {
+    Point w[4] = {tm.point(q[0]), tm.point(q[1]), tm.point(q[2]),
+                  tm.point(q[3])};
+    w[k] = t;
+    EXPECT_GT(orient3d(w[0], w[1], w[2], w[3]), 0) << "face " << k;
+  }
+  // deterministic
+  const HexMesh again = dice(tm, {.centroid = CentroidPlacement::shape});
+  EXPECT_EQ(again.point(NodeId(14)), t);
+}
+
+}  // namespace
+
+TEST(DiceCentroid, ShapeNoWorseOnBadTets) {
+  for (const auto& [name, tm] : bad_tets()) expect_shape_no_worse(name, tm);
+}
+
+TEST(DiceCentroid, ShapeNoWorseOnRandomTets) {
+  for (const auto& [name, tm] : random_tets(300))
+    expect_shape_no_worse(name, tm);
+}
+
+TEST(DiceCentroid, ShapeMovesTheCentroidAndHelps) {
+  // not a no-op: on random tets the centroid moves for most and the mean
+  // scaled Jacobian of the hexes rises
+  int moved = 0;
+  double mean_v = 0, mean_s = 0;
+  const auto tets = random_tets(200);
+  for (const auto& [name, tm] : tets) {
+    const HexMesh hv = dice(tm, {.centroid = CentroidPlacement::volume});
+    const HexMesh hs = dice(tm, {.centroid = CentroidPlacement::shape});
+    moved += hv.point(NodeId(14)) != hs.point(NodeId(14));
+    mean_v += mean_sj(hv);
+    mean_s += mean_sj(hs);
+  }
+  EXPECT_GT(moved, static_cast<int>(tets.size()) / 2);
+  EXPECT_GT(mean_s, mean_v);
+}
+
+TEST(DiceCentroid, RegularTetKeepsTheCentre) {
+  const TetMesh tm =
+      one_tet({1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1});
+  const HexMesh hs = dice(tm, {.centroid = CentroidPlacement::shape});
+  EXPECT_LT(hs.point(NodeId(14)).norm(), 1e-12);
+  const HexMesh hv = dice(tm);
+  EXPECT_NEAR(min_sj(hs), min_sj(hv), 1e-12);
+}
+
+TEST(DiceCentroid, ShapeOnMeshesKeepsTheInvariants) {
+  expect_dicing_invariants(test::cube_tets(),
+                           {.centroid = CentroidPlacement::shape});
+  for (unsigned seed = 1; seed <= 2; ++seed)
+    expect_dicing_invariants(jittered_tets(4, 0.3, seed),
+                             {.centroid = CentroidPlacement::shape});
+}
+
+TEST(DiceCentroid, ParseNames) {
+  EXPECT_EQ(parse_centroid_placement("volume"), CentroidPlacement::volume);
+  EXPECT_EQ(parse_centroid_placement("shape"), CentroidPlacement::shape);
+  EXPECT_STREQ(to_string(CentroidPlacement::shape), "shape");
+  try {
+    (void)parse_centroid_placement("incentre");
+    FAIL() << "no exception";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("'incentre'"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("volume or shape"), std::string::npos);
+  }
 }
