@@ -42,6 +42,7 @@ struct Output {
   bool check = true;          //!< adjacency and check_topology()
   std::string smooth;         //!< smoothing method, empty = none
   int iterations = 10;
+  CentroidPlacement centroid = CentroidPlacement::volume;
   //! Called before anything is written, and before a dicing error is
   //! reported: `dice` validates the tets concurrently and throws from here.
   std::function<void()> gate = [] {};
@@ -53,7 +54,8 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
   DiceStats st;
   HexMesh hexes;
   try {
-    hexes = dice(tets, {.build_adjacency = opt.check}, &st);
+    hexes = dice(tets, {.build_adjacency = opt.check, .centroid = opt.centroid},
+                 &st);
   } catch (const Error&) {
     opt.gate();  // the validation's full report wins over dice's first error
     throw;
@@ -151,7 +153,8 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
 int run_mesh(int argc, char** argv) {
   const Args a = parse(argc, argv, 2,
                        {"output", "max-volume", "edge-size", "radius-edge",
-                        "min-dihedral", "tets", "json", "smooth", "iterations"},
+                        "min-dihedral", "tets", "json", "smooth", "iterations",
+                        "centroid"},
                        {"verbose", "quality", "no-smooth"});
   if (a.positional.size() != 1 || !a.has("output"))
     throw InvalidInput("usage: tthex mesh INPUT(.stl|.off) -o OUT");
@@ -166,6 +169,8 @@ int run_mesh(int argc, char** argv) {
       throw InvalidInput(a.get("tets") + ": tets are written as .vtu or .msh");
   }
   if (a.has("smooth")) (void)parse_smooth_method(a.get("smooth"));  // early
+  const CentroidPlacement centroid =
+      parse_centroid_placement(a.get("centroid", "volume"));
   if (a.integer("iterations", 10) < 0)
     throw InvalidInput("--iterations must be >= 0");
   TetOptions opt;
@@ -206,19 +211,22 @@ int run_mesh(int argc, char** argv) {
   dice_and_write(tets, out, sum,
                  {.full_quality = a.has("quality"), .check = true,
                   .smooth = a.has("no-smooth") ? "" : a.get("smooth", "opt"),
-                  .iterations = static_cast<int>(a.integer("iterations", 10))});
+                  .iterations = static_cast<int>(a.integer("iterations", 10)),
+                  .centroid = centroid});
   if (a.has("json")) sum.write_json(a.get("json"));
   return 0;
 }
 
 int run_dice(int argc, char** argv) {
-  const Args a = parse(argc, argv, 2, {"output", "json"},
+  const Args a = parse(argc, argv, 2, {"output", "json", "centroid"},
                        {"quality", "check", "repair"});
   if (a.positional.size() != 1 || !a.has("output"))
     throw InvalidInput("usage: tthex dice TETS -o OUT");
   const std::string in = a.positional[0];
   const std::string out = a.get("output");
   require_hex_output(out);
+  const CentroidPlacement centroid =
+      parse_centroid_placement(a.get("centroid", "volume"));  // early
   Summary sum;
   std::printf("tthex dice %s -> %s\n", in.c_str(), out.c_str());
   Timer t;
@@ -244,7 +252,8 @@ int run_dice(int argc, char** argv) {
     sum.json().add("input", in).add("tets", tets.num_tets());
     dice_and_write(tets, out, sum,
                    {.full_quality = a.has("quality"), .check = a.has("check"),
-                    .smooth = "", .iterations = 0, .gate = [] {}});
+                    .smooth = "", .iterations = 0, .centroid = centroid,
+                    .gate = [] {}});
   } else {
     Timer tv;
     auto pending = std::async(std::launch::async,
@@ -263,7 +272,8 @@ int run_dice(int argc, char** argv) {
     try {
       dice_and_write(tets, out, sum,
                      {.full_quality = a.has("quality"), .check = a.has("check"),
-                      .smooth = "", .iterations = 0, .gate = gate});
+                      .smooth = "", .iterations = 0, .centroid = centroid,
+                      .gate = gate});
     } catch (...) {
       if (pending.valid()) pending.wait();  // never leave the thread running
       throw;
@@ -277,12 +287,14 @@ const Register reg_mesh(
     "mesh", run_mesh,
     "mesh INPUT(.stl|.off) -o OUT(.vtu|.msh|.tth) [--max-volume V | "
     "--edge-size H] [--radius-edge Q] [--min-dihedral DEG] [--tets TETS.vtu] "
+    "[--centroid volume|shape] "
     "[--smooth opt|cond|iso|skew|ar|thesis [--iterations N] | --no-smooth] "
     "[--json SUMMARY.json] "
     "[--quality] [--verbose]");
 const Register reg_dice("dice", run_dice,
                         "dice TETS(.vtu .msh .node/.ele .unv .inp .cdb .ans .mesh .vtk) "
-                        "-o OUT(.vtu|.msh|.tth) [--repair] [--check] [--quality] "
+                        "-o OUT(.vtu|.msh|.tth) [--centroid volume|shape] [--repair] "
+                        "[--check] [--quality] "
                         "[--json SUMMARY.json]");
 
 }  // namespace

@@ -37,6 +37,7 @@ expect_refusal "generate: zero count" "$G" "counts" -- "$TTHEX" generate box --n
 expect_refusal "generate: zero rings" "$G" "counts" -- "$TTHEX" generate cylinder --rings 0 -o "$G"
 expect_refusal "generate: negative radius" "$G" "sizes" -- "$TTHEX" generate cylinder --radius -1 -o "$G"
 expect_refusal "dice a surface" "$O" "cube\.off" -- "$TTHEX" dice "$DATA/cube.off" -o "$O"
+expect_refusal "dice: unknown centroid placement" "$O" "incentre.*volume or shape" -- "$TTHEX" dice "$DATA/sphere_tets.mesh" -o "$O" --centroid incentre
 expect_refusal "info missing file" "" "nosuch\.vtu" -- "$TTHEX" info "$WORK/nosuch.vtu"
 # an existing output file is not clobbered by a failed run
 echo keep > "$O"
