@@ -91,6 +91,7 @@ struct PatchCell {
   // opt: sum of exp(-beta sj) over the 4 corners that do not depend on the
   // node (they are constant while it moves)
   double fixed_exp = 0;
+  double fixed_min = 1;  // smallest of those 4 corner scaled Jacobians
 };
 
 struct Patch {
@@ -171,14 +172,31 @@ Mat3 corner_matrix_at(const HexPoints& x, int a, const Point& p, int b) {
 }
 
 // The 4 corners of pc that do not depend on its node.
-double fixed_corner_exp(const PatchCell& pc, double beta) {
+void fixed_corners(PatchCell& pc, double beta) {
   const CornerTables& t = corner_tables();
   const int a = pc.a;
-  double s = 0;
+  pc.fixed_exp = 0;
+  pc.fixed_min = 1;
   for (int b = 0; b < 8; ++b)
-    if (b != a && b != t.nbr[a][0] && b != t.nbr[a][1] && b != t.nbr[a][2])
-      s += std::exp(-beta * sj_corner(corner_matrix(pc.x, b), nullptr));
-  return s;
+    if (b != a && b != t.nbr[a][0] && b != t.nbr[a][1] && b != t.nbr[a][2]) {
+      const double sj = sj_corner(corner_matrix(pc.x, b), nullptr);
+      pc.fixed_exp += std::exp(-beta * sj);
+      pc.fixed_min = std::min(pc.fixed_min, sj);
+    }
+}
+
+// The smallest corner scaled Jacobian of the patch with the node at p.
+double patch_min_sj(const Patch& pa, const Point& p) {
+  const CornerTables& t = corner_tables();
+  double mn = 1;
+  for (const PatchCell& pc : pa.cells) {
+    const int a = pc.a;
+    mn = std::min(mn, pc.fixed_min);
+    mn = std::min(mn, sj_corner(corner_matrix_at(pc.x, a, p, a), nullptr));
+    for (int k = 0; k < 3; ++k)
+      mn = std::min(mn, sj_corner(corner_matrix_at(pc.x, a, p, t.nbr[a][k]), nullptr));
+  }
+  return mn;
 }
 
 // sj in [-1, 1] and beta <= ~300 keep exp(-beta sj) finite, so the soft-min
@@ -247,7 +265,7 @@ void gather(const HexMesh& m, const Engine& e, NodeId v, Patch& pa,
     while (a < 8 && q[a] != v) ++a;
     if (a == 8) continue;
     pa.cells.push_back({m.cell_points(c), a});
-    if (beta > 0) pa.cells.back().fixed_exp = fixed_corner_exp(pa.cells.back(), beta);
+    if (beta > 0) fixed_corners(pa.cells.back(), beta);
     for (int k = 0; k < 3; ++k)
       pa.len = std::min(pa.len, (m.point(q[t.nbr[a][k]]) - p).norm());
   }
@@ -289,9 +307,13 @@ void untangle_node(Engine& e, NodeId v, Patch& pa, Scratch& s, Counters& k) {
 // `step` is the node's step length from the last sweep (0 = unknown): it
 // grows after a success and shrinks after a failure, so most line searches
 // end at their first trial. Returns the decrease of the objective.
+// opt: a step is taken only if the patch's smallest corner scaled Jacobian
+// stays >= `floor`, the mesh's smallest one at the start of the sweep, so
+// the worst corner of the mesh never gets worse (-inf: no such rule).
 template <class Obj>
 void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
-              Patch& pa, float& step_memory, double beta, Obj&& obj) {
+              Patch& pa, float& step_memory, double beta, double floor,
+              Obj&& obj) {
   const HexMesh& m = e.mesh();
   gather(m, e, v, pa, beta);
   if (pa.cells.empty() || !(pa.len > 0)) return;
@@ -311,10 +333,13 @@ void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
     double step = step_memory > 0 ? std::min<double>(step_memory, 0.5 * pa.len)
                                   : 0.25 * pa.len;
     bool moved = false;
+    const bool guard = floor > -1;
     for (int j = 0; j < 6; ++j, step *= 0.5) {
       const Point q = p + step * d;
       const double eq = obj(pa, q, nullptr);
       if (eq < e0 - 1e-4 * step * gn) {
+        if (guard && patch_min_sj(pa, q) < floor)
+          continue;  // a shorter step may keep the worst corner
         if (e.try_move(&v, &q, 1, s, k)) {
           moved = true;
           step_memory = static_cast<float>(2 * step);
@@ -328,6 +353,25 @@ void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
       return;
     }
   }
+}
+
+// The smallest corner scaled Jacobian of the mesh.
+double min_corner_sj(const HexMesh& m, unsigned threads) {
+  const std::size_t n = m.num_cell_slots();
+  std::vector<double> part(threads, 1.0);
+  auto run = [&](unsigned b) {
+    for (std::size_t c = n * b / threads; c < n * (b + 1) / threads; ++c) {
+      if (!m.is_alive(CellId(c))) continue;
+      const HexPoints x = m.cell_points(CellId(c));
+      for (int a = 0; a < 8; ++a)
+        part[b] = std::min(part[b], sj_corner(corner_matrix(x, a), nullptr));
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned b = 1; b < threads; ++b) pool.emplace_back(run, b);
+  run(0);
+  for (auto& t : pool) t.join();
+  return *std::min_element(part.begin(), part.end());
 }
 
 unsigned resolve_threads(unsigned t) {
@@ -388,6 +432,8 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
       case SmoothMethod::opt:
       case SmoothMethod::cond: {
         const bool sj = opt.method == SmoothMethod::opt;
+        const double floor =
+            sj && opt.sj_keep_worst ? min_corner_sj(m, nt) : -2.0;
         const auto sj_obj = [&sp](const Patch& pa, const Point& p, Point* g) {
           const double f = -sj_objective(pa, p, g, sp);
           if (g) *g = -*g;
@@ -400,10 +446,11 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
                           static_cast<std::size_t>(&s - scratch.data());
                       if (sj)
                         opt_node(e, v, opt.inner_steps, s, k, patches[i],
-                                 step_memory[v.idx()], sp.beta, sj_obj);
+                                 step_memory[v.idx()], sp.beta, floor,
+                                 sj_obj);
                       else
                         opt_node(e, v, opt.inner_steps, s, k, patches[i],
-                                 step_memory[v.idx()], 0.0, energy);
+                                 step_memory[v.idx()], 0.0, -2.0, energy);
                     });
         break;
       }

@@ -73,6 +73,10 @@ struct SmoothOptions {
   //! Jacobian plus a barrier that lifts the hexes below about sj_floor
   //! (sj_barrier = 0: the mean alone). docs/smoothing.md has the study.
   double sj_sharpness = 60, sj_barrier = 30, sj_floor = 0.35;
+  //! opt: a move is taken only if the smallest corner scaled Jacobian of
+  //! the node's hexes stays >= the mesh's smallest at the start of the
+  //! sweep: the worst corner of the mesh never gets worse.
+  bool sj_keep_worst = true;
 };
 
 //! Quality figures of one state of the mesh.
