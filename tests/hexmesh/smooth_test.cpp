@@ -30,6 +30,24 @@ std::size_t count_inverted(const HexMesh& m) {
   return n;
 }
 
+// Smallest corner scaled Jacobian of the mesh (independent formula: the
+// corner's three edges in the reference frame's right-handed order).
+double min_corner_sj(const HexMesh& m) {
+  static constexpr int kN[8][3] = {{1, 3, 4}, {2, 0, 5}, {3, 1, 6}, {0, 2, 7},
+                                   {7, 5, 0}, {4, 6, 1}, {5, 7, 2}, {6, 4, 3}};
+  double mn = 1;
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
+    if (!m.is_alive(CellId(c))) continue;
+    const HexPoints x = m.cell_points(CellId(c));
+    for (int a = 0; a < 8; ++a) {
+      const Point e0 = x[kN[a][0]] - x[a], e1 = x[kN[a][1]] - x[a],
+                  e2 = x[kN[a][2]] - x[a];
+      mn = std::min(mn, e0.dot(e1.cross(e2)) / (e0.norm() * e1.norm() * e2.norm()));
+    }
+  }
+  return mn;
+}
+
 bool on_grid_boundary(const Point& p, int n) {
   for (int a = 0; a < 3; ++a)
     if (p[a] == 0 || p[a] == n) return true;
@@ -127,6 +145,32 @@ TEST(Smooth, RandomDistortedGridsNeverInvert) {
         EXPECT_GT(r.after.mean_scaled_jacobian, r.before.mean_scaled_jacobian);
       }
     }
+}
+
+// opt never makes the worst corner of the mesh worse. On the diced cube.off
+// (24 hexes) the plain objective trades 0.408 -> 0.406 at the worst corner
+// for a better mean; with the rule the worst corner stays and the mean
+// still rises.
+TEST(Smooth, OptNeverLowersTheWorstCorner) {
+  for (bool keep : {true, false}) {
+    const TriSurface s = read_surface(std::string(TTHEX_DATA_DIR) + "/cube.off");
+    HexMesh m = dice(tetrahedralize(s));
+    m.build_adjacency();
+    const double before = min_corner_sj(m);
+    const SmoothReport r =
+        smooth(m, {.method = SmoothMethod::opt, .sj_keep_worst = keep});
+    EXPECT_GT(r.after.mean_scaled_jacobian, r.before.mean_scaled_jacobian + 0.1);
+    if (keep)
+      EXPECT_GE(min_corner_sj(m), before);
+    else  // shows that the rule is what keeps it
+      EXPECT_LT(min_corner_sj(m), before);
+  }
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    HexMesh m = diced_cube(3, 0.3, seed);
+    const double before = min_corner_sj(m);
+    smooth(m, {.method = SmoothMethod::opt});
+    EXPECT_GE(min_corner_sj(m), before) << "seed " << seed;
+  }
 }
 
 TEST(Smooth, DicedCubeEveryMethod) {
