@@ -91,7 +91,6 @@ struct PatchCell {
   // opt: sum of exp(-beta sj) over the 4 corners that do not depend on the
   // node (they are constant while it moves)
   double fixed_exp = 0;
-  double fixed_min = 1;  // smallest of those 4 corner scaled Jacobians
 };
 
 struct Patch {
@@ -141,6 +140,7 @@ struct SjParams {
   double beta;  // soft-min sharpness
   double k;     // barrier steepness (0: none)
   double s0;    // barrier floor
+  double floor = -2;  // no corner below this (-2: no such rule)
 };
 
 double sj_corner(const Mat3& A, Mat3* g) {
@@ -176,31 +176,14 @@ void fixed_corners(PatchCell& pc, double beta) {
   const CornerTables& t = corner_tables();
   const int a = pc.a;
   pc.fixed_exp = 0;
-  pc.fixed_min = 1;
   for (int b = 0; b < 8; ++b)
-    if (b != a && b != t.nbr[a][0] && b != t.nbr[a][1] && b != t.nbr[a][2]) {
-      const double sj = sj_corner(corner_matrix(pc.x, b), nullptr);
-      pc.fixed_exp += std::exp(-beta * sj);
-      pc.fixed_min = std::min(pc.fixed_min, sj);
-    }
-}
-
-// The smallest corner scaled Jacobian of the patch with the node at p.
-double patch_min_sj(const Patch& pa, const Point& p) {
-  const CornerTables& t = corner_tables();
-  double mn = 1;
-  for (const PatchCell& pc : pa.cells) {
-    const int a = pc.a;
-    mn = std::min(mn, pc.fixed_min);
-    mn = std::min(mn, sj_corner(corner_matrix_at(pc.x, a, p, a), nullptr));
-    for (int k = 0; k < 3; ++k)
-      mn = std::min(mn, sj_corner(corner_matrix_at(pc.x, a, p, t.nbr[a][k]), nullptr));
-  }
-  return mn;
+    if (b != a && b != t.nbr[a][0] && b != t.nbr[a][1] && b != t.nbr[a][2])
+      pc.fixed_exp += std::exp(-beta * sj_corner(corner_matrix(pc.x, b), nullptr));
 }
 
 // sj in [-1, 1] and beta <= ~300 keep exp(-beta sj) finite, so the soft-min
-// S = -log(sum_c exp(-beta sj_c)) / beta needs no shift.
+// S = -log(sum_c exp(-beta sj_c)) / beta needs no shift. -inf when a corner
+// that depends on the node falls below sp.floor (the keep-the-worst rule).
 double sj_objective(const Patch& pa, const Point& p, Point* grad,
                     const SjParams& sp) {
   const CornerTables& t = corner_tables();
@@ -215,6 +198,7 @@ double sj_objective(const Patch& pa, const Point& p, Point* grad,
     for (int i = 0; i < 4; ++i) {
       const double sj =
           sj_corner(corner_matrix_at(pc.x, a, p, cb[i]), grad ? &g[i] : nullptr);
+      if (sj < sp.floor) return -std::numeric_limits<double>::infinity();
       sum += (w[i] = std::exp(-sp.beta * sj));
     }
     const double S = -std::log(sum) / sp.beta;
@@ -307,13 +291,9 @@ void untangle_node(Engine& e, NodeId v, Patch& pa, Scratch& s, Counters& k) {
 // `step` is the node's step length from the last sweep (0 = unknown): it
 // grows after a success and shrinks after a failure, so most line searches
 // end at their first trial. Returns the decrease of the objective.
-// opt: a step is taken only if the patch's smallest corner scaled Jacobian
-// stays >= `floor`, the mesh's smallest one at the start of the sweep, so
-// the worst corner of the mesh never gets worse (-inf: no such rule).
 template <class Obj>
 void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
-              Patch& pa, float& step_memory, double beta, double floor,
-              Obj&& obj) {
+              Patch& pa, float& step_memory, double beta, Obj&& obj) {
   const HexMesh& m = e.mesh();
   gather(m, e, v, pa, beta);
   if (pa.cells.empty() || !(pa.len > 0)) return;
@@ -333,13 +313,10 @@ void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
     double step = step_memory > 0 ? std::min<double>(step_memory, 0.5 * pa.len)
                                   : 0.25 * pa.len;
     bool moved = false;
-    const bool guard = floor > -1;
     for (int j = 0; j < 6; ++j, step *= 0.5) {
       const Point q = p + step * d;
       const double eq = obj(pa, q, nullptr);
       if (eq < e0 - 1e-4 * step * gn) {
-        if (guard && patch_min_sj(pa, q) < floor)
-          continue;  // a shorter step may keep the worst corner
         if (e.try_move(&v, &q, 1, s, k)) {
           moved = true;
           step_memory = static_cast<float>(2 * step);
@@ -410,7 +387,7 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
   std::vector<float> step_memory(opt.method == SmoothMethod::opt ||
                                          opt.method == SmoothMethod::cond
                                      ? m.num_node_slots() : 0, 0.0f);
-  const SjParams sp{opt.sj_sharpness, opt.sj_barrier, opt.sj_floor};
+  SjParams sp{opt.sj_sharpness, opt.sj_barrier, opt.sj_floor};
   for (int it = 0; it < opt.iterations; ++it) {
     std::size_t before = 0;
     for (const auto& c : counters) before += c.accepted;
@@ -432,8 +409,9 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
       case SmoothMethod::opt:
       case SmoothMethod::cond: {
         const bool sj = opt.method == SmoothMethod::opt;
-        const double floor =
-            sj && opt.sj_keep_worst ? min_corner_sj(m, nt) : -2.0;
+        // the worst corner of the mesh never gets worse: no step may take a
+        // corner below the sweep's starting minimum
+        sp.floor = sj && opt.sj_keep_worst ? min_corner_sj(m, nt) : -2.0;
         const auto sj_obj = [&sp](const Patch& pa, const Point& p, Point* g) {
           const double f = -sj_objective(pa, p, g, sp);
           if (g) *g = -*g;
@@ -446,11 +424,10 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
                           static_cast<std::size_t>(&s - scratch.data());
                       if (sj)
                         opt_node(e, v, opt.inner_steps, s, k, patches[i],
-                                 step_memory[v.idx()], sp.beta, floor,
-                                 sj_obj);
+                                 step_memory[v.idx()], sp.beta, sj_obj);
                       else
                         opt_node(e, v, opt.inner_steps, s, k, patches[i],
-                                 step_memory[v.idx()], 0.0, -2.0, energy);
+                                 step_memory[v.idx()], 0.0, energy);
                     });
         break;
       }
