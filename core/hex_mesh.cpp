@@ -26,7 +26,13 @@ struct HexMesh::Journal {
   std::vector<CellSave> cells;
   std::vector<std::tuple<HalfFaceId, HalfFaceId, std::uint8_t>> hfs;
   std::vector<std::pair<std::uint32_t, std::optional<NcFace>>> ncs;
-  std::vector<std::pair<NodeId, std::vector<CellId>>> incidence;
+  // incidence lists saved back to back in inc_cells
+  struct IncSave {
+    NodeId v;
+    std::uint32_t off, len;
+  };
+  std::vector<IncSave> incidence;
+  std::vector<CellId> inc_cells;
   // An edit touches a few dozen entries: small sorted-free vectors beat
   // hash maps here.
   struct Seen {
@@ -40,6 +46,19 @@ struct HexMesh::Journal {
   };
   Seen seen_point, seen_node, seen_cell, seen_hf, seen_nc, seen_inc;
   std::size_t live_nodes = 0, live_cells = 0, n_nodes = 0, n_cells = 0;
+  //! Empties every record, keeping the capacity (a journal is reused).
+  void clear() {
+    points.clear();
+    node_alive.clear();
+    cells.clear();
+    hfs.clear();
+    ncs.clear();
+    incidence.clear();
+    inc_cells.clear();
+    for (Seen* s : {&seen_point, &seen_node, &seen_cell, &seen_hf, &seen_nc,
+                    &seen_inc})
+      s->ids.clear();
+  }
 };
 
 HexMesh::HexMesh() = default;
@@ -66,14 +85,19 @@ HexMesh& HexMesh::operator=(const HexMesh& o) {
 
 void HexMesh::begin_edit() {
   assert(!journal_);
-  journal_ = std::make_unique<Journal>();
+  if (spare_) {
+    journal_ = std::move(spare_);
+    journal_->clear();
+  } else {
+    journal_ = std::make_unique<Journal>();
+  }
   journal_->live_nodes = live_nodes_;
   journal_->live_cells = live_cells_;
   journal_->n_nodes = points_.size();
   journal_->n_cells = corners_.size();
 }
 
-void HexMesh::commit_edit() { journal_.reset(); }
+void HexMesh::commit_edit() { spare_ = std::move(journal_); }
 
 void HexMesh::log_point(NodeId v) {
   if (journal_->seen_point.insert(v.idx()))
@@ -104,10 +128,13 @@ void HexMesh::log_nc(HalfFaceId m) {
 void HexMesh::log_incidence(NodeId v) {
   if (!journal_->seen_inc.insert(v.idx())) return;
   auto l = cells_of(v);
-  journal_->incidence.emplace_back(v, std::vector<CellId>(l.begin(), l.end()));
+  auto& j = *journal_;
+  j.incidence.push_back({v, static_cast<std::uint32_t>(j.inc_cells.size()),
+                         static_cast<std::uint32_t>(l.size())});
+  j.inc_cells.insert(j.inc_cells.end(), l.begin(), l.end());
 }
 
-void HexMesh::set_incident_list(NodeId v, const std::vector<CellId>& list) {
+void HexMesh::set_incident_list(NodeId v, std::span<const CellId> list) {
   inc_overflow_.erase(v.idx());
   if (v.idx() < inc_count_.size() &&
       inc_offset_[v.idx()] + list.size() <= inc_offset_[v.idx() + 1]) {
@@ -116,7 +143,7 @@ void HexMesh::set_incident_list(NodeId v, const std::vector<CellId>& list) {
     inc_count_[v.idx()] = static_cast<std::uint32_t>(list.size());
   } else {
     if (v.idx() < inc_count_.size()) inc_count_[v.idx()] = 0;
-    inc_overflow_[v.idx()] = list;
+    inc_overflow_[v.idx()].assign(list.begin(), list.end());
   }
 }
 
@@ -125,7 +152,8 @@ void HexMesh::rollback_edit() {
   std::unique_ptr<Journal> j = std::move(journal_);  // stop journaling
   assert(points_.size() == j->n_nodes && corners_.size() == j->n_cells);
   for (auto it = j->incidence.rbegin(); it != j->incidence.rend(); ++it)
-    set_incident_list(it->first, it->second);
+    set_incident_list(it->v, std::span<const CellId>(
+                                 j->inc_cells.data() + it->off, it->len));
   for (auto it = j->ncs.rbegin(); it != j->ncs.rend(); ++it) {
     if (it->second)
       nc_faces_[it->first] = *it->second;
@@ -149,6 +177,7 @@ void HexMesh::rollback_edit() {
     points_[it->first.idx()] = it->second;
   live_nodes_ = j->live_nodes;
   live_cells_ = j->live_cells;
+  spare_ = std::move(j);
 }
 
 NodeId HexMesh::add_node(const Point& p) {

@@ -189,10 +189,11 @@ class HexMesh {
   std::unordered_map<std::uint32_t, NcFace> nc_faces_;
 
   void build_incidence();
-  void set_incident_list(NodeId v, const std::vector<CellId>& list);
+  void set_incident_list(NodeId v, std::span<const CellId> list);
 
   struct Journal;
   std::unique_ptr<Journal> journal_;
+  std::unique_ptr<Journal> spare_;  // a finished journal, reused
   void log_point(NodeId v);
   void log_node_alive(NodeId v);
   void log_cell(CellId c);

@@ -98,6 +98,20 @@ struct Coarsener::Impl {
   CoarsenOptions opt;
   BoundarySurface surf;
   double cos_edge, cos_wedge;
+  // Scratch reused by every attempt (no per-attempt heap allocation once
+  // warm); each is owned by one function below.
+  std::vector<CellId> cells_;                        // run()
+  std::vector<std::pair<CellId, bool>> on_edge_;     // run()
+  std::vector<std::pair<std::size_t, std::size_t>> pairs_;  // run()
+  std::vector<Plan> plans_;                          // run(): first n_plans_
+  std::vector<std::size_t> order_;                   // run(): candidates
+  std::vector<CellId> touched_, pending_touched_;    // run() <-> apply()
+  std::vector<CellId> seen_;                         // preverify()
+  std::vector<HalfFaceId> partners_;                 // apply()
+  std::vector<NodeId> bnodes_, moved_;               // apply()
+  std::vector<CellId> users_, check_;                // apply()
+  std::vector<CellId> rc_cells_;                     // recentre()
+  std::vector<Point> star_pts_;                      // on_plane_of_star()
 
   Impl(HexMesh& mesh, const CoarsenOptions& o)
       : m(mesh), opt(o), surf(mesh),
@@ -164,6 +178,8 @@ struct Coarsener::Impl {
   // Builds the parent of a and b across a's face fa (conforming).
   Stage plan(CellId a, int fa, Plan& p) {
     const HalfFaceId hb = m.opposite(half_face(a, fa));
+    p.shared.clear();
+    p.moves.clear();
     p.a = a;
     p.b = cell_of(hb);
     p.fa = fa;
@@ -202,7 +218,8 @@ struct Coarsener::Impl {
       const int kf = partner(k, ax);
       const NodeId s = ca[k], x = p.corners[k], y = p.corners[kf];
       for (CellId e : m.cells_of(s)) {
-        if (e == a || e == b) continue;
+        // only a transition element has midedge nodes
+        if (e == a || e == b || !m.is_transition(e)) continue;
         const int ks = local_index(m.corners(e), s);
         if (ks < 0) continue;
         for (int ed = 0; ed < 12; ++ed) {
@@ -286,7 +303,8 @@ struct Coarsener::Impl {
   // All boundary polygons around v exactly coplanar, and target on that
   // plane (to a few ulps: a midpoint is rounded).
   bool on_plane_of_star(NodeId v, const Point& target) {
-    std::vector<Point> pts;
+    std::vector<Point>& pts = star_pts_;
+    pts.clear();
     for (HalfFaceId h : surf.faces_at(v))
       for (NodeId n : surf.polygon(h)) pts.push_back(m.point(n));
     if (pts.size() < 3) return false;
@@ -312,7 +330,8 @@ struct Coarsener::Impl {
   Stage preverify(const Plan& p, double& worst,
                   double cutoff = -std::numeric_limits<double>::infinity()) {
     worst = p.parent_sj;
-    std::vector<CellId> seen;
+    std::vector<CellId>& seen = seen_;
+    seen.clear();
     for (const auto& [v, x] : p.moves) {
       (void)x;
       for (CellId d : m.cells_of(v)) {
@@ -339,13 +358,30 @@ struct Coarsener::Impl {
     return kNone;
   }
 
+  // surf.update(m, cells), skipped when it has nothing to remove or add (it
+  // would change nothing); `changed` is set when the surface was updated.
+  bool surf_update(const std::vector<CellId>& cells, bool& changed) {
+    for (CellId c : cells)
+      for (int lf = 0; lf < 6; ++lf) {
+        const HalfFaceId h = half_face(c, lf);
+        if (surf.has_face(h) || (m.is_alive(c) && m.is_boundary(h))) {
+          changed = true;
+          return surf.update(m, cells);
+        }
+      }
+    return true;
+  }
+
   // Applies the plan inside an edit. Returns the failing stage or kNone and
-  // the quality; the caller commits or rolls back.
+  // the quality; the caller commits or rolls back. surf_changed: whether the
+  // boundary surface was updated (else it is exactly as before).
   Stage apply(const Plan& p, std::vector<CellId>& touched, double& parent_sj,
-              double& min_sj) {
+              double& min_sj, bool& surf_changed) {
     const CellId a = p.a, b = p.b;
+    surf_changed = false;
     // faces linked to a or b (other than each other) must stay linked
-    std::vector<HalfFaceId> partners;
+    std::vector<HalfFaceId>& partners = partners_;
+    partners.clear();
     for (CellId c : {a, b})
       for (int lf = 0; lf < 6; ++lf) {
         const HalfFaceId h = half_face(c, lf);
@@ -356,14 +392,16 @@ struct Coarsener::Impl {
           partners.push_back(m.opposite(h));
         }
       }
-    std::vector<NodeId> bnodes;
+    std::vector<NodeId>& bnodes = bnodes_;
+    bnodes.clear();
     for (int s = 0; s < 26; ++s)
       if (m.slot(b, s).is_valid()) bnodes.push_back(m.slot(b, s));
     m.set_corners(a, p.corners);
     for (int s = 8; s < 26; ++s) m.set_slot(a, s, p.extra[s - 8]);
     m.remove_cell(b);
     for (NodeId v : bnodes) m.replace_incident(v, b, a);
-    std::vector<NodeId> moved;
+    std::vector<NodeId>& moved = moved_;
+    moved.clear();
     for (const auto& [v, x] : p.moves) {
       m.set_point(v, x);
       moved.push_back(v);
@@ -377,7 +415,8 @@ struct Coarsener::Impl {
       for (CellId d : m.cells_of(v))
         if (local_index(m.corners(d), v) >= 0) corner = true;
       if (corner) continue;
-      std::vector<CellId> users(m.cells_of(v).begin(), m.cells_of(v).end());
+      std::vector<CellId>& users = users_;
+      users.assign(m.cells_of(v).begin(), m.cells_of(v).end());
       for (CellId d : users) {
         for (int k = 8; k < 26; ++k)
           if (m.slot(d, k) == v) m.set_slot(d, k, NodeId());
@@ -433,7 +472,7 @@ struct Coarsener::Impl {
         if (ed >= 0 && m.slot(d, 8 + ed) != mid) return kGrading;
       }
     }
-    if (!surf.update(m, touched)) return kBoundarySurface;
+    if (!surf_update(touched, surf_changed)) return kBoundarySurface;
     // A moved node may be a corner of an older parent: keep that parent's
     // hanging nodes on its straight edges / face centres (a cascade).
     if (opt.shift && !recentre(moved)) return kBoundaryPlane;
@@ -442,7 +481,8 @@ struct Coarsener::Impl {
     // 4.7.7: verification of the parent and of every neighbour whose shape
     // changed: those around a moved node, and those whose optional nodes
     // changed (their piecewise geometry). The others are as they were.
-    std::vector<CellId> check{a};
+    std::vector<CellId>& check = check_;
+    check.assign(1, a);
     auto add_cells = [&](NodeId v) {
       for (CellId d : m.cells_of(v))
         if (std::find(check.begin(), check.end(), d) == check.end())
@@ -478,7 +518,8 @@ struct Coarsener::Impl {
     for (std::size_t w = 0; w < moved.size(); ++w) {
       if (moved.size() > 256) return false;
       const NodeId v = moved[w];
-      std::vector<CellId> cells(m.cells_of(v).begin(), m.cells_of(v).end());
+      std::vector<CellId>& cells = rc_cells_;
+      cells.assign(m.cells_of(v).begin(), m.cells_of(v).end());
       for (CellId d : cells) {
         if (!m.is_transition(d)) continue;
         const int k = local_index(m.corners(d), v);
@@ -567,8 +608,10 @@ struct Coarsener::Impl {
     }
     at.rule = edge_check(v);
     if (!at.rule.empty()) return at;
-    std::vector<CellId> cells(m.cells_of(v).begin(), m.cells_of(v).end());
-    std::vector<std::pair<CellId, bool>> on_edge;  // a few dozen cells
+    std::vector<CellId>& cells = cells_;
+    cells.assign(m.cells_of(v).begin(), m.cells_of(v).end());
+    auto& on_edge = on_edge_;  // a few dozen cells
+    on_edge.clear();
     auto edge_elem = [&](CellId c) {
       for (const auto& [d, e] : on_edge)
         if (d == c) return e;
@@ -587,7 +630,8 @@ struct Coarsener::Impl {
     // Pairs of the node's elements that share a full face, in the thesis's
     // nested-loop order (i < j in the element list), found through the
     // adjacency rather than by testing every pair.
-    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    auto& pairs = pairs_;
+    pairs.clear();
     bool any_pair = false;
     for (std::size_t i = 0; i < cells.size(); ++i)
       for (int lf = 0; lf < 6; ++lf) {
@@ -600,7 +644,8 @@ struct Coarsener::Impl {
         if (j > i) pairs.emplace_back(i, j);
       }
     std::sort(pairs.begin(), pairs.end());
-    std::vector<Plan> cands;
+    // candidates: plans_[0, n), reused from attempt to attempt
+    std::size_t n = 0;
     for (const auto& [i, j] : pairs) {
       any_pair = true;
       const CellId e1 = cells[i], e2 = cells[j];
@@ -618,7 +663,9 @@ struct Coarsener::Impl {
         const HalfFaceId o = m.opposite(half_face(a, lf));
         if (o.is_valid() && cell_of(o) == b) fa = lf;
       }
-      Plan p;
+      if (n == plans_.size()) plans_.emplace_back();
+      Plan& p = plans_[n];
+      p.parent_sj = p.estimate = 0;
       Stage s = plan(a, fa, p);
       if (s == kNone) {
         HexPoints x;
@@ -638,22 +685,37 @@ struct Coarsener::Impl {
         note(s, a, b);
         continue;
       }
-      cands.push_back(std::move(p));
+      ++n;
     }
     if (!any_pair) note(kFaceMatch, CellId(), CellId());
     // Best pair: branch and bound. The parent's own scaled Jacobian bounds
     // the worst quality around it from above, and so does the estimate of
     // preverify(); apply() is the exact, final check.
+    auto& order = order_;
+    order.resize(n);
+    for (std::size_t c = 0; c < n; ++c) order[c] = c;
     if (opt.best_pair)
-      std::stable_sort(cands.begin(), cands.end(),
-                       [](const Plan& x, const Plan& y) {
-                         return x.parent_sj > y.parent_sj;
+      std::stable_sort(order.begin(), order.end(),
+                       [this](std::size_t x, std::size_t y) {
+                         return plans_[x].parent_sj > plans_[y].parent_sj;
                        });
     int best = -1;
     double best_q = -std::numeric_limits<double>::infinity();
-    for (std::size_t c = 0; c < cands.size(); ++c) {
-      Plan& p = cands[c];
+    // The best pair's edit, when its trial left the boundary surface as it
+    // was, stays open until a later candidate needs the unchanged mesh:
+    // committing it then is exactly rolling it back and applying it again.
+    bool pending = false;
+    auto undo_pending = [&] {
+      if (!pending) return;
+      m.rollback_edit();
+      bool changed = false;
+      surf_update(pending_touched_, changed);
+      pending = false;
+    };
+    for (std::size_t c = 0; c < n; ++c) {
+      Plan& p = plans_[order[c]];
       if (best >= 0 && p.parent_sj <= best_q) break;
+      undo_pending();
       Stage s = preverify(p, p.estimate, best >= 0 ? best_q : -1e300);
       if (s != kNone) {
         note(s, p.a, p.b);
@@ -661,10 +723,11 @@ struct Coarsener::Impl {
       }
       if (best >= 0 && p.estimate <= best_q) continue;  // dominated
       ++at.pairs_tried;
-      std::vector<CellId> touched;
+      std::vector<CellId>& touched = touched_;
       double psj = 0, msj = 0;
+      bool surf_changed = false;
       m.begin_edit();
-      s = apply(p, touched, psj, msj);
+      s = apply(p, touched, psj, msj, surf_changed);
       if (s == kNone && !opt.best_pair) {
         m.commit_edit();
         at.merged = true;
@@ -675,32 +738,48 @@ struct Coarsener::Impl {
         at.min_scaled_jacobian = msj;
         return at;
       }
+      if (s == kNone && msj > best_q && !surf_changed) {
+        best_q = msj;
+        best = static_cast<int>(order[c]);
+        at.parent_scaled_jacobian = psj;
+        at.min_scaled_jacobian = msj;
+        pending = true;
+        std::swap(pending_touched_, touched_);
+        continue;
+      }
       m.rollback_edit();
-      surf.update(m, touched);
+      bool changed = false;
+      surf_update(touched, changed);
       if (s != kNone) {
         note(s, p.a, p.b);
         continue;
       }
       if (msj > best_q) {
         best_q = msj;
-        best = static_cast<int>(c);
+        best = static_cast<int>(order[c]);
         at.parent_scaled_jacobian = psj;
         at.min_scaled_jacobian = msj;
       }
     }
     if (best >= 0) {
-      const Plan& p = cands[static_cast<std::size_t>(best)];
-      std::vector<CellId> touched;
-      double psj = 0, msj = 0;
-      m.begin_edit();
-      const Stage s = apply(p, touched, psj, msj);
-      if (s != kNone) {  // cannot happen: the same plan passed before
-        m.rollback_edit();
-        surf.update(m, touched);
-        at.rule = stage_name(s);
-        return at;
+      const Plan& p = plans_[static_cast<std::size_t>(best)];
+      if (pending) {
+        m.commit_edit();
+      } else {
+        std::vector<CellId>& touched = touched_;
+        double psj = 0, msj = 0;
+        bool surf_changed = false;
+        m.begin_edit();
+        const Stage s = apply(p, touched, psj, msj, surf_changed);
+        if (s != kNone) {  // cannot happen: the same plan passed before
+          m.rollback_edit();
+          bool changed = false;
+          surf_update(touched, changed);
+          at.rule = stage_name(s);
+          return at;
+        }
+        m.commit_edit();
       }
-      m.commit_edit();
       at.merged = true;
       at.rule.clear();
       at.a = p.a;
