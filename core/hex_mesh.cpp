@@ -390,6 +390,14 @@ std::array<NodeId, 4> sorted(std::array<NodeId, 4> q) {
   return q;
 }
 
+// Bit k set when corner k is on face lf.
+constexpr auto kFaceMask = [] {
+  std::array<unsigned, 6> m{};
+  for (int lf = 0; lf < 6; ++lf)
+    for (int k : ref::kFace[lf]) m[lf] |= 1u << k;
+  return m;
+}();
+
 }  // namespace
 
 HalfFaceId HexMesh::find_face(const std::array<NodeId, 4>& q,
@@ -411,8 +419,16 @@ HalfFaceId HexMesh::find_face(const std::array<NodeId, 4>& q,
     if (d == except || !cell_alive_[d.idx()]) continue;
     const HexCorners& dc = corners_[d.idx()];
     if (std::find(dc.begin(), dc.end(), diag) == dc.end()) continue;
+    // d's corners that are nodes of q: a face can match only when all 4 of
+    // its corners are (a filter; the sorted comparison decides)
+    unsigned in_q = 0;
+    for (int k = 0; k < 8; ++k)
+      if (dc[k] == q[0] || dc[k] == q[1] || dc[k] == q[2] || dc[k] == q[3])
+        in_q |= 1u << k;
     for (int lf = 0; lf < 6; ++lf)
-      if (sorted(face_corners(d, lf)) == key) return half_face(d, lf);
+      if ((in_q & kFaceMask[lf]) == kFaceMask[lf] &&
+          sorted(face_corners(d, lf)) == key)
+        return half_face(d, lf);
   }
   return HalfFaceId();
 }

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 #include <unordered_map>
 
@@ -107,6 +108,14 @@ struct Coarsener::Impl {
   std::vector<std::size_t> order_;                   // run(): candidates
   std::vector<CellId> touched_, pending_touched_;    // run() <-> apply()
   std::vector<CellId> seen_;                         // preverify()
+  // scaled Jacobians that preverify() computed, for apply(): reused where
+  // the cell's corner points are bit for bit the same
+  struct Evaluated {
+    CellId c;
+    HexPoints x;
+    double sj;
+  };
+  std::vector<Evaluated> pv_;
   std::vector<HalfFaceId> partners_;                 // apply()
   std::vector<NodeId> bnodes_, moved_;               // apply()
   std::vector<CellId> users_, check_;                // apply()
@@ -330,6 +339,9 @@ struct Coarsener::Impl {
   Stage preverify(const Plan& p, double& worst,
                   double cutoff = -std::numeric_limits<double>::infinity()) {
     worst = p.parent_sj;
+    // the cells around the moved nodes, in order of first appearance; their
+    // corners and then their points are requested from memory all at once
+    // (on a big mesh they are far apart, and each one a cache miss)
     std::vector<CellId>& seen = seen_;
     seen.clear();
     for (const auto& [v, x] : p.moves) {
@@ -339,21 +351,28 @@ struct Coarsener::Impl {
             std::find(seen.begin(), seen.end(), d) != seen.end())
           continue;
         seen.push_back(d);
-        HexPoints pts = m.cell_points(d);
-        const HexCorners& q = m.corners(d);
-        for (int k = 0; k < 8; ++k)
-          for (const auto& [u, y] : p.moves)
-            if (q[k] == u) pts[k] = y;
-        // scaled Jacobian first: when it is positive every corner det J is,
-        // and the wedge test (det J <= 0 at a corner) cannot fire
-        const double sj = hex_scaled_jacobian(pts);
-        if (!(sj > 0) && is_wedge(pts)) return kWedge;
-        if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
-        // (det J at the Gauss points is checked by apply(), for survivors)
-        worst = std::min(worst, sj);
-        // cannot beat the best pair found so far: stop (not a refusal)
-        if (worst <= cutoff) return kNone;
+        __builtin_prefetch(m.corners(d).data());
       }
+    }
+    for (CellId d : seen)
+      for (NodeId u : m.corners(d)) __builtin_prefetch(m.point(u).data());
+    pv_.clear();
+    for (CellId d : seen) {
+      HexPoints pts = m.cell_points(d);
+      const HexCorners& q = m.corners(d);
+      for (int k = 0; k < 8; ++k)
+        for (const auto& [u, y] : p.moves)
+          if (q[k] == u) pts[k] = y;
+      // scaled Jacobian first: when it is positive every corner det J is,
+      // and the wedge test (det J <= 0 at a corner) cannot fire
+      const double sj = hex_scaled_jacobian(pts);
+      pv_.push_back({d, pts, sj});
+      if (!(sj > 0) && is_wedge(pts)) return kWedge;
+      if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
+      // (det J at the Gauss points is checked by apply(), for survivors)
+      worst = std::min(worst, sj);
+      // cannot beat the best pair found so far: stop (not a refusal)
+      if (worst <= cutoff) return kNone;
     }
     return kNone;
   }
@@ -370,6 +389,14 @@ struct Coarsener::Impl {
         }
       }
     return true;
+  }
+
+  // hex_scaled_jacobian(x) of cell c, from pv_ when preverify() had it.
+  double scaled_jacobian_of(CellId c, const HexPoints& x) const {
+    for (const Evaluated& e : pv_)
+      if (e.c == c && std::memcmp(e.x.data(), x.data(), sizeof x) == 0)
+        return e.sj;
+    return hex_scaled_jacobian(x);
   }
 
   // Applies the plan inside an edit. Returns the failing stage or kNone and
@@ -499,7 +526,7 @@ struct Coarsener::Impl {
       // the corner hex (thesis) and, for a transition element, each of its
       // octants, which a solver integrates separately
       const HexPoints x = m.cell_points(d);
-      const double sj = hex_scaled_jacobian(x);
+      const double sj = scaled_jacobian_of(d, x);
       if (!(sj > 0) && is_wedge(x)) return kWedge;  // see preverify()
       if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
       double dj = min_detj_centroid_gauss(x);
