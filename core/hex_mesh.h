@@ -118,6 +118,18 @@ class HexMesh {
     return nc_faces_;
   }
 
+  //! Hints the CPU to fetch what cells_of(v) reads (no other effect).
+  void prefetch_incidence(NodeId v) const {
+    __builtin_prefetch(inc_offset_.data() + v.idx());
+    __builtin_prefetch(inc_count_.data() + v.idx());
+  }
+  //! Hints the CPU to fetch cell c's corners, slots and face links.
+  void prefetch_cell(CellId c) const {
+    __builtin_prefetch(corners_.data() + c.idx());
+    __builtin_prefetch(transition_.data() + c.idx());
+    __builtin_prefetch(hf_opposite_.data() + 6 * c.idx());
+  }
+
   // Local updates (used by coarsening; they keep adjacency consistent only
   // when used in matched pairs).
   void link(HalfFaceId a, HalfFaceId b);  //!< conforming pair

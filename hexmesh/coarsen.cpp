@@ -121,6 +121,10 @@ struct Coarsener::Impl {
   std::vector<CellId> users_, check_;                // apply()
   std::vector<CellId> rc_cells_;                     // recentre()
   std::vector<Point> star_pts_;                      // on_plane_of_star()
+  std::vector<NodeId> ring_;                         // prefetch_neighbourhood()
+  std::array<std::uint32_t, 256> set_stamp_{};       // prefetch_neighbourhood()
+  std::array<NodeId, 256> set_node_{};
+  std::uint32_t stamp_ = 0;
 
   Impl(HexMesh& mesh, const CoarsenOptions& o)
       : m(mesh), opt(o), surf(mesh),
@@ -626,6 +630,32 @@ struct Coarsener::Impl {
     return false;
   }
 
+  // An attempt reads the cells around the node, their nodes, and those
+  // nodes' cells and points: on a big mesh each a cache miss, one after the
+  // other. Requesting them level by level lets the misses overlap. (Hints
+  // only: nothing here changes a result.)
+  void prefetch_neighbourhood(const std::vector<CellId>& cells) {
+    for (CellId c : cells) m.prefetch_cell(c);
+    // the cells' nodes, each once (a small hash set, emptied by a stamp)
+    ++stamp_;
+    ring_.clear();
+    for (CellId c : cells)
+      for (NodeId u : m.corners(c)) {
+        std::uint32_t h = (u.idx() * 2654435761u) >> 24;  // 8 bits
+        while (set_stamp_[h] == stamp_ && set_node_[h] != u) h = (h + 1) & 255;
+        if (set_stamp_[h] == stamp_) continue;  // seen
+        if (ring_.size() >= 192) break;          // keep the set sparse
+        set_stamp_[h] = stamp_;
+        set_node_[h] = u;
+        ring_.push_back(u);
+        m.prefetch_incidence(u);
+        __builtin_prefetch(m.point(u).data());
+      }
+    for (NodeId u : ring_) __builtin_prefetch(m.cells_of(u).data());
+    for (NodeId u : ring_)
+      for (CellId d : m.cells_of(u)) __builtin_prefetch(m.corners(d).data());
+  }
+
   CoarsenAttempt run(NodeId v) {
     CoarsenAttempt at;
     at.node = v;
@@ -633,10 +663,11 @@ struct Coarsener::Impl {
       at.rule = "no such node";
       return at;
     }
-    at.rule = edge_check(v);
-    if (!at.rule.empty()) return at;
     std::vector<CellId>& cells = cells_;
     cells.assign(m.cells_of(v).begin(), m.cells_of(v).end());
+    prefetch_neighbourhood(cells);
+    at.rule = edge_check(v);
+    if (!at.rule.empty()) return at;
     auto& on_edge = on_edge_;  // a few dozen cells
     on_edge.clear();
     auto edge_elem = [&](CellId c) {
