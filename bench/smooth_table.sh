@@ -3,7 +3,8 @@
 # raw dicing, each smoothing method, and gmsh's all-hex subdivision of the
 # same tets; then the weight study of eq 3.1 and one optimiser sweep on the
 # largest mesh (fandisk, ~1M hexes).
-# usage: bench/smooth_table.sh [TTHEX] [SAMPLES...]   (env: ITER, WSAMPLE)
+# usage: bench/smooth_table.sh [TTHEX] [SAMPLES...]   (env: ITER, WSAMPLE,
+#        METHODS="opt cond" to run only those; NOGMSH=1 skips gmsh)
 set -uo pipefail
 SRC=$(cd "$(dirname "$0")/.." && pwd)
 T=${1:-$SRC/build-smooth/tthex}; shift || true
@@ -34,7 +35,7 @@ for f in "${SAMPLES[@]}"; do
   n=$(basename "$f"); n=${n%.*}
   "$T" mesh "$f" -o "$W/$n.tth" --tets "$W/${n}_tets.msh" --no-smooth >/dev/null 2>&1 || { echo "$n: mesh failed"; continue; }
   first=1
-  for m in iso skew ar thesis cond opt; do
+  for m in ${METHODS:-iso skew ar thesis cond opt}; do
     "$T" smooth "$W/$n.tth" -o "$W/${n}_$m.tth" --method $m --iterations $ITER --json "$W/$n.$m.json" >/dev/null 2>&1 \
       || { echo "$n $m: smooth failed"; continue; }
     [ $first = 1 ] && { row "$n raw dicing" "$W/$n.$m.json" before x; first=0; }
@@ -42,7 +43,7 @@ for f in "${SAMPLES[@]}"; do
     python3 -c "import json,sys; j=json.load(open('$W/$n.$m.json')); r=j['volume_change_rel']; sys.exit(0 if abs(r)<1e-12 else 1)" \
       || echo "  $n $m: volume changed"
   done
-  if command -v gmsh >/dev/null; then
+  if [ -z "${NOGMSH:-}" ] && command -v gmsh >/dev/null; then
     s=$(date +%s.%N)
     if gmsh "$W/${n}_tets.msh" -3 -setnumber Mesh.SubdivisionAlgorithm 2 -setnumber Mesh.SecondOrderLinear 1 -o "$W/${n}_gmsh.msh" >/dev/null 2>&1; then
       e=$(python3 -c "print('%.2f' % ($(date +%s.%N)-$s))")

@@ -388,6 +388,11 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
                                          opt.method == SmoothMethod::cond
                                      ? m.num_node_slots() : 0, 0.0f);
   SjParams sp{opt.sj_sharpness, opt.sj_barrier, opt.sj_floor};
+  const auto sj_obj = [&sp](const Patch& pa, const Point& p, Point* g) {
+    const double f = -sj_objective(pa, p, g, sp);
+    if (g) *g = -*g;
+    return f;
+  };
   for (int it = 0; it < opt.iterations; ++it) {
     std::size_t before = 0;
     for (const auto& c : counters) before += c.accepted;
@@ -412,11 +417,6 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
         // the worst corner of the mesh never gets worse: no step may take a
         // corner below the sweep's starting minimum
         sp.floor = sj && opt.sj_keep_worst ? min_corner_sj(m, nt) : -2.0;
-        const auto sj_obj = [&sp](const Patch& pa, const Point& p, Point* g) {
-          const double f = -sj_objective(pa, p, g, sp);
-          if (g) *g = -*g;
-          return f;
-        };
         // scratch index = thread block; patches follow the same index
         for_colours(colours, nt, scratch, counters,
                     [&](NodeId v, Scratch& s, Counters& k) {
@@ -436,6 +436,36 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
     std::size_t after = 0;
     for (const auto& c : counters) after += c.accepted;
     if (after == before) break;
+  }
+  // opt's polish: the nodes of the hexes still under the barrier's floor,
+  // serially in id order (so the same for every thread count), a few steps
+  // each, until none improves
+  if (opt.method == SmoothMethod::opt && opt.iterations > 0) {
+    std::vector<NodeId> nodes;
+    for (int it = 0; it < opt.polish_sweeps; ++it) {
+      sp.floor = opt.sj_keep_worst ? min_corner_sj(m, nt) : -2.0;
+      nodes.clear();
+      for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
+        if (!m.is_alive(CellId(c))) continue;
+        const HexPoints x = m.cell_points(CellId(c));
+        double mn = 1;
+        for (int a = 0; a < 8; ++a)
+          mn = std::min(mn, sj_corner(corner_matrix(x, a), nullptr));
+        if (mn < opt.sj_floor)
+          for (NodeId u : m.corners(CellId(c)))
+            if (e.movable(u)) nodes.push_back(u);
+      }
+      std::sort(nodes.begin(), nodes.end());
+      nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+      if (nodes.empty()) break;
+      const std::size_t before = counters[0].accepted;
+      for (NodeId v : nodes)
+        opt_node(e, v, 4, scratch[0], counters[0], patches[0],
+                 step_memory[v.idx()], sp.beta, sj_obj);
+      ++r.polish_sweeps;
+      r.polish_nodes += nodes.size();
+      if (counters[0].accepted == before) break;
+    }
   }
   Counters total;
   for (const auto& c : counters) total.add(c);
@@ -467,13 +497,15 @@ std::string format_smooth_report(const SmoothReport& r) {
     return std::string(l);
   };
   std::snprintf(b, sizeof b,
-                "smooth (%s): %d sweeps, %zu moves accepted, %zu reverted "
+                "smooth (%s): %d sweeps + %d polish passes (%zu node visits), "
+                "%zu moves accepted, %zu reverted "
                 "(would invert), %zu not exactly on the boundary; %.3f s "
                 "(classify %.3f s, sweeps %.3f s)\n"
                 "  nodes: %zu interior, %zu sliding in planes, %zu on edges, "
                 "%zu fixed, %zu hanging; %zu colours\n"
                 "  volume change %.3g (relative %.3g)\n",
-                std::string(to_string(r.method)).c_str(), r.sweeps, r.accepted,
+                std::string(to_string(r.method)).c_str(), r.sweeps,
+                r.polish_sweeps, r.polish_nodes, r.accepted,
                 r.reverted, r.boundary_rejected, r.seconds, r.classify_seconds,
                 r.sweep_seconds, r.interior_nodes, r.plane_nodes, r.line_nodes,
                 r.fixed_nodes, r.hanging_nodes, r.colours, r.volume_change,

@@ -77,6 +77,9 @@ struct SmoothOptions {
   //! the node's hexes stays >= the mesh's smallest at the start of the
   //! sweep: the worst corner of the mesh never gets worse.
   bool sj_keep_worst = true;
+  //! opt: after the sweeps, up to this many polish passes over the nodes of
+  //! the hexes still under sj_floor (serial, 4 steps per node).
+  int polish_sweeps = 20;
 };
 
 //! Quality figures of one state of the mesh.
@@ -106,6 +109,8 @@ struct SmoothReport {
   std::size_t interior_nodes = 0, plane_nodes = 0, line_nodes = 0,
               fixed_nodes = 0, hanging_nodes = 0;
   std::size_t colours = 0;
+  int polish_sweeps = 0;         //!< opt's polish passes run
+  std::size_t polish_nodes = 0;  //!< node visits in them
   double volume_change = 0;      //!< after.volume - before.volume
   double volume_change_rel = 0;  //!< relative to before.volume
   double seconds = 0;            //!< smoothing alone (no quality figures)
