@@ -74,7 +74,7 @@ done
 if [ -n "$big" ]; then
   echo "speed: one optimiser sweep on $(basename "$big") ($bn hexes)"
   for th in 1 2; do
-    "$T" smooth "$big" -o "$W/f$th.tth" --method opt --iterations 1 --threads $th --json "$W/f1.json" >/dev/null 2>&1
+    "$T" smooth "$big" -o "$W/f$th.tth" --method opt --iterations 1 --polish 0 --threads $th --json "$W/f1.json" >/dev/null 2>&1
     python3 -c "
 import json; j=json.load(open('$W/f1.json'))
 print('threads $th: %d hexes, %d nodes moved, sweep %.2f s = %.2f us per node (classify+colour %.2f s, %d colours)' % (j['before']['elements'], j['accepted'], j['sweep_seconds'], 1e6*j['sweep_seconds']/max(1,j['interior_nodes']+j['plane_nodes']+j['line_nodes']), j['seconds']-j['sweep_seconds'], j['colours']))"

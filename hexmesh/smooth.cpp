@@ -96,6 +96,7 @@ struct PatchCell {
 struct Patch {
   std::vector<PatchCell> cells;
   double len = 0;  // shortest edge at the node
+  double min_len2 = 0;  // opt: no edge at the node may get shorter (squared)
   bool tangled = false;
 };
 
@@ -196,8 +197,12 @@ double sj_objective(const Patch& pa, const Point& p, Point* grad,
     const int cb[4] = {a, t.nbr[a][0], t.nbr[a][1], t.nbr[a][2]};
     double sum = pc.fixed_exp;
     for (int i = 0; i < 4; ++i) {
-      const double sj =
-          sj_corner(corner_matrix_at(pc.x, a, p, cb[i]), grad ? &g[i] : nullptr);
+      const Mat3 A = corner_matrix_at(pc.x, a, p, cb[i]);
+      if (i == 0 && (A.col(0).squaredNorm() < pa.min_len2 ||
+                     A.col(1).squaredNorm() < pa.min_len2 ||
+                     A.col(2).squaredNorm() < pa.min_len2))
+        return -std::numeric_limits<double>::infinity();
+      const double sj = sj_corner(A, grad ? &g[i] : nullptr);
       if (sj < sp.floor) return -std::numeric_limits<double>::infinity();
       sum += (w[i] = std::exp(-sp.beta * sj));
     }
@@ -291,12 +296,22 @@ void untangle_node(Engine& e, NodeId v, Patch& pa, Scratch& s, Counters& k) {
 // `step` is the node's step length from the last sweep (0 = unknown): it
 // grows after a success and shrinks after a failure, so most line searches
 // end at their first trial. Returns the decrease of the objective.
+// `ref_len` is the node's shortest edge at its first visit (0 = not yet):
+// the scaled Jacobian does not see lengths, so without a bound a node could
+// creep towards a neighbour step after step; no edge at the node may get
+// shorter than kMinEdgeRatio times it.
+constexpr double kMinEdgeRatio = 0.3;
+
 template <class Obj>
 void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
-              Patch& pa, float& step_memory, double beta, Obj&& obj) {
+              Patch& pa, float& step_memory, float& ref_len, double beta,
+              Obj&& obj) {
   const HexMesh& m = e.mesh();
   gather(m, e, v, pa, beta);
   if (pa.cells.empty() || !(pa.len > 0)) return;
+  if (ref_len == 0) ref_len = static_cast<float>(pa.len);
+  pa.min_len2 = std::min(pa.len, kMinEdgeRatio * ref_len);
+  pa.min_len2 *= pa.min_len2;
   if (pa.tangled) {
     untangle_node(e, v, pa, s, k);
     gather(m, e, v, pa, beta);
@@ -384,6 +399,9 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
   std::vector<Scratch> scratch(nt);
   std::vector<Counters> counters(nt);
   std::vector<Patch> patches(nt);
+  std::vector<float> ref_len(opt.method == SmoothMethod::opt ||
+                                     opt.method == SmoothMethod::cond
+                                 ? m.num_node_slots() : 0, 0.0f);
   std::vector<float> step_memory(opt.method == SmoothMethod::opt ||
                                          opt.method == SmoothMethod::cond
                                      ? m.num_node_slots() : 0, 0.0f);
@@ -424,10 +442,12 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
                           static_cast<std::size_t>(&s - scratch.data());
                       if (sj)
                         opt_node(e, v, opt.inner_steps, s, k, patches[i],
-                                 step_memory[v.idx()], sp.beta, sj_obj);
+                                 step_memory[v.idx()], ref_len[v.idx()], sp.beta,
+                                 sj_obj);
                       else
                         opt_node(e, v, opt.inner_steps, s, k, patches[i],
-                                 step_memory[v.idx()], 0.0, energy);
+                                 step_memory[v.idx()], ref_len[v.idx()], 0.0,
+                                 energy);
                     });
         break;
       }
@@ -461,7 +481,7 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
       const std::size_t before = counters[0].accepted;
       for (NodeId v : nodes)
         opt_node(e, v, 4, scratch[0], counters[0], patches[0],
-                 step_memory[v.idx()], sp.beta, sj_obj);
+                 step_memory[v.idx()], ref_len[v.idx()], sp.beta, sj_obj);
       ++r.polish_sweeps;
       r.polish_nodes += nodes.size();
       if (counters[0].accepted == before) break;

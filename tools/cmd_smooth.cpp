@@ -29,12 +29,13 @@ void add_quality(Json& j, const std::string& key, const SmoothQuality& q) {
 int run(int argc, char** argv) {
   const Args a = parse(argc, argv, 2,
                        {"output", "method", "iterations", "weight", "json",
-                        "threads"},
+                        "threads", "polish"},
                        {"no-slide"});
   if (a.positional.size() != 1 || !a.has("output"))
     throw InvalidInput(
         "usage: tthex smooth IN -o OUT [--method opt|cond|iso|skew|ar|thesis] "
-        "[--iterations N] [--weight W] [--threads N] [--no-slide] [--json OUT]");
+        "[--iterations N] [--polish N] [--weight W] [--threads N] [--no-slide] "
+        "[--json OUT]");
   const std::string in = a.positional[0], out = a.get("output");
   SmoothOptions opt;
   opt.method = parse_smooth_method(a.get("method", "opt"));
@@ -48,6 +49,9 @@ int run(int argc, char** argv) {
   if (th < 0) throw InvalidInput("--threads: must be >= 0");
   opt.threads = static_cast<unsigned>(th);
   opt.boundary_slide = !a.has("no-slide");
+  const long po = a.integer("polish", opt.polish_sweeps);
+  if (po < 0 || po > 100000) throw InvalidInput("--polish: must be in 0..100000");
+  opt.polish_sweeps = static_cast<int>(po);
 
   HexMesh m = read_hex_mesh(in);
   if (!m.has_adjacency()) m.build_adjacency();
@@ -80,7 +84,8 @@ int run(int argc, char** argv) {
 
 const Register reg("smooth", run,
                    "smooth IN -o OUT [--method opt|cond|iso|skew|ar|thesis] "
-                   "[--iterations N] [--weight W] [--threads N] [--no-slide] "
+                   "[--iterations N] [--polish N] [--weight W] [--threads N] "
+                   "[--no-slide] "
                    "[--json OUT]   smooth a hex mesh; no element is ever "
                    "inverted and the boundary stays where it is");
 

@@ -1,5 +1,6 @@
 #include "core/error.h"
 #include "core/predicates.h"
+#include "core/reference_hex.h"
 #include "fixtures.h"
 #include "hexmesh/dice.h"
 #include "hexmesh/generate.h"
@@ -10,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 #include <string>
 
@@ -145,6 +147,32 @@ TEST(Smooth, RandomDistortedGridsNeverInvert) {
         EXPECT_GT(r.after.mean_scaled_jacobian, r.before.mean_scaled_jacobian);
       }
     }
+}
+
+// The scaled Jacobian does not see lengths; opt bounds how far an edge at a
+// moved node may shrink (0.3 of the node's shortest edge at its first
+// visit), so no edge collapses (on femur.off a node once crept towards its
+// neighbour until Verdict called the hex degenerate).
+double shortest_edge(const HexMesh& m) {
+  double mn = std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
+    if (!m.is_alive(CellId(c))) continue;
+    const HexPoints x = m.cell_points(CellId(c));
+    for (int e = 0; e < 12; ++e)
+      mn = std::min(mn, (x[ref::kEdge[e][0]] - x[ref::kEdge[e][1]]).norm());
+  }
+  return mn;
+}
+
+TEST(Smooth, OptNeverCollapsesAnEdge) {
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    HexMesh m = diced_cube(4, 0.35, seed);
+    const double before = shortest_edge(m);
+    smooth(m, {.method = SmoothMethod::opt, .iterations = 30, .polish_sweeps = 50});
+    EXPECT_GE(shortest_edge(m), 0.3 * before * (1 - 1e-12)) << "seed " << seed;
+    for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
+      EXPECT_LT(hex_scaled_jacobian(m.cell_points(CellId(c))), 1.0 + 1e-12);
+  }
 }
 
 // opt never makes the worst corner of the mesh worse. On the diced cube.off
