@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <numbers>
+#include <span>
 #include <unordered_map>
 
 namespace tthex {
@@ -110,12 +111,15 @@ struct Coarsener::Impl {
   std::vector<CellId> seen_;                         // preverify()
   // scaled Jacobians that preverify() computed, for apply(): reused where
   // the cell's corner points are bit for bit the same
-  struct Evaluated {
-    CellId c;
-    HexPoints x;
-    double sj;
-  };
-  std::vector<Evaluated> pv_;
+  // (parallel arrays, so that the points are one span for the batch kernel)
+  std::vector<CellId> pv_cells_;
+  std::vector<HexPoints> pv_pts_;
+  std::vector<double> pv_sj_;
+  std::vector<HexPoints> ck_pts_;                    // apply(): check_'s
+  std::vector<double> ck_sj_, ck_dj_;                // apply()
+  std::vector<HexPoints> miss_pts_;                  // apply()
+  std::vector<std::size_t> miss_at_;                 // apply()
+  std::vector<double> miss_sj_;                      // apply()
   std::vector<HalfFaceId> partners_;                 // apply()
   std::vector<NodeId> bnodes_, moved_;               // apply()
   std::vector<CellId> users_, check_;                // apply()
@@ -360,23 +364,38 @@ struct Coarsener::Impl {
     }
     for (CellId d : seen)
       for (NodeId u : m.corners(d)) __builtin_prefetch(m.point(u).data());
-    pv_.clear();
-    for (CellId d : seen) {
-      HexPoints pts = m.cell_points(d);
-      const HexCorners& q = m.corners(d);
-      for (int k = 0; k < 8; ++k)
-        for (const auto& [u, y] : p.moves)
-          if (q[k] == u) pts[k] = y;
-      // scaled Jacobian first: when it is positive every corner det J is,
-      // and the wedge test (det J <= 0 at a corner) cannot fire
-      const double sj = hex_scaled_jacobian(pts);
-      pv_.push_back({d, pts, sj});
-      if (!(sj > 0) && is_wedge(pts)) return kWedge;
-      if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
-      // (det J at the Gauss points is checked by apply(), for survivors)
-      worst = std::min(worst, sj);
-      // cannot beat the best pair found so far: stop (not a refusal)
-      if (worst <= cutoff) return kNone;
+    pv_cells_.clear();
+    pv_pts_.clear();
+    pv_sj_.clear();
+    // in batches of kBatch cells: the scaled Jacobians of a batch are
+    // computed at once (vectorized), then judged in order as one by one
+    constexpr std::size_t kBatch = 8;
+    for (std::size_t i0 = 0; i0 < seen.size(); i0 += kBatch) {
+      const std::size_t i1 = std::min(seen.size(), i0 + kBatch);
+      for (std::size_t i = i0; i < i1; ++i) {
+        const CellId d = seen[i];
+        HexPoints pts = m.cell_points(d);
+        const HexCorners& q = m.corners(d);
+        for (int k = 0; k < 8; ++k)
+          for (const auto& [u, y] : p.moves)
+            if (q[k] == u) pts[k] = y;
+        pv_cells_.push_back(d);
+        pv_pts_.push_back(pts);
+      }
+      pv_sj_.resize(i1);
+      hex_scaled_jacobians(std::span(pv_pts_).subspan(i0, i1 - i0),
+                           std::span(pv_sj_).subspan(i0, i1 - i0));
+      for (std::size_t i = i0; i < i1; ++i) {
+        // scaled Jacobian first: when it is positive every corner det J is,
+        // and the wedge test (det J <= 0 at a corner) cannot fire
+        const double sj = pv_sj_[i];
+        if (!(sj > 0) && is_wedge(pv_pts_[i])) return kWedge;
+        if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
+        // (det J at the Gauss points is checked by apply(), for survivors)
+        worst = std::min(worst, sj);
+        // cannot beat the best pair found so far: stop (not a refusal)
+        if (worst <= cutoff) return kNone;
+      }
     }
     return kNone;
   }
@@ -395,12 +414,15 @@ struct Coarsener::Impl {
     return true;
   }
 
-  // hex_scaled_jacobian(x) of cell c, from pv_ when preverify() had it.
-  double scaled_jacobian_of(CellId c, const HexPoints& x) const {
-    for (const Evaluated& e : pv_)
-      if (e.c == c && std::memcmp(e.x.data(), x.data(), sizeof x) == 0)
-        return e.sj;
-    return hex_scaled_jacobian(x);
+  // Whether preverify() computed hex_scaled_jacobian(x) of cell c (sj).
+  bool preverified(CellId c, const HexPoints& x, double& sj) const {
+    for (std::size_t i = 0; i < pv_sj_.size(); ++i)
+      if (pv_cells_[i] == c &&
+          std::memcmp(pv_pts_[i].data(), x.data(), sizeof x) == 0) {
+        sj = pv_sj_[i];
+        return true;
+      }
+    return false;
   }
 
   // Applies the plan inside an edit. Returns the failing stage or kNone and
@@ -526,14 +548,42 @@ struct Coarsener::Impl {
         check.push_back(d);
     min_sj = 1;
     parent_sj = 1;
-    for (CellId d : check) {
+    // the corner hexes' scaled Jacobians: preverify()'s where it had the
+    // cell with bit-identical points, the others computed at once
+    const std::size_t nc = check.size();
+    ck_pts_.resize(nc);
+    ck_sj_.resize(nc);
+    miss_pts_.clear();
+    miss_at_.clear();
+    for (std::size_t i = 0; i < nc; ++i) {
+      ck_pts_[i] = m.cell_points(check[i]);
+      if (!preverified(check[i], ck_pts_[i], ck_sj_[i])) {
+        miss_pts_.push_back(ck_pts_[i]);
+        miss_at_.push_back(i);
+      }
+    }
+    miss_sj_.resize(miss_pts_.size());
+    hex_scaled_jacobians(miss_pts_, miss_sj_);
+    for (std::size_t k = 0; k < miss_at_.size(); ++k)
+      ck_sj_[miss_at_[k]] = miss_sj_[k];
+    // judged in order, cell by cell; det J at the centroid and Gauss points
+    // in batches (vectorized), computed a batch ahead of its use
+    constexpr std::size_t kBatch = 8;
+    ck_dj_.resize(nc);
+    for (std::size_t i = 0; i < nc; ++i) {
+      if (i % kBatch == 0) {
+        const std::size_t len = std::min(kBatch, nc - i);
+        hex_min_detj_centroid_gauss(std::span(ck_pts_).subspan(i, len),
+                                    std::span(ck_dj_).subspan(i, len));
+      }
       // the corner hex (thesis) and, for a transition element, each of its
       // octants, which a solver integrates separately
-      const HexPoints x = m.cell_points(d);
-      const double sj = scaled_jacobian_of(d, x);
+      const CellId d = check[i];
+      const HexPoints& x = ck_pts_[i];
+      const double sj = ck_sj_[i];
       if (!(sj > 0) && is_wedge(x)) return kWedge;  // see preverify()
       if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
-      double dj = min_detj_centroid_gauss(x);
+      double dj = ck_dj_[i];
       if (m.is_transition(d)) dj = std::min(dj, transition_min_detj(m, d));
       if (!(dj > 0)) return kInverted;
       min_sj = std::min(min_sj, sj);

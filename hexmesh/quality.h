@@ -27,6 +27,7 @@
 
 #include <array>
 #include <cstddef>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -94,6 +95,13 @@ inline constexpr std::array<double HexQuality::*, kHexMetricCount>
 HexQuality hex_quality(const HexPoints& x);
 //! Verdict's hex scaled Jacobian alone (cheaper than hex_quality()).
 double hex_scaled_jacobian(const HexPoints& x);
+//! hex_scaled_jacobian() of each of many hexes (vectorized; each result
+//! bit-identical to the single-hex call). \pre out.size() >= x.size()
+void hex_scaled_jacobians(std::span<const HexPoints> x, std::span<double> out);
+//! min_detj_centroid_gauss() (core/hex_geometry.h) of each of many hexes
+//! (vectorized; each result bit-identical). \pre out.size() >= x.size()
+void hex_min_detj_centroid_gauss(std::span<const HexPoints> x,
+                                 std::span<double> out);
 //! Thesis 3.1.2: inverted when det J <= 0 at the centroid or a Gauss point
 //! (NaN counts as inverted).
 inline bool is_inverted(const HexQuality& q) {

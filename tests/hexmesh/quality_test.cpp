@@ -11,6 +11,8 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <span>
+#include <vector>
 
 namespace tthex {
 namespace {
@@ -225,6 +227,42 @@ TEST(HexQualityThesis, InvertedMatchesCoreCheck) {
     expect_all_finite(q);
   }
   EXPECT_GT(inverted, 0);  // the sample reaches inverted hexes
+}
+
+// The batch entry points give, lane for lane, the single-hex results bit for
+// bit: random, flat, degenerate and non-finite hexes, every batch remainder.
+TEST(HexQualityBatch, BitIdenticalToSingleHex) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-0.7, 0.7);
+  std::uniform_int_distribution<int> kind(0, 9), corner(0, 7);
+  std::vector<HexPoints> xs;
+  for (int n = 0; n < 3000; ++n) {
+    HexPoints x = unit_cube();
+    for (auto& p : x) p += Point(u(rng), u(rng), u(rng));
+    switch (kind(rng)) {
+      case 0: x[corner(rng)] = x[corner(rng)]; break;    // coincident corners
+      case 1: for (auto& p : x) p.z() = 0; break;         // flat
+      case 2: for (auto& p : x) p *= 1e-200; break;       // tiny
+      case 3: for (auto& p : x) p *= 1e200; break;        // huge
+      case 4: x[corner(rng)].x() = std::numeric_limits<double>::quiet_NaN(); break;
+      case 5: x[corner(rng)].y() = std::numeric_limits<double>::infinity(); break;
+      case 6: x.fill(Point(1, 2, 3)); break;              // a point
+      case 7: x[corner(rng)].z() = -0.0; break;
+      default: break;
+    }
+    xs.push_back(x);
+  }
+  auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  for (std::size_t len : {std::size_t(1), std::size_t(3), std::size_t(8), std::size_t(13), xs.size()}) {
+    const std::span<const HexPoints> in(xs.data(), len);
+    std::vector<double> sj(len), dj(len);
+    hex_scaled_jacobians(in, sj);
+    hex_min_detj_centroid_gauss(in, dj);
+    for (std::size_t i = 0; i < len; ++i) {
+      EXPECT_TRUE(same(sj[i], hex_scaled_jacobian(xs[i]))) << i;
+      EXPECT_TRUE(same(dj[i], min_detj_centroid_gauss(xs[i]))) << i;
+    }
+  }
 }
 
 TEST(HexQualityDegenerate, DefinedAndFinite) {
