@@ -1,5 +1,7 @@
 #include "hexmesh/transition.h"
 
+#include "hexmesh/quality.h"
+
 namespace tthex {
 
 namespace {
@@ -78,11 +80,14 @@ std::array<HexPoints, 8> transition_octants(const HexMesh& m, CellId c) {
 
 double transition_min_detj(const HexMesh& m, CellId c) {
   if (!m.is_transition(c)) return min_detj_centroid_gauss(m.cell_points(c));
+  // the 8 octants' min_detj_centroid_gauss() at once (vectorized, the same
+  // values), then their minimum in octant order as before
+  const auto oct = transition_octants(m, c);
+  std::array<double, 8> dj;
+  hex_min_detj_centroid_gauss(oct, dj);
   double mn = std::numeric_limits<double>::infinity();
-  for (const auto& o : transition_octants(m, c)) {
-    const double d = min_detj_centroid_gauss(o);
+  for (const double d : dj)
     if (!(d >= mn)) mn = d;
-  }
   return mn;
 }
 
