@@ -82,6 +82,46 @@ const char* stage_name(Stage s) {
   }
 }
 
+// A list of distinct cells in order of first insertion, with a small open
+// hash set (emptied by a stamp) instead of a linear search per insertion.
+class CellList {
+ public:
+  void clear() {
+    items_.clear();
+    if (++stamp_ == 0) {  // wrapped: forget every old stamp
+      stamp_of_.fill(0);
+      stamp_ = 1;
+    }
+  }
+  //! Appends d unless it is there already; returns whether it was appended.
+  bool insert(CellId d) {
+    if (items_.size() >= kMaxHashed) {  // too full for the table: search
+      if (std::find(items_.begin(), items_.end(), d) != items_.end())
+        return false;
+      items_.push_back(d);
+      return true;
+    }
+    std::uint32_t h = (d.idx() * 2654435761u) >> 24;  // 8 bits
+    while (stamp_of_[h] == stamp_) {
+      if (key_[h] == d) return false;
+      h = (h + 1) & 255;
+    }
+    stamp_of_[h] = stamp_;
+    key_[h] = d;
+    items_.push_back(d);
+    return true;
+  }
+  [[nodiscard]] const std::vector<CellId>& items() const { return items_; }
+  [[nodiscard]] std::size_t size() const { return items_.size(); }
+
+ private:
+  static constexpr std::size_t kMaxHashed = 160;  // of 256 slots
+  std::vector<CellId> items_;
+  std::array<std::uint32_t, 256> stamp_of_{};
+  std::array<CellId, 256> key_{};
+  std::uint32_t stamp_ = 0;
+};
+
 struct Plan {
   double parent_sj = 0;  // scaled Jacobian of the parent's corner hex
   double estimate = 0;   // worst scaled Jacobian of parent and reshaped cells
@@ -108,7 +148,7 @@ struct Coarsener::Impl {
   std::vector<Plan> plans_;                          // run(): first n_plans_
   std::vector<std::size_t> order_;                   // run(): candidates
   std::vector<CellId> touched_, pending_touched_;    // run() <-> apply()
-  std::vector<CellId> seen_;                         // preverify()
+  CellList seen_;                                    // preverify()
   // scaled Jacobians that preverify() computed, for apply(): reused where
   // the cell's corner points are bit for bit the same
   // (parallel arrays, so that the points are one span for the batch kernel)
@@ -122,7 +162,8 @@ struct Coarsener::Impl {
   std::vector<double> miss_sj_;                      // apply()
   std::vector<HalfFaceId> partners_;                 // apply()
   std::vector<NodeId> bnodes_, moved_;               // apply()
-  std::vector<CellId> users_, check_;                // apply()
+  std::vector<CellId> users_;                        // apply()
+  CellList check_;                                   // apply()
   std::vector<CellId> rc_cells_;                     // recentre()
   std::vector<Point> star_pts_;                      // on_plane_of_star()
   std::vector<NodeId> ring_;                         // prefetch_neighbourhood()
@@ -350,18 +391,14 @@ struct Coarsener::Impl {
     // the cells around the moved nodes, in order of first appearance; their
     // corners and then their points are requested from memory all at once
     // (on a big mesh they are far apart, and each one a cache miss)
-    std::vector<CellId>& seen = seen_;
-    seen.clear();
+    seen_.clear();
     for (const auto& [v, x] : p.moves) {
       (void)x;
-      for (CellId d : m.cells_of(v)) {
-        if (d == p.a || d == p.b ||
-            std::find(seen.begin(), seen.end(), d) != seen.end())
-          continue;
-        seen.push_back(d);
-        __builtin_prefetch(m.corners(d).data());
-      }
+      for (CellId d : m.cells_of(v))
+        if (d != p.a && d != p.b && seen_.insert(d))
+          __builtin_prefetch(m.corners(d).data());
     }
+    const std::vector<CellId>& seen = seen_.items();
     for (CellId d : seen)
       for (NodeId u : m.corners(d)) __builtin_prefetch(m.point(u).data());
     pv_cells_.clear();
@@ -534,18 +571,13 @@ struct Coarsener::Impl {
     // 4.7.7: verification of the parent and of every neighbour whose shape
     // changed: those around a moved node, and those whose optional nodes
     // changed (their piecewise geometry). The others are as they were.
-    std::vector<CellId>& check = check_;
-    check.assign(1, a);
-    auto add_cells = [&](NodeId v) {
-      for (CellId d : m.cells_of(v))
-        if (std::find(check.begin(), check.end(), d) == check.end())
-          check.push_back(d);
-    };
-    for (NodeId v : moved) add_cells(v);
+    check_.clear();
+    check_.insert(a);
+    for (NodeId v : moved)
+      for (CellId d : m.cells_of(v)) check_.insert(d);
     for (CellId d : touched)
-      if (m.is_alive(d) &&
-          std::find(check.begin(), check.end(), d) == check.end())
-        check.push_back(d);
+      if (m.is_alive(d)) check_.insert(d);
+    const std::vector<CellId>& check = check_.items();
     min_sj = 1;
     parent_sj = 1;
     // the corner hexes' scaled Jacobians: preverify()'s where it had the
