@@ -16,6 +16,36 @@ double base(const std::array<int, 3>& c, double r, double s, double t) {
   return factor(r, c[0]) * factor(s, c[1]) * factor(t, c[2]);
 }
 
+// base() of every slot at every lattice point, as a table: the lattice's
+// parameters are -1, 0, 1, so every factor and product is exact (0, 1/8,
+// 1/4, 1/2, 1) and the same as computed at run time.
+constexpr double factor_c(double s, int c) {
+  if (c == 0) return 1.0 - (s < 0 ? -s : s);
+  return c < 0 ? 0.5 * (1 - s) : 0.5 * (1 + s);
+}
+struct LatticeWeights {
+  std::array<std::array<double, 26>, 27> w{};
+  // the slots of non-zero weight, in slot order, per lattice point
+  std::array<std::array<int, 26>, 27> nz{};
+  std::array<int, 27> n_nz{};
+};
+constexpr LatticeWeights make_lattice_weights() {
+  LatticeWeights t;
+  for (int l = 0; l < 27; ++l) {
+    const double r = l % 3 - 1.0, s = (l / 3) % 3 - 1.0, u = l / 9 - 1.0;
+    for (int q = 0; q < 26; ++q) {
+      const auto c = ref::slot_rst(q);
+      const double w =
+          factor_c(r, c[0]) * factor_c(s, c[1]) * factor_c(u, c[2]);
+      t.w[l][q] = w;
+      if (w != 0) t.nz[l][t.n_nz[l]++] = q;
+    }
+  }
+  return t;
+}
+constexpr LatticeWeights kLattice = make_lattice_weights();
+static_assert(lattice_index(2, 1, 0) == 5);  // l = (k * 3 + j) * 3 + i
+
 }  // namespace
 
 std::array<Point, 27> transition_lattice(const HexMesh& m, CellId c) {
@@ -43,7 +73,32 @@ std::array<Point, 27> transition_lattice(const HexMesh& m, CellId c) {
     for (int e : ref::kFaceEdge[f])
       if (present[8 + e]) df[f] -= 0.5 * de[e];
   }
-  for (int k = 0; k < 3; ++k)
+  // With finite terms, a term of weight 0 adds +-0 to a sum that started
+  // at +0 and so is never -0: it changes nothing, and only the terms of
+  // non-zero weight are added, in the same order (bit-identical). With a
+  // non-finite term (0 * inf is NaN) every term is added, as written.
+  bool finite = true;
+  for (int a = 0; a < 8; ++a) finite = finite && x[a].allFinite();
+  for (int e = 0; e < 12; ++e) finite = finite && de[e].allFinite();
+  for (int f = 0; f < 6; ++f) finite = finite && df[f].allFinite();
+  if (finite) {
+    for (int l = 0; l < 27; ++l) {
+      Point p = Point::Zero();
+      for (int n = 0; n < kLattice.n_nz[l]; ++n) {
+        const int q = kLattice.nz[l][n];
+        if (!present[q]) continue;
+        const double w = kLattice.w[l][q];
+        if (q < 8)
+          p += w * x[q];
+        else if (q < 20)
+          p += w * de[q - 8];
+        else
+          p += w * df[q - 20];
+      }
+      out[l] = p;
+    }
+  }
+  for (int k = 0; k < 3 && !finite; ++k)
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 3; ++i) {
         const double r = i - 1.0, s = j - 1.0, t = k - 1.0;
