@@ -12,7 +12,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdint>
 #include <limits>
 #include <thread>
 
@@ -135,8 +134,8 @@ double energy(const Patch& pa, const Point& p, Point* grad) {
 
 // Scaled-Jacobian objective (to maximise): sum over the incident hexes of
 // phi(S_h), S_h = soft-min over the hex's 8 corners of the corner scaled
-// Jacobian det(A) / (|a0| |a1| |a2|), phi(S) = -exp(-k S) / k (k > 0 weighs
-// the poor hexes more; k = 0: phi(S) = S). Gradient analytic.
+// Jacobian det(A) / (|a0| |a1| |a2|), phi(S) = S - exp(-k (S - s0)) / k (a
+// barrier below about s0; k = 0: phi(S) = S). Gradient analytic.
 struct SjParams {
   double beta;  // soft-min sharpness
   double k;     // barrier steepness (0: none)
@@ -295,7 +294,7 @@ void untangle_node(Engine& e, NodeId v, Patch& pa, Scratch& s, Counters& k) {
 
 // `step` is the node's step length from the last sweep (0 = unknown): it
 // grows after a success and shrinks after a failure, so most line searches
-// end at their first trial. Returns the decrease of the objective.
+// end at their first trial.
 // `ref_len` is the node's shortest edge at its first visit (0 = not yet):
 // the scaled Jacobian does not see lengths, so without a bound a node could
 // creep towards a neighbour step after step; no edge at the node may get
@@ -347,17 +346,23 @@ void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
   }
 }
 
+// The smallest corner scaled Jacobian of a hex.
+double cell_min_corner_sj(const HexMesh& m, CellId c) {
+  const HexPoints x = m.cell_points(c);
+  double mn = 1;
+  for (int a = 0; a < 8; ++a)
+    mn = std::min(mn, sj_corner(corner_matrix(x, a), nullptr));
+  return mn;
+}
+
 // The smallest corner scaled Jacobian of the mesh.
 double min_corner_sj(const HexMesh& m, unsigned threads) {
   const std::size_t n = m.num_cell_slots();
   std::vector<double> part(threads, 1.0);
   auto run = [&](unsigned b) {
-    for (std::size_t c = n * b / threads; c < n * (b + 1) / threads; ++c) {
-      if (!m.is_alive(CellId(c))) continue;
-      const HexPoints x = m.cell_points(CellId(c));
-      for (int a = 0; a < 8; ++a)
-        part[b] = std::min(part[b], sj_corner(corner_matrix(x, a), nullptr));
-    }
+    for (std::size_t c = n * b / threads; c < n * (b + 1) / threads; ++c)
+      if (m.is_alive(CellId(c)))
+        part[b] = std::min(part[b], cell_min_corner_sj(m, CellId(c)));
   };
   std::vector<std::thread> pool;
   for (unsigned b = 1; b < threads; ++b) pool.emplace_back(run, b);
@@ -463,18 +468,19 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
   if (opt.method == SmoothMethod::opt && opt.iterations > 0) {
     std::vector<NodeId> nodes;
     for (int it = 0; it < opt.polish_sweeps; ++it) {
-      sp.floor = opt.sj_keep_worst ? min_corner_sj(m, nt) : -2.0;
+      // one pass: the mesh's worst corner (the keep-the-worst floor) and the
+      // nodes of the hexes under sj_floor
+      double worst = 1;
       nodes.clear();
       for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
         if (!m.is_alive(CellId(c))) continue;
-        const HexPoints x = m.cell_points(CellId(c));
-        double mn = 1;
-        for (int a = 0; a < 8; ++a)
-          mn = std::min(mn, sj_corner(corner_matrix(x, a), nullptr));
+        const double mn = cell_min_corner_sj(m, CellId(c));
+        worst = std::min(worst, mn);
         if (mn < opt.sj_floor)
           for (NodeId u : m.corners(CellId(c)))
             if (e.movable(u)) nodes.push_back(u);
       }
+      sp.floor = opt.sj_keep_worst ? worst : -2.0;
       std::sort(nodes.begin(), nodes.end());
       nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
       if (nodes.empty()) break;

@@ -34,6 +34,10 @@ import json,sys; j=json.load(open('$WORK/jd.json'))
 q=j['quality']; ok=q['scaled_jacobian_min']>=0.2 and j['smooth_min_scaled_jacobian_before']<0.2 and j['inverted']==0 and abs(j['smooth_volume_change_rel'])<1e-12
 sys.exit(0 if ok else 1)"
 expect_refusal "no-smooth with smooth" "$WORK/x.tth" "no-smooth" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --no-smooth --smooth opt
+expect_refusal "negative polish" "$WORK/x.tth" "polish" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --polish -1
+expect_refusal "non-numeric polish" "$WORK/x.tth" "polish" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --polish abc
+expect_refusal "mesh: unknown centroid placement" "$WORK/x.tth" "centroid placement" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --centroid incentre
+expect_refusal "no-smooth with iterations" "$WORK/x.tth" "no-smooth" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --no-smooth --iterations 3
 expect_refusal "unknown method" "$WORK/x.tth" "method" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --method laplace
 expect_refusal "weight out of range" "$WORK/x.tth" "weight" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --weight 2
 expect_refusal "missing input" "$WORK/x.tth" "." -- "$TTHEX" smooth "$WORK/none.tth" -o "$WORK/x.tth"
