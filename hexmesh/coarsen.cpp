@@ -108,8 +108,18 @@ class CellList {
     }
     stamp_of_[h] = stamp_;
     key_[h] = d;
+    pos_[h] = static_cast<std::uint32_t>(items_.size());
     items_.push_back(d);
     return true;
+  }
+  //! The position of d in the list (it must be there).
+  [[nodiscard]] std::size_t index_of(CellId d) const {
+    if (items_.size() > kMaxHashed)
+      return static_cast<std::size_t>(
+          std::find(items_.begin(), items_.end(), d) - items_.begin());
+    std::uint32_t h = (d.idx() * 2654435761u) >> 24;
+    while (key_[h] != d) h = (h + 1) & 255;
+    return pos_[h];
   }
   [[nodiscard]] const std::vector<CellId>& items() const { return items_; }
   [[nodiscard]] std::size_t size() const { return items_.size(); }
@@ -119,6 +129,7 @@ class CellList {
   std::vector<CellId> items_;
   std::array<std::uint32_t, 256> stamp_of_{};
   std::array<CellId, 256> key_{};
+  std::array<std::uint32_t, 256> pos_{};
   std::uint32_t stamp_ = 0;
 };
 
@@ -131,6 +142,11 @@ struct Plan {
   std::array<NodeId, 18> extra{};  // slots 8..25
   std::vector<NodeId> shared;      // nodes of the shared face (moved ones)
   std::vector<std::pair<NodeId, Point>> moves;
+  // An upper bound of the worst quality the merge would leave: the estimate,
+  // or +inf when a move could cascade (it reshapes cells beyond the estimate)
+  double bound = 0;
+  std::size_t rank = 0;  // position in the thesis-order-by-parent ranking
+  std::size_t pv_begin = 0, pv_end = 0;  // its cells in the preverify pool
 };
 
 }  // namespace
@@ -147,8 +163,10 @@ struct Coarsener::Impl {
   std::vector<std::pair<std::size_t, std::size_t>> pairs_;  // run()
   std::vector<Plan> plans_;                          // run(): first n_plans_
   std::vector<std::size_t> order_;                   // run(): candidates
-  std::vector<CellId> touched_, pending_touched_;    // run() <-> apply()
+  std::vector<std::size_t> live_;                    // run(): preverified
+  std::vector<CellId> touched_;                      // run() <-> apply()
   CellList seen_;                                    // preverify()
+  std::vector<std::array<std::int8_t, 8>> sub_;      // preverify()
   // scaled Jacobians that preverify() computed, for apply(): reused where
   // the cell's corner points are bit for bit the same
   // (parallel arrays, so that the points are one span for the batch kernel)
@@ -359,23 +377,37 @@ struct Coarsener::Impl {
   }
 
   // All boundary polygons around v exactly coplanar, and target on that
-  // plane (to a few ulps: a midpoint is rounded).
+  // plane (to a few ulps: a midpoint is rounded). The plane's three points
+  // are chosen from the points in lexicographic order, so that the answer
+  // does not depend on the order the surface lists its faces in.
   bool on_plane_of_star(NodeId v, const Point& target) {
     std::vector<Point>& pts = star_pts_;
     pts.clear();
     for (HalfFaceId h : surf.faces_at(v))
       for (NodeId n : surf.polygon(h)) pts.push_back(m.point(n));
     if (pts.size() < 3) return false;
-    const Point& p0 = pts[0];
-    std::size_t i1 = 1;
-    while (i1 < pts.size() && pts[i1] == p0) ++i1;
-    std::size_t i2 = i1 + 1;
-    while (i2 < pts.size() && collinear(p0, pts[i1], pts[i2])) ++i2;
-    if (i2 >= pts.size()) return false;
+    std::sort(pts.begin(), pts.end(), [](const Point& x, const Point& y) {
+      return std::lexicographical_compare(x.begin(), x.end(), y.begin(),
+                                          y.end());
+    });
+    const Point& p0 = pts.front();
+    const Point& p1 = pts.back();
+    if (p0 == p1) return false;
+    // the first point furthest from the line p0 p1
+    std::size_t i2 = 0;
+    double far = -1;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const double d = (p1 - p0).cross(pts[i] - p0).squaredNorm();
+      if (d > far) {
+        far = d;
+        i2 = i;
+      }
+    }
+    if (collinear(p0, p1, pts[i2])) return false;
     for (const Point& q : pts)
-      if (orient3d(p0, pts[i1], pts[i2], q) != 0) return false;
-    if (orient3d(p0, pts[i1], pts[i2], target) == 0) return true;
-    const Point n = (pts[i1] - p0).cross(pts[i2] - p0).normalized();
+      if (orient3d(p0, p1, pts[i2], q) != 0) return false;
+    if (orient3d(p0, p1, pts[i2], target) == 0) return true;
+    const Point n = (p1 - p0).cross(pts[i2] - p0).normalized();
     const double scale = std::max({p0.cwiseAbs().maxCoeff(),
                                    target.cwiseAbs().maxCoeff(), 1e-300});
     return std::abs(n.dot(target - p0)) <= 8e-16 * scale;
@@ -384,10 +416,12 @@ struct Coarsener::Impl {
   // Verification of the neighbours that the plan's moves reshape, without
   // editing the mesh: most refusals happen here, cheaply. Returns the stage
   // and the worst scaled Jacobian among them (an estimate of the final one;
-  // apply() verifies again with the cascade and the octants).
-  Stage preverify(const Plan& p, double& worst,
-                  double cutoff = -std::numeric_limits<double>::infinity()) {
+  // apply() verifies again with the cascade and the octants). The cells'
+  // points and scaled Jacobians are appended to the pool (pv_*), the plan's
+  // range recorded, for apply() to reuse.
+  Stage preverify(Plan& p, double& worst) {
     worst = p.parent_sj;
+    p.pv_begin = p.pv_end = pv_cells_.size();
     // the cells around the moved nodes, in order of first appearance; their
     // corners and then their points are requested from memory all at once
     // (on a big mesh they are far apart, and each one a cache miss)
@@ -399,27 +433,42 @@ struct Coarsener::Impl {
           __builtin_prefetch(m.corners(d).data());
     }
     const std::vector<CellId>& seen = seen_.items();
+    // which corner of which seen cell takes which move (-1: none)
+    sub_.assign(seen.size(), {-1, -1, -1, -1, -1, -1, -1, -1});
+    // A moved node that is a transition element's corner moves that
+    // element's hanging nodes too (recentre()): cells beyond those seen here
+    // change, and those seen here may change again, either way.
+    bool cascade = false;
+    for (std::size_t j = 0; j < p.moves.size(); ++j) {
+      const NodeId v = p.moves[j].first;
+      for (CellId d : m.cells_of(v)) {
+        if (d == p.a || d == p.b) continue;
+        const int k = local_index(m.corners(d), v);
+        if (k < 0) continue;
+        sub_[seen_.index_of(d)][k] = static_cast<std::int8_t>(j);
+        if (opt.shift && m.is_transition(d)) cascade = true;
+      }
+    }
     for (CellId d : seen)
       for (NodeId u : m.corners(d)) __builtin_prefetch(m.point(u).data());
-    pv_cells_.clear();
-    pv_pts_.clear();
-    pv_sj_.clear();
     // in batches of kBatch cells: the scaled Jacobians of a batch are
     // computed at once (vectorized), then judged in order as one by one
     constexpr std::size_t kBatch = 8;
-    for (std::size_t i0 = 0; i0 < seen.size(); i0 += kBatch) {
-      const std::size_t i1 = std::min(seen.size(), i0 + kBatch);
+    const std::size_t base = pv_cells_.size();
+    for (std::size_t j0 = 0; j0 < seen.size(); j0 += kBatch) {
+      const std::size_t i0 = base + j0;
+      const std::size_t i1 = base + std::min(seen.size(), j0 + kBatch);
       for (std::size_t i = i0; i < i1; ++i) {
-        const CellId d = seen[i];
+        const CellId d = seen[i - base];
         HexPoints pts = m.cell_points(d);
-        const HexCorners& q = m.corners(d);
+        const auto& sub = sub_[i - base];
         for (int k = 0; k < 8; ++k)
-          for (const auto& [u, y] : p.moves)
-            if (q[k] == u) pts[k] = y;
+          if (sub[k] >= 0) pts[k] = p.moves[sub[k]].second;
         pv_cells_.push_back(d);
         pv_pts_.push_back(pts);
       }
       pv_sj_.resize(i1);
+      p.pv_end = i1;
       hex_scaled_jacobians(std::span(pv_pts_).subspan(i0, i1 - i0),
                            std::span(pv_sj_).subspan(i0, i1 - i0));
       for (std::size_t i = i0; i < i1; ++i) {
@@ -430,10 +479,9 @@ struct Coarsener::Impl {
         if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
         // (det J at the Gauss points is checked by apply(), for survivors)
         worst = std::min(worst, sj);
-        // cannot beat the best pair found so far: stop (not a refusal)
-        if (worst <= cutoff) return kNone;
       }
     }
+    p.bound = cascade ? std::numeric_limits<double>::infinity() : worst;
     return kNone;
   }
 
@@ -451,9 +499,10 @@ struct Coarsener::Impl {
     return true;
   }
 
-  // Whether preverify() computed hex_scaled_jacobian(x) of cell c (sj).
-  bool preverified(CellId c, const HexPoints& x, double& sj) const {
-    for (std::size_t i = 0; i < pv_sj_.size(); ++i)
+  // Whether preverify(p) computed hex_scaled_jacobian(x) of cell c (sj).
+  bool preverified(const Plan& p, CellId c, const HexPoints& x,
+                   double& sj) const {
+    for (std::size_t i = p.pv_begin; i < p.pv_end; ++i)
       if (pv_cells_[i] == c &&
           std::memcmp(pv_pts_[i].data(), x.data(), sizeof x) == 0) {
         sj = pv_sj_[i];
@@ -589,7 +638,7 @@ struct Coarsener::Impl {
     miss_at_.clear();
     for (std::size_t i = 0; i < nc; ++i) {
       ck_pts_[i] = m.cell_points(check[i]);
-      if (!preverified(check[i], ck_pts_[i], ck_sj_[i])) {
+      if (!preverified(p, check[i], ck_pts_[i], ck_sj_[i])) {
         miss_pts_.push_back(ck_pts_[i]);
         miss_at_.push_back(i);
       }
@@ -787,8 +836,9 @@ struct Coarsener::Impl {
     // candidates: plans_[0, n), reused from attempt to attempt
     std::size_t n = 0;
     for (const auto& [i, j] : pairs) {
-      any_pair = true;
       const CellId e1 = cells[i], e2 = cells[j];
+      if (opt.pair_filter && !opt.pair_filter(e1, e2)) continue;
+      any_pair = true;
       if (edge_elem(e1) || edge_elem(e2)) {
         note(kElementEdge, e1, e2);
         continue;
@@ -828,9 +878,9 @@ struct Coarsener::Impl {
       ++n;
     }
     if (!any_pair) note(kFaceMatch, CellId(), CellId());
-    // Best pair: branch and bound. The parent's own scaled Jacobian bounds
-    // the worst quality around it from above, and so does the estimate of
-    // preverify(); apply() is the exact, final check.
+    // The candidates ranked as the thesis's loop meets them or, for the
+    // best pair, by the parent's own scaled Jacobian (stable: ties keep the
+    // loop's order). The rank breaks every tie below.
     auto& order = order_;
     order.resize(n);
     for (std::size_t c = 0; c < n; ++c) order[c] = c;
@@ -839,36 +889,75 @@ struct Coarsener::Impl {
                        [this](std::size_t x, std::size_t y) {
                          return plans_[x].parent_sj > plans_[y].parent_sj;
                        });
-    int best = -1;
-    double best_q = -std::numeric_limits<double>::infinity();
-    // The best pair's edit, when its trial left the boundary surface as it
-    // was, stays open until a later candidate needs the unchanged mesh:
-    // committing it then is exactly rolling it back and applying it again.
-    bool pending = false;
-    auto undo_pending = [&] {
-      if (!pending) return;
-      m.rollback_edit();
-      bool changed = false;
-      surf_update(pending_touched_, changed);
-      pending = false;
+    // A refusal names the furthest check any pair reached; among pairs that
+    // reached it, the last in rank (the loop's own order of events).
+    std::size_t furthest_rank = 0;
+    bool ranked_note = false;
+    auto note_ranked = [&](Stage s, const Plan& p) {
+      if (s > furthest || (s == furthest && (!ranked_note ||
+                                             p.rank >= furthest_rank))) {
+        furthest = s;
+        furthest_rank = p.rank;
+        ranked_note = true;
+        at.a = p.a;
+        at.b = p.b;
+      }
     };
+    // Every candidate preverified on the unchanged mesh: its estimate (the
+    // parent's scaled Jacobian and those of the cells its moves reshape)
+    // bounds from above the worst quality a merge would leave.
+    pv_cells_.clear();
+    pv_pts_.clear();
+    pv_sj_.clear();
+    auto& live = live_;
+    live.clear();
     for (std::size_t c = 0; c < n; ++c) {
       Plan& p = plans_[order[c]];
-      if (best >= 0 && p.parent_sj <= best_q) break;
-      undo_pending();
-      Stage s = preverify(p, p.estimate, best >= 0 ? best_q : -1e300);
+      p.rank = c;
+      const Stage s = preverify(p, p.estimate);
       if (s != kNone) {
-        note(s, p.a, p.b);
+        note_ranked(s, p);
         continue;
       }
-      if (best >= 0 && p.estimate <= best_q) continue;  // dominated
+      live.push_back(order[c]);
+    }
+    // Trial merges (apply() is the exact, final check), best estimate first:
+    // the first to pass with its estimate intact is the best pair, and later
+    // ones are tried only while they could still beat the best found (the
+    // highest worst quality; among equals, the lowest rank).
+    if (opt.best_pair)
+      std::stable_sort(live.begin(), live.end(),
+                       [this](std::size_t x, std::size_t y) {
+                         return plans_[x].bound > plans_[y].bound;
+                       });
+    int best = -1;
+    double best_q = -std::numeric_limits<double>::infinity();
+    std::size_t best_rank = 0;
+    // The best pair's edit stays open while no other needs the unchanged
+    // mesh, when it left the boundary surface as it was: committing it then
+    // is exactly rolling it back and applying it again.
+    bool pending = false;
+    for (std::size_t k = 0; k < live.size(); ++k) {
+      Plan& p = plans_[live[k]];
+      if (best >= 0 && (p.bound < best_q ||
+                        (p.bound == best_q && p.rank > best_rank)))
+        break;  // cannot beat it
+      if (pending) {
+        m.rollback_edit();
+        pending = false;
+      }
       ++at.pairs_tried;
       std::vector<CellId>& touched = touched_;
       double psj = 0, msj = 0;
       bool surf_changed = false;
       m.begin_edit();
-      s = apply(p, touched, psj, msj, surf_changed);
-      if (s == kNone && !opt.best_pair) {
+      const Stage s = apply(p, touched, psj, msj, surf_changed);
+      const bool better =
+          s == kNone &&
+          (best < 0 || msj > best_q || (msj == best_q && p.rank < best_rank));
+      // the thesis's order takes the first legal pair; the best pair's
+      // first trial that keeps its estimate has no one left to beat it
+      if (better && (!opt.best_pair || msj == p.bound)) {
         m.commit_edit();
         at.merged = true;
         at.rule.clear();
@@ -878,28 +967,21 @@ struct Coarsener::Impl {
         at.min_scaled_jacobian = msj;
         return at;
       }
-      if (s == kNone && msj > best_q && !surf_changed) {
+      if (better) {
         best_q = msj;
-        best = static_cast<int>(order[c]);
+        best = static_cast<int>(live[k]);
+        best_rank = p.rank;
         at.parent_scaled_jacobian = psj;
         at.min_scaled_jacobian = msj;
-        pending = true;
-        std::swap(pending_touched_, touched_);
-        continue;
+        if (!surf_changed) {
+          pending = true;
+          continue;
+        }
       }
       m.rollback_edit();
       bool changed = false;
       surf_update(touched, changed);
-      if (s != kNone) {
-        note(s, p.a, p.b);
-        continue;
-      }
-      if (msj > best_q) {
-        best_q = msj;
-        best = static_cast<int>(order[c]);
-        at.parent_scaled_jacobian = psj;
-        at.min_scaled_jacobian = msj;
-      }
+      if (s != kNone) note_ranked(s, p);
     }
     if (best >= 0) {
       const Plan& p = plans_[static_cast<std::size_t>(best)];

@@ -4,6 +4,7 @@
 
 #include "core/hex_mesh.h"
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,6 +30,10 @@ struct CoarsenOptions {
   //! distorted"); the default 0.05 also refuses near-flat parents, which
   //! pass the thesis's checks with a scaled Jacobian of 1e-29.
   double min_scaled_jacobian = 0.05;
+  //! When set, only pairs (a, b) for which it returns true may merge (the
+  //! others are not candidates: they leave no refusal). For tools that
+  //! restrict merging to chosen elements, and for tests.
+  std::function<bool(CellId, CellId)> pair_filter;
 };
 
 //! The outcome of one attempt at a node.

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <random>
@@ -154,6 +155,79 @@ TEST(Coarsen, LongBoxGradedFacesStayLegal) {
         EXPECT_TRUE(m.legal_master_pattern(CellId(c), lf));
       }
     }
+}
+
+// The best pair is the best of the legal pairs: each pair around a node is
+// merged alone (the others filtered out) on a copy of the mesh, and the best
+// pair's worst quality must be the highest of theirs. On a mesh coarsened
+// once already, where moves cascade through older parents' hanging nodes.
+TEST(Coarsen, BestPairIsTheBestLegalPair) {
+  // a grid with its interior nodes jittered (pairs of distinct quality),
+  // coarsened once at every 13th node (older parents)
+  HexMesh m = box_mesh(9, 9, 9, 9, 9, 9);
+  {
+    std::mt19937 jit(3);
+    std::uniform_real_distribution<double> d(-0.15, 0.15);
+    for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
+      Point x = m.point(NodeId(v));
+      if (x.minCoeff() > 0.5 && x.maxCoeff() < 8.5)
+        m.set_point(NodeId(v), x + Point(d(jit), d(jit), d(jit)));
+    }
+    Coarsener co(m);
+    for (std::size_t v = 0; v < m.num_node_slots(); v += 13)
+      if (m.is_alive(NodeId(v))) co.coarsen_at(NodeId(v));
+  }
+  std::mt19937 rng(17);
+  int nodes = 0, merged = 0, contested = 0, refusals_checked = 0;
+  for (int t = 0; t < 5000 && merged < 80; ++t) {
+    const NodeId v(std::uniform_int_distribution<std::size_t>(
+        0, m.num_node_slots() - 1)(rng));
+    if (!m.is_alive(v)) continue;
+    ++nodes;
+    HexMesh c = m;
+    Coarsener co(c);
+    const auto r = co.coarsen_at(v);
+    // every merge is checked, every other refusal (no pair is legal)
+    if (!r.merged && nodes % 2 != 0) continue;
+    // the pairs of v's cells that share a face
+    std::vector<std::pair<CellId, CellId>> pairs;
+    const auto cells = m.cells_of(v);
+    for (CellId a : cells)
+      for (int lf = 0; lf < 6; ++lf) {
+        const HalfFaceId o = m.opposite(half_face(a, lf));
+        if (!o.is_valid() || cell_of(o) <= a) continue;
+        if (std::find(cells.begin(), cells.end(), cell_of(o)) != cells.end())
+          pairs.emplace_back(a, cell_of(o));
+      }
+    double best = -1;
+    int legal = 0;
+    for (const auto& [a, b] : pairs) {
+      HexMesh c1 = m;
+      CoarsenOptions o;
+      o.pair_filter = [a, b](CellId x, CellId y) {
+        return (x == a && y == b) || (x == b && y == a);
+      };
+      Coarsener co1(c1, o);
+      const auto r1 = co1.coarsen_at(v);
+      if (!r1.merged) continue;
+      ++legal;
+      best = std::max(best, r1.min_scaled_jacobian);
+    }
+    ASSERT_EQ(r.merged, legal > 0) << "node " << v.idx();
+    if (!r.merged) {
+      ++refusals_checked;
+      continue;
+    }
+    ++merged;
+    contested += legal > 1;
+    EXPECT_EQ(r.min_scaled_jacobian, best) << "node " << v.idx();
+    m = std::move(c);  // go on from the merged mesh
+  }
+  std::printf("  %d nodes, %d merged (%d with several legal pairs), %d "
+              "refusals checked\n", nodes, merged, contested, refusals_checked);
+  EXPECT_GE(merged, 80);
+  EXPECT_GT(contested, 25);
+  EXPECT_GT(refusals_checked, 10);
 }
 
 TEST(Coarsen, DicedJitteredMesh) {
