@@ -545,28 +545,30 @@ void HexMesh::build_adjacency() {
   if (!extra_.empty()) match_graded_faces(matched);
 }
 
-std::vector<std::vector<std::array<NodeId, 4>>> HexMesh::sub_faces(
-    CellId cc, int lf) const {
-  std::vector<std::vector<std::array<NodeId, 4>>> out;
+HexMesh::SubFaces HexMesh::sub_faces(CellId cc, int lf) const {
+  SubFaces out;
   if (transition_[cc.idx()] == kNone) return out;
   const auto q = face_corners(cc, lf);
   std::array<NodeId, 4> m;
   for (int i = 0; i < 4; ++i) m[i] = slot(cc, 8 + ref::kFaceEdge[lf][i]);
   const NodeId f = slot(cc, 20 + lf);
+  auto add = [&out](std::initializer_list<std::array<NodeId, 4>> faces) {
+    SubFaces::Split& s = out.splits[out.count++];
+    for (const auto& x : faces) s.faces[s.count++] = x;
+  };
   if (f.is_valid()) {
     if (m[0].is_valid() && m[1].is_valid() && m[2].is_valid() &&
-        m[3].is_valid()) {
-      std::vector<std::array<NodeId, 4>> subs;
-      for (int i = 0; i < 4; ++i)
-        subs.push_back({q[i], m[i], f, m[(i + 3) % 4]});
-      out.push_back(subs);
-    }
+        m[3].is_valid())
+      add({{q[0], m[0], f, m[3]},
+           {q[1], m[1], f, m[0]},
+           {q[2], m[2], f, m[1]},
+           {q[3], m[3], f, m[2]}});
     return out;
   }
   if (m[0].is_valid() && m[2].is_valid())
-    out.push_back({{q[0], m[0], m[2], q[3]}, {m[0], q[1], q[2], m[2]}});
+    add({{q[0], m[0], m[2], q[3]}, {m[0], q[1], q[2], m[2]}});
   if (m[1].is_valid() && m[3].is_valid())
-    out.push_back({{q[0], q[1], m[1], m[3]}, {m[3], m[1], q[2], q[3]}});
+    add({{q[0], q[1], m[1], m[3]}, {m[3], m[1], q[2], q[3]}});
   return out;
 }
 
@@ -586,14 +588,16 @@ void HexMesh::match_graded_faces(std::vector<std::uint8_t>& matched) {
     for (int lf = 0; lf < 6; ++lf) {
       const HalfFaceId h = half_face(cc, lf);
       if (matched[h.idx()]) continue;
-      for (const auto& subs : sub_faces(cc, lf)) {
+      const SubFaces sub = sub_faces(cc, lf);
+      for (int k = 0; k < sub.count; ++k) {
+        const SubFaces::Split& split = sub.splits[k];
         NcFace nc;
-        for (const auto& sf : subs) {
-          const HalfFaceId g = find_face(sf, cc);
+        for (int i = 0; i < split.count; ++i) {
+          const HalfFaceId g = find_face(split.faces[i], cc);
           if (!g.is_valid() || matched[g.idx()]) break;
           nc.slaves[nc.count++] = g;
         }
-        if (nc.count != static_cast<int>(subs.size())) continue;
+        if (nc.count != split.count) continue;
         set_nc(h, nc);
         matched[h.idx()] = 1;
         for (int i = 0; i < nc.count; ++i) matched[nc.slaves[i].idx()] = 1;
@@ -605,8 +609,10 @@ void HexMesh::match_graded_faces(std::vector<std::uint8_t>& matched) {
 
 void HexMesh::relink_cells(const std::vector<CellId>& cells) {
   // 1. the faces involved: the cells' faces and their current partners
-  std::vector<HalfFaceId> faces;
-  auto add = [&faces](HalfFaceId h) {
+  // (scratch kept from call to call: this runs once per trial merge)
+  thread_local std::vector<HalfFaceId> faces;
+  faces.clear();
+  auto add = [](HalfFaceId h) {
     if (std::find(faces.begin(), faces.end(), h) == faces.end())
       faces.push_back(h);
   };
@@ -629,7 +635,8 @@ void HexMesh::relink_cells(const std::vector<CellId>& cells) {
     if (is_master(h)) clear_nc(h);
     set_boundary(h);
   }
-  std::vector<std::uint32_t> matched_ids;  // a few dozen faces
+  thread_local std::vector<std::uint32_t> matched_ids;  // a few dozen faces
+  matched_ids.clear();
   auto is_matched = [&](HalfFaceId g) {
     return std::find(matched_ids.begin(), matched_ids.end(), g.idx()) !=
            matched_ids.end();
@@ -652,14 +659,16 @@ void HexMesh::relink_cells(const std::vector<CellId>& cells) {
   for (HalfFaceId h : faces) {
     const CellId c = cell_of(h);
     if (!cell_alive_[c.idx()] || is_matched(h)) continue;
-    for (const auto& subs : sub_faces(c, local_face(h))) {
+    const SubFaces sub = sub_faces(c, local_face(h));
+    for (int k = 0; k < sub.count; ++k) {
+      const SubFaces::Split& split = sub.splits[k];
       NcFace nc;
-      for (const auto& sf : subs) {
-        const HalfFaceId g = find_face(sf, c);
+      for (int i = 0; i < split.count; ++i) {
+        const HalfFaceId g = find_face(split.faces[i], c);
         if (!g.is_valid() || !free_face(g)) break;
         nc.slaves[nc.count++] = g;
       }
-      if (nc.count != static_cast<int>(subs.size())) continue;
+      if (nc.count != split.count) continue;
       set_nc(h, nc);
       matched_ids.push_back(h.idx());
       for (int i = 0; i < nc.count; ++i) matched_ids.push_back(nc.slaves[i].idx());

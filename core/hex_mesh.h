@@ -224,8 +224,17 @@ class HexMesh {
  private:
   void match_graded_faces(std::vector<std::uint8_t>& matched);
   //! Sub-faces of face lf of c when it is graded (2 or 4), tried in order.
-  [[nodiscard]] std::vector<std::vector<std::array<NodeId, 4>>> sub_faces(
-      CellId c, int lf) const;
+  // The ways a transition element's face lf splits into conforming
+  // sub-faces: 4 quarters (midface node), or 2 halves either way.
+  struct SubFaces {
+    struct Split {
+      std::array<std::array<NodeId, 4>, 4> faces;
+      int count = 0;
+    };
+    std::array<Split, 2> splits;
+    int count = 0;
+  };
+  [[nodiscard]] SubFaces sub_faces(CellId c, int lf) const;
 };
 
 //! Result of check_topology(): counts and the first problems found.

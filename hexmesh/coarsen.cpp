@@ -146,7 +146,17 @@ struct Plan {
   // or +inf when a move could cascade (it reshapes cells beyond the estimate)
   double bound = 0;
   std::size_t rank = 0;  // position in the thesis-order-by-parent ranking
-  std::size_t pv_begin = 0, pv_end = 0;  // its cells in the preverify pool
+  // preverify's state: the cells the moves reshape, which of their corners
+  // takes which move (-1: none), and the first pv_next of them evaluated
+  // (points with the moves, scaled Jacobians), for apply() to reuse
+  std::vector<CellId> pv_cells;
+  std::vector<std::array<std::int8_t, 8>> pv_sub;
+  std::vector<HexPoints> pv_pts;
+  std::vector<double> pv_sj;
+  std::size_t pv_next = 0;
+  bool cascade = false;
+  bool out = false;  // refused or tried
+  [[nodiscard]] bool preverified() const { return pv_next == pv_cells.size(); }
 };
 
 }  // namespace
@@ -163,16 +173,8 @@ struct Coarsener::Impl {
   std::vector<std::pair<std::size_t, std::size_t>> pairs_;  // run()
   std::vector<Plan> plans_;                          // run(): first n_plans_
   std::vector<std::size_t> order_;                   // run(): candidates
-  std::vector<std::size_t> live_;                    // run(): preverified
   std::vector<CellId> touched_;                      // run() <-> apply()
-  CellList seen_;                                    // preverify()
-  std::vector<std::array<std::int8_t, 8>> sub_;      // preverify()
-  // scaled Jacobians that preverify() computed, for apply(): reused where
-  // the cell's corner points are bit for bit the same
-  // (parallel arrays, so that the points are one span for the batch kernel)
-  std::vector<CellId> pv_cells_;
-  std::vector<HexPoints> pv_pts_;
-  std::vector<double> pv_sj_;
+  CellList seen_;                                    // preverify_begin()
   std::vector<HexPoints> ck_pts_;                    // apply(): check_'s
   std::vector<double> ck_sj_, ck_dj_;                // apply()
   std::vector<HexPoints> miss_pts_;                  // apply()
@@ -414,14 +416,16 @@ struct Coarsener::Impl {
   }
 
   // Verification of the neighbours that the plan's moves reshape, without
-  // editing the mesh: most refusals happen here, cheaply. Returns the stage
-  // and the worst scaled Jacobian among them (an estimate of the final one;
-  // apply() verifies again with the cascade and the octants). The cells'
-  // points and scaled Jacobians are appended to the pool (pv_*), the plan's
-  // range recorded, for apply() to reuse.
-  Stage preverify(Plan& p, double& worst) {
-    worst = p.parent_sj;
-    p.pv_begin = p.pv_end = pv_cells_.size();
+  // editing the mesh: most refusals happen here, cheaply. The worst scaled
+  // Jacobian among them (and the parent's) is an estimate of the final one;
+  // apply() verifies again with the cascade and the octants. Lazily, a batch
+  // at a time: preverify_begin() finds the cells, preverify_step() judges
+  // the next batch and lowers the estimate; the estimate so far bounds the
+  // final worst quality from above (p.bound), unless a move can cascade.
+  void preverify_begin(Plan& p) {
+    p.estimate = p.parent_sj;
+    p.pv_next = 0;
+    p.out = false;
     // the cells around the moved nodes, in order of first appearance; their
     // corners and then their points are requested from memory all at once
     // (on a big mesh they are far apart, and each one a cache miss)
@@ -433,56 +437,86 @@ struct Coarsener::Impl {
           __builtin_prefetch(m.corners(d).data());
     }
     const std::vector<CellId>& seen = seen_.items();
-    // which corner of which seen cell takes which move (-1: none)
-    sub_.assign(seen.size(), {-1, -1, -1, -1, -1, -1, -1, -1});
+    p.pv_cells.assign(seen.begin(), seen.end());
+    p.pv_sub.assign(seen.size(), {-1, -1, -1, -1, -1, -1, -1, -1});
+    p.pv_pts.resize(seen.size());
+    p.pv_sj.resize(seen.size());
     // A moved node that is a transition element's corner moves that
     // element's hanging nodes too (recentre()): cells beyond those seen here
     // change, and those seen here may change again, either way.
-    bool cascade = false;
+    p.cascade = false;
     for (std::size_t j = 0; j < p.moves.size(); ++j) {
       const NodeId v = p.moves[j].first;
       for (CellId d : m.cells_of(v)) {
         if (d == p.a || d == p.b) continue;
         const int k = local_index(m.corners(d), v);
         if (k < 0) continue;
-        sub_[seen_.index_of(d)][k] = static_cast<std::int8_t>(j);
-        if (opt.shift && m.is_transition(d)) cascade = true;
+        p.pv_sub[seen_.index_of(d)][k] = static_cast<std::int8_t>(j);
+        if (opt.shift && m.is_transition(d)) p.cascade = true;
       }
     }
     for (CellId d : seen)
       for (NodeId u : m.corners(d)) __builtin_prefetch(m.point(u).data());
-    // in batches of kBatch cells: the scaled Jacobians of a batch are
-    // computed at once (vectorized), then judged in order as one by one
+    p.bound = p.cascade ? std::numeric_limits<double>::infinity() : p.estimate;
+  }
+
+  // Judges the next kBatch cells (their scaled Jacobians computed at once,
+  // vectorized, then judged in order as one by one).
+  Stage preverify_step(Plan& p) {
     constexpr std::size_t kBatch = 8;
-    const std::size_t base = pv_cells_.size();
-    for (std::size_t j0 = 0; j0 < seen.size(); j0 += kBatch) {
-      const std::size_t i0 = base + j0;
-      const std::size_t i1 = base + std::min(seen.size(), j0 + kBatch);
-      for (std::size_t i = i0; i < i1; ++i) {
-        const CellId d = seen[i - base];
-        HexPoints pts = m.cell_points(d);
-        const auto& sub = sub_[i - base];
-        for (int k = 0; k < 8; ++k)
-          if (sub[k] >= 0) pts[k] = p.moves[sub[k]].second;
-        pv_cells_.push_back(d);
-        pv_pts_.push_back(pts);
-      }
-      pv_sj_.resize(i1);
-      p.pv_end = i1;
-      hex_scaled_jacobians(std::span(pv_pts_).subspan(i0, i1 - i0),
-                           std::span(pv_sj_).subspan(i0, i1 - i0));
-      for (std::size_t i = i0; i < i1; ++i) {
-        // scaled Jacobian first: when it is positive every corner det J is,
-        // and the wedge test (det J <= 0 at a corner) cannot fire
-        const double sj = pv_sj_[i];
-        if (!(sj > 0) && is_wedge(pv_pts_[i])) return kWedge;
-        if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
-        // (det J at the Gauss points is checked by apply(), for survivors)
-        worst = std::min(worst, sj);
-      }
+    const std::size_t i0 = p.pv_next;
+    const std::size_t i1 = std::min(p.pv_cells.size(), i0 + kBatch);
+    for (std::size_t i = i0; i < i1; ++i) {
+      HexPoints& pts = p.pv_pts[i];
+      pts = m.cell_points(p.pv_cells[i]);
+      const auto& sub = p.pv_sub[i];
+      for (int k = 0; k < 8; ++k)
+        if (sub[k] >= 0) pts[k] = p.moves[sub[k]].second;
     }
-    p.bound = cascade ? std::numeric_limits<double>::infinity() : worst;
+    hex_scaled_jacobians(std::span(p.pv_pts).subspan(i0, i1 - i0),
+                         std::span(p.pv_sj).subspan(i0, i1 - i0));
+    p.pv_next = i1;
+    for (std::size_t i = i0; i < i1; ++i) {
+      // scaled Jacobian first: when it is positive every corner det J is,
+      // and the wedge test (det J <= 0 at a corner) cannot fire
+      const double sj = p.pv_sj[i];
+      if (!(sj > 0) && is_wedge(p.pv_pts[i])) return kWedge;
+      if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
+      // (det J at the Gauss points is checked by apply(), for survivors)
+      p.estimate = std::min(p.estimate, sj);
+    }
+    if (!p.cascade) p.bound = p.estimate;
     return kNone;
+  }
+
+  // Without a cascade, apply() refuses a plan whose move takes a node away
+  // from its place as another element's hanging node (hanging_in_place()),
+  // unless the node is removed (it is no other element's corner); found
+  // here without the edit. With a cascade, apply() decides.
+  bool moves_keep_hanging_nodes(const Plan& p) {
+    if (p.cascade) return true;
+    for (const auto& [v, x] : p.moves) {
+      bool corner = false;  // of an element other than a and b: it stays
+      for (CellId d : m.cells_of(v))
+        if (d != p.a && d != p.b && local_index(m.corners(d), v) >= 0) {
+          corner = true;
+          break;
+        }
+      if (corner && !hanging_in_place(v, x, p.a, p.b)) return false;
+    }
+    return true;
+  }
+
+  // Whether preverify_step(p) computed hex_scaled_jacobian(x) of cell c.
+  static bool preverified(const Plan& p, CellId c, const HexPoints& x,
+                          double& sj) {
+    for (std::size_t i = 0; i < p.pv_next; ++i)
+      if (p.pv_cells[i] == c &&
+          std::memcmp(p.pv_pts[i].data(), x.data(), sizeof x) == 0) {
+        sj = p.pv_sj[i];
+        return true;
+      }
+    return false;
   }
 
   // surf.update(m, cells), skipped when it has nothing to remove or add (it
@@ -497,18 +531,6 @@ struct Coarsener::Impl {
         }
       }
     return true;
-  }
-
-  // Whether preverify(p) computed hex_scaled_jacobian(x) of cell c (sj).
-  bool preverified(const Plan& p, CellId c, const HexPoints& x,
-                   double& sj) const {
-    for (std::size_t i = p.pv_begin; i < p.pv_end; ++i)
-      if (pv_cells_[i] == c &&
-          std::memcmp(pv_pts_[i].data(), x.data(), sizeof x) == 0) {
-        sj = pv_sj_[i];
-        return true;
-      }
-    return false;
   }
 
   // Applies the plan inside an edit. Returns the failing stage or kNone and
@@ -716,8 +738,13 @@ struct Coarsener::Impl {
   // Every element that has v as a hanging (optional) node still has it at
   // its edge's midpoint / face's centre.
   bool hanging_in_place(NodeId v) {
-    const Point& x = m.point(v);
+    return hanging_in_place(v, m.point(v), CellId(), CellId());
+  }
+  // The same with v at x, the elements skip1 and skip2 left out.
+  bool hanging_in_place(NodeId v, const Point& x, CellId skip1,
+                        CellId skip2) {
     for (CellId d : m.cells_of(v)) {
+      if (d == skip1 || d == skip2) continue;
       const HexCorners& q = m.corners(d);
       for (int s = 8; s < 26; ++s) {
         if (m.slot(d, s) != v) continue;
@@ -903,33 +930,17 @@ struct Coarsener::Impl {
         at.b = p.b;
       }
     };
-    // Every candidate preverified on the unchanged mesh: its estimate (the
-    // parent's scaled Jacobian and those of the cells its moves reshape)
-    // bounds from above the worst quality a merge would leave.
-    pv_cells_.clear();
-    pv_pts_.clear();
-    pv_sj_.clear();
-    auto& live = live_;
-    live.clear();
+    // Branch and bound over the candidates: the one with the highest upper
+    // bound (the lowest rank among equals; in the thesis's order simply the
+    // lowest rank) is preverified a batch further, or tried once preverified.
+    // A trial that keeps its bound is the best pair: no one left can beat it.
+    // Later ones are tried only while they could still beat the best found
+    // (the highest worst quality; among equals, the lowest rank).
     for (std::size_t c = 0; c < n; ++c) {
       Plan& p = plans_[order[c]];
       p.rank = c;
-      const Stage s = preverify(p, p.estimate);
-      if (s != kNone) {
-        note_ranked(s, p);
-        continue;
-      }
-      live.push_back(order[c]);
+      preverify_begin(p);
     }
-    // Trial merges (apply() is the exact, final check), best estimate first:
-    // the first to pass with its estimate intact is the best pair, and later
-    // ones are tried only while they could still beat the best found (the
-    // highest worst quality; among equals, the lowest rank).
-    if (opt.best_pair)
-      std::stable_sort(live.begin(), live.end(),
-                       [this](std::size_t x, std::size_t y) {
-                         return plans_[x].bound > plans_[y].bound;
-                       });
     int best = -1;
     double best_q = -std::numeric_limits<double>::infinity();
     std::size_t best_rank = 0;
@@ -937,14 +948,38 @@ struct Coarsener::Impl {
     // mesh, when it left the boundary surface as it was: committing it then
     // is exactly rolling it back and applying it again.
     bool pending = false;
-    for (std::size_t k = 0; k < live.size(); ++k) {
-      Plan& p = plans_[live[k]];
+    for (;;) {
+      Plan* next = nullptr;
+      for (std::size_t c = 0; c < n; ++c) {
+        Plan& q = plans_[order[c]];
+        if (q.out) continue;
+        if (!opt.best_pair) {
+          next = &q;
+          break;
+        }
+        if (!next || q.bound > next->bound) next = &q;
+      }
+      if (!next) break;
+      Plan& p = *next;
       if (best >= 0 && (p.bound < best_q ||
                         (p.bound == best_q && p.rank > best_rank)))
         break;  // cannot beat it
       if (pending) {
         m.rollback_edit();
         pending = false;
+      }
+      if (!p.preverified()) {
+        const Stage s = preverify_step(p);
+        if (s != kNone) {
+          p.out = true;
+          note_ranked(s, p);
+        }
+        continue;
+      }
+      p.out = true;
+      if (!moves_keep_hanging_nodes(p)) {  // apply() would refuse
+        note_ranked(kGrading, p);
+        continue;
       }
       ++at.pairs_tried;
       std::vector<CellId>& touched = touched_;
@@ -955,8 +990,6 @@ struct Coarsener::Impl {
       const bool better =
           s == kNone &&
           (best < 0 || msj > best_q || (msj == best_q && p.rank < best_rank));
-      // the thesis's order takes the first legal pair; the best pair's
-      // first trial that keeps its estimate has no one left to beat it
       if (better && (!opt.best_pair || msj == p.bound)) {
         m.commit_edit();
         at.merged = true;
@@ -969,7 +1002,7 @@ struct Coarsener::Impl {
       }
       if (better) {
         best_q = msj;
-        best = static_cast<int>(live[k]);
+        best = static_cast<int>(&p - plans_.data());
         best_rank = p.rank;
         at.parent_scaled_jacobian = psj;
         at.min_scaled_jacobian = msj;

@@ -33,7 +33,7 @@ struct CoarsenOptions {
   //! When set, only pairs (a, b) for which it returns true may merge (the
   //! others are not candidates: they leave no refusal). For tools that
   //! restrict merging to chosen elements, and for tests.
-  std::function<bool(CellId, CellId)> pair_filter;
+  std::function<bool(CellId, CellId)> pair_filter = nullptr;
 };
 
 //! The outcome of one attempt at a node.
