@@ -4,7 +4,8 @@
 # same tets; then the weight study of eq 3.1 and one optimiser sweep on the
 # largest mesh (fandisk, ~1M hexes).
 # usage: bench/smooth_table.sh [TTHEX] [SAMPLES...]   (env: ITER, WSAMPLE,
-#        METHODS="opt cond" to run only those; NOGMSH=1 skips gmsh)
+#        METHODS="opt cond" to run only those; NOGMSH=1 skips gmsh;
+#        MESHARGS="--max-dihedral 130" is passed to tthex mesh)
 set -uo pipefail
 SRC=$(cd "$(dirname "$0")/.." && pwd)
 T=${1:-$SRC/build-smooth/tthex}; shift || true
@@ -33,7 +34,8 @@ PY
 printf "%-22s %9s %8s %8s %8s %9s %8s %8s\n" sample/method hexes sj_min sj_mean "dp<=0%" "outtol%" inverted seconds
 for f in "${SAMPLES[@]}"; do
   n=$(basename "$f"); n=${n%.*}
-  "$T" mesh "$f" -o "$W/$n.tth" --tets "$W/${n}_tets.msh" --no-smooth >/dev/null 2>&1 || { echo "$n: mesh failed"; continue; }
+  # shellcheck disable=SC2086
+  "$T" mesh "$f" -o "$W/$n.tth" --tets "$W/${n}_tets.msh" --no-smooth ${MESHARGS:-} >/dev/null 2>&1 || { echo "$n: mesh failed"; continue; }
   first=1
   for m in ${METHODS:-iso skew ar thesis cond opt}; do
     "$T" smooth "$W/$n.tth" -o "$W/${n}_$m.tth" --method $m --iterations $ITER --json "$W/$n.$m.json" >/dev/null 2>&1 \

@@ -282,6 +282,12 @@ void validate(const TriSurface& s, const TetOptions& opt) {
   if (opt.min_dihedral >= 70)
     throw InvalidInput("tetrahedralize: minimum dihedral angle " +
                        fmt(opt.min_dihedral) + " is unreachable");
+  if (!std::isfinite(opt.max_dihedral) ||
+      (opt.max_dihedral != 0 &&
+       (opt.max_dihedral <= 70.6 || opt.max_dihedral >= 180)))
+    throw InvalidInput("tetrahedralize: maximum dihedral angle " +
+                       fmt(opt.max_dihedral) +
+                       " outside (70.6, 180) degrees (0 = TetGen's own)");
   if (opt.optimize_level < 0 || opt.optimize_level > 10)
     throw InvalidInput("tetrahedralize: optimize level " +
                        std::to_string(opt.optimize_level) + " outside 0-10");
@@ -386,6 +392,7 @@ std::string tetgen_switches(const TetOptions& opt) {
   if (const double a = volume_bound(opt); a > 0)
     sw.append(1, 'a').append(fmt(a));
   sw.append(1, 'O').append(std::to_string(opt.optimize_level));
+  if (opt.max_dihedral > 0) sw.append("o/").append(fmt(opt.max_dihedral));
   sw.append(1, opt.verbose ? 'V' : 'Q');
   return sw;
 }

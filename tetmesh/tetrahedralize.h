@@ -18,6 +18,10 @@ struct TetOptions {
   double min_dihedral = 0;
   //! TetGen's mesh optimisation (-O) level 0-10 (7 = all operations).
   int optimize_level = 2;
+  //! The largest dihedral angle, in degrees, that TetGen's optimisation
+  //! works towards (-o/angle): flips and smoothing remove tets with a
+  //! larger one where they can. 0 = TetGen's own target (177).
+  double max_dihedral = 0;
   //! Print TetGen's own output.
   bool verbose = false;
 };

@@ -150,10 +150,15 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
         .add("checked", true);
 }
 
+// TetGen's optimisation target for `mesh` (see docs/cli.md): the diced
+// hexes' quality after smoothing depends on the tets' largest angles.
+constexpr double kMeshMaxDihedral = 140;
+
 int run_mesh(int argc, char** argv) {
   const Args a = parse(argc, argv, 2,
                        {"output", "max-volume", "edge-size", "radius-edge",
-                        "min-dihedral", "tets", "json", "smooth", "iterations",
+                        "min-dihedral", "max-dihedral", "tets", "json",
+                        "smooth", "iterations",
                         "centroid"},
                        {"verbose", "quality", "no-smooth"});
   if (a.positional.size() != 1 || !a.has("output"))
@@ -178,6 +183,7 @@ int run_mesh(int argc, char** argv) {
   opt.edge_size = a.number("edge-size", 0);
   opt.radius_edge = a.number("radius-edge", opt.radius_edge);
   opt.min_dihedral = a.number("min-dihedral", opt.min_dihedral);
+  opt.max_dihedral = a.number("max-dihedral", kMeshMaxDihedral);
   opt.verbose = a.has("verbose");
   if (opt.max_volume < 0 || opt.edge_size < 0 || opt.radius_edge < 0)
     throw InvalidInput("--max-volume, --edge-size and --radius-edge must be >= 0");
@@ -286,7 +292,8 @@ int run_dice(int argc, char** argv) {
 const Register reg_mesh(
     "mesh", run_mesh,
     "mesh INPUT(.stl|.off) -o OUT(.vtu|.msh|.tth) [--max-volume V | "
-    "--edge-size H] [--radius-edge Q] [--min-dihedral DEG] [--tets TETS.vtu] "
+    "--edge-size H] [--radius-edge Q] [--min-dihedral DEG] [--max-dihedral DEG] "
+    "[--tets TETS.vtu] "
     "[--centroid volume|shape] "
     "[--smooth opt|cond|iso|skew|ar|thesis [--iterations N] | --no-smooth] "
     "[--json SUMMARY.json] "

@@ -38,6 +38,9 @@ expect_refusal "negative polish" "$WORK/x.tth" "polish" -- "$TTHEX" smooth "$WOR
 expect_refusal "non-numeric polish" "$WORK/x.tth" "polish" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --polish abc
 expect_refusal "mesh: unknown centroid placement" "$WORK/x.tth" "centroid placement" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --centroid incentre
 expect_refusal "no-smooth with iterations" "$WORK/x.tth" "no-smooth" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --no-smooth --iterations 3
+expect_refusal "mesh: max dihedral below a regular tet's" "$WORK/x.tth" "maximum dihedral angle 60 outside" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --max-dihedral 60
+expect_refusal "mesh: max dihedral 180" "$WORK/x.tth" "maximum dihedral angle 180 outside" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --max-dihedral 180
+expect_refusal "mesh: non-numeric max dihedral" "$WORK/x.tth" "max-dihedral" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --max-dihedral wide
 expect_refusal "unknown method" "$WORK/x.tth" "method" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --method laplace
 expect_refusal "weight out of range" "$WORK/x.tth" "weight" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --weight 2
 expect_refusal "missing input" "$WORK/x.tth" "." -- "$TTHEX" smooth "$WORK/none.tth" -o "$WORK/x.tth"

@@ -258,4 +258,57 @@ TEST(Tetrahedralize, BadArgumentsAreInvalidInput) {
   o = {};
   o.optimize_level = 11;
   EXPECT_THROW(tetrahedralize(cube, o), InvalidInput);
+  for (double a : {-1.0, 60.0, 70.5, 180.0, 200.0, std::nan("")}) {
+    o = {};
+    o.max_dihedral = a;
+    EXPECT_THROW(tetrahedralize(cube, o), InvalidInput) << a;
+  }
+}
+
+// The largest dihedral angle of a tet, in degrees.
+double max_dihedral_deg(const TetMesh& m, TetId t) {
+  const auto& c = m.tet(t);
+  double worst = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      // the edge ij and the two other vertices k, l
+      int k = 0;
+      while (k == i || k == j) ++k;
+      int l = 6 - i - j - k;
+      const Point a = m.point(c[i]), b = m.point(c[j]);
+      const Point e = (b - a).normalized();
+      Point u = m.point(c[k]) - a, w = m.point(c[l]) - a;
+      u -= u.dot(e) * e;
+      w -= w.dot(e) * e;
+      const double cosang = u.normalized().dot(w.normalized());
+      worst = std::max(worst,
+                       std::acos(std::clamp(cosang, -1.0, 1.0)) * 180 /
+                           3.14159265358979323846);
+    }
+  return worst;
+}
+
+// TetGen's optimisation towards a smaller largest dihedral angle (-o/120)
+// leaves fewer tets with a large one, valid and filling the same solid.
+TEST(Tetrahedralize, MaxDihedralTargetRemovesLargeAngles) {
+  const TriSurface s = solid("joint.off");
+  TetOptions o;
+  o.max_dihedral = 120;
+  EXPECT_EQ(tetgen_switches(o), "pzq1.2O2o/120Q");
+  const TetMesh def = tetrahedralize(s);
+  const TetMesh opt = tetrahedralize(s, o);
+  expect_valid(opt);
+  EXPECT_NEAR(opt.total_volume(), def.total_volume(), 1e-9 * def.total_volume());
+  auto over = [](const TetMesh& m, double deg) {
+    std::size_t n = 0;
+    for (std::size_t t = 0; t < m.num_tets(); ++t)
+      n += max_dihedral_deg(m, TetId(t)) > deg;
+    return n;
+  };
+  const std::size_t d150 = over(def, 150), o150 = over(opt, 150);
+  std::printf("  tets with a dihedral angle > 150 deg: %zu of %zu (TetGen's "
+              "target), %zu of %zu (120)\n", d150, def.num_tets(), o150,
+              opt.num_tets());
+  EXPECT_GT(d150, 0u);
+  EXPECT_LE(o150 * 20, d150);
 }
