@@ -20,7 +20,8 @@ struct TetOptions {
   int optimize_level = 2;
   //! The largest dihedral angle, in degrees, that TetGen's optimisation
   //! works towards (-o/angle): flips and smoothing remove tets with a
-  //! larger one where they can. 0 = TetGen's own target (177).
+  //! larger one where they can. 0 = TetGen's own target
+  //! (165 with a quality bound, 179 without).
   double max_dihedral = 0;
   //! Print TetGen's own output.
   bool verbose = false;
