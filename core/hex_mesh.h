@@ -223,9 +223,9 @@ class HexMesh {
 
  private:
   void match_graded_faces(std::vector<std::uint8_t>& matched);
-  //! Sub-faces of face lf of c when it is graded (2 or 4), tried in order.
   // The ways a transition element's face lf splits into conforming
-  // sub-faces: 4 quarters (midface node), or 2 halves either way.
+  // sub-faces when it is graded: 4 quarters (midface node), or 2 halves
+  // either way, tried in order.
   struct SubFaces {
     struct Split {
       std::array<std::array<NodeId, 4>, 4> faces;

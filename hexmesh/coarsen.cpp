@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <span>
 #include <unordered_map>
@@ -82,9 +83,11 @@ const char* stage_name(Stage s) {
   }
 }
 
-// A list of distinct cells in order of first insertion, with a small open
-// hash set (emptied by a stamp) instead of a linear search per insertion.
-class CellList {
+// A list of distinct ids (cells or nodes) in order of first insertion, with
+// a small open hash set (emptied by a stamp) instead of a linear search per
+// insertion.
+template <class IdT>
+class IdList {
  public:
   void clear() {
     items_.clear();
@@ -94,7 +97,7 @@ class CellList {
     }
   }
   //! Appends d unless it is there already; returns whether it was appended.
-  bool insert(CellId d) {
+  bool insert(IdT d) {
     if (items_.size() >= kMaxHashed) {  // too full for the table: search
       if (std::find(items_.begin(), items_.end(), d) != items_.end())
         return false;
@@ -113,7 +116,7 @@ class CellList {
     return true;
   }
   //! The position of d in the list (it must be there).
-  [[nodiscard]] std::size_t index_of(CellId d) const {
+  [[nodiscard]] std::size_t index_of(IdT d) const {
     if (items_.size() > kMaxHashed)
       return static_cast<std::size_t>(
           std::find(items_.begin(), items_.end(), d) - items_.begin());
@@ -121,17 +124,18 @@ class CellList {
     while (key_[h] != d) h = (h + 1) & 255;
     return pos_[h];
   }
-  [[nodiscard]] const std::vector<CellId>& items() const { return items_; }
+  [[nodiscard]] const std::vector<IdT>& items() const { return items_; }
   [[nodiscard]] std::size_t size() const { return items_.size(); }
 
  private:
   static constexpr std::size_t kMaxHashed = 160;  // of 256 slots
-  std::vector<CellId> items_;
+  std::vector<IdT> items_;
   std::array<std::uint32_t, 256> stamp_of_{};
-  std::array<CellId, 256> key_{};
+  std::array<IdT, 256> key_{};
   std::array<std::uint32_t, 256> pos_{};
   std::uint32_t stamp_ = 0;
 };
+using CellList = IdList<CellId>;
 
 struct Plan {
   double parent_sj = 0;  // scaled Jacobian of the parent's corner hex
@@ -142,9 +146,6 @@ struct Plan {
   std::array<NodeId, 18> extra{};  // slots 8..25
   std::vector<NodeId> shared;      // nodes of the shared face (moved ones)
   std::vector<std::pair<NodeId, Point>> moves;
-  // An upper bound of the worst quality the merge would leave: the estimate,
-  // or +inf when a move could cascade (it reshapes cells beyond the estimate)
-  double bound = 0;
   std::size_t rank = 0;  // position in the thesis-order-by-parent ranking
   // preverify's state: the cells the moves reshape, which of their corners
   // takes which move (-1: none), and the first pv_next of them evaluated
@@ -157,6 +158,12 @@ struct Plan {
   bool cascade = false;
   bool out = false;  // refused or tried
   [[nodiscard]] bool preverified() const { return pv_next == pv_cells.size(); }
+  // An upper bound of the worst quality the merge would leave: the estimate
+  // so far, or +inf when a move can cascade (it reshapes cells beyond those
+  // judged, either way)
+  [[nodiscard]] double bound() const {
+    return cascade ? std::numeric_limits<double>::infinity() : estimate;
+  }
 };
 
 }  // namespace
@@ -186,10 +193,7 @@ struct Coarsener::Impl {
   CellList check_;                                   // apply()
   std::vector<CellId> rc_cells_;                     // recentre()
   std::vector<Point> star_pts_;                      // on_plane_of_star()
-  std::vector<NodeId> ring_;                         // prefetch_neighbourhood()
-  std::array<std::uint32_t, 256> set_stamp_{};       // prefetch_neighbourhood()
-  std::array<NodeId, 256> set_node_{};
-  std::uint32_t stamp_ = 0;
+  IdList<NodeId> ring_;                              // prefetch_neighbourhood()
 
   Impl(HexMesh& mesh, const CoarsenOptions& o)
       : m(mesh), opt(o), surf(mesh),
@@ -421,7 +425,7 @@ struct Coarsener::Impl {
   // apply() verifies again with the cascade and the octants. Lazily, a batch
   // at a time: preverify_begin() finds the cells, preverify_step() judges
   // the next batch and lowers the estimate; the estimate so far bounds the
-  // final worst quality from above (p.bound), unless a move can cascade.
+  // final worst quality from above (p.bound()), unless a move can cascade.
   void preverify_begin(Plan& p) {
     p.estimate = p.parent_sj;
     p.pv_next = 0;
@@ -457,7 +461,6 @@ struct Coarsener::Impl {
     }
     for (CellId d : seen)
       for (NodeId u : m.corners(d)) __builtin_prefetch(m.point(u).data());
-    p.bound = p.cascade ? std::numeric_limits<double>::infinity() : p.estimate;
   }
 
   // Judges the next kBatch cells (their scaled Jacobians computed at once,
@@ -485,7 +488,6 @@ struct Coarsener::Impl {
       // (det J at the Gauss points is checked by apply(), for survivors)
       p.estimate = std::min(p.estimate, sj);
     }
-    if (!p.cascade) p.bound = p.estimate;
     return kNone;
   }
 
@@ -794,23 +796,17 @@ struct Coarsener::Impl {
   // only: nothing here changes a result.)
   void prefetch_neighbourhood(const std::vector<CellId>& cells) {
     for (CellId c : cells) m.prefetch_cell(c);
-    // the cells' nodes, each once (a small hash set, emptied by a stamp)
-    ++stamp_;
+    // the cells' nodes, each once (at most 160: the hashed part of the list)
     ring_.clear();
     for (CellId c : cells)
       for (NodeId u : m.corners(c)) {
-        std::uint32_t h = (u.idx() * 2654435761u) >> 24;  // 8 bits
-        while (set_stamp_[h] == stamp_ && set_node_[h] != u) h = (h + 1) & 255;
-        if (set_stamp_[h] == stamp_) continue;  // seen
-        if (ring_.size() >= 192) break;          // keep the set sparse
-        set_stamp_[h] = stamp_;
-        set_node_[h] = u;
-        ring_.push_back(u);
+        if (ring_.size() >= 160) break;
+        if (!ring_.insert(u)) continue;  // seen
         m.prefetch_incidence(u);
         __builtin_prefetch(m.point(u).data());
       }
-    for (NodeId u : ring_) __builtin_prefetch(m.cells_of(u).data());
-    for (NodeId u : ring_)
+    for (NodeId u : ring_.items()) __builtin_prefetch(m.cells_of(u).data());
+    for (NodeId u : ring_.items())
       for (CellId d : m.cells_of(u)) __builtin_prefetch(m.corners(d).data());
   }
 
@@ -957,12 +953,12 @@ struct Coarsener::Impl {
           next = &q;
           break;
         }
-        if (!next || q.bound > next->bound) next = &q;
+        if (!next || q.bound() > next->bound()) next = &q;
       }
       if (!next) break;
       Plan& p = *next;
-      if (best >= 0 && (p.bound < best_q ||
-                        (p.bound == best_q && p.rank > best_rank)))
+      if (best >= 0 && (p.bound() < best_q ||
+                        (p.bound() == best_q && p.rank > best_rank)))
         break;  // cannot beat it
       if (pending) {
         m.rollback_edit();
@@ -990,7 +986,7 @@ struct Coarsener::Impl {
       const bool better =
           s == kNone &&
           (best < 0 || msj > best_q || (msj == best_q && p.rank < best_rank));
-      if (better && (!opt.best_pair || msj == p.bound)) {
+      if (better && (!opt.best_pair || msj == p.bound())) {
         m.commit_edit();
         at.merged = true;
         at.rule.clear();
