@@ -19,6 +19,23 @@ namespace tthex {
 
 using namespace smooth_detail;
 
+double smooth_detail::sj_corner(const Mat3& A, Mat3* g) {
+  const Point c0 = A.col(0), c1 = A.col(1), c2 = A.col(2);
+  const double l0 = c0.squaredNorm(), l1 = c1.squaredNorm(), l2 = c2.squaredNorm();
+  if (!(l0 > 0 && l1 > 0 && l2 > 0)) return -1;
+  const double inv = 1.0 / std::sqrt(l0 * l1 * l2);
+  const Point x12 = c1.cross(c2);
+  const double det = c0.dot(x12);
+  const double sj = det * inv;
+  if (g) {
+    g->col(0) = x12 * inv - (sj / l0) * c0;
+    g->col(1) = c2.cross(c0) * inv - (sj / l1) * c1;
+    g->col(2) = c0.cross(c1) * inv - (sj / l2) * c2;
+  }
+  return sj;
+}
+
+
 std::string_view to_string(SmoothMethod m) {
   switch (m) {
     case SmoothMethod::iso: return "iso";
@@ -143,21 +160,6 @@ struct SjParams {
   double floor = -2;  // no corner below this (-2: no such rule)
 };
 
-double sj_corner(const Mat3& A, Mat3* g) {
-  const Point c0 = A.col(0), c1 = A.col(1), c2 = A.col(2);
-  const double l0 = c0.squaredNorm(), l1 = c1.squaredNorm(), l2 = c2.squaredNorm();
-  if (!(l0 > 0 && l1 > 0 && l2 > 0)) return -1;
-  const double inv = 1.0 / std::sqrt(l0 * l1 * l2);
-  const Point x12 = c1.cross(c2);
-  const double det = c0.dot(x12);
-  const double sj = det * inv;
-  if (g) {
-    g->col(0) = x12 * inv - (sj / l0) * c0;
-    g->col(1) = c2.cross(c0) * inv - (sj / l1) * c1;
-    g->col(2) = c0.cross(c1) * inv - (sj / l2) * c2;
-  }
-  return sj;
-}
 
 // Corner matrix of corner b of x with x[a] replaced by p.
 Mat3 corner_matrix_at(const HexPoints& x, int a, const Point& p, int b) {
@@ -295,20 +297,22 @@ void untangle_node(Engine& e, NodeId v, Patch& pa, Scratch& s, Counters& k) {
 // `step` is the node's step length from the last sweep (0 = unknown): it
 // grows after a success and shrinks after a failure, so most line searches
 // end at their first trial.
-// `ref_len` is the node's shortest edge at its first visit (0 = not yet):
-// the scaled Jacobian does not see lengths, so without a bound a node could
-// creep towards a neighbour step after step; no edge at the node may get
-// shorter than kMinEdgeRatio times it.
+// `ref_len` is the node's shortest edge before the smoothing (0 = not
+// known: then at its first visit): the scaled Jacobian does not see
+// lengths, so without a bound a node could creep towards a neighbour step
+// after step; no edge at the node may get shorter than kMinEdgeRatio times
+// it (or than it is, if it already is). So no edge of the mesh ends shorter
+// than kMinEdgeRatio times the shortest before.
 constexpr double kMinEdgeRatio = 0.3;
 
 template <class Obj>
 void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
-              Patch& pa, float& step_memory, float& ref_len, double beta,
+              Patch& pa, float& step_memory, double& ref_len, double beta,
               Obj&& obj) {
   const HexMesh& m = e.mesh();
   gather(m, e, v, pa, beta);
   if (pa.cells.empty() || !(pa.len > 0)) return;
-  if (ref_len == 0) ref_len = static_cast<float>(pa.len);
+  if (ref_len == 0) ref_len = pa.len;
   pa.min_len2 = std::min(pa.len, kMinEdgeRatio * ref_len);
   pa.min_len2 *= pa.min_len2;
   if (pa.tangled) {
@@ -404,13 +408,19 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
   std::vector<Scratch> scratch(nt);
   std::vector<Counters> counters(nt);
   std::vector<Patch> patches(nt);
-  std::vector<float> ref_len(opt.method == SmoothMethod::opt ||
+  std::vector<double> ref_len(opt.method == SmoothMethod::opt ||
                                      opt.method == SmoothMethod::cond
-                                 ? m.num_node_slots() : 0, 0.0f);
+                                 ? m.num_node_slots() : 0, 0.0);
   std::vector<float> step_memory(opt.method == SmoothMethod::opt ||
                                          opt.method == SmoothMethod::cond
                                      ? m.num_node_slots() : 0, 0.0f);
+  // every movable node's shortest edge before any node moves: the edge
+  // rule's reference (set at a node's first visit instead, it could start
+  // from an edge that a neighbour has already shortened)
+  for (std::size_t v = 0; v < ref_len.size(); ++v)
+    if (e.movable(NodeId(v))) ref_len[v] = shortest_edge_at(m, NodeId(v));
   SjParams sp{opt.sj_sharpness, opt.sj_barrier, opt.sj_floor};
+
   const auto sj_obj = [&sp](const Patch& pa, const Point& p, Point* g) {
     const double f = -sj_objective(pa, p, g, sp);
     if (g) *g = -*g;
@@ -492,6 +502,12 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
       r.polish_nodes += nodes.size();
       if (counters[0].accepted == before) break;
     }
+    if (opt.joint_patches > 0) {
+      const JointStats js = joint_polish(e, opt.joint_target, opt.joint_patches,
+                                         ref_len, scratch[0], counters[0]);
+      r.joint_patches = js.patches;
+      r.joint_improved = js.improved;
+    }
   }
   Counters total;
   for (const auto& c : counters) total.add(c);
@@ -524,6 +540,7 @@ std::string format_smooth_report(const SmoothReport& r) {
   };
   std::snprintf(b, sizeof b,
                 "smooth (%s): %d sweeps + %d polish passes (%zu node visits), "
+                "joint polish %zu hexes (%zu raised), "
                 "%zu moves accepted, %zu reverted "
                 "(would invert), %zu not exactly on the boundary; %.3f s "
                 "(classify %.3f s, sweeps %.3f s)\n"
@@ -531,7 +548,8 @@ std::string format_smooth_report(const SmoothReport& r) {
                 "%zu fixed, %zu hanging; %zu colours\n"
                 "  volume change %.3g (relative %.3g)\n",
                 std::string(to_string(r.method)).c_str(), r.sweeps,
-                r.polish_sweeps, r.polish_nodes, r.accepted,
+                r.polish_sweeps, r.polish_nodes, r.joint_patches,
+                r.joint_improved, r.accepted,
                 r.reverted, r.boundary_rejected, r.seconds, r.classify_seconds,
                 r.sweep_seconds, r.interior_nodes, r.plane_nodes, r.line_nodes,
                 r.fixed_nodes, r.hanging_nodes, r.colours, r.volume_change,

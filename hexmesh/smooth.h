@@ -80,6 +80,12 @@ struct SmoothOptions {
   //! opt: after the sweeps, up to this many polish passes over the nodes of
   //! the hexes still under sj_floor (serial, 4 steps per node).
   int polish_sweeps = 20;
+  //! opt: then the joint polish: hexes whose smallest corner scaled
+  //! Jacobian is under joint_target, worst first, move all their movable
+  //! corners together to raise the smallest corner that depends on them
+  //! (at most joint_patches hexes; 0 = off).
+  double joint_target = 0.25;
+  std::size_t joint_patches = 20000;
 };
 
 //! Quality figures of one state of the mesh.
@@ -111,6 +117,8 @@ struct SmoothReport {
   std::size_t colours = 0;
   int polish_sweeps = 0;         //!< opt's polish passes run
   std::size_t polish_nodes = 0;  //!< node visits in them
+  std::size_t joint_patches = 0;   //!< joint polish: hexes tried
+  std::size_t joint_improved = 0;  //!< of which raised their worst corner
   double volume_change = 0;      //!< after.volume - before.volume
   double volume_change_rel = 0;  //!< relative to before.volume
   double seconds = 0;            //!< smoothing alone (no quality figures)

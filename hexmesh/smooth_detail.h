@@ -24,6 +24,17 @@ const CornerTables& corner_tables();
 //! -s_k (x[nbr_k] - x[a]); det > 0 for a positive hex.
 Mat3 corner_matrix(const HexPoints& x, int a);
 
+//! Principal-axes matrix of a hex: column k = sum_b s_{b,k} x_b (the
+//! centre term of Verdict's scaled Jacobian).
+Mat3 centre_matrix(const HexPoints& x);
+
+//! The shortest hex edge at node u.
+double shortest_edge_at(const HexMesh& m, NodeId u);
+
+//! Corner scaled Jacobian det(A) / (|a0| |a1| |a2|) (-1 for a zero column)
+//! and, if g, its gradient w.r.t. the columns of A (smooth.cpp).
+double sj_corner(const Mat3& A, Mat3* g);
+
 enum class Kind : std::uint8_t { fixed, interior, plane, line, hanging };
 
 //! A sliding node's plane (p0, p1, p2) or line (p0, p1), copied from the
@@ -65,6 +76,11 @@ class Engine {
     return k == Kind::interior || k == Kind::plane || k == Kind::line;
   }
   [[nodiscard]] const Constraint* constraint(NodeId v) const;
+  //! True when hanging nodes follow v (it is a corner of a transition
+  //! element whose midedge/midface nodes are placed from it).
+  [[nodiscard]] bool has_dependents(NodeId v) const {
+    return deps_.count(v.idx()) != 0;
+  }
   [[nodiscard]] bool cell_ok(CellId c) const { return cell_ok_[c.idx()]; }
   //! The element check (centroid + Gauss points, octants of transitions).
   [[nodiscard]] bool cell_valid(CellId c) const;
@@ -137,6 +153,17 @@ void for_colours(const std::vector<std::vector<NodeId>>& colours,
     for (auto& th : pool) th.join();
   }
 }
+
+//! Joint polish (smooth_joint.cpp): for the hexes whose smallest corner
+//! scaled Jacobian is under `target`, worst first, all movable corners of
+//! the hex move together to raise the smallest corner scaled Jacobian that
+//! depends on them (soft-min ascent, accepted only when the exact smallest
+//! rises). Serial; at most `max_patches` patches.
+struct JointStats {
+  std::size_t patches = 0, improved = 0;
+};
+JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
+                        std::vector<double>& ref_len, Scratch& s, Counters& k);
 
 //! Thesis routines (smooth_thesis.cpp); each returns the moves it made.
 void iso_sweep(Engine& e, const std::vector<std::vector<NodeId>>& colours,

@@ -41,6 +41,26 @@ Mat3 corner_matrix(const HexPoints& x, int a) {
   return A;
 }
 
+Mat3 centre_matrix(const HexPoints& x) {
+  Mat3 A = Mat3::Zero();
+  for (int b = 0; b < 8; ++b)
+    for (int k = 0; k < 3; ++k) A.col(k) += ref::kCornerRst[b][k] * x[b];
+  return A;
+}
+
+double shortest_edge_at(const HexMesh& m, NodeId u) {
+  const CornerTables& t = corner_tables();
+  double len = std::numeric_limits<double>::infinity();
+  for (CellId c : m.cells_of(u)) {
+    const auto& q = m.corners(c);
+    for (int a = 0; a < 8; ++a)
+      if (q[a] == u)
+        for (int k = 0; k < 3; ++k)
+          len = std::min(len, (m.point(q[t.nbr[a][k]]) - m.point(u)).norm());
+  }
+  return len;
+}
+
 Engine::Engine(HexMesh& m, const SmoothOptions& opt) : m_(m), opt_(opt) {
   Point lo = Point::Constant(std::numeric_limits<double>::infinity());
   Point hi = -lo;

@@ -29,13 +29,13 @@ void add_quality(Json& j, const std::string& key, const SmoothQuality& q) {
 int run(int argc, char** argv) {
   const Args a = parse(argc, argv, 2,
                        {"output", "method", "iterations", "weight", "json",
-                        "threads", "polish"},
+                        "threads", "polish", "joint", "joint-target"},
                        {"no-slide"});
   if (a.positional.size() != 1 || !a.has("output"))
     throw InvalidInput(
         "usage: tthex smooth IN -o OUT [--method opt|cond|iso|skew|ar|thesis] "
-        "[--iterations N] [--polish N] [--weight W] [--threads N] [--no-slide] "
-        "[--json OUT]");
+        "[--iterations N] [--polish N] [--joint N] [--joint-target SJ] "
+        "[--weight W] [--threads N] [--no-slide] [--json OUT]");
   const std::string in = a.positional[0], out = a.get("output");
   SmoothOptions opt;
   opt.method = parse_smooth_method(a.get("method", "opt"));
@@ -52,6 +52,12 @@ int run(int argc, char** argv) {
   const long po = a.integer("polish", opt.polish_sweeps);
   if (po < 0 || po > 100000) throw InvalidInput("--polish: must be in 0..100000");
   opt.polish_sweeps = static_cast<int>(po);
+  const long jn = a.integer("joint", static_cast<long>(opt.joint_patches));
+  if (jn < 0 || jn > 100000000) throw InvalidInput("--joint: must be in 0..100000000");
+  opt.joint_patches = static_cast<std::size_t>(jn);
+  opt.joint_target = a.number("joint-target", opt.joint_target);
+  if (!(opt.joint_target > -1 && opt.joint_target <= 1))
+    throw InvalidInput("--joint-target: must be in (-1, 1]");
 
   HexMesh m = read_hex_mesh(in);
   if (!m.has_adjacency()) m.build_adjacency();
@@ -65,7 +71,9 @@ int run(int argc, char** argv) {
         .add("method", std::string(to_string(r.method)))
         .add("iterations", opt.iterations).add("weight", opt.weight)
         .add("sweeps", r.sweeps).add("polish_passes", r.polish_sweeps)
-        .add("polish_node_visits", r.polish_nodes).add("moves_tried", r.moves_tried)
+        .add("polish_node_visits", r.polish_nodes)
+        .add("joint_patches", r.joint_patches)
+        .add("joint_improved", r.joint_improved).add("moves_tried", r.moves_tried)
         .add("accepted", r.accepted).add("reverted", r.reverted)
         .add("boundary_rejected", r.boundary_rejected)
         .add("interior_nodes", r.interior_nodes)
@@ -84,8 +92,8 @@ int run(int argc, char** argv) {
 
 const Register reg("smooth", run,
                    "smooth IN -o OUT [--method opt|cond|iso|skew|ar|thesis] "
-                   "[--iterations N] [--polish N] [--weight W] [--threads N] "
-                   "[--no-slide] "
+                   "[--iterations N] [--polish N] [--joint N] "
+                   "[--joint-target SJ] [--weight W] [--threads N] [--no-slide] "
                    "[--json OUT]   smooth a hex mesh; no element is ever "
                    "inverted and the boundary stays where it is");
 

@@ -36,6 +36,10 @@ sys.exit(0 if ok else 1)"
 expect_refusal "no-smooth with smooth" "$WORK/x.tth" "no-smooth" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --no-smooth --smooth opt
 expect_refusal "negative polish" "$WORK/x.tth" "polish" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --polish -1
 expect_refusal "non-numeric polish" "$WORK/x.tth" "polish" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --polish abc
+expect_refusal "negative joint polish budget" "$WORK/x.tth" "joint" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --joint -1
+expect_refusal "non-numeric joint polish budget" "$WORK/x.tth" "joint" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --joint many
+expect_refusal "joint target above 1" "$WORK/x.tth" "joint-target" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --joint-target 1.5
+expect_refusal "joint target NaN" "$WORK/x.tth" "joint-target" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --joint-target nan
 expect_refusal "mesh: unknown centroid placement" "$WORK/x.tth" "centroid placement" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --centroid incentre
 expect_refusal "no-smooth with iterations" "$WORK/x.tth" "no-smooth" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --no-smooth --iterations 3
 expect_refusal "mesh: max dihedral below a regular tet's" "$WORK/x.tth" "maximum dihedral angle 60 outside" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --max-dihedral 60

@@ -201,6 +201,35 @@ TEST(Smooth, OptNeverLowersTheWorstCorner) {
   }
 }
 
+// The joint polish moves all the movable corners of a poor hex together. It
+// never lowers the worst corner, keeps the boundary and the edge-length
+// rule, and lifts worst corners that node-by-node moves leave where they are.
+TEST(Smooth, JointPolishLiftsWhatNodeMovesCannot) {
+  int lifted = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    HexMesh a = diced_cube(4, 0.3, seed), b = a;
+    const HexMesh orig = a;
+    const double edge = shortest_edge(a);
+    const SmoothReport ra =
+        smooth(a, {.method = SmoothMethod::opt, .polish_sweeps = 100, .joint_patches = 0});
+    const SmoothReport rb = smooth(
+        b, {.method = SmoothMethod::opt, .polish_sweeps = 100, .joint_target = 0.4});
+    EXPECT_EQ(ra.joint_patches, 0u);
+    EXPECT_GT(rb.joint_patches, 0u);
+    EXPECT_GE(min_corner_sj(b), min_corner_sj(a)) << "seed " << seed;
+    if (min_corner_sj(b) > min_corner_sj(a) + 0.02) ++lifted;
+    EXPECT_EQ(rb.after.inverted, 0u);
+    EXPECT_NEAR(rb.volume_change_rel, 0, 1e-12);
+    // the edge rule holds for both (seed 3 without the joint polish once
+    // ended at 0.29 times the shortest edge: the rule's reference was a
+    // node's shortest edge at its first visit, after a neighbour's move)
+    EXPECT_GE(shortest_edge(a), 0.3 * edge * (1 - 1e-12)) << "seed " << seed;
+    EXPECT_GE(shortest_edge(b), 0.3 * edge * (1 - 1e-12)) << "seed " << seed;
+    expect_box_boundary_kept(orig, b, 4);
+  }
+  EXPECT_GE(lifted, 6);
+}
+
 TEST(Smooth, DicedCubeEveryMethod) {
   for (SmoothMethod meth : kAll) {
     HexMesh m = diced_cube(3, 0.25, 7);
