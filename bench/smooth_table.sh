@@ -2,7 +2,8 @@
 # Smoothing results table: every sample solid with TetGen's default quality,
 # raw dicing, each smoothing method, and gmsh's all-hex subdivision of the
 # same tets; then the weight study of eq 3.1 and one optimiser sweep on the
-# largest mesh (fandisk, ~1M hexes).
+# largest mesh (femur, ~2M hexes). Each sample's first line is the boundary's
+# upper bound on the smallest scaled Jacobian (bench/surface_bound.py).
 # usage: bench/smooth_table.sh [TTHEX] [SAMPLES...]   (env: ITER, WSAMPLE,
 #        METHODS="opt cond" to run only those; NOGMSH=1 skips gmsh;
 #        MESHARGS="--max-dihedral 130" is passed to tthex mesh)
@@ -36,6 +37,9 @@ for f in "${SAMPLES[@]}"; do
   n=$(basename "$f"); n=${n%.*}
   # shellcheck disable=SC2086
   "$T" mesh "$f" -o "$W/$n.tth" --tets "$W/${n}_tets.msh" --no-smooth ${MESHARGS:-} >/dev/null 2>&1 || { echo "$n: mesh failed"; continue; }
+  if "$T" convert "$W/${n}_tets.msh" "$W/${n}_tets.vtu" >/dev/null 2>&1; then
+    echo "$n: $(/usr/bin/python3 "$SRC/bench/surface_bound.py" "$W/${n}_tets.vtu")"
+  fi
   first=1
   for m in ${METHODS:-iso skew ar thesis cond opt}; do
     "$T" smooth "$W/$n.tth" -o "$W/${n}_$m.tth" --method $m --iterations $ITER --json "$W/$n.$m.json" >/dev/null 2>&1 \
@@ -76,7 +80,7 @@ done
 if [ -n "$big" ]; then
   echo "speed: one optimiser sweep on $(basename "$big") ($bn hexes)"
   for th in 1 2; do
-    "$T" smooth "$big" -o "$W/f$th.tth" --method opt --iterations 1 --polish 0 --threads $th --json "$W/f1.json" >/dev/null 2>&1
+    "$T" smooth "$big" -o "$W/f$th.tth" --method opt --iterations 1 --polish 0 --joint 0 --threads $th --json "$W/f1.json" >/dev/null 2>&1
     python3 -c "
 import json; j=json.load(open('$W/f1.json'))
 print('threads $th: %d hexes, %d nodes moved, sweep %.2f s = %.2f us per node (classify+colour %.2f s, %d colours)' % (j['before']['elements'], j['accepted'], j['sweep_seconds'], 1e6*j['sweep_seconds']/max(1,j['interior_nodes']+j['plane_nodes']+j['line_nodes']), j['seconds']-j['sweep_seconds'], j['colours']))"

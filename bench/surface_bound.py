@@ -82,9 +82,10 @@ def main():
             u, w = p[a] - p[v], p[b] - p[v]
             sines.append(np.linalg.norm(np.cross(u, w)) /
                          (np.linalg.norm(u) * np.linalg.norm(w)))
-    s = np.array(sines) if sines else np.array([1.0])
-    print("bound %.4f corners_under_0.2 %d boundary_triangles %d" %
-          (s.min(), int((s < 0.2).sum()), len(tris)))
+    s = np.array(sines)
+    bound = "%.4f" % s.min() if len(s) else "none (no fixed corner between two creases)"
+    print("bound %s corners_under_0.2 %d boundary_triangles %d" %
+          (bound, int((s < 0.2).sum()), len(tris)))
 
 
 if __name__ == "__main__":

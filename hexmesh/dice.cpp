@@ -416,7 +416,12 @@ HexMesh dice(const TetMesh& tm, const DiceOptions& opt, DiceStats* stats) {
       for (int j = 0; j < 4; ++j)
         if (j != lf) v[k++] = c[j].idx();
       std::sort(v, v + 3);
-      mid[f] = (pts[v[0]] + pts[v[1]] + pts[v[2]]) / 3.0;
+      // as v0 + ((v1 - v0) + (v2 - v0)) / 3: a coordinate that the three
+      // vertices share comes out exactly (an axis-aligned face's centroid
+      // stays exactly in its plane, so smoothing can slide the nodes there;
+      // (a + b + c) / 3 rounds z = -0.1 to -0.10000000000000002)
+      const Point& p0 = pts[v[0]];
+      mid[f] = p0 + ((pts[v[1]] - p0) + (pts[v[2]] - p0)) / 3.0;
     }
   }
   for (const auto& p : mid) hm.add_node(p);

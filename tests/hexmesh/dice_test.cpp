@@ -160,6 +160,29 @@ TEST(Dice, MissingNodeIsRefused) {
   EXPECT_THROW(dice(t), InvalidInput);
 }
 
+// A face whose three vertices share a coordinate gets a face node with
+// exactly that coordinate (so smoothing can slide it in the plane): with
+// (a + b + c) / 3, z = -0.1 came out as -0.10000000000000002.
+TEST(Dice, AxisAlignedFaceNodesStayInTheirPlane) {
+  TetMesh t;
+  for (const Point& p : {Point(-0.1, 0.1, -0.1), Point(0.3, 0.1, -0.1),
+                         Point(0.1, 0.7, -0.1), Point(0.1, 0.3, 0.3)})
+    t.add_node(p);
+  t.add_tet({NodeId(0), NodeId(1), NodeId(2), NodeId(3)});
+  if (tet_volume(t.point(NodeId(0)), t.point(NodeId(1)), t.point(NodeId(2)),
+                 t.point(NodeId(3))) < 0)
+    t.set_tet(TetId(0), {NodeId(0), NodeId(2), NodeId(1), NodeId(3)});
+  ASSERT_NE((-0.1 + -0.1 + -0.1) / 3.0, -0.1);  // the rounding this avoids
+  const HexMesh h = dice(t);
+  std::size_t in_plane = 0;
+  for (std::size_t v = 0; v < h.num_node_slots(); ++v) {
+    const Point& p = h.point(NodeId(v));
+    if (p.z() == -0.1) ++in_plane;
+  }
+  // the face z = -0.1: 3 vertices, 3 edge nodes, 1 face node
+  EXPECT_EQ(in_plane, 7u);
+}
+
 TEST(Dice, EmptyMesh) {
   const HexMesh h = dice(TetMesh{});
   EXPECT_EQ(h.num_cells(), 0u);
