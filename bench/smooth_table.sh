@@ -10,7 +10,7 @@
 set -uo pipefail
 SRC=$(cd "$(dirname "$0")/.." && pwd)
 T=${1:-$SRC/build-smooth/tthex}; shift || true
-ITER=${ITER:-10}
+ITER=${ITER:-15}
 W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
 SAMPLES=("$@")
 [ ${#SAMPLES[@]} -eq 0 ] && SAMPLES=("$SRC/data/joint.off" "$SRC/data/cube.off" \

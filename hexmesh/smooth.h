@@ -47,8 +47,9 @@ SmoothMethod parse_smooth_method(std::string_view name);
 struct SmoothOptions {
   SmoothMethod method = SmoothMethod::opt;
   //! Sweeps over the nodes (thesis: rounds of the three routines). A sweep
-  //! that accepts no move ends the smoothing early.
-  int iterations = 10;
+  //! that accepts no move ends the smoothing early. 15: opt's mean still
+  //! rises by about 0.002 per 5 sweeps after 10 (docs/smoothing.md).
+  int iterations = 15;
   //! Weight w of eq 3.1 (0 = average of the opposite corners, 1 = average of
   //! the edge neighbours). 0.7 is the thesis's value; the weight study in
   //! bench/smooth_table.sh (docs/smoothing.md) kept it.

@@ -1,7 +1,8 @@
 // tthex -- opt's joint polish: the movable corners of one poor hex move
-// together to raise the smallest corner scaled Jacobian that depends on
-// them. Node-by-node ascent stops where the worst corner is held by two
-// hexes that only a joint move of several nodes can lift together.
+// together to raise the smallest scaled-Jacobian term (corner or centre)
+// that depends on them. Node-by-node ascent stops where the worst corner is
+// held by two hexes that only a joint move of several nodes can lift
+// together. docs/smoothing.md, "The joint polish".
 #include "core/reference_hex.h"
 #include "hexmesh/smooth_detail.h"
 
@@ -17,8 +18,8 @@ namespace {
 constexpr double kEps0 = 0.02, kEpsMin = 1e-4;  // the active set's width
 constexpr int kSteps = 40;  // ascent steps per patch
 constexpr double kMinEdgeRatio = 0.3;  // as the node sweeps (smooth.cpp)
-constexpr double kNear = 0.05;
-constexpr double kLengthMargin = 1.2;  // an edge this close to its floor  // "near the worst" for the wider patch
+constexpr double kNear = 0.05;  // "near the worst" for the wider patch
+constexpr double kLengthMargin = 1.2;  // an edge this close to its floor
 
 // A hex and which of its 8 corners depend on the patch's nodes.
 struct JCell {

@@ -41,7 +41,7 @@ struct Output {
   bool full_quality = false;  //!< every metric even when not written
   bool check = true;          //!< adjacency and check_topology()
   std::string smooth;         //!< smoothing method, empty = none
-  int iterations = 10;
+  int iterations = 15;
   CentroidPlacement centroid = CentroidPlacement::volume;
   //! Called before anything is written, and before a dicing error is
   //! reported: `dice` validates the tets concurrently and throws from here.
@@ -176,7 +176,7 @@ int run_mesh(int argc, char** argv) {
   if (a.has("smooth")) (void)parse_smooth_method(a.get("smooth"));  // early
   const CentroidPlacement centroid =
       parse_centroid_placement(a.get("centroid", "volume"));
-  if (a.integer("iterations", 10) < 0)
+  if (a.integer("iterations", 15) < 0)
     throw InvalidInput("--iterations must be >= 0");
   TetOptions opt;
   opt.max_volume = a.number("max-volume", 0);
@@ -217,7 +217,7 @@ int run_mesh(int argc, char** argv) {
   dice_and_write(tets, out, sum,
                  {.full_quality = a.has("quality"), .check = true,
                   .smooth = a.has("no-smooth") ? "" : a.get("smooth", "opt"),
-                  .iterations = static_cast<int>(a.integer("iterations", 10)),
+                  .iterations = static_cast<int>(a.integer("iterations", 15)),
                   .centroid = centroid});
   if (a.has("json")) sum.write_json(a.get("json"));
   return 0;
