@@ -503,10 +503,14 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
       if (counters[0].accepted == before) break;
     }
     if (opt.joint_patches > 0) {
+      const auto j0 = std::chrono::steady_clock::now();
       const JointStats js = joint_polish(e, opt.joint_target, opt.joint_patches,
                                          ref_len, scratch[0], counters[0]);
       r.joint_patches = js.patches;
       r.joint_improved = js.improved;
+      r.joint_locked = js.locked;
+      r.joint_seconds = std::chrono::duration<double>(
+                            std::chrono::steady_clock::now() - j0).count();
     }
   }
   Counters total;
@@ -540,7 +544,7 @@ std::string format_smooth_report(const SmoothReport& r) {
   };
   std::snprintf(b, sizeof b,
                 "smooth (%s): %d sweeps + %d polish passes (%zu node visits), "
-                "joint polish %zu hexes (%zu raised), "
+                "joint polish %zu hexes (%zu raised, %zu locked, %.2f s), "
                 "%zu moves accepted, %zu reverted "
                 "(would invert), %zu not exactly on the boundary; %.3f s "
                 "(classify %.3f s, sweeps %.3f s)\n"
@@ -549,7 +553,7 @@ std::string format_smooth_report(const SmoothReport& r) {
                 "  volume change %.3g (relative %.3g)\n",
                 std::string(to_string(r.method)).c_str(), r.sweeps,
                 r.polish_sweeps, r.polish_nodes, r.joint_patches,
-                r.joint_improved, r.accepted,
+                r.joint_improved, r.joint_locked, r.joint_seconds, r.accepted,
                 r.reverted, r.boundary_rejected, r.seconds, r.classify_seconds,
                 r.sweep_seconds, r.interior_nodes, r.plane_nodes, r.line_nodes,
                 r.fixed_nodes, r.hanging_nodes, r.colours, r.volume_change,

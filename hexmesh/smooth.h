@@ -120,6 +120,10 @@ struct SmoothReport {
   std::size_t polish_nodes = 0;  //!< node visits in them
   std::size_t joint_patches = 0;   //!< joint polish: hexes tried
   std::size_t joint_improved = 0;  //!< of which raised their worst corner
+  //! joint polish: hexes skipped because their worst corner and its three
+  //! edge neighbours are all fixed (nothing can lift them)
+  std::size_t joint_locked = 0;
+  double joint_seconds = 0;  //!< the joint polish's share of sweep_seconds
   double volume_change = 0;      //!< after.volume - before.volume
   double volume_change_rel = 0;  //!< relative to before.volume
   double seconds = 0;            //!< smoothing alone (no quality figures)

@@ -161,6 +161,7 @@ void for_colours(const std::vector<std::vector<NodeId>>& colours,
 //! rises). Serial; at most `max_patches` patches.
 struct JointStats {
   std::size_t patches = 0, improved = 0;
+  std::size_t locked = 0;  //!< skipped: the worst corner's nodes are all fixed
 };
 JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
                         std::vector<double>& ref_len, Scratch& s, Counters& k);

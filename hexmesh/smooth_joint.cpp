@@ -281,6 +281,34 @@ bool optimise(Engine& e, Joint& j, std::vector<double>& ref_len, Scratch& s,
   return f > start;
 }
 
+// True when the hex's worst term is a corner whose node and three edge
+// neighbours can none of them move: no patch can lift it (the femur's
+// boundary-locked hexes).
+bool locked(const HexMesh& m, const Engine& e, CellId c) {
+  const HexPoints x = m.cell_points(c);
+  const auto& q = m.corners(c);
+  const CornerTables& t = corner_tables();
+  int worst = -1;  // -1: the centre
+  double mn = sj_corner(centre_matrix(x), nullptr);
+  for (int a = 0; a < 8; ++a) {
+    const double v = sj_corner(corner_matrix(x, a), nullptr);
+    if (v < mn) {
+      mn = v;
+      worst = a;
+    }
+  }
+  const auto free = [&](NodeId u) { return e.movable(u) && !e.has_dependents(u); };
+  if (worst < 0) {
+    for (NodeId u : q)
+      if (free(u)) return false;
+    return true;
+  }
+  if (free(q[worst])) return false;
+  for (int k = 0; k < 3; ++k)
+    if (free(q[t.nbr[worst][k]])) return false;
+  return true;
+}
+
 }  // namespace
 
 JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
@@ -301,6 +329,10 @@ JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
     const auto [qv, ci] = heap.top();
     heap.pop();
     if (qv != q[ci]) continue;  // stale: re-queued with its new value
+    if (locked(m, e, CellId(ci))) {
+      ++st.locked;
+      continue;
+    }
     seed.assign(1, CellId(ci));
     if (!build(m, e, seed, j)) continue;
     ++st.patches;

@@ -230,6 +230,23 @@ TEST(Smooth, JointPolishLiftsWhatNodeMovesCannot) {
   EXPECT_GE(lifted, 6);
 }
 
+// A hex whose worst corner and its three edge neighbours are all fixed
+// cannot be lifted by any patch: the joint polish skips it (counted as
+// locked) instead of spending a patch on it.
+TEST(Smooth, JointPolishSkipsLockedHexes) {
+  HexMesh m = test::hex_grid(2, 2, 2);
+  m.build_adjacency();
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+    if (m.point(NodeId(v)) == Point(0, 0, 0)) m.set_point(NodeId(v), Point(0.3, 0.3, 0.3));
+  const double before = min_corner_sj(m);
+  ASSERT_LT(before, 0.25);
+  const SmoothReport r = smooth(
+      m, {.method = SmoothMethod::opt, .boundary_slide = false, .joint_target = 0.4});
+  EXPECT_GE(r.joint_locked, 1u);
+  EXPECT_NEAR(min_corner_sj(m), before, 1e-12);  // nothing can move it
+  EXPECT_EQ(r.after.inverted, 0u);
+}
+
 TEST(Smooth, DicedCubeEveryMethod) {
   for (SmoothMethod meth : kAll) {
     HexMesh m = diced_cube(3, 0.25, 7);
