@@ -102,6 +102,11 @@ void hex_scaled_jacobians(std::span<const HexPoints> x, std::span<double> out);
 //! (vectorized; each result bit-identical). \pre out.size() >= x.size()
 void hex_min_detj_centroid_gauss(std::span<const HexPoints> x,
                                  std::span<double> out);
+//! The smallest det J at the centroid and the 8 Gauss points exactly as
+//! hex_quality() computes detj_centroid and detj_gauss_min (a different
+//! summation from min_detj_centroid_gauss(), so near 0 the two can differ in
+//! sign); is_inverted(hex_quality(x)) == !(hex_min_detj_reported(x) > 0).
+double hex_min_detj_reported(const HexPoints& x);
 //! Thesis 3.1.2: inverted when det J <= 0 at the centroid or a Gauss point
 //! (NaN counts as inverted).
 inline bool is_inverted(const HexQuality& q) {

@@ -2,6 +2,7 @@
 // line, fixed, hanging), the guarded move, the colouring.
 #include "core/predicates.h"
 #include "core/reference_hex.h"
+#include "hexmesh/quality.h"
 #include "hexmesh/smooth_detail.h"
 #include "hexmesh/transition.h"
 
@@ -78,10 +79,12 @@ Engine::Engine(HexMesh& m, const SmoothOptions& opt) : m_(m), opt_(opt) {
 }
 
 bool Engine::cell_valid(CellId c) const {
-  const double d = m_.is_transition(c)
-                       ? transition_min_detj(m_, c)
-                       : min_detj_centroid_gauss(m_.cell_points(c));
-  return d > 0;
+  if (m_.is_transition(c)) return transition_min_detj(m_, c) > 0;
+  // both summations of det J: the quality report's (which counts inverted
+  // hexes) and hex_geometry's; near 0 they can differ in sign, and a move
+  // that only one of them accepts left one femur hex reported inverted
+  const HexPoints x = m_.cell_points(c);
+  return min_detj_centroid_gauss(x) > 0 && hex_min_detj_reported(x) > 0;
 }
 
 const Constraint* Engine::constraint(NodeId v) const {

@@ -67,6 +67,36 @@ TEST(HexQualityVerdict, RegressionHex) {
 }
 
 // TEST(verdict, hex_test2_perfect_cube)
+// hex_min_detj_reported() is the report's inverted test, bit for bit, also
+// at the edge of validity, where the two summations of det J (quality's and
+// min_detj_centroid_gauss()) can disagree in sign: a cube whose corner 6 is
+// pushed towards corner 0 by theta, around the theta where det J first
+// reaches 0.
+TEST(HexQualityVerdict, ReportedDetJMatchesIsInverted) {
+  const auto twisted = [](double theta) {
+    HexPoints x = unit_cube();
+    x[6] = x[6] - theta * Point(1, 1.1, 0.9);
+    return x;
+  };
+  double lo = 0, hi = 1.5;  // valid at 0, inverted at 1.5
+  ASSERT_GT(min_detj_centroid_gauss(twisted(lo)), 0);
+  ASSERT_LE(min_detj_centroid_gauss(twisted(hi)), 0);
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (min_detj_centroid_gauss(twisted(mid)) > 0 ? lo : hi) = mid;
+  }
+  int disagree = 0;
+  double theta = lo;
+  for (int k = 0; k < 400; ++k) theta = std::nextafter(theta, 0.0);
+  for (int k = 0; k < 800; ++k, theta = std::nextafter(theta, 4.0)) {
+    const HexPoints x = twisted(theta);
+    const double d = hex_min_detj_reported(x);
+    EXPECT_EQ(is_inverted(hex_quality(x)), !(d > 0)) << "theta " << theta;
+    if ((d > 0) != (min_detj_centroid_gauss(x) > 0)) ++disagree;
+  }
+  std::printf("near theta* = %.17g the two summations disagree on %d of 800\n", lo, disagree);
+}
+
 TEST(HexQualityVerdict, UnitCube) {
   const HexQuality q = hex_quality(unit_cube());
   EXPECT_NEAR(q.skew, 0, kTol);
