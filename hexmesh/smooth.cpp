@@ -35,7 +35,6 @@ double smooth_detail::sj_corner(const Mat3& A, Mat3* g) {
   return sj;
 }
 
-
 std::string_view to_string(SmoothMethod m) {
   switch (m) {
     case SmoothMethod::iso: return "iso";
@@ -297,22 +296,19 @@ void untangle_node(Engine& e, NodeId v, Patch& pa, Scratch& s, Counters& k) {
 // `step` is the node's step length from the last sweep (0 = unknown): it
 // grows after a success and shrinks after a failure, so most line searches
 // end at their first trial.
-// `ref_len` is the node's shortest edge before the smoothing (0 = not
-// known: then at its first visit): the scaled Jacobian does not see
+// `ref_len` is the node's shortest edge before the smoothing: the scaled Jacobian does not see
 // lengths, so without a bound a node could creep towards a neighbour step
 // after step; no edge at the node may get shorter than kMinEdgeRatio times
 // it (or than it is, if it already is). So no edge of the mesh ends shorter
 // than kMinEdgeRatio times the shortest before.
-constexpr double kMinEdgeRatio = 0.3;
 
 template <class Obj>
 void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
-              Patch& pa, float& step_memory, double& ref_len, double beta,
+              Patch& pa, float& step_memory, double ref_len, double beta,
               Obj&& obj) {
   const HexMesh& m = e.mesh();
   gather(m, e, v, pa, beta);
   if (pa.cells.empty() || !(pa.len > 0)) return;
-  if (ref_len == 0) ref_len = pa.len;
   pa.min_len2 = std::min(pa.len, kMinEdgeRatio * ref_len);
   pa.min_len2 *= pa.min_len2;
   if (pa.tangled) {
@@ -388,6 +384,8 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
   if (opt.iterations < 0) throw InvalidInput("smooth: iterations must be >= 0");
   if (!(opt.weight >= 0 && opt.weight <= 1))
     throw InvalidInput("smooth: weight must be in [0, 1]");
+  if (!(opt.joint_target > -1 && opt.joint_target <= 1))
+    throw InvalidInput("smooth: joint_target must be in (-1, 1]");
   SmoothReport r;
   r.method = opt.method;
   r.before = smooth_quality(m, opt.threads);
@@ -420,7 +418,6 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
   for (std::size_t v = 0; v < ref_len.size(); ++v)
     if (e.movable(NodeId(v))) ref_len[v] = shortest_edge_at(m, NodeId(v));
   SjParams sp{opt.sj_sharpness, opt.sj_barrier, opt.sj_floor};
-
   const auto sj_obj = [&sp](const Patch& pa, const Point& p, Point* g) {
     const double f = -sj_objective(pa, p, g, sp);
     if (g) *g = -*g;

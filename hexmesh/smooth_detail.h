@@ -28,6 +28,10 @@ Mat3 corner_matrix(const HexPoints& x, int a);
 //! centre term of Verdict's scaled Jacobian).
 Mat3 centre_matrix(const HexPoints& x);
 
+//! No edge at a moved node may end shorter than this times the node's
+//! shortest edge before smoothing (the scaled Jacobian ignores lengths).
+inline constexpr double kMinEdgeRatio = 0.3;
+
 //! The shortest hex edge at node u.
 double shortest_edge_at(const HexMesh& m, NodeId u);
 
@@ -164,7 +168,7 @@ struct JointStats {
   std::size_t locked = 0;  //!< skipped: the worst corner's nodes are all fixed
 };
 JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
-                        std::vector<double>& ref_len, Scratch& s, Counters& k);
+                        const std::vector<double>& ref_len, Scratch& s, Counters& k);
 
 //! Thesis routines (smooth_thesis.cpp); each returns the moves it made.
 void iso_sweep(Engine& e, const std::vector<std::vector<NodeId>>& colours,

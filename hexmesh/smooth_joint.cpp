@@ -17,7 +17,6 @@ namespace {
 
 constexpr double kEps0 = 0.02, kEpsMin = 1e-4;  // the active set's width
 constexpr int kSteps = 40;  // ascent steps per patch
-constexpr double kMinEdgeRatio = 0.3;  // as the node sweeps (smooth.cpp)
 constexpr double kNear = 0.05;  // "near the worst" for the wider patch
 constexpr double kLengthMargin = 1.2;  // an edge this close to its floor
 
@@ -214,7 +213,7 @@ std::vector<double> min_norm_point(const std::vector<std::vector<double>>& g) {
 // the direction is the least-norm convex combination of the gradients of
 // the corners within eps of the smallest; eps shrinks when no step along it
 // helps. True when the smallest rose.
-bool optimise(Engine& e, Joint& j, std::vector<double>& ref_len, Scratch& s,
+bool optimise(Engine& e, Joint& j, const std::vector<double>& ref_len, Scratch& s,
               Counters& k) {
   HexMesh& m = e.mesh();
   const std::size_t n = j.nodes.size();
@@ -222,9 +221,7 @@ bool optimise(Engine& e, Joint& j, std::vector<double>& ref_len, Scratch& s,
   double len = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
     const double l = shortest_edge_at(m, j.nodes[i]);
-    double& r = ref_len[j.nodes[i].idx()];
-    if (r == 0) r = l;
-    floor_len[i] = std::min(l, kMinEdgeRatio * r);
+    floor_len[i] = std::min(l, kMinEdgeRatio * ref_len[j.nodes[i].idx()]);
     len = std::min(len, l);
   }
   if (!(len > 0) || !std::isfinite(len)) return false;
@@ -312,7 +309,7 @@ bool locked(const HexMesh& m, const Engine& e, CellId c) {
 }  // namespace
 
 JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
-                        std::vector<double>& ref_len, Scratch& s, Counters& k) {
+                        const std::vector<double>& ref_len, Scratch& s, Counters& k) {
   HexMesh& m = e.mesh();
   JointStats st;
   using Item = std::pair<double, std::uint32_t>;

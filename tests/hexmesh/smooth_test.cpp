@@ -114,6 +114,9 @@ TEST(Smooth, RejectsBadOptions) {
   m.build_adjacency();
   EXPECT_THROW(smooth(m, {.iterations = -1}), Error);
   EXPECT_THROW(smooth(m, {.weight = 1.5}), Error);
+  EXPECT_THROW(smooth(m, {.joint_target = 1.5}), Error);
+  EXPECT_THROW(smooth(m, {.joint_target = -1}), Error);
+  EXPECT_THROW(smooth(m, {.joint_target = std::numeric_limits<double>::quiet_NaN()}), Error);
 }
 
 TEST(Smooth, PerfectGridStaysValid) {
