@@ -34,16 +34,17 @@ if(TTHEX_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# tthex_module(name deps...): a library from <name>/*.cpp, exported as
-# tthex::<name>, headers installed under include/tthex/<name>/.
+# tthex_module(name [DIR dir] PUBLIC ... PRIVATE ...): a library from
+# <dir>/*.cpp (dir defaults to name), exported as tthex::<name>; its headers
+# are installed under include/tthex/<dir>/, except the private *_detail.h.
 function(tthex_module name)
-  cmake_parse_arguments(M "" "" "PUBLIC;PRIVATE" ${ARGN})
-  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${name}/*.cpp)
-  file(GLOB hdrs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${name}/*.h)
-  if(NOT srcs)  # a module still being written
-    set(srcs ${PROJECT_BINARY_DIR}/empty_${name}.cpp)
-    file(WRITE ${srcs} "")
+  cmake_parse_arguments(M "" "DIR" "PUBLIC;PRIVATE" ${ARGN})
+  if(NOT M_DIR)
+    set(M_DIR ${name})
   endif()
+  file(GLOB srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${M_DIR}/*.cpp)
+  file(GLOB hdrs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${M_DIR}/*.h)
+  list(FILTER hdrs EXCLUDE REGEX "_detail\\.h$")
   add_library(tthex_${name} ${srcs})
   add_library(tthex::${name} ALIAS tthex_${name})
   set_target_properties(tthex_${name} PROPERTIES EXPORT_NAME ${name}
@@ -54,27 +55,41 @@ function(tthex_module name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(tthex_${name} PUBLIC ${M_PUBLIC} PRIVATE ${M_PRIVATE}
     $<BUILD_INTERFACE:tthex_warnings>)
-  install(FILES ${hdrs} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tthex/${name})
+  install(FILES ${hdrs} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tthex/${M_DIR})
   install(TARGETS tthex_${name} EXPORT tthexTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
+# Modules; a module links only the ones listed before it (docs/architecture.md).
 tthex_module(core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE CGAL::CGAL)
 tthex_module(surface PUBLIC tthex::core PRIVATE CGAL::CGAL OpenMeshCore)
 tthex_module(tetmesh PUBLIC tthex::core tthex::surface PRIVATE TetGen::TetGen CGAL::CGAL)
-tthex_module(hexmesh PUBLIC tthex::core tthex::surface tthex::tetmesh
+# hexmesh/'s rooms, then hexmesh/ itself (dicing, generators), which also
+# gathers the rooms so that tthex::hexmesh is the whole hex side.
+tthex_module(hexmesh_element DIR hexmesh/element PUBLIC tthex::core)
+tthex_module(hexmesh_quality DIR hexmesh/quality PUBLIC tthex::core)
+tthex_module(hexmesh_io DIR hexmesh/io PUBLIC tthex::core tthex::tetmesh
   PRIVATE ZLIB::ZLIB)
-target_compile_definitions(tthex_hexmesh PRIVATE TTHEX_HAVE_ZLIB)
+target_compile_definitions(tthex_hexmesh_io PRIVATE TTHEX_HAVE_ZLIB)
+tthex_module(hexmesh_smooth DIR hexmesh/smooth PUBLIC tthex::core
+  PRIVATE tthex::hexmesh_element tthex::hexmesh_quality)
+tthex_module(hexmesh_coarsen DIR hexmesh/coarsen PUBLIC tthex::core
+  PRIVATE tthex::hexmesh_element tthex::hexmesh_quality tthex::surface)
+tthex_module(hexmesh_fem DIR hexmesh/fem PUBLIC tthex::core
+  PRIVATE tthex::hexmesh_element)
+tthex_module(hexmesh PUBLIC tthex::core tthex::tetmesh tthex::hexmesh_element
+  tthex::hexmesh_quality tthex::hexmesh_io tthex::hexmesh_smooth
+  tthex::hexmesh_coarsen tthex::hexmesh_fem)
 # Exodus II output (Debian libexodusii-dev): optional, found by hand (no
 # CMake config); without it `tthex export x.exo` says so.
 find_path(EXODUS_INCLUDE_DIR exodusII.h)
 find_library(EXODUS_LIBRARY exoIIv2c)
 find_library(NETCDF_LIBRARY netcdf)
 if(EXODUS_INCLUDE_DIR AND EXODUS_LIBRARY AND NETCDF_LIBRARY)
-  target_include_directories(tthex_hexmesh PRIVATE ${EXODUS_INCLUDE_DIR})
-  target_link_libraries(tthex_hexmesh PRIVATE ${EXODUS_LIBRARY} ${NETCDF_LIBRARY})
-  target_compile_definitions(tthex_hexmesh PRIVATE TTHEX_HAVE_EXODUS)
+  target_include_directories(tthex_hexmesh_fem PRIVATE ${EXODUS_INCLUDE_DIR})
+  target_link_libraries(tthex_hexmesh_fem PRIVATE ${EXODUS_LIBRARY} ${NETCDF_LIBRARY})
+  target_compile_definitions(tthex_hexmesh_fem PRIVATE TTHEX_HAVE_EXODUS)
   message(STATUS "Exodus II output: yes (${EXODUS_LIBRARY})")
 else()
   message(STATUS "Exodus II output: no (install libexodusii-dev)")

@@ -3,7 +3,7 @@
 //   build/bench/coarsen_bench --benchmark_counters_tabular=true
 #include "core/hex_mesh.h"
 #include "core/tet_mesh.h"
-#include "hexmesh/coarsen.h"
+#include "hexmesh/coarsen/coarsen.h"
 #include "hexmesh/dice.h"
 #include "hexmesh/generate.h"
 

@@ -4,8 +4,8 @@
 // The mesh is a jittered 160^3 grid (4,096,000 hexes), or the hex mesh in
 // the file named by $TTHEX_BENCH_MESH (any format read_hex_mesh reads; file
 // reading is not timed). bench/quality_vs_vtk.sh runs this next to VTK.
-#include "hexmesh/mesh_io.h"
-#include "hexmesh/quality.h"
+#include "hexmesh/io/mesh_io.h"
+#include "hexmesh/quality/report.h"
 
 #include <benchmark/benchmark.h>
 

@@ -3,7 +3,7 @@
 // must parse or throw tthex::Error; anything else (crash, sanitizer report,
 // other exception, leak) is a finding.
 #include "core/error.h"
-#include "hexmesh/mesh_io.h"
+#include "hexmesh/io/mesh_io.h"
 #include "tetmesh/tet_io.h"
 #include "tetmesh/validate.h"
 

@@ -3,7 +3,7 @@
 #include "core/error.h"
 #include "core/predicates.h"
 #include "core/progress.h"
-#include "hexmesh/quality.h"
+#include "core/hex_jacobian.h"
 
 #include <algorithm>
 #include <array>

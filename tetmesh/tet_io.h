@@ -1,7 +1,7 @@
 // tthex -- readers of tetrahedral meshes written by other tools: TetGen
 // .node/.ele(/.face), I-DEAS universal .unv, Abaqus/CalculiX .inp, ANSYS .cdb
 // (NBLOCK/EBLOCK) and the PREP7 command form .ans, Medit .mesh and VTK legacy
-// .vtk. (Gmsh .msh and .vtu are read by hexmesh/mesh_io.h, which also
+// .vtk. (Gmsh .msh and .vtu are read by hexmesh/io/mesh_io.h, which also
 // dispatches to these readers by extension.)
 //
 // Every reader keeps the file's element order and node ids, carries

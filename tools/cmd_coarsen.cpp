@@ -2,9 +2,9 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/progress.h"
-#include "hexmesh/coarsen.h"
-#include "hexmesh/mesh_io.h"
-#include "hexmesh/quality.h"
+#include "hexmesh/coarsen/coarsen.h"
+#include "hexmesh/io/mesh_io.h"
+#include "hexmesh/quality/metrics.h"
 #include "tools/cli.h"
 #include "tools/summary.h"
 

@@ -1,6 +1,6 @@
 // tthex convert IN OUT -- any mesh format read -> any written.
 #include "core/error.h"
-#include "hexmesh/mesh_io.h"
+#include "hexmesh/io/mesh_io.h"
 #include "tools/cli.h"
 
 #include <chrono>

@@ -1,9 +1,9 @@
-// tthex export: solver decks (.inp, .k, .exo, .mesh), hexmesh/solver_io.h.
+// tthex export: solver decks (.inp, .k, .exo, .mesh), hexmesh/fem/solver_io.h.
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/progress.h"
-#include "hexmesh/mesh_io.h"
-#include "hexmesh/solver_io.h"
+#include "hexmesh/io/mesh_io.h"
+#include "hexmesh/fem/solver_io.h"
 #include "tools/cli.h"
 #include "tools/summary.h"
 

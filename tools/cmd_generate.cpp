@@ -1,7 +1,7 @@
 // tthex generate: structured hex meshes (the thesis's plate and cylinder).
 #include "core/error.h"
 #include "hexmesh/generate.h"
-#include "hexmesh/mesh_io.h"
+#include "hexmesh/io/mesh_io.h"
 #include "tools/cli.h"
 
 #include <cstdio>

@@ -2,7 +2,7 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/predicates.h"
-#include "hexmesh/mesh_io.h"
+#include "hexmesh/io/mesh_io.h"
 #include "surface/surface.h"
 #include "tetmesh/tet_io.h"
 #include "tetmesh/validate.h"

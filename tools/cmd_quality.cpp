@@ -1,7 +1,7 @@
 // tthex quality: element quality report of a hex or tet mesh file.
 #include "core/error.h"
-#include "hexmesh/mesh_io.h"
-#include "hexmesh/quality.h"
+#include "hexmesh/io/mesh_io.h"
+#include "hexmesh/quality/report.h"
 #include "tools/cli.h"
 
 #include <chrono>

@@ -1,7 +1,7 @@
 // tthex smooth: smooth a hex mesh file (thesis smoothers or the optimiser).
 #include "core/error.h"
-#include "hexmesh/mesh_io.h"
-#include "hexmesh/smooth.h"
+#include "hexmesh/io/mesh_io.h"
+#include "hexmesh/smooth/smooth.h"
 #include "tools/cli.h"
 
 #include <cstdio>

@@ -1,9 +1,9 @@
-// tthex verify: the patch test with the transition element (hexmesh/verify.h).
+// tthex verify: the patch test with the transition element (hexmesh/fem/verify.h).
 #include "core/error.h"
 #include "core/progress.h"
-#include "hexmesh/mesh_io.h"
-#include "hexmesh/solver_io.h"
-#include "hexmesh/verify.h"
+#include "hexmesh/io/mesh_io.h"
+#include "hexmesh/fem/solver_io.h"
+#include "hexmesh/fem/verify.h"
 #include "tools/cli.h"
 #include "tools/summary.h"
 

@@ -1,10 +1,10 @@
 #include "core/error.h"
 #include "fixtures.h"
-#include "hexmesh/coarsen.h"
+#include "hexmesh/coarsen/coarsen.h"
 #include "hexmesh/dice.h"
 #include "hexmesh/generate.h"
-#include "hexmesh/quality.h"
-#include "hexmesh/transition.h"
+#include "hexmesh/quality/metrics.h"
+#include "hexmesh/element/transition.h"
 #include "surface/boundary_surface.h"
 
 #include <gtest/gtest.h>

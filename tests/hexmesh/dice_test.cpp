@@ -3,7 +3,7 @@
 #include "fixtures.h"
 #include "hexmesh/dice.h"
 #include "hexmesh/generate.h"
-#include "hexmesh/quality.h"
+#include "hexmesh/quality/metrics.h"
 
 #include <gtest/gtest.h>
 

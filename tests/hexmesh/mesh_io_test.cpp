@@ -1,4 +1,4 @@
-#include "hexmesh/mesh_io.h"
+#include "hexmesh/io/mesh_io.h"
 
 #include "core/error.h"
 #include "core/file_io.h"

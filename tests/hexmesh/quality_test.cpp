@@ -1,6 +1,6 @@
 // Quality metrics: Verdict's own reference elements, thesis metrics by hand,
 // degenerate input, mesh-level evaluation.
-#include "hexmesh/quality.h"
+#include "hexmesh/quality/report.h"
 
 #include "fixtures.h"
 

@@ -1,8 +1,8 @@
 #include "core/error.h"
 #include "core/reference_hex.h"
 #include "fixtures.h"
-#include "hexmesh/shape.h"
-#include "hexmesh/transition.h"
+#include "hexmesh/element/shape.h"
+#include "hexmesh/element/transition.h"
 
 #include <gtest/gtest.h>
 

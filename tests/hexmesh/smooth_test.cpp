@@ -4,8 +4,8 @@
 #include "fixtures.h"
 #include "hexmesh/dice.h"
 #include "hexmesh/generate.h"
-#include "hexmesh/quality.h"
-#include "hexmesh/smooth.h"
+#include "hexmesh/quality/metrics.h"
+#include "hexmesh/smooth/smooth.h"
 #include "surface/surface.h"
 #include "tetmesh/tetrahedralize.h"
 

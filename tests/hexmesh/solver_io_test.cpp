@@ -1,8 +1,8 @@
 #include "core/error.h"
 #include "fixtures.h"
-#include "hexmesh/coarsen.h"
-#include "hexmesh/shape.h"
-#include "hexmesh/solver_io.h"
+#include "hexmesh/coarsen/coarsen.h"
+#include "hexmesh/element/shape.h"
+#include "hexmesh/fem/solver_io.h"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 #include "core/error.h"
 #include "fixtures.h"
-#include "hexmesh/coarsen.h"
-#include "hexmesh/solver_io.h"
-#include "hexmesh/verify.h"
+#include "hexmesh/coarsen/coarsen.h"
+#include "hexmesh/fem/solver_io.h"
+#include "hexmesh/fem/verify.h"
 
 #include <gtest/gtest.h>
 

@@ -5,6 +5,7 @@
 // to a temporary and rename.
 #pragma once
 
+#include "core/cell_field.h"
 #include "core/hex_mesh.h"
 #include "core/tet_mesh.h"
 #include "tetmesh/tet_io.h"
@@ -17,12 +18,6 @@
 #include <vector>
 
 namespace tthex {
-
-//! Per-element values written as cell data (.vtu) in element order.
-struct CellField {
-  std::string name;
-  std::vector<double> values;  //!< one per live cell, in cell-id order
-};
 
 struct WriteOptions {
   std::vector<CellField> cell_fields;

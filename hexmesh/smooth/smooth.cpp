@@ -1,11 +1,11 @@
 // tthex -- smoothing driver, the optimisation-based smoother/untangler, and
 // the report.
-#include "hexmesh/smooth.h"
+#include "hexmesh/smooth/smooth.h"
 
 #include "core/error.h"
 #include "core/reference_hex.h"
-#include "hexmesh/quality.h"
-#include "hexmesh/smooth_detail.h"
+#include "hexmesh/quality/metrics.h"
+#include "hexmesh/smooth/smooth_detail.h"
 
 #include <algorithm>
 #include <array>

@@ -3,7 +3,7 @@
 // *CONSTRAINED_LINEAR_GLOBAL per tied dof with the dependent node first.
 #include "core/error.h"
 #include "core/file_io.h"
-#include "hexmesh/solver_io.h"
+#include "hexmesh/fem/solver_io.h"
 
 #include <cstdio>
 

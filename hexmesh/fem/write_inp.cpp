@@ -1,6 +1,6 @@
 // tthex -- Abaqus / CalculiX .inp writer (C3D8 + *EQUATION), docs/solvers.md.
 #include "core/file_io.h"
-#include "hexmesh/solver_io.h"
+#include "hexmesh/fem/solver_io.h"
 
 #include <cctype>
 #include <cstdio>

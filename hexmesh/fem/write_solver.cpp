@@ -3,9 +3,9 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/reference_hex.h"
-#include "hexmesh/shape.h"
-#include "hexmesh/solver_io.h"
-#include "hexmesh/transition.h"
+#include "hexmesh/element/shape.h"
+#include "hexmesh/fem/solver_io.h"
+#include "hexmesh/element/transition.h"
 
 #include <algorithm>
 #include <set>

@@ -1,7 +1,7 @@
 // tthex -- quality report: acceptable ranges, summary statistics, worst
 // elements, text and SVG histograms, per-cell CSV.
 #include "core/file_io.h"
-#include "hexmesh/quality.h"
+#include "hexmesh/quality/report.h"
 
 #include <algorithm>
 #include <cmath>

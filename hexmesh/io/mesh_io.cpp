@@ -1,9 +1,9 @@
 // tthex -- mesh file dispatch by extension, the shared text cursor, and the
 // conversion of a file's contents into a HexMesh or a TetMesh.
-#include "hexmesh/mesh_io.h"
+#include "hexmesh/io/mesh_io.h"
 
 #include "core/file_io.h"
-#include "hexmesh/mesh_io_detail.h"
+#include "hexmesh/io/mesh_io_detail.h"
 #include "tetmesh/read_text.h"
 #include "tetmesh/tet_io.h"
 

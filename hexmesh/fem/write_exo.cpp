@@ -4,7 +4,7 @@
 // 2 = HANGING. Exodus has no constraint equations (docs/solvers.md).
 #include "core/error.h"
 #include "core/file_io.h"
-#include "hexmesh/solver_io.h"
+#include "hexmesh/fem/solver_io.h"
 
 #include <cstdio>
 #include <unistd.h>

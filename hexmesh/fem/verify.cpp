@@ -1,9 +1,9 @@
-#include "hexmesh/verify.h"
+#include "hexmesh/fem/verify.h"
 
 #include "core/error.h"
 #include "core/reference_hex.h"
-#include "hexmesh/shape.h"
-#include "hexmesh/solver_io.h"
+#include "hexmesh/element/shape.h"
+#include "hexmesh/fem/solver_io.h"
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>

@@ -1,8 +1,8 @@
 // tthex -- the native .tth text format of 8- to 26-node hexes
 // (docs/formats.md has the grammar).
 #include "core/file_io.h"
-#include "hexmesh/mesh_io.h"
-#include "hexmesh/mesh_io_detail.h"
+#include "hexmesh/io/mesh_io.h"
+#include "hexmesh/io/mesh_io_detail.h"
 
 #include <limits>
 #include <set>

@@ -2,7 +2,7 @@
 // Skew Rotate and AR Fix. Every move goes through Engine::try_move (the
 // thesis's element verification with revert).
 #include "core/reference_hex.h"
-#include "hexmesh/smooth_detail.h"
+#include "hexmesh/smooth/smooth_detail.h"
 
 #include <cmath>
 #include <numbers>

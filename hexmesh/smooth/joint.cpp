@@ -4,7 +4,7 @@
 // held by two hexes that only a joint move of several nodes can lift
 // together. docs/smoothing.md, "The joint polish".
 #include "core/reference_hex.h"
-#include "hexmesh/smooth_detail.h"
+#include "hexmesh/smooth/smooth_detail.h"
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "core/error.h"
-#include "hexmesh/mesh_io.h"
+#include "hexmesh/io/mesh_io.h"
 
 #include <charconv>
 #include <cmath>

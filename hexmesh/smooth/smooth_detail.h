@@ -3,7 +3,7 @@
 #pragma once
 
 #include "core/hex_mesh.h"
-#include "hexmesh/smooth.h"
+#include "hexmesh/smooth/smooth.h"
 
 #include <array>
 #include <cstdint>

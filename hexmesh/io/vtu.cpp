@@ -2,8 +2,8 @@
 // base64 binary and appended (raw or base64) data, UInt32/UInt64 headers,
 // either byte order, and zlib-compressed data when built with zlib.
 #include "core/file_io.h"
-#include "hexmesh/mesh_io.h"
-#include "hexmesh/mesh_io_detail.h"
+#include "hexmesh/io/mesh_io.h"
+#include "hexmesh/io/mesh_io_detail.h"
 
 #include <algorithm>
 #include <cstring>

@@ -21,22 +21,18 @@
 #pragma once
 
 #include "core/hex_geometry.h"
+#include "core/hex_jacobian.h"
+#include "core/cell_field.h"
 #include "core/hex_mesh.h"
 #include "core/tet_mesh.h"
-#include "hexmesh/mesh_io.h"
 
 #include <array>
 #include <cstddef>
 #include <span>
-#include <string>
 #include <string_view>
 #include <vector>
 
 namespace tthex {
-
-//! Verdict's VERDICT_DBL_MAX / VERDICT_DBL_MIN (verdict.h).
-inline constexpr double kVerdictMax = 1.0e30;
-inline constexpr double kVerdictMin = 1.0e-30;
 
 //! All metrics of one hex. Field names are the --cells CSV columns and the
 //! .vtu cell-data names.
@@ -93,20 +89,6 @@ inline constexpr std::array<double HexQuality::*, kHexMetricCount>
 
 //! Every metric of one hex (corners in reference_hex order).
 HexQuality hex_quality(const HexPoints& x);
-//! Verdict's hex scaled Jacobian alone (cheaper than hex_quality()).
-double hex_scaled_jacobian(const HexPoints& x);
-//! hex_scaled_jacobian() of each of many hexes (vectorized; each result
-//! bit-identical to the single-hex call). \pre out.size() >= x.size()
-void hex_scaled_jacobians(std::span<const HexPoints> x, std::span<double> out);
-//! min_detj_centroid_gauss() (core/hex_geometry.h) of each of many hexes
-//! (vectorized; each result bit-identical). \pre out.size() >= x.size()
-void hex_min_detj_centroid_gauss(std::span<const HexPoints> x,
-                                 std::span<double> out);
-//! The smallest det J at the centroid and the 8 Gauss points exactly as
-//! hex_quality() computes detj_centroid and detj_gauss_min (a different
-//! summation from min_detj_centroid_gauss(), so near 0 the two can differ in
-//! sign); is_inverted(hex_quality(x)) == !(hex_min_detj_reported(x) > 0).
-double hex_min_detj_reported(const HexPoints& x);
 //! Thesis 3.1.2: inverted when det J <= 0 at the centroid or a Gauss point
 //! (NaN counts as inverted).
 inline bool is_inverted(const HexQuality& q) {
@@ -156,92 +138,5 @@ std::vector<CellField> quality_cell_fields(const std::vector<HexQuality>& q);
 std::vector<CellField> quality_cell_fields(const HexMesh& m,
                                            const QualityOptions& opt = {});
 std::vector<CellField> quality_cell_fields(const std::vector<TetQuality>& q);
-
-// ---- report -----------------------------------------------------------------
-
-//! An acceptable range [lo, hi] of a metric and where it comes from.
-struct AcceptableRange {
-  double lo = 0, hi = 0;
-  bool lo_open = false, hi_open = false;  //!< (lo, ...) / (..., hi)
-  const char* source = "";
-  [[nodiscard]] bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
-};
-
-//! Statistics of one metric over a mesh.
-struct MetricStats {
-  std::string name;
-  double min = 0, mean = 0, max = 0;  //!< over all elements
-  std::size_t count = 0;
-  bool has_range = false;
-  AcceptableRange range;
-  std::size_t outside = 0;  //!< elements outside range
-  double outside_pct = 0;
-};
-
-//! A histogram of one metric; values with |v| >= kVerdictMax (degenerate)
-//! are counted apart and left out of the bins.
-struct Histogram {
-  std::string name;
-  double lo = 0, hi = 0;
-  std::vector<std::size_t> bins;
-  std::size_t degenerate = 0;
-  bool has_range = false;
-  AcceptableRange range;
-};
-
-//! One of the worst elements by scaled Jacobian.
-struct WorstCell {
-  std::size_t row = 0;  //!< position in compute_quality()'s output
-  std::uint32_t id = 0;  //!< cell (or tet) id
-  double scaled_jacobian = 0;
-  Point centroid = Point::Zero();
-};
-
-//! A mesh's quality summary.
-struct QualitySummary {
-  bool tets = false;  //!< tet metrics (kTetMetricNames) instead of hex
-  std::size_t elements = 0;
-  std::vector<MetricStats> metrics;  //!< in column order
-  // thesis (hex meshes): TTH tolerances, section 3.1 and Table 2.1
-  std::size_t inverted = 0;  //!< det J <= 0 at centroid or a Gauss point
-  double inverted_pct = 0;
-  std::size_t dp_nonpositive = 0;  //!< severely distorted, DP <= 0
-  double dp_nonpositive_pct = 0;
-  std::size_t aspect_out = 0;  //!< kk_aspect_ratio_max >= 2.5
-  std::size_t skew_out = 0;    //!< a KK skew angle outside [45, 135] deg
-  std::vector<WorstCell> worst;  //!< up to 10, ascending scaled Jacobian
-  std::vector<Histogram> histograms;
-};
-
-//! Acceptable range of a hex metric, or nullptr if none is defined: the
-//! thesis's TTH tolerances for the KK/DP/det J metrics, Verdict's manual
-//! (via vtkMeshQuality / ParaView docs) for the Verdict set.
-const AcceptableRange* hex_acceptable_range(std::string_view metric);
-const AcceptableRange* tet_acceptable_range(std::string_view metric);
-
-//! Summary of a hex mesh's metrics; `q` is compute_quality(m).
-QualitySummary summarize(const HexMesh& m, const std::vector<HexQuality>& q,
-                         int histogram_bins = 20);
-QualitySummary summarize(const TetMesh& m, const std::vector<TetQuality>& q,
-                         int histogram_bins = 20);
-
-//! Multi-line table for a terminal: per-metric min/mean/max/outside, the
-//! thesis's counts and the worst elements.
-std::string format_summary(const QualitySummary& s);
-//! A few lines for the end of `tthex mesh`.
-std::string format_summary_short(const QualitySummary& s);
-//! Text histograms (one block per histogram, bars of '#').
-std::string format_histograms(const QualitySummary& s, int width = 50);
-//! An SVG page of the summary's histograms, acceptable ranges shaded.
-std::string histogram_svg(const QualitySummary& s, const std::string& title);
-
-//! Writes --cells CSV: header "id," + metric names, one row per element.
-//! \throw IoError
-void write_quality_csv(const std::string& path,
-                       const std::vector<HexQuality>& q);
-void write_quality_csv(const std::string& path,
-                       const std::vector<TetQuality>& q);
 
 }  // namespace tthex

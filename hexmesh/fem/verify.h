@@ -1,7 +1,7 @@
 // tthex -- the patch test: proof that a graded mesh of 8- to 26-node
 // transition hexes is a valid (conforming, linearly complete) finite-element
 // mesh. Heat conduction and linear elasticity are assembled with the
-// transition element (hexmesh/shape.h, sub-cell quadrature); a linear field
+// transition element (hexmesh/element/shape.h, sub-cell quadrature); a linear field
 // is imposed on the boundary nodes; the solution must reproduce it at every
 // node. Hanging nodes are degrees of freedom of the transition elements, so
 // no constraint is needed.

@@ -1,9 +1,9 @@
-#include "hexmesh/coarsen.h"
+#include "hexmesh/coarsen/coarsen.h"
 
 #include "core/error.h"
 #include "core/predicates.h"
-#include "hexmesh/quality.h"
-#include "hexmesh/transition.h"
+#include "core/hex_jacobian.h"
+#include "hexmesh/element/transition.h"
 #include "surface/boundary_surface.h"
 
 #include <algorithm>

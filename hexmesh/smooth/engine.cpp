@@ -2,9 +2,9 @@
 // line, fixed, hanging), the guarded move, the colouring.
 #include "core/predicates.h"
 #include "core/reference_hex.h"
-#include "hexmesh/quality.h"
-#include "hexmesh/smooth_detail.h"
-#include "hexmesh/transition.h"
+#include "core/hex_jacobian.h"
+#include "hexmesh/smooth/smooth_detail.h"
+#include "hexmesh/element/transition.h"
 
 #include <algorithm>
 #include <cmath>

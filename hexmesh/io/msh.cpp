@@ -1,8 +1,8 @@
 // tthex -- Gmsh .msh: writes 4.1 ASCII, reads 4.1 and 2.2, ASCII and binary
 // (either byte order, as the leading binary 1 tells).
 #include "core/file_io.h"
-#include "hexmesh/mesh_io.h"
-#include "hexmesh/mesh_io_detail.h"
+#include "hexmesh/io/mesh_io.h"
+#include "hexmesh/io/mesh_io_detail.h"
 
 #include <algorithm>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "hexmesh/shape.h"
+#include "hexmesh/element/shape.h"
 
 #include "core/error.h"
 #include "core/reference_hex.h"

@@ -3,7 +3,7 @@
 // constraint equations: a graded mesh is written for viewing and for codes
 // that tie hanging nodes themselves (docs/solvers.md).
 #include "core/file_io.h"
-#include "hexmesh/solver_io.h"
+#include "hexmesh/fem/solver_io.h"
 
 namespace tthex {
 

@@ -1,6 +1,6 @@
-#include "hexmesh/transition.h"
+#include "hexmesh/element/transition.h"
 
-#include "hexmesh/quality.h"
+#include "core/hex_jacobian.h"
 
 namespace tthex {
 

@@ -6,7 +6,9 @@
 // special cases: early returns on zero-length vectors, the 1e-30 / 1e30
 // thresholds and the final fmin/fmax clamps. All metrics of a hex are
 // computed in one pass over shared intermediate quantities.
-#include "hexmesh/quality.h"
+#include "hexmesh/quality/metrics.h"
+
+#include "core/hex_jacobian_detail.h"
 
 #include <algorithm>
 #include <cassert>
@@ -20,127 +22,7 @@ namespace tthex {
 
 namespace {
 
-using V = Point;
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-
-// std::fmin/fmax semantics (a NaN argument yields the other one), inlined:
-// without -ffast-math GCC calls libm for them.
-inline double vmin(double a, double b) {
-  if (a != a) return b;
-  if (b != b) return a;
-  return a < b ? a : b;
-}
-inline double vmax(double a, double b) {
-  if (a != a) return b;
-  if (b != b) return a;
-  return a > b ? a : b;
-}
-
-// x^(-1/3) for x > 0 without a division: bit-level estimate (constant
-// 0x553EF0FF289DD796), then 4 Newton steps r <- r (4 - x r^3) / 3; relative
-// error <= ~1e-15 over [1e-300, 1e300] (checked against std::cbrt).
-inline double inv_cbrt_pos(double x) {
-  if (!(x >= 1e-300 && x <= 1e300)) return 1.0 / std::cbrt(x);
-  std::uint64_t i;
-  std::memcpy(&i, &x, sizeof i);
-  i = 0x553EF0FF289DD796ull - i / 3;
-  double r;
-  std::memcpy(&r, &i, sizeof r);
-  for (int k = 0; k < 4; ++k) r = r * (4.0 - x * (r * r * r)) * (1.0 / 3.0);
-  return r;
-}
-
-// Verdict's closing clamp of most metrics.
-inline double clamp_v(double v) {
-  if (v > 0) return vmin(v, kVerdictMax);
-  return vmax(v, -kVerdictMax);
-}
-// Verdict's fix_range (tet metrics): NaN -> +1e30, then clamp.
-inline double fix_range(double v) {
-  if (std::isnan(v)) return kVerdictMax;
-  return std::clamp(v, -kVerdictMax, kVerdictMax);
-}
-// NaN -> repl.
-inline double fix_nan(double v, double repl = kVerdictMax) {
-  return std::isnan(v) ? repl : v;
-}
-// Scaled Jacobian terms are kept as det |det| / p (= (det / sqrt p)^2 with
-// det's sign, monotone in det / sqrt p), so minima need no square root per
-// corner; unsquare() turns the minimum back into det / sqrt p.
-inline double unsquare(double s) {
-  return s < 0 ? -std::sqrt(-s) : std::sqrt(s);
-}
-inline double safe_ratio(double n, double d) {
-  if (std::fabs(n) <= kVerdictMax && std::fabs(d) >= kVerdictMin) return n / d;
-  return kVerdictMax;
-}
-inline double triple(const V& a, const V& b, const V& c) {
-  return a.dot(b.cross(c));
-}
-// min/max that propagate NaN (for the thesis's det J values)
-inline double nan_min(double a, double b) { return (a <= b || a != a) ? a : b; }
-
-// Verdict's corner frames: at corner i the edge vectors to kNbr[i][0..2].
-constexpr int kNbr[8][3] = {{1, 3, 4}, {2, 0, 5}, {3, 1, 6}, {0, 2, 7},
-                            {7, 5, 0}, {4, 6, 1}, {5, 7, 2}, {6, 4, 3}};
-
-// Edges (Verdict's make_hex_edges order) and diagonals.
-constexpr int kEdges[12][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
-                               {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
-constexpr int kDiag[4][2] = {{0, 6}, {2, 4}, {1, 7}, {3, 5}};
-
-// Principal axes at the centre (Verdict's calc_hex_efg 1, 2, 3); the
-// trilinear Jacobian at the centroid is [e1 e2 e3] / 8.
-struct Efg {
-  V e1, e2, e3;
-};
-inline Efg principal_axes(const HexPoints& x) {
-  return {(x[1] + x[2] + x[5] + x[6]) - (x[0] + x[3] + x[4] + x[7]),
-          (x[2] + x[3] + x[6] + x[7]) - (x[0] + x[1] + x[4] + x[5]),
-          (x[4] + x[5] + x[6] + x[7]) - (x[0] + x[1] + x[2] + x[3])};
-}
-
-// det J of the trilinear map at the 8 Gauss points (+-1/sqrt3)^3, in
-// kCornerRst order, via the edge-difference form of the Jacobian.
-inline void gauss_dets(const HexPoints& x, double out[8]) {
-  // x-edges (0,1) (3,2) (4,5) (7,6); y-edges (0,3) (1,2) (4,7) (5,6);
-  // z-edges (0,4) (1,5) (3,7) (2,6)
-  const V ex[4] = {x[1] - x[0], x[2] - x[3], x[5] - x[4], x[6] - x[7]};
-  const V ey[4] = {x[3] - x[0], x[2] - x[1], x[7] - x[4], x[6] - x[5]};
-  const V ez[4] = {x[4] - x[0], x[5] - x[1], x[7] - x[3], x[6] - x[2]};
-  const double g = 1.0 / std::sqrt(3.0);
-  for (int a = 0; a < 8; ++a) {
-    const auto& c = ref::kCornerRst[a];
-    const double r0 = c[0] < 0 ? 1 - g : 1 + g, r1 = 2 - r0;  // (1+r),(1-r)
-    const double s0 = c[1] < 0 ? 1 - g : 1 + g, s1 = 2 - s0;
-    const double t0 = c[2] < 0 ? 1 - g : 1 + g, t1 = 2 - t0;
-    // columns scaled by 8 (1/8 folded into the determinant below)
-    const V dr = ex[0] * (s1 * t1) + ex[1] * (s0 * t1) + ex[2] * (s1 * t0) +
-                 ex[3] * (s0 * t0);
-    const V ds = ey[0] * (r1 * t1) + ey[1] * (r0 * t1) + ey[2] * (r1 * t0) +
-                 ey[3] * (r0 * t0);
-    const V dt = ez[0] * (r1 * s1) + ez[1] * (r0 * s1) + ez[2] * (r1 * s0) +
-                 ez[3] * (r0 * s0);
-    out[a] = triple(dr, ds, dt) * (1.0 / 512.0);
-  }
-}
-
-// Per-corner quantities shared by several Verdict metrics.
-struct Frame {
-  V a, b, c;
-  double det, la, lb, lc;
-};
-// Explicit component formulas, the same as sj_term's (so the scaled
-// Jacobian from hex_quality() equals the batch kernel's to the bit).
-inline double sq3(const V& v) {
-  return (v.x() * v.x() + v.y() * v.y()) + v.z() * v.z();
-}
-inline double det3(const V& a, const V& b, const V& c) {
-  const double kx = b.y() * c.z() - b.z() * c.y();
-  const double ky = b.z() * c.x() - b.x() * c.z();
-  const double kz = b.x() * c.y() - b.y() * c.x();
-  return (a.x() * kx + a.y() * ky) + a.z() * kz;
-}
+using namespace detail;
 inline Frame corner_frame(const HexPoints& x, int i) {
   Frame f;
   f.a = x[kNbr[i][0]] - x[i];
@@ -259,153 +141,6 @@ void kerlick_klopfer(const Efg& e, HexQuality& q) {
   q.kk_skew_max_deg = amax;
 }
 
-// One Jacobian term of sj_kernel: a, b, c are the three edge vectors.
-template <int L, bool First>
-[[gnu::always_inline]] inline void sj_term(
-    const double* ax, const double* ay, const double* az, const double* bx,
-    const double* by, const double* bz, const double* cx, const double* cy,
-    const double* cz, double* s2, double* dg) {
-  for (int l = 0; l < L; ++l) {
-    const double la = (ax[l] * ax[l] + ay[l] * ay[l]) + az[l] * az[l];
-    const double lb = (bx[l] * bx[l] + by[l] * by[l]) + bz[l] * bz[l];
-    const double lc = (cx[l] * cx[l] + cy[l] * cy[l]) + cz[l] * cz[l];
-    const double kx = by[l] * cz[l] - bz[l] * cy[l];
-    const double ky = bz[l] * cx[l] - bx[l] * cz[l];
-    const double kz = bx[l] * cy[l] - by[l] * cx[l];
-    const double det = (ax[l] * kx + ay[l] * ky) + az[l] * kz;
-    const double t = det * std::fabs(det) / ((la * lb) * lc);
-    // branch-free, so that the lane loop vectorizes
-    const double shrt = (la <= kVerdictMin ? 1.0 : 0.0) +
-                        (lb <= kVerdictMin ? 1.0 : 0.0) +
-                        (lc <= kVerdictMin ? 1.0 : 0.0);
-    const double prev = First ? kVerdictMax * kVerdictMax : s2[l];
-    s2[l] = t < prev ? t : prev;
-    dg[l] = (First ? 0.0 : dg[l]) + shrt;
-  }
-}
-
-// Verdict's hex scaled Jacobian for L hexes at once, structure of arrays
-// x[corner][coord][lane], written lane-innermost so that it vectorizes; the
-// same operations in the same order for any L, so results do not depend on
-// the batch size (L = 1 is the scalar path).
-template <int L>
-[[gnu::always_inline]] inline void sj_kernel(const double (&x)[8][3][L], double (&out)[L]) {
-  double sj2[L], deg[L];
-  double e[3][3][L];  // principal axes e1..e3, per coordinate
-  for (int d = 0; d < 3; ++d)
-    for (int l = 0; l < L; ++l) {
-      e[0][d][l] = (((x[1][d][l] + x[2][d][l]) + x[5][d][l]) + x[6][d][l]) -
-                   (((x[0][d][l] + x[3][d][l]) + x[4][d][l]) + x[7][d][l]);
-      e[1][d][l] = (((x[2][d][l] + x[3][d][l]) + x[6][d][l]) + x[7][d][l]) -
-                   (((x[0][d][l] + x[1][d][l]) + x[4][d][l]) + x[5][d][l]);
-      e[2][d][l] = (((x[4][d][l] + x[5][d][l]) + x[6][d][l]) + x[7][d][l]) -
-                   (((x[0][d][l] + x[1][d][l]) + x[2][d][l]) + x[3][d][l]);
-    }
-  sj_term<L, true>(e[0][0], e[0][1], e[0][2], e[1][0], e[1][1], e[1][2],
-                   e[2][0], e[2][1], e[2][2], sj2, deg);
-  for (int i = 0; i < 8; ++i) {
-    double v[3][3][L];
-    for (int k = 0; k < 3; ++k)
-      for (int d = 0; d < 3; ++d)
-        for (int l = 0; l < L; ++l)
-          v[k][d][l] = x[kNbr[i][k]][d][l] - x[i][d][l];
-    sj_term<L, false>(v[0][0], v[0][1], v[0][2], v[1][0], v[1][1], v[1][2],
-                      v[2][0], v[2][1], v[2][2], sj2, deg);
-  }
-  for (int l = 0; l < L; ++l)
-    out[l] = deg[l] > 0 ? kVerdictMax : fix_nan(clamp_v(unsquare(sj2[l])));
-}
-
-inline double sj_one(const HexPoints& p) {
-  double x[8][3][1], out[1];
-  for (int a = 0; a < 8; ++a)
-    for (int d = 0; d < 3; ++d) x[a][d][0] = p[a][d];
-  sj_kernel<1>(x, out);
-  return out[0];
-}
-
-// A batch of hexes for the vectorized scaled Jacobian; built for AVX2 too
-// (selected at run time), with identical results (no FMA contraction).
-constexpr int kSjLanes = 8;
-[[gnu::target_clones("avx2", "default")]] void sj_batch(
-    const double (&x)[8][3][kSjLanes], double (&out)[kSjLanes]) {
-  sj_kernel<kSjLanes>(x, out);
-}
-
-// min_detj_centroid_gauss() (core/hex_geometry.h) for L hexes at once, in
-// the same structure of arrays: the same operations in the same order as
-// HexJacobian::det() (Eigen evaluates the columns coefficient-wise, the cross
-// product as (y z' - z y', ...) and the dot product as (a0 b0 + a1 b1) +
-// a2 b2), so each lane's value is bit-identical to the scalar one.
-template <int L>
-[[gnu::always_inline]] inline void detj_kernel(const double (&x)[8][3][L],
-                                               double (&out)[L]) {
-  // er, es, et, ers, ert, est, erst, per coordinate
-  double e[7][3][L];
-  for (int d = 0; d < 3; ++d)
-    for (int l = 0; l < L; ++l) {
-      const double x0 = x[0][d][l], x1 = x[1][d][l], x2 = x[2][d][l],
-                   x3 = x[3][d][l], x4 = x[4][d][l], x5 = x[5][d][l],
-                   x6 = x[6][d][l], x7 = x[7][d][l];
-      e[0][d][l] = (((x1 - x0) + (x2 - x3)) + (x5 - x4)) + (x6 - x7);
-      e[1][d][l] = (((x3 - x0) + (x2 - x1)) + (x7 - x4)) + (x6 - x5);
-      e[2][d][l] = (((x4 - x0) + (x5 - x1)) + (x6 - x2)) + (x7 - x3);
-      e[3][d][l] = (((x0 - x1) + (x2 - x3)) + (x4 - x5)) + (x6 - x7);
-      e[4][d][l] = (((x0 - x1) + (x3 - x2)) + (x5 - x4)) + (x6 - x7);
-      e[5][d][l] = (((x0 - x3) + (x1 - x2)) + (x7 - x4)) + (x6 - x5);
-      e[6][d][l] = (((x1 - x0) + (x3 - x2)) + (x4 - x5)) + (x6 - x7);
-    }
-  auto det = [&e](double r, double s, double t, double (&dt)[L]) {
-    const double st = s * t, rt = r * t, rs = r * s;
-    for (int l = 0; l < L; ++l) {
-      double j[3][3];
-      for (int d = 0; d < 3; ++d) {
-        j[0][d] = 0.125 * (((e[0][d][l] + s * e[3][d][l]) + t * e[4][d][l]) +
-                           st * e[6][d][l]);
-        j[1][d] = 0.125 * (((e[1][d][l] + r * e[3][d][l]) + t * e[5][d][l]) +
-                           rt * e[6][d][l]);
-        j[2][d] = 0.125 * (((e[2][d][l] + r * e[4][d][l]) + s * e[5][d][l]) +
-                           rs * e[6][d][l]);
-      }
-      const double cx = j[1][1] * j[2][2] - j[1][2] * j[2][1];
-      const double cy = j[1][2] * j[2][0] - j[1][0] * j[2][2];
-      const double cz = j[1][0] * j[2][1] - j[1][1] * j[2][0];
-      dt[l] = (j[0][0] * cx + j[0][1] * cy) + j[0][2] * cz;
-    }
-  };
-  det(0, 0, 0, out);
-  const double g = 0.57735026918962576451;  // as min_detj_centroid_gauss()
-  for (int a = 0; a < 8; ++a) {
-    const auto& c = ref::kCornerRst[a];
-    double d[L];
-    det(g * c[0], g * c[1], g * c[2], d);
-    for (int l = 0; l < L; ++l)
-      if (!(d[l] >= out[l])) out[l] = d[l];  // also propagates NaN
-  }
-}
-
-[[gnu::target_clones("avx2", "default")]] void detj_batch(
-    const double (&x)[8][3][kSjLanes], double (&out)[kSjLanes]) {
-  detj_kernel<kSjLanes>(x, out);
-}
-
-// Runs kernel over n hexes in batches of kSjLanes; the last batch is padded
-// with copies of the last hex (lanes are independent).
-template <class Kernel>
-void for_batches(const HexPoints* x, std::size_t n, double* out, Kernel k) {
-  double b[8][3][kSjLanes], r[kSjLanes];
-  for (std::size_t i = 0; i < n; i += kSjLanes) {
-    const std::size_t m = std::min<std::size_t>(kSjLanes, n - i);
-    for (int l = 0; l < kSjLanes; ++l) {
-      const HexPoints& h = x[i + std::min<std::size_t>(static_cast<std::size_t>(l), m - 1)];
-      for (int a = 0; a < 8; ++a)
-        for (int d = 0; d < 3; ++d) b[a][d][l] = h[a][d];
-    }
-    k(b, r);
-    for (std::size_t l = 0; l < m; ++l) out[i + l] = r[l];
-  }
-}
-
 }  // namespace
 
 HexQuality hex_quality(const HexPoints& x) {
@@ -513,35 +248,6 @@ HexQuality hex_quality(const HexPoints& x) {
   }
   kerlick_klopfer(e, q);
   return q;
-}
-
-double hex_scaled_jacobian(const HexPoints& x) { return sj_one(x); }
-
-double hex_min_detj_reported(const HexPoints& x) {
-  const Efg e = principal_axes(x);
-  double m = det3(e.e1, e.e2, e.e3) * (1.0 / 512.0);
-  double gd[8];
-  gauss_dets(x, gd);
-  for (double d : gd)
-    if (!(d >= m)) m = d;  // also propagates NaN
-  return m;
-}
-
-void hex_scaled_jacobians(std::span<const HexPoints> x, std::span<double> out) {
-  assert(out.size() >= x.size());
-  for_batches(x.data(), x.size(), out.data(),
-              [](const double (&b)[8][3][kSjLanes], double (&r)[kSjLanes]) {
-                sj_batch(b, r);
-              });
-}
-
-void hex_min_detj_centroid_gauss(std::span<const HexPoints> x,
-                                 std::span<double> out) {
-  assert(out.size() >= x.size());
-  for_batches(x.data(), x.size(), out.data(),
-              [](const double (&b)[8][3][kSjLanes], double (&r)[kSjLanes]) {
-                detj_batch(b, r);
-              });
 }
 
 // ---- tets ---------------------------------------------------------------------
@@ -709,7 +415,7 @@ std::vector<double> compute_scaled_jacobian(const HexMesh& m,
       sj_batch(x, r);
       for (int l = 0; l < kSjLanes; ++l) out[i + static_cast<std::size_t>(l)] = r[l];
     }
-    for (; i < hi; ++i) out[i] = sj_one(m.cell_points(cell(i)));
+    for (; i < hi; ++i) out[i] = hex_scaled_jacobian(m.cell_points(cell(i)));
   });
   return out;
 }
