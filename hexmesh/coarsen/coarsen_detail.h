@@ -1,0 +1,297 @@
+// tthex -- the coarsener's internals, shared by its stages' files (private,
+// not installed):
+//   checks.cpp   the thesis's candidate checks (edge check, element edge,
+//                dimple, boundary plane, wedge)
+//   plan.cpp     the parent of a pair (plan), the midedge shift's
+//                re-centring of hanging nodes
+//   verify.cpp   preverification, the merge itself inside an edit
+//                (apply), the boundary surface's update
+//   coarsen.cpp  one attempt at a node: candidates, best-pair search,
+//                commit or rollback
+#pragma once
+
+#include "hexmesh/coarsen/coarsen.h"
+
+#include "core/error.h"
+#include "core/predicates.h"
+#include "core/hex_jacobian.h"
+#include "hexmesh/element/transition.h"
+#include "surface/boundary_surface.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <numbers>
+#include <span>
+#include <unordered_map>
+
+namespace tthex {
+
+namespace coarsen_detail {
+
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+//! Corner of the reference hex across corner k along axis ax (0=r,1=s,2=t).
+constexpr int partner_slow(int k, int ax) {
+  auto c = ref::kCornerRst[k];
+  c[ax] = -c[ax];
+  for (int a = 0; a < 8; ++a)
+    if (ref::kCornerRst[a] == c) return a;
+  return -1;
+}
+constexpr auto kPartner = [] {
+  std::array<std::array<int, 3>, 8> t{};
+  for (int k = 0; k < 8; ++k)
+    for (int ax = 0; ax < 3; ++ax) t[k][ax] = partner_slow(k, ax);
+  return t;
+}();
+inline int partner(int k, int ax) { return kPartner[k][ax]; }
+
+inline bool face_has(int f, int k) {
+  for (int x : ref::kFace[f])
+    if (x == k) return true;
+  return false;
+}
+
+inline int local_index(const HexCorners& c, NodeId v) {
+  for (int a = 0; a < 8; ++a)
+    if (c[a] == v) return a;
+  return -1;
+}
+
+// How far a pair got; the furthest refusal is reported.
+enum Stage {
+  kNone = 0,
+  kElementEdge,
+  kMaterial,
+  kFaceMatch,
+  kBinaryGrading,
+  kBoundaryMismatch,
+  kDimple,
+  kBoundaryPlane,
+  kGrading,
+  kBoundarySurface,
+  kDistorted,
+  kInverted,
+  kWedge,
+};
+inline const char* stage_name(Stage s) {
+  switch (s) {
+    case kElementEdge: return "element-edge";
+    case kMaterial: return "material";
+    case kFaceMatch: return "face-match";
+    case kBinaryGrading: return "binary-grading";
+    case kBoundaryMismatch: return "boundary-mismatch";
+    case kDimple: return "dimple";
+    case kBoundaryPlane: return "boundary-plane";
+    case kGrading: return "grading";
+    case kBoundarySurface: return "boundary-surface";
+    case kDistorted: return "verification: distorted";
+    case kInverted: return "verification: inverted";
+    case kWedge: return "verification: wedge";
+    default: return "no-pair";
+  }
+}
+
+// A list of distinct ids (cells or nodes) in order of first insertion, with
+// a small open hash set (emptied by a stamp) instead of a linear search per
+// insertion.
+template <class IdT>
+class IdList {
+ public:
+  void clear() {
+    items_.clear();
+    if (++stamp_ == 0) {  // wrapped: forget every old stamp
+      stamp_of_.fill(0);
+      stamp_ = 1;
+    }
+  }
+  //! Appends d unless it is there already; returns whether it was appended.
+  bool insert(IdT d) {
+    if (items_.size() >= kMaxHashed) {  // too full for the table: search
+      if (std::find(items_.begin(), items_.end(), d) != items_.end())
+        return false;
+      items_.push_back(d);
+      return true;
+    }
+    std::uint32_t h = (d.idx() * 2654435761u) >> 24;  // 8 bits
+    while (stamp_of_[h] == stamp_) {
+      if (key_[h] == d) return false;
+      h = (h + 1) & 255;
+    }
+    stamp_of_[h] = stamp_;
+    key_[h] = d;
+    pos_[h] = static_cast<std::uint32_t>(items_.size());
+    items_.push_back(d);
+    return true;
+  }
+  //! The position of d in the list (it must be there).
+  [[nodiscard]] std::size_t index_of(IdT d) const {
+    if (items_.size() > kMaxHashed)
+      return static_cast<std::size_t>(
+          std::find(items_.begin(), items_.end(), d) - items_.begin());
+    std::uint32_t h = (d.idx() * 2654435761u) >> 24;
+    while (key_[h] != d) h = (h + 1) & 255;
+    return pos_[h];
+  }
+  [[nodiscard]] const std::vector<IdT>& items() const { return items_; }
+  [[nodiscard]] std::size_t size() const { return items_.size(); }
+
+ private:
+  static constexpr std::size_t kMaxHashed = 160;  // of 256 slots
+  std::vector<IdT> items_;
+  std::array<std::uint32_t, 256> stamp_of_{};
+  std::array<IdT, 256> key_{};
+  std::array<std::uint32_t, 256> pos_{};
+  std::uint32_t stamp_ = 0;
+};
+using CellList = IdList<CellId>;
+
+struct Plan {
+  double parent_sj = 0;  // scaled Jacobian of the parent's corner hex
+  double estimate = 0;   // worst scaled Jacobian of parent and reshaped cells
+  CellId a, b;
+  int fa = -1, fb = -1;
+  HexCorners corners{};
+  std::array<NodeId, 18> extra{};  // slots 8..25
+  std::vector<NodeId> shared;      // nodes of the shared face (moved ones)
+  std::vector<std::pair<NodeId, Point>> moves;
+  std::size_t rank = 0;  // position in the thesis-order-by-parent ranking
+  // preverify's state: the cells the moves reshape, which of their corners
+  // takes which move (-1: none), and the first pv_next of them evaluated
+  // (points with the moves, scaled Jacobians), for apply() to reuse
+  std::vector<CellId> pv_cells;
+  std::vector<std::array<std::int8_t, 8>> pv_sub;
+  std::vector<HexPoints> pv_pts;
+  std::vector<double> pv_sj;
+  std::size_t pv_next = 0;
+  bool cascade = false;
+  bool out = false;  // refused or tried
+  [[nodiscard]] bool preverified() const { return pv_next == pv_cells.size(); }
+  // An upper bound of the worst quality the merge would leave: the estimate
+  // so far, or +inf when a move can cascade (it reshapes cells beyond those
+  // judged, either way)
+  [[nodiscard]] double bound() const {
+    return cascade ? std::numeric_limits<double>::infinity() : estimate;
+  }
+};
+
+
+}  // namespace coarsen_detail
+
+using namespace coarsen_detail;
+
+struct Coarsener::Impl {
+  HexMesh& m;
+  CoarsenOptions opt;
+  BoundarySurface surf;
+  double cos_edge, cos_wedge;
+  // Scratch reused by every attempt (no per-attempt heap allocation once
+  // warm); each is owned by one function below.
+  std::vector<CellId> cells_;                        // run()
+  std::vector<std::pair<CellId, bool>> on_edge_;     // run()
+  std::vector<std::pair<std::size_t, std::size_t>> pairs_;  // run()
+  std::vector<Plan> plans_;                          // run(): first n_plans_
+  std::vector<std::size_t> order_;                   // run(): candidates
+  std::vector<CellId> touched_;                      // run() <-> apply()
+  CellList seen_;                                    // preverify_begin()
+  std::vector<HexPoints> ck_pts_;                    // apply(): check_'s
+  std::vector<double> ck_sj_, ck_dj_;                // apply()
+  std::vector<HexPoints> miss_pts_;                  // apply()
+  std::vector<std::size_t> miss_at_;                 // apply()
+  std::vector<double> miss_sj_;                      // apply()
+  std::vector<HalfFaceId> partners_;                 // apply()
+  std::vector<NodeId> bnodes_, moved_;               // apply()
+  std::vector<CellId> users_;                        // apply()
+  CellList check_;                                   // apply()
+  std::vector<CellId> rc_cells_;                     // recentre()
+  std::vector<Point> star_pts_;                      // on_plane_of_star()
+  IdList<NodeId> ring_;                              // prefetch_neighbourhood()
+
+  Impl(HexMesh& mesh, const CoarsenOptions& o)
+      : m(mesh), opt(o), surf(mesh),
+        cos_edge(std::cos(o.edge_angle_deg * kDeg)),
+        cos_wedge(std::cos(o.wedge_angle_deg * kDeg)) {}
+
+  [[nodiscard]] int free_face_count(CellId c) const;
+
+  // 4.6: the node lies on a geometric edge (or has too few elements).
+  std::string edge_check(NodeId v);
+
+  // 4.7.1: the element is part of a boundary edge.
+  bool element_on_edge(CellId c);
+
+  // Builds the parent of a and b across a's face fa (conforming).
+  Stage plan(CellId a, int fa, Plan& p);
+
+  // 4.7.5 and the exact-boundary rule.
+  Stage dimple(const Plan& p);
+
+  // All boundary polygons around v exactly coplanar, and target on that
+  // plane (to a few ulps: a midpoint is rounded). The plane's three points
+  // are chosen from the points in lexicographic order, so that the answer
+  // does not depend on the order the surface lists its faces in.
+  bool on_plane_of_star(NodeId v, const Point& target);
+
+  // Verification of the neighbours that the plan's moves reshape, without
+  // editing the mesh: most refusals happen here, cheaply. The worst scaled
+  // Jacobian among them (and the parent's) is an estimate of the final one;
+  // apply() verifies again with the cascade and the octants. Lazily, a batch
+  // at a time: preverify_begin() finds the cells, preverify_step() judges
+  // the next batch and lowers the estimate; the estimate so far bounds the
+  // final worst quality from above (p.bound()), unless a move can cascade.
+  void preverify_begin(Plan& p);
+
+  // Judges the next kBatch cells (their scaled Jacobians computed at once,
+  // vectorized, then judged in order as one by one).
+  Stage preverify_step(Plan& p);
+
+  // Without a cascade, apply() refuses a plan whose move takes a node away
+  // from its place as another element's hanging node (hanging_in_place()),
+  // unless the node is removed (it is no other element's corner); found
+  // here without the edit. With a cascade, apply() decides.
+  bool moves_keep_hanging_nodes(const Plan& p);
+
+  // Whether preverify_step(p) computed hex_scaled_jacobian(x) of cell c.
+  static bool preverified(const Plan& p, CellId c, const HexPoints& x,
+                          double& sj);
+
+  // surf.update(m, cells), skipped when it has nothing to remove or add (it
+  // would change nothing); `changed` is set when the surface was updated.
+  bool surf_update(const std::vector<CellId>& cells, bool& changed);
+
+  // Applies the plan inside an edit. Returns the failing stage or kNone and
+  // the quality; the caller commits or rolls back. surf_changed: whether the
+  // boundary surface was updated (else it is exactly as before).
+  Stage apply(const Plan& p, std::vector<CellId>& touched, double& parent_sj,
+              double& min_sj, bool& surf_changed);
+
+  // Re-centres the hanging nodes of transition elements having a moved node
+  // as a corner; appends what moved. False when a boundary node would leave
+  // its plane or the cascade does not settle.
+  bool recentre(std::vector<NodeId>& moved);
+
+  // Every element that has v as a hanging (optional) node still has it at
+  // its edge's midpoint / face's centre.
+  bool hanging_in_place(NodeId v);
+
+  // The same with v at x, the elements skip1 and skip2 left out.
+  bool hanging_in_place(NodeId v, const Point& x, CellId skip1,
+                        CellId skip2);
+
+  // det J <= 0 at a corner whose two adjacent faces are nearly coplanar.
+  bool is_wedge(const HexPoints& x);
+
+  // An attempt reads the cells around the node, their nodes, and those
+  // nodes' cells and points: on a big mesh each a cache miss, one after the
+  // other. Requesting them level by level lets the misses overlap. (Hints
+  // only: nothing here changes a result.)
+  void prefetch_neighbourhood(const std::vector<CellId>& cells);
+
+  CoarsenAttempt run(NodeId v);
+};
+
+}  // namespace tthex

@@ -1,0 +1,285 @@
+// tthex -- a merge's verification: preverification of the reshaped
+// neighbours, the merge inside an edit (apply), the boundary surface.
+#include "hexmesh/coarsen/coarsen_detail.h"
+
+namespace tthex {
+
+// Verification of the neighbours that the plan's moves reshape, without
+// editing the mesh: most refusals happen here, cheaply. The worst scaled
+// Jacobian among them (and the parent's) is an estimate of the final one;
+// apply() verifies again with the cascade and the octants. Lazily, a batch
+// at a time: preverify_begin() finds the cells, preverify_step() judges
+// the next batch and lowers the estimate; the estimate so far bounds the
+// final worst quality from above (p.bound()), unless a move can cascade.
+void Coarsener::Impl::preverify_begin(Plan& p) {
+  p.estimate = p.parent_sj;
+  p.pv_next = 0;
+  p.out = false;
+  // the cells around the moved nodes, in order of first appearance; their
+  // corners and then their points are requested from memory all at once
+  // (on a big mesh they are far apart, and each one a cache miss)
+  seen_.clear();
+  for (const auto& [v, x] : p.moves) {
+    (void)x;
+    for (CellId d : m.cells_of(v))
+      if (d != p.a && d != p.b && seen_.insert(d))
+        __builtin_prefetch(m.corners(d).data());
+  }
+  const std::vector<CellId>& seen = seen_.items();
+  p.pv_cells.assign(seen.begin(), seen.end());
+  p.pv_sub.assign(seen.size(), {-1, -1, -1, -1, -1, -1, -1, -1});
+  p.pv_pts.resize(seen.size());
+  p.pv_sj.resize(seen.size());
+  // A moved node that is a transition element's corner moves that
+  // element's hanging nodes too (recentre()): cells beyond those seen here
+  // change, and those seen here may change again, either way.
+  p.cascade = false;
+  for (std::size_t j = 0; j < p.moves.size(); ++j) {
+    const NodeId v = p.moves[j].first;
+    for (CellId d : m.cells_of(v)) {
+      if (d == p.a || d == p.b) continue;
+      const int k = local_index(m.corners(d), v);
+      if (k < 0) continue;
+      p.pv_sub[seen_.index_of(d)][k] = static_cast<std::int8_t>(j);
+      if (opt.shift && m.is_transition(d)) p.cascade = true;
+    }
+  }
+  for (CellId d : seen)
+    for (NodeId u : m.corners(d)) __builtin_prefetch(m.point(u).data());
+}
+
+// Judges the next kBatch cells (their scaled Jacobians computed at once,
+// vectorized, then judged in order as one by one).
+Stage Coarsener::Impl::preverify_step(Plan& p) {
+  constexpr std::size_t kBatch = 8;
+  const std::size_t i0 = p.pv_next;
+  const std::size_t i1 = std::min(p.pv_cells.size(), i0 + kBatch);
+  for (std::size_t i = i0; i < i1; ++i) {
+    HexPoints& pts = p.pv_pts[i];
+    pts = m.cell_points(p.pv_cells[i]);
+    const auto& sub = p.pv_sub[i];
+    for (int k = 0; k < 8; ++k)
+      if (sub[k] >= 0) pts[k] = p.moves[sub[k]].second;
+  }
+  hex_scaled_jacobians(std::span(p.pv_pts).subspan(i0, i1 - i0),
+                       std::span(p.pv_sj).subspan(i0, i1 - i0));
+  p.pv_next = i1;
+  for (std::size_t i = i0; i < i1; ++i) {
+    // scaled Jacobian first: when it is positive every corner det J is,
+    // and the wedge test (det J <= 0 at a corner) cannot fire
+    const double sj = p.pv_sj[i];
+    if (!(sj > 0) && is_wedge(p.pv_pts[i])) return kWedge;
+    if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
+    // (det J at the Gauss points is checked by apply(), for survivors)
+    p.estimate = std::min(p.estimate, sj);
+  }
+  return kNone;
+}
+
+// Without a cascade, apply() refuses a plan whose move takes a node away
+// from its place as another element's hanging node (hanging_in_place()),
+// unless the node is removed (it is no other element's corner); found
+// here without the edit. With a cascade, apply() decides.
+bool Coarsener::Impl::moves_keep_hanging_nodes(const Plan& p) {
+  if (p.cascade) return true;
+  for (const auto& [v, x] : p.moves) {
+    bool corner = false;  // of an element other than a and b: it stays
+    for (CellId d : m.cells_of(v))
+      if (d != p.a && d != p.b && local_index(m.corners(d), v) >= 0) {
+        corner = true;
+        break;
+      }
+    if (corner && !hanging_in_place(v, x, p.a, p.b)) return false;
+  }
+  return true;
+}
+
+// Whether preverify_step(p) computed hex_scaled_jacobian(x) of cell c.
+bool Coarsener::Impl::preverified(const Plan& p, CellId c, const HexPoints& x,
+                                         double& sj) {
+  for (std::size_t i = 0; i < p.pv_next; ++i)
+    if (p.pv_cells[i] == c &&
+        std::memcmp(p.pv_pts[i].data(), x.data(), sizeof x) == 0) {
+      sj = p.pv_sj[i];
+      return true;
+    }
+  return false;
+}
+
+// surf.update(m, cells), skipped when it has nothing to remove or add (it
+// would change nothing); `changed` is set when the surface was updated.
+bool Coarsener::Impl::surf_update(const std::vector<CellId>& cells, bool& changed) {
+  for (CellId c : cells)
+    for (int lf = 0; lf < 6; ++lf) {
+      const HalfFaceId h = half_face(c, lf);
+      if (surf.has_face(h) || (m.is_alive(c) && m.is_boundary(h))) {
+        changed = true;
+        return surf.update(m, cells);
+      }
+    }
+  return true;
+}
+
+// Applies the plan inside an edit. Returns the failing stage or kNone and
+// the quality; the caller commits or rolls back. surf_changed: whether the
+// boundary surface was updated (else it is exactly as before).
+Stage Coarsener::Impl::apply(const Plan& p, std::vector<CellId>& touched, double& parent_sj,
+                             double& min_sj, bool& surf_changed) {
+  const CellId a = p.a, b = p.b;
+  surf_changed = false;
+  // faces linked to a or b (other than each other) must stay linked
+  std::vector<HalfFaceId>& partners = partners_;
+  partners.clear();
+  for (CellId c : {a, b})
+    for (int lf = 0; lf < 6; ++lf) {
+      const HalfFaceId h = half_face(c, lf);
+      if (const NcFace* nc = m.nc_face(h)) {
+        for (int i = 0; i < nc->count; ++i) partners.push_back(nc->slaves[i]);
+      } else if (m.opposite(h).is_valid() && cell_of(m.opposite(h)) != a &&
+                 cell_of(m.opposite(h)) != b) {
+        partners.push_back(m.opposite(h));
+      }
+    }
+  std::vector<NodeId>& bnodes = bnodes_;
+  bnodes.clear();
+  for (int s = 0; s < 26; ++s)
+    if (m.slot(b, s).is_valid()) bnodes.push_back(m.slot(b, s));
+  m.set_corners(a, p.corners);
+  for (int s = 8; s < 26; ++s) m.set_slot(a, s, p.extra[s - 8]);
+  m.remove_cell(b);
+  for (NodeId v : bnodes) m.replace_incident(v, b, a);
+  std::vector<NodeId>& moved = moved_;
+  moved.clear();
+  for (const auto& [v, x] : p.moves) {
+    m.set_point(v, x);
+    moved.push_back(v);
+  }
+  // C6: nodes that are no element's corner any more are removed
+  touched = {a, b};
+  for (int s = 8; s < 26; ++s) {
+    const NodeId v = m.slot(a, s);
+    if (!v.is_valid()) continue;
+    bool corner = false;
+    for (CellId d : m.cells_of(v))
+      if (local_index(m.corners(d), v) >= 0) corner = true;
+    if (corner) continue;
+    std::vector<CellId>& users = users_;
+    users.assign(m.cells_of(v).begin(), m.cells_of(v).end());
+    for (CellId d : users) {
+      for (int k = 8; k < 26; ++k)
+        if (m.slot(d, k) == v) m.set_slot(d, k, NodeId());
+      m.remove_incident(v, d);
+      if (std::find(touched.begin(), touched.end(), d) == touched.end())
+        touched.push_back(d);
+    }
+    m.remove_node(v);
+  }
+  m.relink_cells(touched);
+  for (HalfFaceId h : partners)
+    if (m.is_boundary(h)) return kGrading;
+  // every graded face around keeps a legal 2- or 4-way pattern
+  for (CellId d : touched)
+    if (m.is_alive(d))
+      for (int lf = 0; lf < 6; ++lf)
+        if (m.is_master(half_face(d, lf)) && !m.legal_master_pattern(d, lf))
+          return kGrading;
+  for (CellId d : touched) {
+    if (!m.is_alive(d)) continue;
+    for (int lf = 0; lf < 6; ++lf) {
+      const HalfFaceId h = half_face(d, lf);
+      const HalfFaceId o = m.opposite(h);
+      // conforming faces carry the same optional nodes on both sides
+      if (o.is_valid() && !m.is_master(o) && !m.is_slave(h)) {
+        const CellId e = cell_of(o);
+        for (int i = 0; i < 4; ++i) {
+          const auto qh = m.face_corners(h);
+          const int k1 = local_index(m.corners(d), qh[i]);
+          const int k2 = local_index(m.corners(d), qh[(i + 1) % 4]);
+          const int l1 = local_index(m.corners(e), qh[i]);
+          const int l2 = local_index(m.corners(e), qh[(i + 1) % 4]);
+          if (m.slot(d, 8 + ref::edge_of(k1, k2)) !=
+              m.slot(e, 8 + ref::edge_of(l1, l2)))
+            return kGrading;
+        }
+        if (m.slot(d, 20 + lf) != m.slot(e, 20 + local_face(o)))
+          return kGrading;
+      }
+    }
+  }
+  // every other cell on a parent edge carries its midedge node
+  for (int e = 0; e < 12; ++e) {
+    const NodeId n1 = p.corners[ref::kEdge[e][0]];
+    const NodeId n2 = p.corners[ref::kEdge[e][1]];
+    const NodeId mid = m.slot(a, 8 + e);
+    for (CellId d : m.cells_of(n1)) {
+      if (d == a) continue;
+      const int k1 = local_index(m.corners(d), n1);
+      const int k2 = local_index(m.corners(d), n2);
+      if (k1 < 0 || k2 < 0) continue;
+      const int ed = ref::edge_of(k1, k2);
+      if (ed >= 0 && m.slot(d, 8 + ed) != mid) return kGrading;
+    }
+  }
+  if (!surf_update(touched, surf_changed)) return kBoundarySurface;
+  // A moved node may be a corner of an older parent: keep that parent's
+  // hanging nodes on its straight edges / face centres (a cascade).
+  if (opt.shift && !recentre(moved)) return kBoundaryPlane;
+  for (NodeId v : moved)
+    if (!hanging_in_place(v)) return kGrading;
+  // 4.7.7: verification of the parent and of every neighbour whose shape
+  // changed: those around a moved node, and those whose optional nodes
+  // changed (their piecewise geometry). The others are as they were.
+  check_.clear();
+  check_.insert(a);
+  for (NodeId v : moved)
+    for (CellId d : m.cells_of(v)) check_.insert(d);
+  for (CellId d : touched)
+    if (m.is_alive(d)) check_.insert(d);
+  const std::vector<CellId>& check = check_.items();
+  min_sj = 1;
+  parent_sj = 1;
+  // the corner hexes' scaled Jacobians: preverify()'s where it had the
+  // cell with bit-identical points, the others computed at once
+  const std::size_t nc = check.size();
+  ck_pts_.resize(nc);
+  ck_sj_.resize(nc);
+  miss_pts_.clear();
+  miss_at_.clear();
+  for (std::size_t i = 0; i < nc; ++i) {
+    ck_pts_[i] = m.cell_points(check[i]);
+    if (!preverified(p, check[i], ck_pts_[i], ck_sj_[i])) {
+      miss_pts_.push_back(ck_pts_[i]);
+      miss_at_.push_back(i);
+    }
+  }
+  miss_sj_.resize(miss_pts_.size());
+  hex_scaled_jacobians(miss_pts_, miss_sj_);
+  for (std::size_t k = 0; k < miss_at_.size(); ++k)
+    ck_sj_[miss_at_[k]] = miss_sj_[k];
+  // judged in order, cell by cell; det J at the centroid and Gauss points
+  // in batches (vectorized), computed a batch ahead of its use
+  constexpr std::size_t kBatch = 8;
+  ck_dj_.resize(nc);
+  for (std::size_t i = 0; i < nc; ++i) {
+    if (i % kBatch == 0) {
+      const std::size_t len = std::min(kBatch, nc - i);
+      hex_min_detj_centroid_gauss(std::span(ck_pts_).subspan(i, len),
+                                  std::span(ck_dj_).subspan(i, len));
+    }
+    // the corner hex (thesis) and, for a transition element, each of its
+    // octants, which a solver integrates separately
+    const CellId d = check[i];
+    const HexPoints& x = ck_pts_[i];
+    const double sj = ck_sj_[i];
+    if (!(sj > 0) && is_wedge(x)) return kWedge;  // see preverify()
+    if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
+    double dj = ck_dj_[i];
+    if (m.is_transition(d)) dj = std::min(dj, transition_min_detj(m, d));
+    if (!(dj > 0)) return kInverted;
+    min_sj = std::min(min_sj, sj);
+    if (d == a) parent_sj = sj;
+  }
+  return kNone;
+}
+
+}  // namespace tthex
