@@ -2,7 +2,8 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/progress.h"
-#include "hexmesh/coarsen/coarsen.h"
+#include "core/region.h"
+#include "hexmesh/coarsen/driver.h"
 #include "hexmesh/io/mesh_io.h"
 #include "hexmesh/quality/metrics.h"
 #include "tools/cli.h"
@@ -17,24 +18,6 @@
 namespace tthex::cli {
 
 namespace {
-
-std::vector<double> numbers(const std::string& what, const std::string& list,
-                            std::size_t n) {
-  std::vector<double> v;
-  std::stringstream ss(list);
-  std::string tok;
-  while (std::getline(ss, tok, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(tok.c_str(), &end);
-    if (tok.empty() || *end != '\0' || !std::isfinite(x))
-      throw InvalidInput("--region " + what + ": not a number: '" + tok + "'");
-    v.push_back(x);
-  }
-  if (v.size() != n)
-    throw InvalidInput("--region " + what + ": needs " + std::to_string(n) +
-                       " numbers, got " + std::to_string(v.size()));
-  return v;
-}
 
 NodeId parse_node(const std::string& s, const std::string& where,
                   const HexMesh& m) {
@@ -66,27 +49,8 @@ std::vector<NodeId> select_nodes(const Args& a, const HexMesh& m) {
     }
   }
   for (const auto& r : a.all("region")) {
-    const auto colon = r.find(':');
-    const std::string kind = r.substr(0, colon);
-    const std::string rest = colon == std::string::npos ? "" : r.substr(colon + 1);
-    std::function<bool(const Point&)> inside;
-    if (kind == "box") {
-      const auto v = numbers("box", rest, 6);
-      const Point lo(std::min(v[0], v[3]), std::min(v[1], v[4]), std::min(v[2], v[5]));
-      const Point hi(std::max(v[0], v[3]), std::max(v[1], v[4]), std::max(v[2], v[5]));
-      inside = [lo, hi](const Point& p) {
-        return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
-      };
-    } else if (kind == "sphere") {
-      const auto v = numbers("sphere", rest, 4);
-      const Point c(v[0], v[1], v[2]);
-      const double r2 = v[3] * v[3];
-      inside = [c, r2](const Point& p) { return (p - c).squaredNorm() <= r2; };
-    } else {
-      throw InvalidInput("--region: expected box:x0,y0,z0,x1,y1,z1 or sphere:x,y,z,r, got '" + r + "'");
-    }
-    for (std::size_t v = 0; v < m.num_node_slots(); ++v)
-      if (m.is_alive(NodeId(v)) && inside(m.point(NodeId(v)))) nodes.emplace_back(v);
+    const std::vector<NodeId> in = nodes_in(m, parse_region(r));
+    nodes.insert(nodes.end(), in.begin(), in.end());
   }
   if (a.has("all"))
     for (std::size_t v = 0; v < m.num_node_slots(); ++v)
@@ -118,51 +82,18 @@ int run(int argc, char** argv) {
   sum.stage("read", t.seconds(), std::to_string(cells0) + " hexes, " +
                                      std::to_string(nodes0) + " nodes");
   const std::vector<NodeId> nodes = select_nodes(a, m);
-  // quality of the coarsened region before (the merged cells and their face
-  // neighbours in the input) and after (the parents and theirs)
-  std::vector<double> sj0(m.num_cell_slots(), 0);
-  {
-    const auto v = compute_scaled_jacobian(m, {.threads = 0});
-    std::size_t k = 0;
-    for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
-      if (m.is_alive(CellId(c))) sj0[c] = v[k++];
-  }
-  HexMesh input = m;
-  if (!input.has_adjacency()) input.build_adjacency();
-  std::vector<CellId> merged_cells, parents;
-  Timer tc;
-  CoarsenOptions copt;
-  copt.shift = !a.has("no-shift");
-  copt.best_pair = !a.has("first-pair");
-  copt.min_scaled_jacobian = a.number("min-quality", copt.min_scaled_jacobian);
-  Coarsener co(m, copt);
+  CoarsenRunOptions ro;
+  ro.coarsen.shift = !a.has("no-shift");
+  ro.coarsen.best_pair = !a.has("first-pair");
+  ro.coarsen.min_scaled_jacobian =
+      a.number("min-quality", ro.coarsen.min_scaled_jacobian);
+  ro.passes = passes;
   std::unique_ptr<AtomicWriter> log;
   if (a.has("log")) log = std::make_unique<AtomicWriter>(a.get("log"));
-  std::size_t merged = 0, refused = 0;
-  std::map<std::string, std::size_t> rules;
-  Progress progress("coarsening", nodes.size() * static_cast<std::size_t>(passes));
-  std::size_t done = 0;
-  for (long pass = 0; pass < passes; ++pass) {
-    std::size_t merged_this_pass = 0;
-    for (NodeId v : nodes) {
-      progress.tick(done++);
-      if (!m.is_alive(v)) continue;  // removed as redundant by a merge
-      const CoarsenAttempt at = co.coarsen_at(v);
-      if (at.merged) {
-        ++merged;
-        ++merged_this_pass;
-        for (CellId c : {at.a, at.b})
-          if (c.idx() < input.num_cell_slots()) merged_cells.push_back(c);
-        parents.push_back(at.a);
-      } else {
-        ++refused;
-        ++rules[at.rule];
-      }
-      if (log) *log << to_json(at) << '\n';
-    }
-    if (merged_this_pass == 0) break;
-  }
-  progress.finish();
+  if (log) ro.on_attempt = [&log](const CoarsenAttempt& at) { *log << to_json(at) << '\n'; };
+  Timer tc;
+  const CoarsenRun run = coarsen_nodes(m, nodes, ro);
+  const std::size_t merged = run.merged, refused = run.refused;
   sum.stage("coarsen", tc.seconds(),
             std::to_string(merged) + " merged, " + std::to_string(refused) + " refused");
   const TopologyReport r = check_topology(m);
@@ -174,7 +105,7 @@ int run(int argc, char** argv) {
   std::printf("  hexes %zu -> %zu, nodes %zu -> %zu, merged %zu, refused %zu\n", cells0,
               m.num_cells(), nodes0, m.num_nodes(), merged, refused);
   Json jr;
-  for (const auto& [rule, n] : rules) {
+  for (const auto& [rule, n] : run.refused_by) {
     std::printf("    refused by %-40s %zu\n", rule.c_str(), n);
     jr.add(rule, n);
   }
@@ -186,51 +117,24 @@ int run(int argc, char** argv) {
   }
   if (!sj.empty()) mean /= static_cast<double>(sj.size());
   std::printf("  scaled Jacobian min %.4g mean %.4g, inverted %zu\n", mn, mean, r.inverted);
-  auto region = [](const HexMesh& mesh, std::vector<CellId> cells) {
-    std::vector<CellId> r;
-    std::sort(cells.begin(), cells.end());
-    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
-    for (CellId c : cells) {
-      if (!mesh.is_alive(c)) continue;
-      r.push_back(c);
-      for (int lf = 0; lf < 6; ++lf) {
-        const HalfFaceId h = half_face(c, lf);
-        if (mesh.opposite(h).is_valid()) r.push_back(cell_of(mesh.opposite(h)));
-        if (const NcFace* nc = mesh.nc_face(h))
-          for (int i = 0; i < nc->count; ++i) r.push_back(cell_of(nc->slaves[i]));
-      }
-    }
-    std::sort(r.begin(), r.end());
-    r.erase(std::unique(r.begin(), r.end()), r.end());
-    return r;
-  };
-  auto stats = [](const std::vector<double>& v) {
-    double mn = v.empty() ? 0 : 1e300, me = 0;
-    for (double x : v) {
-      mn = std::min(mn, x);
-      me += x;
-    }
-    return std::pair<double, double>(mn, v.empty() ? 0 : me / static_cast<double>(v.size()));
-  };
-  std::vector<double> before, after;
-  for (CellId c : region(input, merged_cells)) before.push_back(sj0[c.idx()]);
-  for (CellId c : region(m, parents)) after.push_back(hex_scaled_jacobian(m.cell_points(c)));
-  const auto [b_min, b_mean] = stats(before);
-  const auto [a_min, a_mean] = stats(after);
+  const RegionQuality& rq = run.region;
   if (merged)
     std::printf("  coarsened region: %zu -> %zu hexes, scaled Jacobian min %.4g -> %.4g, mean %.4g -> %.4g\n",
-                before.size(), after.size(), b_min, a_min, b_mean, a_mean);
+                rq.hexes_before, rq.hexes_after, rq.min_before, rq.min_after, rq.mean_before,
+                rq.mean_after);
   if (a.has("json")) {
     Json jreg;
-    jreg.add("hexes_before", before.size()).add("hexes_after", after.size())
-        .add("scaled_jacobian_min_before", b_min).add("scaled_jacobian_min_after", a_min)
-        .add("scaled_jacobian_mean_before", b_mean).add("scaled_jacobian_mean_after", a_mean);
+    jreg.add("hexes_before", rq.hexes_before).add("hexes_after", rq.hexes_after)
+        .add("scaled_jacobian_min_before", rq.min_before)
+        .add("scaled_jacobian_min_after", rq.min_after)
+        .add("scaled_jacobian_mean_before", rq.mean_before)
+        .add("scaled_jacobian_mean_after", rq.mean_after);
     sum.json().add_raw("region", jreg.str(2));
     sum.json().add("input", in).add("hexes_before", cells0).add("hexes", m.num_cells())
         .add("nodes_before", nodes0).add("nodes", m.num_nodes()).add("merged", merged)
         .add("refused", refused).add_raw("refused_by", jr.str(2))
         .add("scaled_jacobian_min", mn).add("scaled_jacobian_mean", mean)
-        .add("inverted", r.inverted).add("boundary_area", co.boundary_area())
+        .add("inverted", r.inverted).add("boundary_area", run.boundary_area)
         .add("output", out);
     sum.write_json(a.get("json"));
   }

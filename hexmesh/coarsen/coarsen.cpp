@@ -31,34 +31,55 @@ CoarsenAttempt Coarsener::Impl::run(NodeId v) {
     at.rule = "no such node";
     return at;
   }
-  std::vector<CellId>& cells = cells_;
-  cells.assign(m.cells_of(v).begin(), m.cells_of(v).end());
-  prefetch_neighbourhood(cells);
+  cells_.assign(m.cells_of(v).begin(), m.cells_of(v).end());
+  prefetch_neighbourhood(cells_);
   at.rule = edge_check(v);
   if (!at.rule.empty()) return at;
-  auto& on_edge = on_edge_;  // a few dozen cells
-  on_edge.clear();
-  auto edge_elem = [&](CellId c) {
-    for (const auto& [d, e] : on_edge)
-      if (d == c) return e;
-    const bool e = element_on_edge(c);
-    on_edge.emplace_back(c, e);
-    return e;
-  };
-  Stage furthest = kNone;
-  auto note = [&](Stage s, CellId a, CellId b) {
-    if (s >= furthest) {
-      furthest = s;
-      at.a = a;
-      at.b = b;
-    }
-  };
+  Refusal why;
+  const std::size_t n = candidates(why);
+  rank_candidates(n);
+  const Plan* p = search(n, at, why);
+  if (p) {
+    at.merged = true;
+    at.rule.clear();
+    at.a = p->a;
+    at.b = p->b;
+    return at;
+  }
+  if (at.rule.empty()) at.rule = stage_name(why.stage);
+  at.a = why.a;
+  at.b = why.b;
+  return at;
+}
+
+bool Coarsener::Impl::edge_element(CellId c) {
+  for (const auto& [d, e] : on_edge_)  // a few dozen cells
+    if (d == c) return e;
+  const bool e = element_on_edge(c);
+  on_edge_.emplace_back(c, e);
+  return e;
+}
+
+Stage Coarsener::Impl::judge_parent(Plan& p) {
+  HexPoints x;
+  for (int k = 0; k < 8; ++k) x[k] = m.point(p.corners[k]);
+  p.parent_sj = hex_scaled_jacobian(x);
+  // the parent's own verification, before any edit (its corners do not
+  // move)
+  if (!(p.parent_sj > 0) && is_wedge(x)) return kWedge;
+  if (!(p.parent_sj > opt.min_scaled_jacobian) || p.parent_sj > 1.0)
+    return kDistorted;  // > 1 only for degenerate (Verdict's 1e30)
+  if (!(min_detj_centroid_gauss(x) > 0)) return kInverted;
+  return kNone;
+}
+
+std::size_t Coarsener::Impl::candidates(Refusal& why) {
+  const std::vector<CellId>& cells = cells_;
+  on_edge_.clear();
   // Pairs of the node's elements that share a full face, in the thesis's
   // nested-loop order (i < j in the element list), found through the
   // adjacency rather than by testing every pair.
-  auto& pairs = pairs_;
-  pairs.clear();
-  bool any_pair = false;
+  pairs_.clear();
   for (std::size_t i = 0; i < cells.size(); ++i)
     for (int lf = 0; lf < 6; ++lf) {
       const HalfFaceId h = half_face(cells[i], lf);
@@ -67,21 +88,22 @@ CoarsenAttempt Coarsener::Impl::run(NodeId v) {
       const auto it = std::find(cells.begin(), cells.end(), cell_of(o));
       if (it == cells.end()) continue;
       const auto j = static_cast<std::size_t>(it - cells.begin());
-      if (j > i) pairs.emplace_back(i, j);
+      if (j > i) pairs_.emplace_back(i, j);
     }
-  std::sort(pairs.begin(), pairs.end());
+  std::sort(pairs_.begin(), pairs_.end());
   // candidates: plans_[0, n), reused from attempt to attempt
   std::size_t n = 0;
-  for (const auto& [i, j] : pairs) {
+  bool any_pair = false;
+  for (const auto& [i, j] : pairs_) {
     const CellId e1 = cells[i], e2 = cells[j];
     if (opt.pair_filter && !opt.pair_filter(e1, e2)) continue;
     any_pair = true;
-    if (edge_elem(e1) || edge_elem(e2)) {
-      note(kElementEdge, e1, e2);
+    if (edge_element(e1) || edge_element(e2)) {
+      why.note(kElementEdge, e1, e2);
       continue;
     }
     if (m.material(e1) != m.material(e2)) {
-      note(kMaterial, e1, e2);
+      why.note(kMaterial, e1, e2);
       continue;
     }
     const CellId a = std::min(e1, e2), b = std::max(e1, e2);
@@ -94,85 +116,78 @@ CoarsenAttempt Coarsener::Impl::run(NodeId v) {
     Plan& p = plans_[n];
     p.parent_sj = p.estimate = 0;
     Stage s = plan(a, fa, p);
-    if (s == kNone) {
-      HexPoints x;
-      for (int k = 0; k < 8; ++k) x[k] = m.point(p.corners[k]);
-      p.parent_sj = hex_scaled_jacobian(x);
-      // the parent's own verification, before any edit (its corners do
-      // not move)
-      if (!(p.parent_sj > 0) && is_wedge(x))
-        s = kWedge;
-      else if (!(p.parent_sj > opt.min_scaled_jacobian) || p.parent_sj > 1.0)
-        s = kDistorted;  // > 1 only for degenerate (Verdict's 1e30)
-      else if (!(min_detj_centroid_gauss(x) > 0))
-        s = kInverted;
-    }
+    if (s == kNone) s = judge_parent(p);
     if (s == kNone) s = dimple(p);
     if (s != kNone) {
-      note(s, a, b);
+      why.note(s, a, b);
       continue;
     }
     ++n;
   }
-  if (!any_pair) note(kFaceMatch, CellId(), CellId());
-  // The candidates ranked as the thesis's loop meets them or, for the
-  // best pair, by the parent's own scaled Jacobian (stable: ties keep the
-  // loop's order). The rank breaks every tie below.
-  auto& order = order_;
-  order.resize(n);
-  for (std::size_t c = 0; c < n; ++c) order[c] = c;
+  if (!any_pair) why.note(kFaceMatch, CellId(), CellId());
+  return n;
+}
+
+void Coarsener::Impl::rank_candidates(std::size_t n) {
+  // The candidates ranked as the thesis's loop meets them or, for the best
+  // pair, by the parent's own scaled Jacobian (stable: ties keep the loop's
+  // order). The rank breaks every tie in search().
+  order_.resize(n);
+  for (std::size_t c = 0; c < n; ++c) order_[c] = c;
   if (opt.best_pair)
-    std::stable_sort(order.begin(), order.end(),
+    std::stable_sort(order_.begin(), order_.end(),
                      [this](std::size_t x, std::size_t y) {
                        return plans_[x].parent_sj > plans_[y].parent_sj;
                      });
-  // A refusal names the furthest check any pair reached; among pairs that
-  // reached it, the last in rank (the loop's own order of events).
-  std::size_t furthest_rank = 0;
-  bool ranked_note = false;
-  auto note_ranked = [&](Stage s, const Plan& p) {
-    if (s > furthest || (s == furthest && (!ranked_note ||
-                                           p.rank >= furthest_rank))) {
-      furthest = s;
-      furthest_rank = p.rank;
-      ranked_note = true;
-      at.a = p.a;
-      at.b = p.b;
-    }
-  };
-  // Branch and bound over the candidates: the one with the highest upper
-  // bound (the lowest rank among equals; in the thesis's order simply the
-  // lowest rank) is preverified a batch further, or tried once preverified.
-  // A trial that keeps its bound is the best pair: no one left can beat it.
-  // Later ones are tried only while they could still beat the best found
-  // (the highest worst quality; among equals, the lowest rank).
   for (std::size_t c = 0; c < n; ++c) {
-    Plan& p = plans_[order[c]];
+    Plan& p = plans_[order_[c]];
     p.rank = c;
     preverify_begin(p);
   }
-  int best = -1;
+}
+
+Plan* Coarsener::Impl::next_candidate(std::size_t n) {
+  Plan* next = nullptr;
+  for (std::size_t c = 0; c < n; ++c) {
+    Plan& q = plans_[order_[c]];
+    if (q.out) continue;
+    if (!opt.best_pair) return &q;
+    if (!next || q.bound() > next->bound()) next = &q;
+  }
+  return next;
+}
+
+Stage Coarsener::Impl::trial(const Plan& p, double& psj, double& msj,
+                             bool& surf_changed) {
+  m.begin_edit();
+  return apply(p, touched_, psj, msj, surf_changed);
+}
+
+void Coarsener::Impl::undo_trial() {
+  m.rollback_edit();
+  bool changed = false;
+  surf_update(touched_, changed);
+}
+
+// Branch and bound over the candidates: the one with the highest upper bound
+// (the lowest rank among equals; in the thesis's order simply the lowest
+// rank) is preverified a batch further, or tried once preverified. A trial
+// that keeps its bound is the best pair: no one left can beat it. Later ones
+// are tried only while they could still beat the best found (the highest
+// worst quality; among equals, the lowest rank). Returns the merged plan
+// (committed), or nullptr with `why` (or at.rule) saying what refused.
+const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
+                                    Refusal& why) {
+  const Plan* best = nullptr;
   double best_q = -std::numeric_limits<double>::infinity();
-  std::size_t best_rank = 0;
   // The best pair's edit stays open while no other needs the unchanged
   // mesh, when it left the boundary surface as it was: committing it then
   // is exactly rolling it back and applying it again.
   bool pending = false;
-  for (;;) {
-    Plan* next = nullptr;
-    for (std::size_t c = 0; c < n; ++c) {
-      Plan& q = plans_[order[c]];
-      if (q.out) continue;
-      if (!opt.best_pair) {
-        next = &q;
-        break;
-      }
-      if (!next || q.bound() > next->bound()) next = &q;
-    }
-    if (!next) break;
+  while (Plan* next = next_candidate(n)) {
     Plan& p = *next;
-    if (best >= 0 && (p.bound() < best_q ||
-                      (p.bound() == best_q && p.rank > best_rank)))
+    if (best && (p.bound() < best_q ||
+                 (p.bound() == best_q && p.rank > best->rank)))
       break;  // cannot beat it
     if (pending) {
       m.rollback_edit();
@@ -182,38 +197,31 @@ CoarsenAttempt Coarsener::Impl::run(NodeId v) {
       const Stage s = preverify_step(p);
       if (s != kNone) {
         p.out = true;
-        note_ranked(s, p);
+        why.note_ranked(s, p);
       }
       continue;
     }
     p.out = true;
     if (!moves_keep_hanging_nodes(p)) {  // apply() would refuse
-      note_ranked(kGrading, p);
+      why.note_ranked(kGrading, p);
       continue;
     }
     ++at.pairs_tried;
-    std::vector<CellId>& touched = touched_;
     double psj = 0, msj = 0;
     bool surf_changed = false;
-    m.begin_edit();
-    const Stage s = apply(p, touched, psj, msj, surf_changed);
+    const Stage s = trial(p, psj, msj, surf_changed);
     const bool better =
         s == kNone &&
-        (best < 0 || msj > best_q || (msj == best_q && p.rank < best_rank));
+        (!best || msj > best_q || (msj == best_q && p.rank < best->rank));
     if (better && (!opt.best_pair || msj == p.bound())) {
       m.commit_edit();
-      at.merged = true;
-      at.rule.clear();
-      at.a = p.a;
-      at.b = p.b;
       at.parent_scaled_jacobian = psj;
       at.min_scaled_jacobian = msj;
-      return at;
+      return &p;
     }
     if (better) {
       best_q = msj;
-      best = static_cast<int>(&p - plans_.data());
-      best_rank = p.rank;
+      best = &p;
       at.parent_scaled_jacobian = psj;
       at.min_scaled_jacobian = msj;
       if (!surf_changed) {
@@ -221,38 +229,24 @@ CoarsenAttempt Coarsener::Impl::run(NodeId v) {
         continue;
       }
     }
-    m.rollback_edit();
-    bool changed = false;
-    surf_update(touched, changed);
-    if (s != kNone) note_ranked(s, p);
+    undo_trial();
+    if (s != kNone) why.note_ranked(s, p);
   }
-  if (best >= 0) {
-    const Plan& p = plans_[static_cast<std::size_t>(best)];
-    if (pending) {
-      m.commit_edit();
-    } else {
-      std::vector<CellId>& touched = touched_;
-      double psj = 0, msj = 0;
-      bool surf_changed = false;
-      m.begin_edit();
-      const Stage s = apply(p, touched, psj, msj, surf_changed);
-      if (s != kNone) {  // cannot happen: the same plan passed before
-        m.rollback_edit();
-        bool changed = false;
-        surf_update(touched, changed);
-        at.rule = stage_name(s);
-        return at;
-      }
-      m.commit_edit();
-    }
-    at.merged = true;
-    at.rule.clear();
-    at.a = p.a;
-    at.b = p.b;
-    return at;
+  if (!best) return nullptr;
+  if (pending) {
+    m.commit_edit();
+    return best;
   }
-  at.rule = stage_name(furthest);
-  return at;
+  double psj = 0, msj = 0;
+  bool surf_changed = false;
+  const Stage s = trial(*best, psj, msj, surf_changed);
+  if (s != kNone) {  // cannot happen: the same plan passed before
+    undo_trial();
+    at.rule = stage_name(s);
+    return nullptr;
+  }
+  m.commit_edit();
+  return best;
 }
 
 Coarsener::Coarsener(HexMesh& m, const CoarsenOptions& opt) : m_(m) {

@@ -180,6 +180,32 @@ struct Plan {
 };
 
 
+// The furthest check any pair reached, reported by a refusal. Among pairs
+// that reached it in preverification or a trial: the last in rank (the
+// thesis loop's own order of events).
+struct Refusal {
+  Stage stage = kNone;
+  std::size_t rank = 0;
+  bool ranked = false;
+  CellId a, b;
+  void note(Stage s, CellId x, CellId y) {
+    if (s >= stage) {
+      stage = s;
+      a = x;
+      b = y;
+    }
+  }
+  void note_ranked(Stage s, const Plan& p) {
+    if (s > stage || (s == stage && (!ranked || p.rank >= rank))) {
+      stage = s;
+      rank = p.rank;
+      ranked = true;
+      a = p.a;
+      b = p.b;
+    }
+  }
+};
+
 }  // namespace coarsen_detail
 
 using namespace coarsen_detail;
@@ -291,7 +317,20 @@ struct Coarsener::Impl {
   // only: nothing here changes a result.)
   void prefetch_neighbourhood(const std::vector<CellId>& cells);
 
+  //! One attempt at node v (Coarsener::coarsen_at).
   CoarsenAttempt run(NodeId v);
+  // run()'s steps: element_on_edge() cached per attempt; the parent's own
+  // verification; the candidate pairs into plans_[0, n); their ranking and
+  // preverification's start; the branch and bound; a trial merge inside an
+  // edit and its rollback.
+  bool edge_element(CellId c);
+  Stage judge_parent(Plan& p);
+  std::size_t candidates(Refusal& why);
+  void rank_candidates(std::size_t n);
+  Plan* next_candidate(std::size_t n);
+  const Plan* search(std::size_t n, CoarsenAttempt& at, Refusal& why);
+  Stage trial(const Plan& p, double& psj, double& msj, bool& surf_changed);
+  void undo_trial();
 };
 
 }  // namespace tthex

@@ -1,0 +1,50 @@
+// tthex -- coarsening a set of nodes: passes over them with one Coarsener,
+// the refusals counted by rule, and the quality of the coarsened region
+// before and after.
+#pragma once
+
+#include "core/hex_mesh.h"
+#include "core/region.h"
+#include "hexmesh/coarsen/coarsen.h"
+
+#include <cstddef>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace tthex {
+
+struct CoarsenRunOptions {
+  CoarsenOptions coarsen;
+  //! Passes over the nodes; a pass that merges nothing ends the run.
+  long passes = 1;
+  //! Called after every attempt (e.g. to log it); may be empty.
+  std::function<void(const CoarsenAttempt&)> on_attempt;
+};
+
+//! Scaled Jacobian of the coarsened region: before, the merged cells and
+//! their face neighbours in the input; after, the parents and theirs.
+struct RegionQuality {
+  std::size_t hexes_before = 0, hexes_after = 0;
+  double min_before = 0, min_after = 0;
+  double mean_before = 0, mean_after = 0;
+};
+
+struct CoarsenRun {
+  std::size_t merged = 0, refused = 0;
+  std::map<std::string, std::size_t> refused_by;  //!< rule -> attempts
+  double boundary_area = 0;  //!< after the run (the C5 invariant)
+  RegionQuality region;
+};
+
+//! The live nodes inside r, in id order.
+std::vector<NodeId> nodes_in(const HexMesh& m, const Region& r);
+
+//! Coarsens m at each node in turn (nodes removed by an earlier merge are
+//! skipped), for opt.passes passes, reporting progress.
+//! \throw TopologyError as Coarsener's constructor
+CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
+                         const CoarsenRunOptions& opt = {});
+
+}  // namespace tthex
