@@ -8,6 +8,16 @@ cmake --install "$TTHEX_BUILD" --prefix "$tmp/prefix" >/dev/null
 test -f "$tmp/prefix/lib/cmake/tthex/tthexConfig.cmake"
 test -f "$tmp/prefix/include/tthex/core/hex_mesh.h"
 test -x "$tmp/prefix/bin/tthex"
+# no private header is installed, and every installed header's own includes
+# are installed too
+if find "$tmp/prefix/include/tthex" -name '*_detail.h' | grep .; then
+  echo "private headers installed"; exit 1
+fi
+for h in $(cd "$tmp/prefix/include/tthex" && find . -name '*.h'); do
+  for inc in $(sed -n 's/^#include "\([^"]*\)".*/\1/p' "$tmp/prefix/include/tthex/$h"); do
+    [ -f "$tmp/prefix/include/tthex/$inc" ] || { echo "$h includes $inc, which is not installed"; exit 1; }
+  done
+done
 cmake -S "$TTHEX_SRC/tests/install" -B "$tmp/build" -G Ninja \
   -DCMAKE_PREFIX_PATH="$tmp/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$tmp/build" >/dev/null
