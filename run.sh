@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, and meshes the bundled sample solid end to
-# end (surface -> TetGen tets -> diced hexes), printing the summary.
+# Installs what building and running need (not what only the tests need:
+# ./test.sh adds that), builds the tthex command line alone, and meshes the
+# bundled sample solid end to end (surface -> TetGen tets -> diced hexes ->
+# smoothed), printing the summary.
 source "$(dirname "${BASH_SOURCE[0]}")/scripts_common.sh"
-tthex_install_deps
-tthex_build >/dev/null
+tthex_install_deps "${TTHEX_RUN_PACKAGES[@]}"
+tthex_build tthex >/dev/null
 mkdir -p "$TTHEX_ROOT/out"
 "$TTHEX_ROOT/build/tthex" mesh "$TTHEX_ROOT/data/joint.off" -o "$TTHEX_ROOT/out/joint.vtu" \
   --tets "$TTHEX_ROOT/out/joint_tets.vtu" --json "$TTHEX_ROOT/out/joint.json" "$@"

@@ -2,14 +2,21 @@
 # configure and build Release into build/ (reused when present).
 set -euo pipefail
 TTHEX_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-TTHEX_PACKAGES=(cmake ninja-build g++ pkg-config libcgal-dev libgmp-dev libmpfr-dev
-  libopenmesh-dev libtet1.5-dev tetgen libeigen3-dev libboost-dev libgtest-dev
-  libgmock-dev libbenchmark-dev zlib1g-dev libexodusii-dev python3 python3-numpy python3-vtk9 gmsh python3-gmsh
-  time calculix-ccx clang libclang-rt-14-dev)
+# What building and running tthex needs (./run.sh): the compiler and build
+# tools, and the libraries tthex links (libexodusii-dev for `export x.exo`).
+TTHEX_RUN_PACKAGES=(cmake ninja-build g++ pkg-config libcgal-dev libgmp-dev libmpfr-dev
+  libopenmesh-dev libtet1.5-dev libeigen3-dev libboost-dev zlib1g-dev libexodusii-dev)
+# What only the tests, benchmarks and fuzzers need (./test.sh adds them):
+# GoogleTest and Google Benchmark, the independent software the results are
+# checked against (TetGen's program, gmsh, VTK, CalculiX) with Python to
+# drive it, GNU time for the memory figures, clang for the fuzzers.
+TTHEX_TEST_PACKAGES=(libgtest-dev libgmock-dev libbenchmark-dev tetgen python3 python3-numpy
+  python3-vtk9 gmsh python3-gmsh time calculix-ccx clang libclang-rt-14-dev)
 
+# tthex_install_deps PACKAGE...: installs those of them that are missing.
 tthex_install_deps() {
   local missing=()
-  for p in "${TTHEX_PACKAGES[@]}" "$@"; do
+  for p in "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if ((${#missing[@]})); then
@@ -21,10 +28,23 @@ tthex_install_deps() {
   fi
 }
 
+# tthex_build all|tthex: configures build/ and builds every target (tests,
+# benchmarks) or only the command line. `tthex` configures without the tests
+# and benchmarks (their packages may be missing) unless build/ already has
+# them, so that ./run.sh after ./test.sh keeps them.
 tthex_build() {
-  local strict="${TTHEX_STRICT:-OFF}"
+  local strict="${TTHEX_STRICT:-OFF}" what="$1" opts=()
   [ -n "${CI:-}" ] && strict=ON
+  if [ "$what" = all ]; then
+    opts=(-DTTHEX_BUILD_TESTS=ON -DTTHEX_BUILD_BENCH=ON)
+  elif [ ! -f "$TTHEX_ROOT/build/CMakeCache.txt" ]; then
+    opts=(-DTTHEX_BUILD_TESTS=OFF -DTTHEX_BUILD_BENCH=OFF)
+  fi
   cmake -S "$TTHEX_ROOT" -B "$TTHEX_ROOT/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-    -DTTHEX_STRICT="$strict" >/dev/null
-  cmake --build "$TTHEX_ROOT/build" --parallel "$(nproc)"
+    -DTTHEX_STRICT="$strict" "${opts[@]}" >/dev/null
+  if [ "$what" = all ]; then
+    cmake --build "$TTHEX_ROOT/build" --parallel "$(nproc)"
+  else
+    cmake --build "$TTHEX_ROOT/build" --parallel "$(nproc)" --target tthex
+  fi
 }
