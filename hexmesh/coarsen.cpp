@@ -1063,7 +1063,9 @@ std::string to_json(const CoarsenAttempt& a) {
   std::string s = "{\"node\": " + id(a.node) + ", \"outcome\": \"" +
                   (a.merged ? "merged" : "refused") + "\"";
   if (!a.merged) s += ", \"rule\": \"" + a.rule + "\"";
-  s += ", \"elements\": [" + id(a.a) + ", " + id(a.b) + "]";
+  // the pair tried; absent when the node had none (refused before pairing)
+  if (a.a.is_valid() && a.b.is_valid())
+    s += ", \"elements\": [" + id(a.a) + ", " + id(a.b) + "]";
   s += ", \"pairs_tried\": " + std::to_string(a.pairs_tried);
   if (a.merged) s += std::string(", \"parent_scaled_jacobian\": ") + q;
   return s + "}";

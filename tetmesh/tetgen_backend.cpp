@@ -397,7 +397,8 @@ std::string tetgen_switches(const TetOptions& opt) {
   return sw;
 }
 
-TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt) {
+TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt,
+                       std::string* switches) {
   validate(s, opt);
   tetgenio in;
   fill_input(s, in);
@@ -407,6 +408,7 @@ TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt) {
   for (int attempt = 0;; ++attempt) {
     const std::string sw = tetgen_switches(o);
     TetMesh m = to_tet_mesh(run_tetgen(in, sw, opt.verbose), sw);
+    if (switches) *switches = sw;
     if (bound <= 0) return m;
     const double vmax = max_tet_volume(m);
     if (vmax <= bound || o.optimize_level == 0) return m;

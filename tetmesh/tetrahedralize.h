@@ -30,8 +30,12 @@ struct TetOptions {
 //! Tetrahedralizes the solid bounded by s, which must be closed and
 //! non-self-intersecting (check with require_solid()). Every tet is
 //! positively oriented. TetGen's failures become BackendError.
+//! When a volume bound is not met after TetGen's optimisation, TetGen runs
+//! again with a tighter -a (at last without -O); `switches`, when given,
+//! receives the switches of the run whose tets are returned.
 //! \throw BackendError naming TetGen's error
-TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt = {});
+TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt = {},
+                       std::string* switches = nullptr);
 
 //! The TetGen switch string that tetrahedralize() uses, for logs.
 std::string tetgen_switches(const TetOptions& opt);

@@ -18,22 +18,36 @@ namespace tthex::cli {
 
 namespace {
 
-std::vector<double> numbers(const std::string& what, const std::string& list,
-                            std::size_t n) {
-  std::vector<double> v;
-  std::stringstream ss(list);
-  std::string tok;
-  while (std::getline(ss, tok, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(tok.c_str(), &end);
-    if (tok.empty() || *end != '\0' || !std::isfinite(x))
-      throw InvalidInput("--region " + what + ": not a number: '" + tok + "'");
-    v.push_back(x);
+//! A --region: which nodes it selects; parsed before the mesh is read.
+struct Region {
+  std::string spec;
+  std::function<bool(const Point&)> inside;
+};
+
+Region parse_region(const std::string& r) {
+  const auto colon = r.find(':');
+  const std::string kind = r.substr(0, colon);
+  const std::string rest = colon == std::string::npos ? "" : r.substr(colon + 1);
+  Region g{r, nullptr};
+  if (kind == "box") {
+    const auto v = parse_reals(rest, "--region box", 6);
+    const Point lo(std::min(v[0], v[3]), std::min(v[1], v[4]), std::min(v[2], v[5]));
+    const Point hi(std::max(v[0], v[3]), std::max(v[1], v[4]), std::max(v[2], v[5]));
+    g.inside = [lo, hi](const Point& p) {
+      return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+    };
+  } else if (kind == "sphere") {
+    const auto v = parse_reals(rest, "--region sphere", 4);
+    if (!(v[3] > 0))
+      throw UsageError("--region " + r + ": the radius must be > 0");
+    const Point c(v[0], v[1], v[2]);
+    const double r2 = v[3] * v[3];
+    g.inside = [c, r2](const Point& p) { return (p - c).squaredNorm() <= r2; };
+  } else {
+    throw UsageError("--region: expected box:x0,y0,z0,x1,y1,z1 or sphere:x,y,z,r, got '" +
+                     r + "'");
   }
-  if (v.size() != n)
-    throw InvalidInput("--region " + what + ": needs " + std::to_string(n) +
-                       " numbers, got " + std::to_string(v.size()));
-  return v;
+  return g;
 }
 
 NodeId parse_node(const std::string& s, const std::string& where,
@@ -44,18 +58,36 @@ NodeId parse_node(const std::string& s, const std::string& where,
     throw InvalidInput(where + ": not a node id: '" + s + "'");
   if (id < 1 || static_cast<std::size_t>(id) > m.num_node_slots() ||
       !m.is_alive(NodeId(id - 1)))
-    throw InvalidInput(where + ": node " + s + " does not exist");
+    throw InvalidInput(where + ": node " + s + " does not exist (the mesh has " +
+                       std::to_string(m.num_nodes()) + " nodes)");
   return NodeId(id - 1);
 }
 
-std::vector<NodeId> select_nodes(const Args& a, const HexMesh& m) {
+std::string bounding_box(const HexMesh& m) {
+  Point lo = Point::Constant(kInf), hi = Point::Constant(-kInf);
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+    if (m.is_alive(NodeId(v))) {
+      lo = lo.cwiseMin(m.point(NodeId(v)));
+      hi = hi.cwiseMax(m.point(NodeId(v)));
+    }
+  char b[200];
+  std::snprintf(b, sizeof b, "(%g, %g, %g) - (%g, %g, %g)", lo.x(), lo.y(), lo.z(),
+                hi.x(), hi.y(), hi.z());
+  return b;
+}
+
+//! The nodes to try, in order. A region that selects no node is refused: it
+//! is a mistake in the region, and "0 merged" would hide it.
+std::vector<NodeId> select_nodes(const Args& a, const std::vector<Region>& regions,
+                                 const HexMesh& m) {
   std::vector<NodeId> nodes;
   for (const auto& s : a.all("node")) nodes.push_back(parse_node(s, "--node", m));
   if (a.has("nodes")) {
-    const std::string path = a.get("nodes");
+    const std::string path = a.text("nodes");
     std::stringstream ss(read_file(path));
     std::string line;
     int ln = 0;
+    const std::size_t before = nodes.size();
     while (std::getline(ss, line)) {
       ++ln;
       if (auto h = line.find('#'); h != std::string::npos) line.resize(h);
@@ -64,29 +96,15 @@ std::vector<NodeId> select_nodes(const Args& a, const HexMesh& m) {
       while (ls >> tok)
         nodes.push_back(parse_node(tok, path + ": line " + std::to_string(ln), m));
     }
+    if (nodes.size() == before) throw InvalidInput(path + ": lists no node");
   }
-  for (const auto& r : a.all("region")) {
-    const auto colon = r.find(':');
-    const std::string kind = r.substr(0, colon);
-    const std::string rest = colon == std::string::npos ? "" : r.substr(colon + 1);
-    std::function<bool(const Point&)> inside;
-    if (kind == "box") {
-      const auto v = numbers("box", rest, 6);
-      const Point lo(std::min(v[0], v[3]), std::min(v[1], v[4]), std::min(v[2], v[5]));
-      const Point hi(std::max(v[0], v[3]), std::max(v[1], v[4]), std::max(v[2], v[5]));
-      inside = [lo, hi](const Point& p) {
-        return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
-      };
-    } else if (kind == "sphere") {
-      const auto v = numbers("sphere", rest, 4);
-      const Point c(v[0], v[1], v[2]);
-      const double r2 = v[3] * v[3];
-      inside = [c, r2](const Point& p) { return (p - c).squaredNorm() <= r2; };
-    } else {
-      throw InvalidInput("--region: expected box:x0,y0,z0,x1,y1,z1 or sphere:x,y,z,r, got '" + r + "'");
-    }
+  for (const Region& g : regions) {
+    const std::size_t before = nodes.size();
     for (std::size_t v = 0; v < m.num_node_slots(); ++v)
-      if (m.is_alive(NodeId(v)) && inside(m.point(NodeId(v)))) nodes.emplace_back(v);
+      if (m.is_alive(NodeId(v)) && g.inside(m.point(NodeId(v)))) nodes.emplace_back(v);
+    if (nodes.size() == before)
+      throw InvalidInput("--region " + g.spec + ": no node of " + a.positional[0] +
+                         " is inside (its nodes span " + bounding_box(m) + ")");
   }
   if (a.has("all"))
     for (std::size_t v = 0; v < m.num_node_slots(); ++v)
@@ -94,22 +112,12 @@ std::vector<NodeId> select_nodes(const Args& a, const HexMesh& m) {
   return nodes;
 }
 
-int run(int argc, char** argv) {
-  const Args a = parse(argc, argv, 2,
-                       {"output", "node", "nodes", "region", "passes", "log", "json", "min-quality"},
-                       {"all", "no-shift", "first-pair"});
-  if (a.positional.size() != 1 || !a.has("output"))
-    throw InvalidInput("usage: tthex coarsen IN -o OUT (--node ID ... | --nodes FILE | --region ... | --all)");
-  if (!a.has("node") && !a.has("nodes") && !a.has("region") && !a.has("all"))
-    throw InvalidInput("say where to coarsen: --node ID, --nodes FILE, --region or --all");
-  const std::string in = a.positional[0], out = a.get("output");
-  const long passes = a.integer("passes", 1);
-  if (passes < 1) throw InvalidInput("--passes must be at least 1");
-  {
-    const std::string e = extension(out);
-    if (e != ".vtu" && e != ".msh" && e != ".tth")
-      throw InvalidInput(out + ": unknown output format '" + e + "' (use .vtu, .msh or .tth)");
-  }
+int run(const Args& a) {
+  const std::string in = a.positional[0], out = a.text("output");
+  const long passes = static_cast<long>(a.integer("passes"));
+  std::vector<Region> regions;
+  for (const auto& r : a.all("region")) regions.push_back(parse_region(r));
+  Outputs files;
   Summary sum;
   std::printf("tthex coarsen %s -> %s\n", in.c_str(), out.c_str());
   Timer t;
@@ -117,7 +125,7 @@ int run(int argc, char** argv) {
   const std::size_t cells0 = m.num_cells(), nodes0 = m.num_nodes();
   sum.stage("read", t.seconds(), std::to_string(cells0) + " hexes, " +
                                      std::to_string(nodes0) + " nodes");
-  const std::vector<NodeId> nodes = select_nodes(a, m);
+  const std::vector<NodeId> nodes = select_nodes(a, regions, m);
   // quality of the coarsened region before (the merged cells and their face
   // neighbours in the input) and after (the parents and theirs)
   std::vector<double> sj0(m.num_cell_slots(), 0);
@@ -134,10 +142,10 @@ int run(int argc, char** argv) {
   CoarsenOptions copt;
   copt.shift = !a.has("no-shift");
   copt.best_pair = !a.has("first-pair");
-  copt.min_scaled_jacobian = a.number("min-quality", copt.min_scaled_jacobian);
+  copt.min_scaled_jacobian = a.real("min-quality");
   Coarsener co(m, copt);
   std::unique_ptr<AtomicWriter> log;
-  if (a.has("log")) log = std::make_unique<AtomicWriter>(a.get("log"));
+  if (a.has("log")) log = std::make_unique<AtomicWriter>(files.stage(a.text("log")));
   std::size_t merged = 0, refused = 0;
   std::map<std::string, std::size_t> rules;
   Progress progress("coarsening", nodes.size() * static_cast<std::size_t>(passes));
@@ -168,14 +176,16 @@ int run(int argc, char** argv) {
   const TopologyReport r = check_topology(m);
   if (!r.ok()) throw TopologyError("coarsened mesh failed its check: " + r.problems[0]);
   Timer tw;
-  write_hex_mesh(m, out);
+  files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp); });
   sum.stage("write", tw.seconds(), out);
   if (log) log->commit();
   std::printf("  hexes %zu -> %zu, nodes %zu -> %zu, merged %zu, refused %zu\n", cells0,
               m.num_cells(), nodes0, m.num_nodes(), merged, refused);
   Json jr;
+  int width = 0;  // the longest rule name sets the column
+  for (const auto& [rule, n] : rules) width = std::max(width, static_cast<int>(rule.size()));
   for (const auto& [rule, n] : rules) {
-    std::printf("    refused by %-40s %zu\n", rule.c_str(), n);
+    std::printf("    refused by %-*s %8zu\n", width, rule.c_str(), n);
     jr.add(rule, n);
   }
   const auto sj = compute_scaled_jacobian(m, {.threads = 0});
@@ -232,15 +242,51 @@ int run(int argc, char** argv) {
         .add("scaled_jacobian_min", mn).add("scaled_jacobian_mean", mean)
         .add("inverted", r.inverted).add("boundary_area", co.boundary_area())
         .add("output", out);
-    sum.write_json(a.get("json"));
+    sum.write_json(files, a.text("json"));
   }
-  return 0;
+  files.commit();
+  return kExitOk;
 }
 
-const Register reg("coarsen", run,
-                   "coarsen IN -o OUT (--node ID ... | --nodes FILE | --region box:x0,y0,z0,x1,y1,z1 | "
-                   "--region sphere:x,y,z,r | --all) [--passes N] [--log LOG.jsonl] [--no-shift] "
-                   "[--first-pair] [--min-quality SJ] [--json OUT]");
+const Register reg(Command{
+    .name = "coarsen",
+    .summary = "selective 2-element h-coarsening into 8- to 26-node transition hexes "
+               "(docs/coarsening.md)",
+    .args = {{"IN", Type::Input, "a hex mesh (transition elements included)", kHexFormats}},
+    .options =
+        {{.name = "output", .type = Type::Output, .meta = "OUT",
+          .help = "the coarsened hex mesh", .values = ".vtu|.msh|.tth", .required = true},
+         {.name = "node", .type = Type::Int, .meta = "ID",
+          .help = "try to coarsen at this node (the file's node id)", .min = 1,
+          .repeat = true},
+         {.name = "nodes", .type = Type::Input, .meta = "FILE",
+          .help = "try the node ids listed in FILE (whitespace-separated, # comments)"},
+         {.name = "region", .type = Type::Text, .meta = "SPEC",
+          .help = "try every node inside box:x0,y0,z0,x1,y1,z1 or sphere:x,y,z,r; a "
+                  "region with no node inside is refused",
+          .repeat = true},
+         {.name = "all", .help = "try every node"},
+         {.name = "passes", .type = Type::Int, .meta = "N",
+          .help = "passes over the selected nodes (stops early when a pass merges "
+                  "nothing)",
+          .def = "1", .min = 1, .max = 1000},
+         {.name = "min-quality", .type = Type::Real, .meta = "SJ",
+          .help = "the parent and every reshaped neighbour must keep a scaled "
+                  "Jacobian above SJ (0: only no negative corner)",
+          .def = "0.05", .min = 0, .max = 1, .max_open = true},
+         {.name = "no-shift",
+          .help = "leave hanging nodes where they are (by default they move to "
+                  "their parent edge's midpoint or face's centre)"},
+         {.name = "first-pair",
+          .help = "merge the first legal pair in the thesis's order instead of the "
+                  "best one"},
+         {.name = "log", .type = Type::Output, .meta = "FILE",
+          .help = "also write one JSON line per attempt (docs/coarsening.md)"},
+         {.name = "json", .type = Type::Output, .meta = "FILE",
+          .help = "also write the summary as JSON (keys in docs/cli.md)"}},
+    .exclusive = {{"all", "node"}, {"all", "nodes"}, {"all", "region"}},
+    .one_of = {"node", "nodes", "region", "all"},
+    .run = run});
 
 }  // namespace
 

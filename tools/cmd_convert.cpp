@@ -1,21 +1,22 @@
 // tthex convert IN OUT -- any mesh format read -> any written.
 #include "core/error.h"
+#include "core/file_io.h"
 #include "hexmesh/mesh_io.h"
 #include "tools/cli.h"
 
 #include <chrono>
 #include <cstdio>
 
+namespace tthex::cli {
+
 namespace {
 
-int run(int argc, char** argv) {
-  const tthex::cli::Args a = tthex::cli::parse(argc, argv, 2, {}, {"json"});
-  if (a.positional.size() != 2)
-    throw tthex::InvalidInput("convert needs IN and OUT (tthex convert IN OUT)");
+int run(const Args& a) {
   const std::string& in = a.positional[0];
   const std::string& out = a.positional[1];
+  Outputs files;
   const auto t0 = std::chrono::steady_clock::now();
-  tthex::MeshFile f = tthex::read_mesh(in);
+  MeshFile f = read_mesh(in);
   const auto t1 = std::chrono::steady_clock::now();
   std::size_t nodes = 0, cells = 0, transition = 0;
   const char* kind = "hexes";
@@ -23,21 +24,23 @@ int run(int argc, char** argv) {
     kind = "tets";
     nodes = f.tets->num_nodes();
     cells = f.tets->num_tets();
-    tthex::write_tet_mesh(*f.tets, out);
+    if (extension(out) == ".tth")
+      throw InvalidInput(in + ": holds tets; .tth holds hex meshes only (use .vtu or .msh)");
+    files.write(out, [&](const std::string& tmp) { write_tet_mesh(*f.tets, tmp); });
   } else {
-    const tthex::HexMesh& m = *f.hexes;
+    const HexMesh& m = *f.hexes;
     nodes = m.num_nodes();
     cells = m.num_cells();
     for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
-      if (m.is_alive(tthex::CellId(c)) && m.is_transition(tthex::CellId(c)))
-        ++transition;
-    tthex::write_hex_mesh(m, out);
+      if (m.is_alive(CellId(c)) && m.is_transition(CellId(c))) ++transition;
+    files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp); });
   }
+  files.commit();
   const auto t2 = std::chrono::steady_clock::now();
   const double tr = std::chrono::duration<double>(t1 - t0).count();
   const double tw = std::chrono::duration<double>(t2 - t1).count();
   if (a.has("json")) {
-    tthex::cli::Json j;
+    Json j;
     j.add("input", in).add("output", out).add("kind", kind);
     j.add("nodes", nodes).add("cells", cells).add("transition", transition);
     j.add("read_seconds", tr).add("write_seconds", tw);
@@ -48,11 +51,19 @@ int run(int argc, char** argv) {
     if (transition) std::printf(" (%zu transition)", transition);
     std::printf("; read %.2f s, write %.2f s\n", tr, tw);
   }
-  return 0;
+  return kExitOk;
 }
 
-tthex::cli::Register reg("convert", run,
-                         "convert IN OUT [--json]   mesh file conversion "
-                         "(.vtu .msh .tth; tets or hexes)");
+const Register reg(Command{
+    .name = "convert",
+    .summary = "any mesh format read -> .vtu, .msh or .tth, by extension",
+    .args = {{"IN", Type::Input, "a hex or tet mesh (.tth: hexes only)", kMeshFormats},
+             {"OUT", Type::Output, "the mesh to write (.tth: hexes only)",
+              ".vtu|.msh|.tth"}},
+    .options = {{.name = "json",
+                 .help = "print the summary as JSON on stdout instead of a line"}},
+    .run = run});
 
 }  // namespace
+
+}  // namespace tthex::cli

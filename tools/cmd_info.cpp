@@ -56,9 +56,7 @@ void print_materials(const std::map<int, std::size_t>& mats,
   }
 }
 
-int run(int argc, char** argv) {
-  const Args a = parse(argc, argv, 2, {"json"}, {});
-  if (a.positional.size() != 1) throw InvalidInput("usage: tthex info FILE [--json OUT]");
+int run(const Args& a) {
   const std::string in = a.positional[0];
   const std::string ext = extension(in);
   Json j;
@@ -178,11 +176,23 @@ int run(int argc, char** argv) {
           .add("topology_ok", r.ok());
     }
   }
-  if (a.has("json")) write_text(a.get("json"), j.str() + "\n");
-  return 0;
+  if (a.has("json")) {
+    Outputs files;
+    files.text(a.text("json"), j.str() + "\n");
+    files.commit();
+  }
+  return kExitOk;
 }
 
-const Register reg("info", run, "info FILE [--json OUT.json]   counts, bounding box, volume, problems");
+const Register reg(Command{
+    .name = "info",
+    .summary = "what a surface or mesh file holds: counts, materials, bounding box, "
+               "volume, problems",
+    .args = {{"FILE", Type::Input, "a surface (.stl, .off), a tet mesh or a hex mesh",
+              ".stl|.off|.vtu|.msh|.tth|.node|.ele|.unv|.inp|.cdb|.ans|.mesh|.vtk"}},
+    .options = {{.name = "json", .type = Type::Output, .meta = "FILE",
+                 .help = "also write the report as JSON (keys in docs/cli.md)"}},
+    .run = run});
 
 }  // namespace
 

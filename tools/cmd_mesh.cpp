@@ -15,7 +15,6 @@
 #include <cstdio>
 #include <functional>
 #include <future>
-#include <filesystem>
 #include <string>
 
 namespace tthex::cli {
@@ -24,16 +23,6 @@ namespace {
 
 std::string count(std::size_t n, const char* what) {
   return std::to_string(n) + " " + what;
-}
-
-void require_hex_output(const std::string& out) {
-  const std::string e = extension(out);
-  if (e != ".vtu" && e != ".msh" && e != ".tth")
-    throw InvalidInput(out + ": unknown output format '" + e +
-                       "' (use .vtu, .msh or .tth)");
-  const auto dir = std::filesystem::path(out).parent_path();
-  if (!dir.empty() && !std::filesystem::is_directory(dir))
-    throw IoError(out + ": folder " + dir.string() + " does not exist");
 }
 
 //! Dices, checks and writes; shared by `mesh` and `dice`.
@@ -49,7 +38,7 @@ struct Output {
 };
 
 void dice_and_write(const TetMesh& tets, const std::string& out,
-                    Summary& sum, const Output& opt) {
+                    Outputs& files, Summary& sum, const Output& opt) {
   Timer t;
   DiceStats st;
   HexMesh hexes;
@@ -136,7 +125,7 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
   }
   opt.gate();
   Timer tw;
-  write_hex_mesh(hexes, out, wo);
+  files.write(out, [&](const std::string& tmp) { write_hex_mesh(hexes, tmp, wo); });
   sum.stage("write", tw.seconds(), out);
   sum.json().add_raw("quality", jq.str(2));
   sum.json()
@@ -150,44 +139,22 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
         .add("checked", true);
 }
 
-// TetGen's optimisation target for `mesh` (see docs/cli.md): the diced
-// hexes' quality after smoothing depends on the tets' largest angles.
-constexpr double kMeshMaxDihedral = 140;
-
-int run_mesh(int argc, char** argv) {
-  const Args a = parse(argc, argv, 2,
-                       {"output", "max-volume", "edge-size", "radius-edge",
-                        "min-dihedral", "max-dihedral", "tets", "json",
-                        "smooth", "iterations",
-                        "centroid"},
-                       {"verbose", "quality", "no-smooth"});
-  if (a.positional.size() != 1 || !a.has("output"))
-    throw InvalidInput("usage: tthex mesh INPUT(.stl|.off) -o OUT");
-  if (a.has("no-smooth") && (a.has("smooth") || a.has("iterations")))
-    throw InvalidInput("--no-smooth cannot be combined with --smooth or --iterations");
+int run_mesh(const Args& a) {
   const std::string in = a.positional[0];
-  const std::string out = a.get("output");
-  require_hex_output(out);
-  if (a.has("tets")) {
-    const std::string e = extension(a.get("tets"));
-    if (e != ".vtu" && e != ".msh")
-      throw InvalidInput(a.get("tets") + ": tets are written as .vtu or .msh");
-  }
-  if (a.has("smooth")) (void)parse_smooth_method(a.get("smooth"));  // early
-  const CentroidPlacement centroid =
-      parse_centroid_placement(a.get("centroid", "volume"));
-  if (a.integer("iterations", 15) < 0)
-    throw InvalidInput("--iterations must be >= 0");
+  const std::string out = a.text("output");
   TetOptions opt;
-  opt.max_volume = a.number("max-volume", 0);
-  opt.edge_size = a.number("edge-size", 0);
-  opt.radius_edge = a.number("radius-edge", opt.radius_edge);
-  opt.min_dihedral = a.number("min-dihedral", opt.min_dihedral);
-  opt.max_dihedral = a.number("max-dihedral", kMeshMaxDihedral);
+  opt.max_volume = a.has("max-volume") ? a.real("max-volume") : 0;
+  opt.edge_size = a.has("edge-size") ? a.real("edge-size") : 0;
+  opt.radius_edge = a.real("radius-edge");
+  opt.min_dihedral = a.real("min-dihedral");
+  opt.max_dihedral = a.real("max-dihedral");
   opt.verbose = a.has("verbose");
-  if (opt.max_volume < 0 || opt.edge_size < 0 || opt.radius_edge < 0)
-    throw InvalidInput("--max-volume, --edge-size and --radius-edge must be >= 0");
+  if (opt.radius_edge == 0 && opt.min_dihedral > 0)
+    throw UsageError("--min-dihedral is part of the quality bound, which "
+                     "--radius-edge 0 turns off");
+  const CentroidPlacement centroid = parse_centroid_placement(a.text("centroid"));
 
+  Outputs files;
   Summary sum;
   std::printf("tthex mesh %s -> %s\n", in.c_str(), out.c_str());
   Timer t;
@@ -199,40 +166,38 @@ int run_mesh(int argc, char** argv) {
   require_solid(s, in);
   sum.stage("surface check", tc.seconds(), "closed, manifold, no self-intersections");
   Timer tt;
-  TetMesh tets = tetrahedralize(s, opt);
+  std::string switches;
+  TetMesh tets = tetrahedralize(s, opt, &switches);
   sum.stage("tetrahedralize", tt.seconds(),
             count(tets.num_tets(), "tets") + ", " +
-                count(tets.num_nodes(), "nodes") + " (tetgen -" +
-                tetgen_switches(opt) + ")");
+                count(tets.num_nodes(), "nodes") + " (tetgen -" + switches + ")");
   if (a.has("tets")) {
     Timer tw;
-    write_tet_mesh(tets, a.get("tets"));
-    sum.stage("write tets", tw.seconds(), a.get("tets"));
+    files.write(a.text("tets"),
+                [&](const std::string& tmp) { write_tet_mesh(tets, tmp); });
+    sum.stage("write tets", tw.seconds(), a.text("tets"));
   }
   sum.json()
       .add("input", in)
       .add("surface_triangles", s.triangles.size())
+      .add("tetgen_switches", switches)
       .add("tets", tets.num_tets())
       .add("tet_volume", tets.total_volume());
-  dice_and_write(tets, out, sum,
+  dice_and_write(tets, out, files, sum,
                  {.full_quality = a.has("quality"), .check = true,
-                  .smooth = a.has("no-smooth") ? "" : a.get("smooth", "opt"),
-                  .iterations = static_cast<int>(a.integer("iterations", 15)),
+                  .smooth = a.has("no-smooth") ? "" : a.text("smooth"),
+                  .iterations = static_cast<int>(a.integer("iterations")),
                   .centroid = centroid});
-  if (a.has("json")) sum.write_json(a.get("json"));
-  return 0;
+  if (a.has("json")) sum.write_json(files, a.text("json"));
+  files.commit();
+  return kExitOk;
 }
 
-int run_dice(int argc, char** argv) {
-  const Args a = parse(argc, argv, 2, {"output", "json", "centroid"},
-                       {"quality", "check", "repair"});
-  if (a.positional.size() != 1 || !a.has("output"))
-    throw InvalidInput("usage: tthex dice TETS -o OUT");
+int run_dice(const Args& a) {
   const std::string in = a.positional[0];
-  const std::string out = a.get("output");
-  require_hex_output(out);
-  const CentroidPlacement centroid =
-      parse_centroid_placement(a.get("centroid", "volume"));  // early
+  const std::string out = a.text("output");
+  const CentroidPlacement centroid = parse_centroid_placement(a.text("centroid"));
+  Outputs files;
   Summary sum;
   std::printf("tthex dice %s -> %s\n", in.c_str(), out.c_str());
   Timer t;
@@ -256,7 +221,7 @@ int run_dice(int argc, char** argv) {
       sum.stage("validate", tv.seconds(), "ok");
     }
     sum.json().add("input", in).add("tets", tets.num_tets());
-    dice_and_write(tets, out, sum,
+    dice_and_write(tets, out, files, sum,
                    {.full_quality = a.has("quality"), .check = a.has("check"),
                     .smooth = "", .iterations = 0, .centroid = centroid,
                     .gate = [] {}});
@@ -276,7 +241,7 @@ int run_dice(int argc, char** argv) {
     };
     sum.json().add("input", in).add("tets", tets.num_tets());
     try {
-      dice_and_write(tets, out, sum,
+      dice_and_write(tets, out, files, sum,
                      {.full_quality = a.has("quality"), .check = a.has("check"),
                       .smooth = "", .iterations = 0, .centroid = centroid,
                       .gate = gate});
@@ -285,24 +250,100 @@ int run_dice(int argc, char** argv) {
       throw;
     }
   }
-  if (a.has("json")) sum.write_json(a.get("json"));
-  return 0;
+  if (a.has("json")) sum.write_json(files, a.text("json"));
+  files.commit();
+  return kExitOk;
 }
 
-const Register reg_mesh(
-    "mesh", run_mesh,
-    "mesh INPUT(.stl|.off) -o OUT(.vtu|.msh|.tth) [--max-volume V | "
-    "--edge-size H] [--radius-edge Q] [--min-dihedral DEG] [--max-dihedral DEG] "
-    "[--tets TETS.vtu] "
-    "[--centroid volume|shape] "
-    "[--smooth opt|cond|iso|skew|ar|thesis [--iterations N] | --no-smooth] "
-    "[--json SUMMARY.json] "
-    "[--quality] [--verbose]");
-const Register reg_dice("dice", run_dice,
-                        "dice TETS(.vtu .msh .node/.ele .unv .inp .cdb .ans .mesh .vtk) "
-                        "-o OUT(.vtu|.msh|.tth) [--centroid volume|shape] [--repair] "
-                        "[--check] [--quality] "
-                        "[--json SUMMARY.json]");
+// The options both commands share, in --help order.
+const Option kCentroid{
+    .name = "centroid", .type = Type::Choice, .meta = "WHERE",
+    .help = "where each tet's centroid node goes: volume = its centre of volume "
+            "(every hex convex with planar faces), shape = moved from there to raise "
+            "the worst scaled Jacobian of the tet's 4 hexes",
+    .def = "volume", .values = "volume|shape"};
+const Option kQuality{
+    .name = "quality",
+    .help = "compute every quality metric (always done for .vtu output, where they "
+            "become cell data); otherwise the scaled Jacobian alone"};
+const Option kJson{.name = "json", .type = Type::Output, .meta = "FILE",
+                   .help = "also write the summary as JSON (keys in docs/cli.md)"};
+const Option kHexOut{.name = "output", .type = Type::Output, .meta = "OUT",
+                     .help = "the hex mesh to write", .values = ".vtu|.msh|.tth",
+                     .required = true};
+
+const Register reg_mesh(Command{
+    .name = "mesh",
+    .summary = "a closed surface -> TetGen tets -> 4 hexes per tet, smoothed",
+    .args = {{"INPUT", Type::Input,
+              "the surface; it must bound a solid (closed, manifold, no "
+              "self-intersections)",
+              ".stl|.off"}},
+    .options =
+        {kHexOut,
+         {.name = "max-volume", .type = Type::Real, .meta = "V",
+          .help = "largest tet volume (TetGen -a); without it or --edge-size, no bound",
+          .min = 0, .min_open = true},
+         {.name = "edge-size", .type = Type::Real, .meta = "H",
+          .help = "target tet edge length: the volume bound H^3/(6 sqrt 2) of a "
+                  "regular tet of edge H",
+          .min = 0, .min_open = true},
+         {.name = "radius-edge", .type = Type::Real, .meta = "Q",
+          .help = "TetGen's quality bound on the radius-edge ratio (-q); 0 turns "
+                  "quality meshing off",
+          .def = "1.2", .min = 1, .zero_off = true},
+         {.name = "min-dihedral", .type = Type::Real, .meta = "DEG",
+          .help = "smallest dihedral angle of the quality bound (-q/DEG); 0 = TetGen's own",
+          .def = "0", .min = 0, .max = 70, .max_open = true},
+         // 140, not TetGen's 165: the smoothed hexes' quality depends on
+         // the tets' largest angles (docs/cli.md, docs/smoothing.md)
+         {.name = "max-dihedral", .type = Type::Real, .meta = "DEG",
+          .help = "largest dihedral angle TetGen's optimisation works towards "
+                  "(-o/DEG); 0 = TetGen's own target, 165",
+          .def = "140", .min = 70.6, .max = 180, .min_open = true,
+          .max_open = true, .zero_off = true},
+         {.name = "tets", .type = Type::Output, .meta = "TETS",
+          .help = "also write TetGen's tets", .values = ".vtu|.msh"},
+         kCentroid,
+         {.name = "smooth", .type = Type::Choice, .meta = "METHOD",
+          .help = "smoothing method (see tthex smooth)", .def = "opt",
+          .values = "opt|cond|iso|skew|ar|thesis"},
+         {.name = "iterations", .type = Type::Int, .meta = "N",
+          .help = "smoothing sweeps", .def = "15", .min = 0, .max = 100000},
+         {.name = "no-smooth",
+          .help = "keep the raw dicing (every hex convex with planar faces)"},
+         kJson,
+         kQuality,
+         {.name = "verbose", .help = "show TetGen's own output"}},
+    .exclusive = {{"max-volume", "edge-size"},
+                  {"no-smooth", "smooth"},
+                  {"no-smooth", "iterations"}},
+    .notes = "TetGen's switches: -pz[q<Q>[/<MIN>]][a<V>]O2[o/<MAX>]Q with Q = "
+             "--radius-edge (no q when 0), MIN = --min-dihedral (when > 0), V = the "
+             "volume bound (--max-volume, or --edge-size's), MAX = --max-dihedral (when "
+             "> 0); V instead of the last Q with --verbose. When TetGen's optimisation "
+             "leaves a tet above the volume bound, TetGen runs again with a smaller "
+             "a<V>, at last without O2. The summary and the JSON key tetgen_switches "
+             "give the switches as passed.",
+    .run = run_mesh});
+
+const Register reg_dice(Command{
+    .name = "dice",
+    .summary = "a tet mesh made elsewhere -> 4 hexes per tet (no smoothing)",
+    .args = {{"TETS", Type::Input,
+              "the tets (every one positive and non-flat; .node/.ele: either file of "
+              "the pair)",
+              kTetFormats}},
+    .options = {kHexOut, kCentroid,
+                {.name = "repair",
+                 .help = "fix what can be fixed without changing the domain "
+                         "(duplicate or unused nodes, inverted tets, ...) instead "
+                         "of refusing it"},
+                {.name = "check",
+                 .help = "also build the half-face adjacency and run the "
+                         "topology check (as mesh always does)"},
+                kQuality, kJson},
+    .run = run_dice});
 
 }  // namespace
 

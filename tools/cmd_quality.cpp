@@ -56,16 +56,10 @@ std::string summary_json(const QualitySummary& s, const std::string& in,
   return j.str() + "\n";
 }
 
-int run(int argc, char** argv) {
-  const Args a = parse(argc, argv, 2, {"json", "cells", "plot", "threads"}, {});
-  if (a.positional.size() != 1)
-    throw InvalidInput(
-        "usage: tthex quality FILE [--json OUT] [--cells OUT.csv] "
-        "[--plot OUT.svg] [--threads N]");
+int run(const Args& a) {
   const std::string in = a.positional[0];
-  const long threads = a.integer("threads", 0);
-  if (threads < 0) throw InvalidInput("--threads: must be >= 0");
-  const QualityOptions opt{.threads = static_cast<unsigned>(threads)};
+  const QualityOptions opt{.threads = static_cast<unsigned>(a.integer("threads"))};
+  Outputs files;
 
   MeshFile f = read_mesh(in);
   const auto t0 = std::chrono::steady_clock::now();
@@ -73,11 +67,15 @@ int run(int argc, char** argv) {
   if (f.hexes) {
     const auto q = compute_quality(*f.hexes, opt);
     s = summarize(*f.hexes, q);
-    if (a.has("cells")) write_quality_csv(a.get("cells"), q);
+    if (a.has("cells"))
+      files.write(a.text("cells"),
+                  [&](const std::string& tmp) { write_quality_csv(tmp, q); });
   } else if (f.tets) {
     const auto q = compute_quality(*f.tets, opt);
     s = summarize(*f.tets, q);
-    if (a.has("cells")) write_quality_csv(a.get("cells"), q);
+    if (a.has("cells"))
+      files.write(a.text("cells"),
+                  [&](const std::string& tmp) { write_quality_csv(tmp, q); });
   } else {
     throw InvalidInput(in + ": no hexahedra or tetrahedra");
   }
@@ -87,15 +85,28 @@ int run(int argc, char** argv) {
 
   std::printf("%s\n%s\n%s", in.c_str(), format_summary(s).c_str(),
               format_histograms(s).c_str());
-  if (a.has("plot")) write_text(a.get("plot"), histogram_svg(s, in));
-  if (a.has("json")) write_text(a.get("json"), summary_json(s, in, sec));
-  return 0;
+  if (a.has("plot")) files.text(a.text("plot"), histogram_svg(s, in));
+  if (a.has("json")) files.text(a.text("json"), summary_json(s, in, sec));
+  files.commit();
+  return kExitOk;
 }
 
-Register reg("quality", run,
-             "quality FILE [--json OUT] [--cells OUT.csv] [--plot OUT.svg] "
-             "[--threads N]   element quality: Verdict and thesis metrics, "
-             "histograms");
+const Register reg(Command{
+    .name = "quality",
+    .summary = "element quality of a hex or tet mesh: Verdict's and the thesis's "
+               "metrics, histograms, the worst elements",
+    .args = {{"FILE", Type::Input, "a hex or tet mesh", kMeshFormats}},
+    .options = {{.name = "json", .type = Type::Output, .meta = "FILE",
+                 .help = "also write the report as JSON (keys in docs/cli.md)"},
+                {.name = "cells", .type = Type::Output, .meta = "FILE",
+                 .help = "also write one CSV row of metrics per element, in file order",
+                 .values = ".csv"},
+                {.name = "plot", .type = Type::Output, .meta = "FILE",
+                 .help = "also write the histograms as an SVG plot", .values = ".svg"},
+                {.name = "threads", .type = Type::Int, .meta = "N",
+                 .help = "worker threads; 0 = every hardware thread", .def = "0",
+                 .min = 0, .max = 1024}},
+    .run = run});
 
 }  // namespace
 

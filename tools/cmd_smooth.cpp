@@ -26,43 +26,30 @@ void add_quality(Json& j, const std::string& key, const SmoothQuality& q) {
   j.add_raw(key, e.str(2));
 }
 
-int run(int argc, char** argv) {
-  const Args a = parse(argc, argv, 2,
-                       {"output", "method", "iterations", "weight", "json",
-                        "threads", "polish", "joint", "joint-target"},
-                       {"no-slide"});
-  if (a.positional.size() != 1 || !a.has("output"))
-    throw InvalidInput(
-        "usage: tthex smooth IN -o OUT [--method opt|cond|iso|skew|ar|thesis] "
-        "[--iterations N] [--polish N] [--joint N] [--joint-target SJ] "
-        "[--weight W] [--threads N] [--no-slide] [--json OUT]");
-  const std::string in = a.positional[0], out = a.get("output");
+int run(const Args& a) {
+  const std::string in = a.positional[0], out = a.text("output");
   SmoothOptions opt;
-  opt.method = parse_smooth_method(a.get("method", "opt"));
-  const long it = a.integer("iterations", opt.iterations);
-  if (it < 0 || it > 100000) throw InvalidInput("--iterations: must be in 0..100000");
-  opt.iterations = static_cast<int>(it);
-  opt.weight = a.number("weight", opt.weight);
-  if (!(opt.weight >= 0 && opt.weight <= 1))
-    throw InvalidInput("--weight: must be in [0, 1]");
-  const long th = a.integer("threads", 0);
-  if (th < 0) throw InvalidInput("--threads: must be >= 0");
-  opt.threads = static_cast<unsigned>(th);
+  opt.method = parse_smooth_method(a.text("method"));
+  opt.iterations = static_cast<int>(a.integer("iterations"));
+  opt.weight = a.real("weight");
+  opt.threads = static_cast<unsigned>(a.integer("threads"));
   opt.boundary_slide = !a.has("no-slide");
-  const long po = a.integer("polish", opt.polish_sweeps);
-  if (po < 0 || po > 100000) throw InvalidInput("--polish: must be in 0..100000");
-  opt.polish_sweeps = static_cast<int>(po);
-  const long jn = a.integer("joint", static_cast<long>(opt.joint_patches));
-  if (jn < 0 || jn > 100000000) throw InvalidInput("--joint: must be in 0..100000000");
-  opt.joint_patches = static_cast<std::size_t>(jn);
-  opt.joint_target = a.number("joint-target", opt.joint_target);
-  if (!(opt.joint_target > -1 && opt.joint_target <= 1))
-    throw InvalidInput("--joint-target: must be in (-1, 1]");
+  opt.polish_sweeps = static_cast<int>(a.integer("polish"));
+  opt.joint_patches = static_cast<std::size_t>(a.integer("joint"));
+  opt.joint_target = a.real("joint-target");
+  if (opt.method != SmoothMethod::opt)
+    for (const char* o : {"polish", "joint", "joint-target"})
+      if (a.has(o))
+        throw UsageError(std::string("--") + o + " is a step of --method opt only");
+  if (a.has("weight") && opt.method != SmoothMethod::iso &&
+      opt.method != SmoothMethod::thesis)
+    throw UsageError("--weight is eq 3.1's weight: --method iso or thesis only");
+  Outputs files;
 
   HexMesh m = read_hex_mesh(in);
   if (!m.has_adjacency()) m.build_adjacency();
   const SmoothReport r = smooth(m, opt);
-  write_hex_mesh(m, out);
+  files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp); });
   std::printf("tthex smooth %s -> %s\n%s", in.c_str(), out.c_str(),
               format_smooth_report(r).c_str());
   if (a.has("json")) {
@@ -87,17 +74,51 @@ int run(int argc, char** argv) {
         .add("seconds", r.seconds).add("sweep_seconds", r.sweep_seconds);
     add_quality(j, "before", r.before);
     add_quality(j, "after", r.after);
-    write_text(a.get("json"), j.str() + "\n");
+    files.text(a.text("json"), j.str() + "\n");
   }
-  return 0;
+  files.commit();
+  return kExitOk;
 }
 
-const Register reg("smooth", run,
-                   "smooth IN -o OUT [--method opt|cond|iso|skew|ar|thesis] "
-                   "[--iterations N] [--polish N] [--joint N] "
-                   "[--joint-target SJ] [--weight W] [--threads N] [--no-slide] "
-                   "[--json OUT]   smooth a hex mesh; no element is ever "
-                   "inverted and the boundary stays where it is");
+const Register reg(Command{
+    .name = "smooth",
+    .summary = "smooth a hex mesh; no element is ever inverted and the boundary stays "
+               "where it is",
+    .args = {{"IN", Type::Input, "a hex mesh", kHexFormats}},
+    .options =
+        {{.name = "output", .type = Type::Output, .meta = "OUT",
+          .help = "the smoothed hex mesh", .values = ".vtu|.msh|.tth", .required = true},
+         {.name = "method", .type = Type::Choice, .meta = "METHOD",
+          .help = "opt = scaled-Jacobian optimisation, cond = condition number, iso = "
+                  "isoparametric eq 3.1, skew = Skew Rotate, ar = AR Fix, thesis = "
+                  "iso + skew + ar",
+          .def = "opt", .values = "opt|cond|iso|skew|ar|thesis"},
+         {.name = "iterations", .type = Type::Int, .meta = "N",
+          .help = "sweeps over the nodes (a sweep that moves nothing ends early)",
+          .def = "15", .min = 0, .max = 100000},
+         {.name = "polish", .type = Type::Int, .meta = "N",
+          .help = "opt: node-by-node polish passes over the hexes under 0.35",
+          .def = "20", .min = 0, .max = 100000},
+         {.name = "joint", .type = Type::Int, .meta = "N",
+          .help = "opt: hexes of the joint polish (all their movable corners moved "
+                  "together, worst first); 0 skips it",
+          .def = "20000", .min = 0, .max = 100000000},
+         {.name = "joint-target", .type = Type::Real, .meta = "SJ",
+          .help = "opt: the joint polish takes the hexes whose scaled Jacobian is under SJ",
+          .def = "0.25", .min = -1, .max = 1, .min_open = true},
+         {.name = "weight", .type = Type::Real, .meta = "W",
+          .help = "iso, thesis: weight of eq 3.1 (0 = opposite corners, 1 = edge "
+                  "neighbours)",
+          .def = "0.7", .min = 0, .max = 1},
+         {.name = "threads", .type = Type::Int, .meta = "N",
+          .help = "worker threads; 0 = every hardware thread (the result is the same)",
+          .def = "0", .min = 0, .max = 1024},
+         {.name = "no-slide",
+          .help = "keep every boundary node fixed (by default they slide inside exactly "
+                  "planar patches and along exactly straight edges)"},
+         {.name = "json", .type = Type::Output, .meta = "FILE",
+          .help = "also write the report as JSON (keys in docs/cli.md)"}},
+    .run = run});
 
 }  // namespace
 

@@ -22,26 +22,23 @@ Json patch_json(const PatchResult& r) {
   return j;
 }
 
-int run(int argc, char** argv) {
-  const Args a = parse(argc, argv, 2, {"solver", "tol", "json", "poisson"},
-                       {"free-z", "heat-only", "elasticity-only", "no-check"});
-  if (a.positional.size() != 1)
-    throw InvalidInput("usage: tthex verify FILE [--solver auto|direct|cg] [--free-z] [--tol T] [--json OUT]");
+int run(const Args& a) {
   const std::string in = a.positional[0];
   VerifyOptions opt;
-  const std::string solver = a.get("solver", "auto");
+  const std::string solver = a.text("solver");
   if (solver == "cg")
     opt.solver = VerifyOptions::Solver::ConjugateGradient;
   else if (solver == "direct")
     opt.solver = VerifyOptions::Solver::Direct;
-  else if (solver != "auto")
-    throw InvalidInput("--solver: expected auto, direct or cg, got '" + solver + "'");
   opt.free_z = a.has("free-z");
   opt.check_mesh = !a.has("no-check");
-  opt.poisson = a.number("poisson", opt.poisson);
+  opt.poisson = a.real("poisson");
   opt.heat = !a.has("elasticity-only");
   opt.elasticity = !a.has("heat-only");
-  const double tol = a.number("tol", 1e-9);
+  if (a.has("heat-only") && a.has("poisson"))
+    throw UsageError("--poisson is for the elasticity test, which --heat-only leaves out");
+  const double tol = a.real("tol");
+  Outputs files;
   Summary sum;
   std::printf("tthex verify %s\n", in.c_str());
   Timer t;
@@ -68,9 +65,17 @@ int run(int argc, char** argv) {
   };
   line("heat", r.heat);
   line("elasticity", r.elasticity);
-  const bool pass = r.worst() <= tol && r.heat.free_dofs + r.elasticity.free_dofs > 0;
+  // Every node fixed (a plate one element thick: all its nodes are on the
+  // boundary) leaves nothing to solve: that is no pass and no failure of
+  // the elements, but a test that could not be run.
   if (r.heat.free_dofs + r.elasticity.free_dofs == 0)
-    std::printf("  every node is fixed: the test is empty (a plate one element thick? use --free-z)\n");
+    throw InvalidInput(in + ": every node is fixed by the imposed field, so the patch "
+                       "test has nothing to solve" +
+                       (opt.free_z ? std::string(" (even with --free-z: the mesh has no "
+                                                 "node off its side faces)")
+                                   : std::string(" (a plate one element thick? --free-z "
+                                                 "frees its +-z faces)")));
+  const bool pass = r.worst() <= tol;
   std::printf("  patch test %s (tolerance %.1e)\n", pass ? "PASSED" : "FAILED", tol);
   if (a.has("json")) {
     sum.json().add("input", in).add("hexes", r.cells).add("transition_elements", r.transition_cells)
@@ -79,14 +84,40 @@ int run(int argc, char** argv) {
         .add_raw("heat", patch_json(r.heat).str(2))
         .add_raw("elasticity", patch_json(r.elasticity).str(2))
         .add("rel_error", r.worst()).add("tolerance", tol).add("passed", pass);
-    sum.write_json(a.get("json"));
+    sum.write_json(files, a.text("json"));
   }
-  return pass ? 0 : 3;
+  files.commit();
+  return pass ? kExitOk : kExitVerifyFailed;
 }
 
-const Register reg("verify", run,
-                   "verify FILE [--solver auto|direct|cg] [--free-z] [--heat-only|--elasticity-only] "
-                   "[--poisson NU] [--tol T] [--no-check] [--json OUT]   (patch test; exit 3 when it fails)");
+const Register reg(Command{
+    .name = "verify",
+    .summary = "the patch test with the transition elements themselves (heat and linear "
+               "elasticity); exit 3 when it fails",
+    .args = {{"FILE", Type::Input, "a hex mesh (transition elements included)", kHexFormats}},
+    .options =
+        {{.name = "solver", .type = Type::Choice, .meta = "HOW",
+          .help = "direct = sparse LDL^T, cg = conjugate gradients, auto = direct up to "
+                  "20,000 free dofs",
+          .def = "auto", .values = "auto|direct|cg"},
+         {.name = "free-z",
+          .help = "impose the field on the side faces only and leave the +-z faces free "
+                  "(plane stress): for plates one element thick"},
+         {.name = "tol", .type = Type::Real, .meta = "T",
+          .help = "the largest nodal error allowed, relative to the largest value",
+          .def = "1e-9", .min = 0, .max = 1, .min_open = true, .max_open = true},
+         {.name = "heat-only", .help = "run the heat conduction test only"},
+         {.name = "elasticity-only", .help = "run the linear elasticity test only"},
+         {.name = "poisson", .type = Type::Real, .meta = "NU",
+          .help = "Poisson's ratio of the elasticity test (E = 1)", .def = "0.3", .min = -1,
+          .max = 0.5, .min_open = true, .max_open = true},
+         {.name = "no-check",
+          .help = "run even on a mesh that fails the solver-mesh check (inverted elements, "
+                  "broken grading), to see what it does to the test"},
+         {.name = "json", .type = Type::Output, .meta = "FILE",
+          .help = "also write the results as JSON (keys in docs/cli.md)"}},
+    .exclusive = {{"heat-only", "elasticity-only"}},
+    .run = run});
 
 }  // namespace
 

@@ -30,9 +30,10 @@ class Summary {
     j.add("total", total);
     return j.str(2);
   }
-  void write_json(const std::string& path) {
+  //! Stages the JSON summary (with the seconds per stage) for path.
+  void write_json(Outputs& out, const std::string& path) {
     json_.add_raw("seconds", seconds_json());
-    write_text(path, json_.str() + "\n");
+    out.text(path, json_.str() + "\n");
   }
 
  private:

@@ -31,11 +31,21 @@ import json; v=json.load(open('$WORK/plate_i.json'))['volume']; assert abs(v-60)
 # a rim node is refused by the edge check
 "$TTHEX" coarsen "$WORK/plate.tth" -o "$WORK/rim.tth" --node $(( 11 * 7 + 5 * 7 + 1 )) --log "$WORK/rim.jsonl" >/dev/null
 check "plate: rim node refused by the edge check" grep -q '"rule": "edge-check' "$WORK/rim.jsonl"
+check "plate: a refusal with no pair has no elements (no [null, null])" /usr/bin/python3 -c "
+import json
+d=json.loads(open('$WORK/rim.jsonl').readline()); assert 'elements' not in d and 'null' not in open('$WORK/rim.jsonl').read(), d"
 
 # graded cylinder, --all, in .vtu and .msh
 "$TTHEX" generate cylinder -o "$WORK/cyl.tth" >/dev/null
 "$TTHEX" info "$WORK/cyl.tth" --json "$WORK/cyl0.json" >/dev/null
-"$TTHEX" coarsen "$WORK/cyl.tth" -o "$WORK/cyl_c.tth" --all --passes 2 --json "$WORK/cyl.json" >/dev/null
+"$TTHEX" coarsen "$WORK/cyl.tth" -o "$WORK/cyl_c.tth" --all --passes 2 --json "$WORK/cyl.json" >"$WORK/cyl.txt"
+check "cylinder: the refusal table is aligned and sums to the refusals" /usr/bin/python3 -c "
+import json,re
+rows=[l for l in open('$WORK/cyl.txt') if l.startswith('    refused by ')]
+ends={len(l.rstrip()) for l in rows}; counts=sum(int(l.split()[-1]) for l in rows)
+j=json.load(open('$WORK/cyl.json'))
+assert len(rows)>=3 and len(ends)==1 and counts==j['refused'], (rows, ends, counts)
+assert max(len(r) for r in j['refused_by']) > 30  # a long rule name is in it"
 "$TTHEX" info "$WORK/cyl_c.tth" --json "$WORK/cyl1.json" >/dev/null
 check "cylinder: merged some" [ "$(json_get "$WORK/cyl.json" merged)" -gt 1000 ]
 check "cylinder: topology ok" [ "$(json_get "$WORK/cyl1.json" topology_ok)" = True ]
@@ -64,7 +74,7 @@ done
 
 # bad arguments
 O="$WORK/bad.tth"
-expect_refusal "no selection" "$O" "where to coarsen" -- "$TTHEX" coarsen "$WORK/plate.tth" -o "$O"
+expect_exit 2 "no selection" "$O" "give at least one of --node, --nodes, --region, --all" -- "$TTHEX" coarsen "$WORK/plate.tth" -o "$O"
 expect_refusal "missing node" "$O" "node 99999 does not exist" -- "$TTHEX" coarsen "$WORK/plate.tth" -o "$O" --node 99999
 expect_refusal "bad region" "$O" "region" -- "$TTHEX" coarsen "$WORK/plate.tth" -o "$O" --region box:1,2,3
 expect_refusal "bad node list" "$O" "bad\.nodes: line 2" -- bash -c "printf '5\nxyz\n' > '$WORK/bad.nodes'; '$TTHEX' coarsen '$WORK/plate.tth' -o '$O' --nodes '$WORK/bad.nodes'"

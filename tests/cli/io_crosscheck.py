@@ -312,8 +312,8 @@ def check_refusals(tmp):
     r = subprocess.run([TTHEX, "convert", os.path.join(tmp, "grid.tth"),
                         os.path.join(tmp, "no", "such", "dir.msh")],
                        capture_output=True, text=True)
-    check(r.returncode != 0 and "cannot write" in r.stderr,
-          "write into a missing folder fails cleanly")
+    check(r.returncode == 1 and "does not exist" in r.stderr,
+          "write into a missing folder is refused before reading (exit 1)")
 
 
 def main():

@@ -40,10 +40,10 @@ expect_refusal "negative joint polish budget" "$WORK/x.tth" "joint" -- "$TTHEX" 
 expect_refusal "non-numeric joint polish budget" "$WORK/x.tth" "joint" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --joint many
 expect_refusal "joint target above 1" "$WORK/x.tth" "joint-target" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --joint-target 1.5
 expect_refusal "joint target NaN" "$WORK/x.tth" "joint-target" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --joint-target nan
-expect_refusal "mesh: unknown centroid placement" "$WORK/x.tth" "centroid placement" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --centroid incentre
+expect_exit 2 "mesh: unknown centroid placement" "$WORK/x.tth" "centroid: expected volume or shape, got 'incentre'" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --centroid incentre
 expect_refusal "no-smooth with iterations" "$WORK/x.tth" "no-smooth" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --no-smooth --iterations 3
-expect_refusal "mesh: max dihedral below a regular tet's" "$WORK/x.tth" "maximum dihedral angle 60 outside" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --max-dihedral 60
-expect_refusal "mesh: max dihedral 180" "$WORK/x.tth" "maximum dihedral angle 180 outside" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --max-dihedral 180
+expect_exit 2 "mesh: max dihedral below a regular tet's" "$WORK/x.tth" "max-dihedral: must be 0 or in \(70.6, 180\), got '60'" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --max-dihedral 60
+expect_exit 2 "mesh: max dihedral 180" "$WORK/x.tth" "max-dihedral: .*got '180'" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --max-dihedral 180
 expect_refusal "mesh: non-numeric max dihedral" "$WORK/x.tth" "max-dihedral" -- "$TTHEX" mesh "$DATA/cube.off" -o "$WORK/x.tth" --max-dihedral wide
 expect_refusal "unknown method" "$WORK/x.tth" "method" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --method laplace
 expect_refusal "weight out of range" "$WORK/x.tth" "weight" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --weight 2

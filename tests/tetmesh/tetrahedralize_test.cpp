@@ -133,6 +133,25 @@ TEST(Tetrahedralize, MaxVolumeIsRespected) {
   EXPECT_NEAR(m.total_volume(), 8.0, 1e-9);
 }
 
+TEST(Tetrahedralize, ReportsTheSwitchesOfTheRunKept) {
+  const TriSurface s = solid("cube.off");
+  TetOptions o;
+  std::string sw;
+  (void)tetrahedralize(s, o, &sw);
+  EXPECT_EQ(sw, tetgen_switches(o));  // no bound: one run
+  o.max_volume = 0.01;
+  const TetMesh m = tetrahedralize(s, o, &sw);
+  // with a bound TetGen may have run again with a smaller -a (at last
+  // without -O): the switches name the bound of the run whose tets came back
+  const std::size_t at = sw.find('a');
+  ASSERT_NE(at, std::string::npos) << sw;
+  EXPECT_EQ(sw.substr(0, at), "pzq1.2") << sw;
+  const double a = std::stod(sw.substr(at + 1));
+  EXPECT_LE(a, o.max_volume) << sw;
+  for (std::size_t t = 0; t < m.num_tets(); ++t)
+    ASSERT_LE(m.volume(TetId(t)), o.max_volume * (1 + 1e-9)) << sw;
+}
+
 TEST(Tetrahedralize, EdgeSizeSetsVolumeBound) {
   const TriSurface s = solid("joint.off");
   TetOptions o;
