@@ -1,36 +1,12 @@
 #include "core/region.h"
 
 #include "core/error.h"
+#include "core/parse.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
-#include <sstream>
-#include <vector>
 
 namespace tthex {
-
-namespace {
-
-std::vector<double> numbers(const std::string& where, const std::string& list,
-                            std::size_t n) {
-  std::vector<double> v;
-  std::stringstream ss(list);
-  std::string tok;
-  while (std::getline(ss, tok, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(tok.c_str(), &end);
-    if (tok.empty() || *end != '\0' || !std::isfinite(x))
-      throw InvalidInput(where + ": not a number: '" + tok + "'");
-    v.push_back(x);
-  }
-  if (v.size() != n)
-    throw InvalidInput(where + ": needs " + std::to_string(n) +
-                       " numbers, got " + std::to_string(v.size()));
-  return v;
-}
-
-}  // namespace
 
 bool Region::contains(const Point& p) const {
   if (kind == Kind::kSphere)
@@ -45,13 +21,15 @@ Region parse_region(const std::string& spec, const std::string& option) {
       colon == std::string::npos ? "" : spec.substr(colon + 1);
   Region r;
   if (kind == "box") {
-    const auto v = numbers(option + " box", rest, 6);
+    const auto v = parse_reals(rest, option + " box", 6);
     r.lo = Point(std::min(v[0], v[3]), std::min(v[1], v[4]),
                  std::min(v[2], v[5]));
     r.hi = Point(std::max(v[0], v[3]), std::max(v[1], v[4]),
                  std::max(v[2], v[5]));
   } else if (kind == "sphere") {
-    const auto v = numbers(option + " sphere", rest, 4);
+    const auto v = parse_reals(rest, option + " sphere", 4);
+    if (!(v[3] > 0))
+      throw InvalidInput(option + " " + spec + ": the radius must be > 0");
     r.kind = Region::Kind::kSphere;
     r.centre = Point(v[0], v[1], v[2]);
     r.radius = v[3];

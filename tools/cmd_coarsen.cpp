@@ -2,7 +2,6 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/progress.h"
-#include "core/region.h"
 #include "hexmesh/coarsen/driver.h"
 #include "hexmesh/io/mesh_io.h"
 #include "hexmesh/quality/metrics.h"
@@ -27,18 +26,36 @@ NodeId parse_node(const std::string& s, const std::string& where,
     throw InvalidInput(where + ": not a node id: '" + s + "'");
   if (id < 1 || static_cast<std::size_t>(id) > m.num_node_slots() ||
       !m.is_alive(NodeId(id - 1)))
-    throw InvalidInput(where + ": node " + s + " does not exist");
+    throw InvalidInput(where + ": node " + s + " does not exist (the mesh has " +
+                       std::to_string(m.num_nodes()) + " nodes)");
   return NodeId(id - 1);
 }
 
-std::vector<NodeId> select_nodes(const Args& a, const HexMesh& m) {
+std::string bounding_box(const HexMesh& m) {
+  Point lo = Point::Constant(kInf), hi = Point::Constant(-kInf);
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+    if (m.is_alive(NodeId(v))) {
+      lo = lo.cwiseMin(m.point(NodeId(v)));
+      hi = hi.cwiseMax(m.point(NodeId(v)));
+    }
+  char b[200];
+  std::snprintf(b, sizeof b, "(%g, %g, %g) - (%g, %g, %g)", lo.x(), lo.y(), lo.z(),
+                hi.x(), hi.y(), hi.z());
+  return b;
+}
+
+//! The nodes to try, in order. A region that selects no node is refused: it
+//! is a mistake in the region, and "0 merged" would hide it.
+std::vector<NodeId> select_nodes(const Args& a, const std::vector<Region>& regions,
+                                 const HexMesh& m) {
   std::vector<NodeId> nodes;
   for (const auto& s : a.all("node")) nodes.push_back(parse_node(s, "--node", m));
   if (a.has("nodes")) {
-    const std::string path = a.get("nodes");
+    const std::string path = a.text("nodes");
     std::stringstream ss(read_file(path));
     std::string line;
     int ln = 0;
+    const std::size_t before = nodes.size();
     while (std::getline(ss, line)) {
       ++ln;
       if (auto h = line.find('#'); h != std::string::npos) line.resize(h);
@@ -47,9 +64,14 @@ std::vector<NodeId> select_nodes(const Args& a, const HexMesh& m) {
       while (ls >> tok)
         nodes.push_back(parse_node(tok, path + ": line " + std::to_string(ln), m));
     }
+    if (nodes.size() == before) throw InvalidInput(path + ": lists no node");
   }
-  for (const auto& r : a.all("region")) {
-    const std::vector<NodeId> in = nodes_in(m, parse_region(r));
+  const auto specs = a.all("region");
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    const std::vector<NodeId> in = nodes_in(m, regions[i]);
+    if (in.empty())
+      throw InvalidInput("--region " + specs[i] + ": no node of " + a.positional[0] +
+                         " is inside (its nodes span " + bounding_box(m) + ")");
     nodes.insert(nodes.end(), in.begin(), in.end());
   }
   if (a.has("all"))
@@ -58,22 +80,12 @@ std::vector<NodeId> select_nodes(const Args& a, const HexMesh& m) {
   return nodes;
 }
 
-int run(int argc, char** argv) {
-  const Args a = parse(argc, argv, 2,
-                       {"output", "node", "nodes", "region", "passes", "log", "json", "min-quality"},
-                       {"all", "no-shift", "first-pair"});
-  if (a.positional.size() != 1 || !a.has("output"))
-    throw InvalidInput("usage: tthex coarsen IN -o OUT (--node ID ... | --nodes FILE | --region ... | --all)");
-  if (!a.has("node") && !a.has("nodes") && !a.has("region") && !a.has("all"))
-    throw InvalidInput("say where to coarsen: --node ID, --nodes FILE, --region or --all");
-  const std::string in = a.positional[0], out = a.get("output");
-  const long passes = a.integer("passes", 1);
-  if (passes < 1) throw InvalidInput("--passes must be at least 1");
-  {
-    const std::string e = extension(out);
-    if (e != ".vtu" && e != ".msh" && e != ".tth")
-      throw InvalidInput(out + ": unknown output format '" + e + "' (use .vtu, .msh or .tth)");
-  }
+int run(const Args& a) {
+  const std::string in = a.positional[0], out = a.text("output");
+  const long passes = static_cast<long>(a.integer("passes"));
+  std::vector<Region> regions;
+  for (const auto& r : a.all("region")) regions.push_back(parse_region(r));
+  Outputs files;
   Summary sum;
   std::printf("tthex coarsen %s -> %s\n", in.c_str(), out.c_str());
   Timer t;
@@ -81,32 +93,34 @@ int run(int argc, char** argv) {
   const std::size_t cells0 = m.num_cells(), nodes0 = m.num_nodes();
   sum.stage("read", t.seconds(), std::to_string(cells0) + " hexes, " +
                                      std::to_string(nodes0) + " nodes");
-  const std::vector<NodeId> nodes = select_nodes(a, m);
+  const std::vector<NodeId> nodes = select_nodes(a, regions, m);
   CoarsenRunOptions ro;
   ro.coarsen.shift = !a.has("no-shift");
   ro.coarsen.best_pair = !a.has("first-pair");
-  ro.coarsen.min_scaled_jacobian =
-      a.number("min-quality", ro.coarsen.min_scaled_jacobian);
+  ro.coarsen.min_scaled_jacobian = a.real("min-quality");
   ro.passes = passes;
   std::unique_ptr<AtomicWriter> log;
-  if (a.has("log")) log = std::make_unique<AtomicWriter>(a.get("log"));
+  if (a.has("log")) log = std::make_unique<AtomicWriter>(files.stage(a.text("log")));
   if (log) ro.on_attempt = [&log](const CoarsenAttempt& at) { *log << to_json(at) << '\n'; };
   Timer tc;
   const CoarsenRun run = coarsen_nodes(m, nodes, ro);
   const std::size_t merged = run.merged, refused = run.refused;
+  const auto& rules = run.refused_by;
   sum.stage("coarsen", tc.seconds(),
             std::to_string(merged) + " merged, " + std::to_string(refused) + " refused");
   const TopologyReport r = check_topology(m);
   if (!r.ok()) throw TopologyError("coarsened mesh failed its check: " + r.problems[0]);
   Timer tw;
-  write_hex_mesh(m, out);
+  files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp); });
   sum.stage("write", tw.seconds(), out);
   if (log) log->commit();
   std::printf("  hexes %zu -> %zu, nodes %zu -> %zu, merged %zu, refused %zu\n", cells0,
               m.num_cells(), nodes0, m.num_nodes(), merged, refused);
   Json jr;
-  for (const auto& [rule, n] : run.refused_by) {
-    std::printf("    refused by %-40s %zu\n", rule.c_str(), n);
+  int width = 0;  // the longest rule name sets the column
+  for (const auto& [rule, n] : rules) width = std::max(width, static_cast<int>(rule.size()));
+  for (const auto& [rule, n] : rules) {
+    std::printf("    refused by %-*s %8zu\n", width, rule.c_str(), n);
     jr.add(rule, n);
   }
   const auto sj = compute_scaled_jacobian(m, {.threads = 0});
@@ -136,15 +150,51 @@ int run(int argc, char** argv) {
         .add("scaled_jacobian_min", mn).add("scaled_jacobian_mean", mean)
         .add("inverted", r.inverted).add("boundary_area", run.boundary_area)
         .add("output", out);
-    sum.write_json(a.get("json"));
+    sum.write_json(files, a.text("json"));
   }
-  return 0;
+  files.commit();
+  return kExitOk;
 }
 
-const Register reg("coarsen", run,
-                   "coarsen IN -o OUT (--node ID ... | --nodes FILE | --region box:x0,y0,z0,x1,y1,z1 | "
-                   "--region sphere:x,y,z,r | --all) [--passes N] [--log LOG.jsonl] [--no-shift] "
-                   "[--first-pair] [--min-quality SJ] [--json OUT]");
+const Register reg(Command{
+    .name = "coarsen",
+    .summary = "selective 2-element h-coarsening into 8- to 26-node transition hexes "
+               "(docs/coarsening.md)",
+    .args = {{"IN", Type::Input, "a hex mesh (transition elements included)", kHexFormats}},
+    .options =
+        {{.name = "output", .type = Type::Output, .meta = "OUT",
+          .help = "the coarsened hex mesh", .values = ".vtu|.msh|.tth", .required = true},
+         {.name = "node", .type = Type::Int, .meta = "ID",
+          .help = "try to coarsen at this node (the file's node id)", .min = 1,
+          .repeat = true},
+         {.name = "nodes", .type = Type::Input, .meta = "FILE",
+          .help = "try the node ids listed in FILE (whitespace-separated, # comments)"},
+         {.name = "region", .type = Type::Text, .meta = "SPEC",
+          .help = "try every node inside box:x0,y0,z0,x1,y1,z1 or sphere:x,y,z,r; a "
+                  "region with no node inside is refused",
+          .repeat = true},
+         {.name = "all", .help = "try every node"},
+         {.name = "passes", .type = Type::Int, .meta = "N",
+          .help = "passes over the selected nodes (stops early when a pass merges "
+                  "nothing)",
+          .def = "1", .min = 1, .max = 1000},
+         {.name = "min-quality", .type = Type::Real, .meta = "SJ",
+          .help = "the parent and every reshaped neighbour must keep a scaled "
+                  "Jacobian above SJ (0: only no negative corner)",
+          .def = "0.05", .min = 0, .max = 1, .max_open = true},
+         {.name = "no-shift",
+          .help = "leave hanging nodes where they are (by default they move to "
+                  "their parent edge's midpoint or face's centre)"},
+         {.name = "first-pair",
+          .help = "merge the first legal pair in the thesis's order instead of the "
+                  "best one"},
+         {.name = "log", .type = Type::Output, .meta = "FILE",
+          .help = "also write one JSON line per attempt (docs/coarsening.md)"},
+         {.name = "json", .type = Type::Output, .meta = "FILE",
+          .help = "also write the summary as JSON (keys in docs/cli.md)"}},
+    .exclusive = {{"all", "node"}, {"all", "nodes"}, {"all", "region"}},
+    .one_of = {"node", "nodes", "region", "all"},
+    .run = run});
 
 }  // namespace
 
