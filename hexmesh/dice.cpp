@@ -322,26 +322,14 @@ Point shape_centroid(const Point (&v)[4], std::array<HexPoints, 4> x,
   return sj_t >= sj_c ? t : c;
 }
 
-}  // namespace
+// dice()'s steps, in its order.
 
-const char* to_string(CentroidPlacement p) {
-  return p == CentroidPlacement::shape ? "shape" : "volume";
-}
-
-CentroidPlacement parse_centroid_placement(std::string_view name) {
-  for (CentroidPlacement p : {CentroidPlacement::volume, CentroidPlacement::shape})
-    if (name == to_string(p)) return p;
-  throw InvalidInput("unknown centroid placement '" + std::string(name) +
-                     "' (use volume or shape)");
-}
-
-HexMesh dice(const TetMesh& tm, const DiceOptions& opt, DiceStats* stats) {
+// Node ids and positive orientation (exact predicate) of every tet.
+void validate_tets(const TetMesh& tm) {
   const std::size_t nv = tm.num_nodes();
   const std::size_t nt = tm.num_tets();
   const auto& tets = tm.tets();
   const auto& pts = tm.points();
-
-  // Validate: node ids and positive orientation (exact predicate).
   for (std::size_t t = 0; t < nt; ++t) {
     const auto& c = tets[t];
     for (int i = 0; i < 4; ++i)
@@ -357,10 +345,24 @@ HexMesh dice(const TetMesh& tm, const DiceOptions& opt, DiceStats* stats) {
                                  : " is inverted (negative volume)") +
                          "; repair the tet mesh before dicing");
   }
+}
 
-  // Unique edges and faces.
+// The unique edges and faces of the tets: edge_id[6 t + le], face_id[4 t +
+// lf] their numbers; ne, nf how many. Node ids of the diced mesh: the tet
+// nodes, then a midedge node per edge, a midface node per face and a
+// centroid per tet.
+struct Numbering {
   std::vector<std::uint32_t> edge_id, face_id;
-  const std::uint32_t ne = number_unique(
+  std::uint32_t ne = 0, nf = 0;
+  std::uint32_t first_edge = 0, first_face = 0, first_cent = 0;
+};
+
+Numbering number_edges_and_faces(const TetMesh& tm) {
+  const std::size_t nv = tm.num_nodes();
+  const std::size_t nt = tm.num_tets();
+  const auto& tets = tm.tets();
+  Numbering n;
+  n.ne = number_unique(
       nt * 6, nv,
       [&](std::size_t i) {
         const auto& c = tets[i / 6];
@@ -369,8 +371,8 @@ HexMesh dice(const TetMesh& tm, const DiceOptions& opt, DiceStats* stats) {
         if (a > b) std::swap(a, b);
         return std::pair<std::uint32_t, std::uint64_t>(a, b);
       },
-      edge_id);
-  const std::uint32_t nf = number_unique(
+      n.edge_id);
+  n.nf = number_unique(
       nt * 4, nv,
       [&](std::size_t i) {
         const auto& c = tets[i / 4];
@@ -383,31 +385,34 @@ HexMesh dice(const TetMesh& tm, const DiceOptions& opt, DiceStats* stats) {
         return std::pair<std::uint32_t, std::uint64_t>(
             v[0], (std::uint64_t(v[1]) << 32) | v[2]);
       },
-      face_id);
+      n.face_id);
+  n.first_edge = static_cast<std::uint32_t>(nv);
+  n.first_face = n.first_edge + n.ne;
+  n.first_cent = n.first_face + n.nf;
+  return n;
+}
 
-  HexMesh hm;
-  const std::size_t n_nodes = nv + ne + nf + nt;
-  if (n_nodes >= NodeId::kInvalid || nt * 4 >= CellId::kInvalid)
-    throw InvalidInput("tet mesh too large to dice (" + std::to_string(nt) +
-                       " tets)");
-  hm.reserve(n_nodes, nt * 4);
-  for (std::size_t v = 0; v < nv; ++v) hm.add_node(pts[v]);
-  // Node positions: first occurrence of each edge/face decides it (the
-  // midpoint / centroid is the same from every tet, up to summation order;
-  // we compute it once so shared nodes are exact).
+// The midedge and midface nodes. Node positions: first occurrence of each
+// edge/face decides it (the midpoint / centroid is the same from every tet,
+// up to summation order; we compute it once so shared nodes are exact).
+void add_mid_nodes(const TetMesh& tm, const Numbering& n, HexMesh& hm) {
+  const std::size_t nt = tm.num_tets();
+  const auto& tets = tm.tets();
+  const auto& pts = tm.points();
+  const std::uint32_t ne = n.ne, nf = n.nf;
   std::vector<Point> mid(ne + nf);
   std::vector<std::uint8_t> done(ne + nf, 0);
   for (std::size_t t = 0; t < nt; ++t) {
     const auto& c = tets[t];
     for (int le = 0; le < 6; ++le) {
-      const std::uint32_t e = edge_id[t * 6 + le];
+      const std::uint32_t e = n.edge_id[t * 6 + le];
       if (done[e]) continue;
       done[e] = 1;
       mid[e] = 0.5 * (pts[c[kTetEdge[le][0]].idx()] +
                       pts[c[kTetEdge[le][1]].idx()]);
     }
     for (int lf = 0; lf < 4; ++lf) {
-      const std::uint32_t f = ne + face_id[t * 4 + lf];
+      const std::uint32_t f = ne + n.face_id[t * 4 + lf];
       if (done[f]) continue;
       done[f] = 1;
       // sum in sorted-id order so every tet computes the same value
@@ -425,12 +430,13 @@ HexMesh dice(const TetMesh& tm, const DiceOptions& opt, DiceStats* stats) {
     }
   }
   for (const auto& p : mid) hm.add_node(p);
-  std::vector<Point>().swap(mid);
-  std::vector<std::uint8_t>().swap(done);
-  const std::uint32_t first_edge = static_cast<std::uint32_t>(nv);
-  const std::uint32_t first_face = first_edge + ne;
-  const std::uint32_t first_cent = first_face + nf;
-  const bool by_shape = opt.centroid == CentroidPlacement::shape;
+}
+
+// The centroid nodes, at the centres of volume or placed by shape.
+void add_centroids(const TetMesh& tm, const Numbering& n, bool by_shape, HexMesh& hm) {
+  const std::size_t nt = tm.num_tets();
+  const auto& tets = tm.tets();
+  const auto& pts = tm.points();
   for (std::size_t t = 0; t < nt; ++t) {
     const auto& c = tets[t];
     const Point centre = 0.25 * (pts[c[0].idx()] + pts[c[1].idx()] +
@@ -439,14 +445,14 @@ HexMesh dice(const TetMesh& tm, const DiceOptions& opt, DiceStats* stats) {
       hm.add_node(centre);
       continue;
     }
-    // the 4 hexes as below, from the nodes' stored positions
+    // the 4 hexes as in add_hexes(), from the nodes' stored positions
     const Point v[4] = {pts[c[0].idx()], pts[c[1].idx()], pts[c[2].idx()],
                         pts[c[3].idx()]};
     auto E = [&](int i, int j) {
-      return hm.point(NodeId(first_edge + edge_id[t * 6 + tet_edge(i, j)]));
+      return hm.point(NodeId(n.first_edge + n.edge_id[t * 6 + tet_edge(i, j)]));
     };
     auto F = [&](int i, int j, int k) {
-      return hm.point(NodeId(first_face + face_id[t * 4 + (6 - i - j - k)]));
+      return hm.point(NodeId(n.first_face + n.face_id[t * 4 + (6 - i - j - k)]));
     };
     std::array<HexPoints, 4> x;
     for (int k = 0; k < 4; ++k) {
@@ -457,20 +463,25 @@ HexMesh dice(const TetMesh& tm, const DiceOptions& opt, DiceStats* stats) {
     }
     hm.add_node(shape_centroid(v, x, centre));
   }
+}
 
+// The 4 hexes of every tet.
+void add_hexes(const TetMesh& tm, const Numbering& n, HexMesh& hm) {
+  const std::size_t nt = tm.num_tets();
+  const auto& tets = tm.tets();
   Progress progress("dicing", nt);
   for (std::size_t t = 0; t < nt; ++t) {
     progress.tick(t);
     const auto& c = tets[t];
     const int mat = tm.material(TetId(t));
     auto E = [&](int i, int j) {
-      return NodeId(first_edge + edge_id[t * 6 + tet_edge(i, j)]);
+      return NodeId(n.first_edge + n.edge_id[t * 6 + tet_edge(i, j)]);
     };
     // face through i,j,k = local face opposite the 4th vertex
     auto F = [&](int i, int j, int k) {
-      return NodeId(first_face + face_id[t * 4 + (6 - i - j - k)]);
+      return NodeId(n.first_face + n.face_id[t * 4 + (6 - i - j - k)]);
     };
-    const NodeId centroid(first_cent + t);
+    const NodeId centroid(n.first_cent + t);
     for (int v = 0; v < 4; ++v) {
       const int a = kEven[v][0], b = kEven[v][1], cc = kEven[v][2],
                 d = kEven[v][3];
@@ -480,8 +491,38 @@ HexMesh dice(const TetMesh& tm, const DiceOptions& opt, DiceStats* stats) {
     }
   }
   progress.finish();
+}
+
+}  // namespace
+
+const char* to_string(CentroidPlacement p) {
+  return p == CentroidPlacement::shape ? "shape" : "volume";
+}
+
+CentroidPlacement parse_centroid_placement(std::string_view name) {
+  for (CentroidPlacement p : {CentroidPlacement::volume, CentroidPlacement::shape})
+    if (name == to_string(p)) return p;
+  throw InvalidInput("unknown centroid placement '" + std::string(name) +
+                     "' (use volume or shape)");
+}
+
+HexMesh dice(const TetMesh& tm, const DiceOptions& opt, DiceStats* stats) {
+  const std::size_t nv = tm.num_nodes();
+  const std::size_t nt = tm.num_tets();
+  validate_tets(tm);
+  const Numbering n = number_edges_and_faces(tm);
+  HexMesh hm;
+  const std::size_t n_nodes = nv + n.ne + n.nf + nt;
+  if (n_nodes >= NodeId::kInvalid || nt * 4 >= CellId::kInvalid)
+    throw InvalidInput("tet mesh too large to dice (" + std::to_string(nt) +
+                       " tets)");
+  hm.reserve(n_nodes, nt * 4);
+  for (std::size_t v = 0; v < nv; ++v) hm.add_node(tm.points()[v]);
+  add_mid_nodes(tm, n, hm);
+  add_centroids(tm, n, opt.centroid == CentroidPlacement::shape, hm);
+  add_hexes(tm, n, hm);
   hm.material_names() = tm.material_names();
-  if (stats) *stats = {nv, ne, nf, nt};
+  if (stats) *stats = {nv, n.ne, n.nf, nt};
   if (opt.build_adjacency) hm.build_adjacency();
   return hm;
 }

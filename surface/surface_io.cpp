@@ -165,116 +165,318 @@ TriSurface read_stl_binary(const std::string& file, std::string_view d,
   return s;
 }
 
-TriSurface read_stl_ascii(const std::string& file, std::string_view d) {
-  TriSurface s;
-  PointMerger merge(s);
-  Lexer lex(d);
-  // A facet is at least ~100 characters; never reserve beyond the file.
-  s.triangles.reserve(d.size() / 100);
-  auto expect = [&](std::string_view want, std::string_view context) {
-    const std::string_view tok = lex.next();
+// ASCII STL: solids of facets, keywords in any case.
+class StlAsciiReader {
+ public:
+  StlAsciiReader(const std::string& file, std::string_view d, TriSurface& s)
+      : file_(file), lex_(d), merge_(s), s_(s) {}
+
+  void read() {
+    std::string_view tok = lex_.next();
+    if (tok.empty()) fail_line(file_, lex_.line(), "empty file");
+    while (!tok.empty()) {
+      if (!iequals(tok, "solid"))
+        fail_line(file_, lex_.line(),
+                  "expected 'solid' (ASCII STL), found " + quoted(tok));
+      lex_.skip_line();  // the solid's name
+      facets();
+      tok = lex_.next();
+    }
+  }
+
+ private:
+  // The facets of a solid, up to and with its 'endsolid' line.
+  void facets() {
+    for (;;) {
+      const std::string_view tok = lex_.next();
+      if (tok.empty())
+        fail_line(file_, lex_.line(),
+                  "unexpected end of file: missing 'endsolid'");
+      if (iequals(tok, "endsolid")) {
+        lex_.skip_line();
+        break;
+      }
+      if (!iequals(tok, "facet"))
+        fail_line(file_, lex_.line(),
+                  "expected 'facet' or 'endsolid', found " + quoted(tok));
+      s_.triangles.push_back(facet());
+    }
+  }
+
+  // What follows 'facet': [normal nx ny nz] outer loop, the vertices,
+  // endloop endfacet.
+  std::array<std::uint32_t, 3> facet() {
+    const std::size_t facet_line = lex_.line();
+    std::string_view tok = lex_.next();
+    if (iequals(tok, "normal")) {
+      // The normal is ignored (recomputed from the vertices); exporters
+      // write NaN normals for slivers, so any number is accepted here.
+      for (int c = 0; c < 3; ++c) {
+        const std::string_view t = lex_.next();
+        double v = 0;
+        if (parse_double(t, v) == NumStatus::kNotNumber)
+          fail_line(file_, lex_.line(),
+                    "expected normal component, found " +
+                        (t.empty() ? std::string("end of file") : quoted(t)));
+      }
+      tok = lex_.next();
+    }
+    if (!iequals(tok, "outer"))
+      fail_line(file_, lex_.line(),
+                "expected 'outer loop' after 'facet', found " +
+                    (tok.empty() ? std::string("end of file") : quoted(tok)));
+    expect("loop", "after 'outer'");
+    const std::array<std::uint32_t, 3> tri = loop(facet_line);
+    expect("endfacet", "after 'endloop'");
+    return tri;
+  }
+
+  // The 'vertex x y z' lines up to 'endloop': exactly 3.
+  std::array<std::uint32_t, 3> loop(std::size_t facet_line) {
+    std::array<std::uint32_t, 3> tri{};
+    int k = 0;
+    for (;;) {
+      const std::string_view tok = lex_.next();
+      if (iequals(tok, "endloop")) break;
+      if (tok.empty())
+        fail_line(file_, lex_.line(),
+                  "unexpected end of file: missing 'endloop'");
+      if (!iequals(tok, "vertex"))
+        fail_line(file_, lex_.line(),
+                  "expected 'vertex' or 'endloop', found " + quoted(tok));
+      const double x = number("coordinate");
+      const double y = number("coordinate");
+      const double z = number("coordinate");
+      if (k == 3)
+        fail_line(file_, lex_.line(),
+                  "facet starting on line " + std::to_string(facet_line) +
+                      " has more than 3 vertices (STL facets are "
+                      "triangles)");
+      tri[k++] = merge_.add(x, y, z);
+    }
+    if (k != 3)
+      fail_line(file_, lex_.line(),
+                "facet starting on line " + std::to_string(facet_line) +
+                    " has " + std::to_string(k) +
+                    " vertices (STL facets are triangles)");
+    return tri;
+  }
+
+  void expect(std::string_view want, std::string_view context) {
+    const std::string_view tok = lex_.next();
     if (tok.empty())
-      fail_line(file, lex.line(),
+      fail_line(file_, lex_.line(),
                 "unexpected end of file: expected '" + std::string(want) +
                     "' " + std::string(context));
     if (!iequals(tok, want))
-      fail_line(file, lex.line(),
+      fail_line(file_, lex_.line(),
                 "expected '" + std::string(want) + "' " + std::string(context) +
                     ", found " + quoted(tok));
-  };
-  auto number = [&](const char* what) {
-    const std::string_view tok = lex.next();
+  }
+
+  double number(const char* what) {
+    const std::string_view tok = lex_.next();
     if (tok.empty())
-      fail_line(file, lex.line(),
+      fail_line(file_, lex_.line(),
                 std::string("unexpected end of file: expected ") + what);
     double v = 0;
     switch (parse_double(tok, v)) {
       case NumStatus::kOk:
         return v;
       case NumStatus::kNotFinite:
-        fail_line(file, lex.line(),
+        fail_line(file_, lex_.line(),
                   std::string("non-finite ") + what + " " + quoted(tok));
       case NumStatus::kNotNumber:
         break;
     }
-    fail_line(file, lex.line(),
+    fail_line(file_, lex_.line(),
               std::string("expected ") + what + ", found " + quoted(tok));
-  };
-
-  std::size_t solids = 0;
-  std::string_view tok = lex.next();
-  if (tok.empty()) fail_line(file, lex.line(), "empty file");
-  while (!tok.empty()) {
-    if (!iequals(tok, "solid"))
-      fail_line(file, lex.line(),
-                "expected 'solid' (ASCII STL), found " + quoted(tok));
-    ++solids;
-    lex.skip_line();  // the solid's name
-    for (;;) {
-      tok = lex.next();
-      if (tok.empty())
-        fail_line(file, lex.line(),
-                  "unexpected end of file: missing 'endsolid'");
-      if (iequals(tok, "endsolid")) {
-        lex.skip_line();
-        break;
-      }
-      if (!iequals(tok, "facet"))
-        fail_line(file, lex.line(),
-                  "expected 'facet' or 'endsolid', found " + quoted(tok));
-      const std::size_t facet_line = lex.line();
-      tok = lex.next();
-      if (iequals(tok, "normal")) {
-        // The normal is ignored (recomputed from the vertices); exporters
-        // write NaN normals for slivers, so any number is accepted here.
-        for (int c = 0; c < 3; ++c) {
-          const std::string_view t = lex.next();
-          double v = 0;
-          if (parse_double(t, v) == NumStatus::kNotNumber)
-            fail_line(file, lex.line(),
-                      "expected normal component, found " +
-                          (t.empty() ? std::string("end of file") : quoted(t)));
-        }
-        tok = lex.next();
-      }
-      if (!iequals(tok, "outer"))
-        fail_line(file, lex.line(),
-                  "expected 'outer loop' after 'facet', found " +
-                      (tok.empty() ? std::string("end of file") : quoted(tok)));
-      expect("loop", "after 'outer'");
-      std::array<std::uint32_t, 3> tri{};
-      int k = 0;
-      for (;;) {
-        tok = lex.next();
-        if (iequals(tok, "endloop")) break;
-        if (tok.empty())
-          fail_line(file, lex.line(),
-                    "unexpected end of file: missing 'endloop'");
-        if (!iequals(tok, "vertex"))
-          fail_line(file, lex.line(),
-                    "expected 'vertex' or 'endloop', found " + quoted(tok));
-        const double x = number("coordinate");
-        const double y = number("coordinate");
-        const double z = number("coordinate");
-        if (k == 3)
-          fail_line(file, lex.line(),
-                    "facet starting on line " + std::to_string(facet_line) +
-                        " has more than 3 vertices (STL facets are "
-                        "triangles)");
-        tri[k++] = merge.add(x, y, z);
-      }
-      if (k != 3)
-        fail_line(file, lex.line(),
-                  "facet starting on line " + std::to_string(facet_line) +
-                      " has " + std::to_string(k) +
-                      " vertices (STL facets are triangles)");
-      expect("endfacet", "after 'endloop'");
-      s.triangles.push_back(tri);
-    }
-    tok = lex.next();
   }
-  (void)solids;
+
+  const std::string& file_;
+  Lexer lex_;
+  PointMerger merge_;
+  TriSurface& s_;
+};
+
+TriSurface read_stl_ascii(const std::string& file, std::string_view d) {
+  TriSurface s;
+  StlAsciiReader reader(file, d, s);
+  // A facet is at least ~100 characters; never reserve beyond the file.
+  s.triangles.reserve(d.size() / 100);
+  reader.read();
   return s;
+}
+
+// OFF input, line by line: a vertex line may carry normals/colours/texture
+// coordinates after x y z, and a face line a colour after its indices. '#'
+// starts a comment anywhere.
+class OffLines {
+ public:
+  explicit OffLines(std::string_view d) : d_(d) {}
+  //! Fills toks with the next non-empty line; false at the end.
+  bool next() {
+    while (pos_ < d_.size()) {
+      std::size_t e = d_.find('\n', pos_);
+      if (e == std::string_view::npos) e = d_.size();
+      std::string_view line = d_.substr(pos_, e - pos_);
+      pos_ = e + 1;
+      ++line_no;
+      if (auto h = line.find('#'); h != std::string_view::npos)
+        line = line.substr(0, h);
+      toks.clear();
+      std::size_t i = 0;
+      while (i < line.size()) {
+        while (i < line.size() && is_space(line[i])) ++i;
+        const std::size_t b = i;
+        while (i < line.size() && !is_space(line[i])) ++i;
+        if (i > b) toks.push_back(line.substr(b, i - b));
+      }
+      if (!toks.empty()) return true;
+    }
+    return false;
+  }
+  std::vector<std::string_view> toks;
+  std::size_t line_no = 0;
+
+ private:
+  std::string_view d_;
+  std::size_t pos_ = 0;
+};
+
+// The header keyword, [ST][C][N][4][n]OFF; leaves what follows it on its
+// line in in.toks.
+void read_off_header(const std::string& path, OffLines& in) {
+  if (!in.next()) throw InvalidInput(path + ": empty file (no OFF header)");
+  const std::vector<std::string_view>& toks = in.toks;
+  std::string h(toks[0]);
+  std::transform(h.begin(), h.end(), h.begin(),
+                 [](unsigned char c) { return std::toupper(c); });
+  // [ST][C][N][4][n]OFF: texture, colour, normal prefixes are fine.
+  const bool ok_prefix =
+      h.size() >= 3 && h.ends_with("OFF") &&
+      h.substr(0, h.size() - 3).find_first_not_of("STCN") ==
+          std::string::npos;
+  if (!ok_prefix) {
+    if (h.ends_with("OFF"))
+      fail_line(path, in.line_no,
+                "unsupported OFF variant " + quoted(toks[0]) +
+                    " (only 3D OFF/COFF/NOFF/STOFF are read)");
+    fail_line(path, in.line_no,
+              "expected an OFF header, found " + quoted(toks[0]));
+  }
+  if (toks.size() > 1 && iequals(toks[1], "BINARY"))
+    fail_line(path, in.line_no, "binary OFF is not supported");
+  in.toks.erase(in.toks.begin());
+}
+
+// The counts 'vertices faces [edges]', on the header's line or the next;
+// refused when a file of `size` bytes cannot hold them.
+void read_off_counts(const std::string& path, OffLines& in, std::size_t size,
+                     std::uint64_t& nv, std::uint64_t& nf) {
+  if (in.toks.empty() && !in.next())
+    throw InvalidInput(path + ": line " + std::to_string(in.line_no) +
+                       ": unexpected end of file: missing vertex and face "
+                       "counts");
+  const std::vector<std::string_view>& toks = in.toks;
+  std::uint64_t counts[2] = {0, 0};
+  if (toks.size() < 2)
+    fail_line(path, in.line_no,
+              "expected the counts 'vertices faces [edges]' after the OFF "
+              "header");
+  for (int i = 0; i < 2; ++i)
+    if (!parse_count(toks[i], counts[i]))
+      fail_line(path, in.line_no,
+                std::string("bad ") + (i ? "face" : "vertex") + " count " +
+                    quoted(toks[i]));
+  nv = counts[0];
+  nf = counts[1];
+  // Guard allocations: a vertex line takes at least 6 bytes ("0 0 0\n"),
+  // a face line at least 8 ("3 0 1 2\n").
+  if (nv > size / 6 + 1 || nf > size / 8 + 1)
+    fail_line(path, in.line_no,
+              "header declares " + std::to_string(nv) + " vertices and " +
+                  std::to_string(nf) + " faces, more than a file of " +
+                  std::to_string(size) + " bytes can hold");
+  if (nv > 0xfffffff0ull) fail_line(path, in.line_no, "too many vertices");
+}
+
+// Vertex v of nv: its line's first three numbers.
+Point read_off_vertex(const std::string& path, OffLines& in, std::uint64_t v,
+                      std::uint64_t nv) {
+  if (!in.next())
+    fail_line(path, in.line_no,
+              "unexpected end of file: expected " + std::to_string(nv) +
+                  " vertices, found " + std::to_string(v));
+  const std::vector<std::string_view>& toks = in.toks;
+  if (toks.size() < 3)
+    fail_line(path, in.line_no,
+              "vertex " + std::to_string(v) +
+                  ": expected 3 coordinates, "
+                  "found " +
+                  std::to_string(toks.size()));
+  Point p;
+  for (int c = 0; c < 3; ++c) {
+    switch (parse_double(toks[c], p[c])) {
+      case NumStatus::kOk:
+        break;
+      case NumStatus::kNotFinite:
+        fail_line(path, in.line_no,
+                  "vertex " + std::to_string(v) + ": non-finite coordinate " +
+                      quoted(toks[c]));
+      case NumStatus::kNotNumber:
+        fail_line(path, in.line_no,
+                  "vertex " + std::to_string(v) +
+                      ": expected a number, "
+                      "found " +
+                      quoted(toks[c]));
+    }
+  }
+  return p;
+}
+
+// Face f of nf: its vertex indices (each < nv) into poly.
+void read_off_face(const std::string& path, OffLines& in, std::uint64_t f,
+                   std::uint64_t nf, std::uint64_t nv,
+                   std::vector<std::uint32_t>& poly) {
+  if (!in.next())
+    fail_line(path, in.line_no,
+              "unexpected end of file: expected " + std::to_string(nf) +
+                  " faces, found " + std::to_string(f));
+  const std::vector<std::string_view>& toks = in.toks;
+  std::uint64_t k = 0;
+  if (!parse_count(toks[0], k))
+    fail_line(path, in.line_no,
+              "face " + std::to_string(f) + ": bad vertex count " +
+                  quoted(toks[0]));
+  if (k < 3)
+    fail_line(path, in.line_no,
+              "face " + std::to_string(f) + " has " + std::to_string(k) +
+                  " vertices (at least 3 needed)");
+  if (toks.size() < k + 1)
+    fail_line(path, in.line_no,
+              "face " + std::to_string(f) + ": expected " +
+                  std::to_string(k) + " vertex indices, found " +
+                  std::to_string(toks.size() - 1));
+  poly.clear();
+  for (std::uint64_t i = 1; i <= k; ++i) {
+    std::uint64_t idx = 0;
+    if (!parse_count(toks[i], idx)) {
+      if (!toks[i].empty() && toks[i][0] == '-')
+        fail_line(path, in.line_no,
+                  "face " + std::to_string(f) + ": negative vertex index " +
+                      quoted(toks[i]));
+      fail_line(path, in.line_no,
+                "face " + std::to_string(f) + ": bad vertex index " +
+                    quoted(toks[i]));
+    }
+    if (idx >= nv)
+      fail_line(path, in.line_no,
+                "face " + std::to_string(f) + ": vertex index " +
+                    std::to_string(idx) + " out of range (" +
+                    std::to_string(nv) + " vertices)");
+    poly.push_back(static_cast<std::uint32_t>(idx));
+  }
 }
 
 }  // namespace
@@ -321,158 +523,23 @@ TriSurface read_off(const std::string& path) {
   const std::string data = read_file(path);
   const std::string_view d(data);
   if (d.empty()) throw InvalidInput(path + ": empty file");
-
-  // Line-based: a vertex line may carry normals/colours/texture coordinates
-  // after x y z, and a face line a colour after its indices. '#' starts a
-  // comment anywhere.
-  std::size_t pos = 0, line_no = 0;
-  std::vector<std::string_view> toks;
-  auto next_line = [&]() -> bool {  // fills toks with a non-empty line
-    while (pos < d.size()) {
-      std::size_t e = d.find('\n', pos);
-      if (e == std::string_view::npos) e = d.size();
-      std::string_view line = d.substr(pos, e - pos);
-      pos = e + 1;
-      ++line_no;
-      if (auto h = line.find('#'); h != std::string_view::npos)
-        line = line.substr(0, h);
-      toks.clear();
-      std::size_t i = 0;
-      while (i < line.size()) {
-        while (i < line.size() && is_space(line[i])) ++i;
-        const std::size_t b = i;
-        while (i < line.size() && !is_space(line[i])) ++i;
-        if (i > b) toks.push_back(line.substr(b, i - b));
-      }
-      if (!toks.empty()) return true;
-    }
-    return false;
-  };
-
-  if (!next_line()) throw InvalidInput(path + ": empty file (no OFF header)");
-  {
-    std::string h(toks[0]);
-    std::transform(h.begin(), h.end(), h.begin(),
-                   [](unsigned char c) { return std::toupper(c); });
-    // [ST][C][N][4][n]OFF: texture, colour, normal prefixes are fine.
-    const bool ok_prefix =
-        h.size() >= 3 && h.ends_with("OFF") &&
-        h.substr(0, h.size() - 3).find_first_not_of("STCN") ==
-            std::string::npos;
-    if (!ok_prefix) {
-      if (h.ends_with("OFF"))
-        fail_line(path, line_no,
-                  "unsupported OFF variant " + quoted(toks[0]) +
-                      " (only 3D OFF/COFF/NOFF/STOFF are read)");
-      fail_line(path, line_no,
-                "expected an OFF header, found " + quoted(toks[0]));
-    }
-    if (toks.size() > 1 && iequals(toks[1], "BINARY"))
-      fail_line(path, line_no, "binary OFF is not supported");
-  }
-  toks.erase(toks.begin());
-  if (toks.empty() && !next_line())
-    throw InvalidInput(path + ": line " + std::to_string(line_no) +
-                       ": unexpected end of file: missing vertex and face "
-                       "counts");
-  std::uint64_t counts[2] = {0, 0};
-  if (toks.size() < 2)
-    fail_line(path, line_no,
-              "expected the counts 'vertices faces [edges]' after the OFF "
-              "header");
-  for (int i = 0; i < 2; ++i)
-    if (!parse_count(toks[i], counts[i]))
-      fail_line(path, line_no,
-                std::string("bad ") + (i ? "face" : "vertex") + " count " +
-                    quoted(toks[i]));
-  const std::uint64_t nv = counts[0], nf = counts[1];
-  // Guard allocations: a vertex line takes at least 6 bytes ("0 0 0\n"),
-  // a face line at least 8 ("3 0 1 2\n").
-  if (nv > d.size() / 6 + 1 || nf > d.size() / 8 + 1)
-    fail_line(path, line_no,
-              "header declares " + std::to_string(nv) + " vertices and " +
-                  std::to_string(nf) + " faces, more than a file of " +
-                  std::to_string(d.size()) + " bytes can hold");
-  if (nv > 0xfffffff0ull) fail_line(path, line_no, "too many vertices");
-
+  OffLines in(d);
+  read_off_header(path, in);
+  std::uint64_t nv = 0, nf = 0;
+  read_off_counts(path, in, d.size(), nv, nf);
   TriSurface s;
   s.points.reserve(nv);
   s.triangles.reserve(nf);
-  for (std::uint64_t v = 0; v < nv; ++v) {
-    if (!next_line())
-      fail_line(path, line_no,
-                "unexpected end of file: expected " + std::to_string(nv) +
-                    " vertices, found " + std::to_string(v));
-    if (toks.size() < 3)
-      fail_line(path, line_no,
-                "vertex " + std::to_string(v) +
-                    ": expected 3 coordinates, "
-                    "found " +
-                    std::to_string(toks.size()));
-    Point p;
-    for (int c = 0; c < 3; ++c) {
-      switch (parse_double(toks[c], p[c])) {
-        case NumStatus::kOk:
-          break;
-        case NumStatus::kNotFinite:
-          fail_line(path, line_no,
-                    "vertex " + std::to_string(v) + ": non-finite coordinate " +
-                        quoted(toks[c]));
-        case NumStatus::kNotNumber:
-          fail_line(path, line_no,
-                    "vertex " + std::to_string(v) +
-                        ": expected a number, "
-                        "found " +
-                        quoted(toks[c]));
-      }
-    }
-    s.points.push_back(p);
-  }
+  for (std::uint64_t v = 0; v < nv; ++v) s.points.push_back(read_off_vertex(path, in, v, nv));
   std::vector<std::uint32_t> poly;
   for (std::uint64_t f = 0; f < nf; ++f) {
-    if (!next_line())
-      fail_line(path, line_no,
-                "unexpected end of file: expected " + std::to_string(nf) +
-                    " faces, found " + std::to_string(f));
-    std::uint64_t k = 0;
-    if (!parse_count(toks[0], k))
-      fail_line(path, line_no,
-                "face " + std::to_string(f) + ": bad vertex count " +
-                    quoted(toks[0]));
-    if (k < 3)
-      fail_line(path, line_no,
-                "face " + std::to_string(f) + " has " + std::to_string(k) +
-                    " vertices (at least 3 needed)");
-    if (toks.size() < k + 1)
-      fail_line(path, line_no,
-                "face " + std::to_string(f) + ": expected " +
-                    std::to_string(k) + " vertex indices, found " +
-                    std::to_string(toks.size() - 1));
-    poly.clear();
-    for (std::uint64_t i = 1; i <= k; ++i) {
-      std::uint64_t idx = 0;
-      if (!parse_count(toks[i], idx)) {
-        if (!toks[i].empty() && toks[i][0] == '-')
-          fail_line(path, line_no,
-                    "face " + std::to_string(f) + ": negative vertex index " +
-                        quoted(toks[i]));
-        fail_line(path, line_no,
-                  "face " + std::to_string(f) + ": bad vertex index " +
-                      quoted(toks[i]));
-      }
-      if (idx >= nv)
-        fail_line(path, line_no,
-                  "face " + std::to_string(f) + ": vertex index " +
-                      std::to_string(idx) + " out of range (" +
-                      std::to_string(nv) + " vertices)");
-      poly.push_back(static_cast<std::uint32_t>(idx));
-    }
+    read_off_face(path, in, f, nf, nv, poly);
     // Fan split (exact for convex polygons, which OFF files hold in practice).
     for (std::size_t i = 1; i + 1 < poly.size(); ++i)
       s.triangles.push_back({poly[0], poly[i], poly[i + 1]});
   }
-  if (next_line())
-    fail_line(path, line_no,
+  if (in.next())
+    fail_line(path, in.line_no,
               "unexpected content after the last face (the header declares " +
                   std::to_string(nv) + " vertices and " + std::to_string(nf) +
                   " faces)");

@@ -228,10 +228,20 @@ std::string TetProblems::describe(const TetCheckOptions& o,
   return s.empty() ? "ok" : s;
 }
 
-TetProblems check_tet_mesh(const TetMesh& m, const TetCheckOptions& opt) {
-  TetProblems r;
+namespace {
+
+// check_tet_mesh()'s steps, in its order.
+
+// Non-finite nodes, corners naming no node, zero-volume, inverted and
+// sliver tets, unused nodes; finite[v] and live[t] (a tet whose corners
+// are all finite nodes) for the steps after.
+void check_nodes_and_tets(const TetMesh& m, const TetCheckOptions& opt, TetProblems& r,
+                          std::vector<std::uint8_t>& finite,
+                          std::vector<std::uint8_t>& live) {
   const std::size_t n = m.num_nodes(), nt = m.num_tets();
-  std::vector<std::uint8_t> finite(n, 1), used(n, 0), live(nt, 1);
+  std::vector<std::uint8_t> used(n, 0);
+  finite.assign(n, 1);
+  live.assign(nt, 1);
   for (std::size_t v = 0; v < n; ++v)
     if (!m.point(NodeId(v)).allFinite()) {
       finite[v] = 0;
@@ -275,11 +285,19 @@ TetProblems check_tet_mesh(const TetMesh& m, const TetCheckOptions& opt) {
   if (!std::isfinite(r.min_normalized_volume)) r.min_normalized_volume = 0;
   for (std::size_t v = 0; v < n; ++v)
     if (!used[v]) r.unused_nodes.emplace_back(v);
-  r.duplicate_nodes = duplicates(m, finite, opt.merge_tolerance);
+}
 
-  // faces, components, fans around nodes and edges
+// The face-connected parts and the fans around nodes and edges: tets that
+// share a face are united, and so are their corners and edges on it.
+struct Fans {
+  UnionFind comp, node_fan, edge_fan;
+  explicit Fans(std::size_t nt) : comp(nt), node_fan(4 * nt), edge_fan(6 * nt) {}
+};
+
+// Boundary, interior and overshared faces; unites across every face.
+void link_faces(const TetMesh& m, const std::vector<std::uint8_t>& live, TetProblems& r,
+                Fans& fans) {
   const std::vector<FaceRec> f = sorted_faces(m, live);
-  UnionFind comp(nt), node_fan(4 * nt), edge_fan(6 * nt);
   for (std::size_t i = 0; i < f.size();) {
     std::size_t j = i;
     while (j < f.size() && f[j].key == f[i].key) ++j;
@@ -289,27 +307,38 @@ TetProblems check_tet_mesh(const TetMesh& m, const TetCheckOptions& opt) {
     if (k > 2)
       r.overshared_faces.push_back(
           {NodeId(f[i].key[0]), NodeId(f[i].key[1]), NodeId(f[i].key[2])});
-    for (std::size_t a = i + 1; a < j; ++a) comp.unite(f[i].tet, f[a].tet);
+    for (std::size_t a = i + 1; a < j; ++a) fans.comp.unite(f[i].tet, f[a].tet);
     if (k == 2) {
       const std::uint32_t t1 = f[i].tet, t2 = f[i + 1].tet;
       const TetCorners &c1 = m.tet(TetId(t1)), &c2 = m.tet(TetId(t2));
       for (int a = 0; a < 3; ++a) {
         const std::uint32_t v = f[i].key[static_cast<std::size_t>(a)];
-        node_fan.unite(4 * t1 + static_cast<std::uint32_t>(slot_of(c1, v)),
-                       4 * t2 + static_cast<std::uint32_t>(slot_of(c2, v)));
+        fans.node_fan.unite(4 * t1 + static_cast<std::uint32_t>(slot_of(c1, v)),
+                            4 * t2 + static_cast<std::uint32_t>(slot_of(c2, v)));
         const std::uint32_t w = f[i].key[static_cast<std::size_t>((a + 1) % 3)];
-        edge_fan.unite(6 * t1 + static_cast<std::uint32_t>(local_edge(c1, v, w)),
-                       6 * t2 + static_cast<std::uint32_t>(local_edge(c2, v, w)));
+        fans.edge_fan.unite(6 * t1 + static_cast<std::uint32_t>(local_edge(c1, v, w)),
+                            6 * t2 + static_cast<std::uint32_t>(local_edge(c2, v, w)));
       }
     }
     i = j;
   }
+}
+
+void count_components(const std::vector<std::uint8_t>& live, UnionFind& comp,
+                      TetProblems& r) {
+  const std::size_t nt = live.size();
   std::vector<std::uint8_t> root(nt, 0);
   for (std::size_t t = 0; t < nt; ++t)
     if (live[t] && !root[comp.find(static_cast<std::uint32_t>(t))]) {
       root[comp.find(static_cast<std::uint32_t>(t))] = 1;
       ++r.components;
     }
+}
+
+// Nodes and edges whose tets form more than one fan.
+void nonmanifold_fans(const TetMesh& m, const std::vector<std::uint8_t>& live, Fans& fans,
+                      TetProblems& r) {
+  const std::size_t nt = m.num_tets();
   // fans: (node, fan root) and (edge, fan root) pairs, counted per key
   std::vector<std::pair<std::uint32_t, std::uint32_t>> nf;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> ef;
@@ -321,15 +350,15 @@ TetProblems check_tet_mesh(const TetMesh& m, const TetCheckOptions& opt) {
     for (int a = 0; a < 4; ++a)
       if (slot_of(c, c[a].idx()) == a)
         nf.emplace_back(c[a].idx(),
-                        node_fan.find(static_cast<std::uint32_t>(4 * t) +
-                                      static_cast<std::uint32_t>(a)));
+                        fans.node_fan.find(static_cast<std::uint32_t>(4 * t) +
+                                           static_cast<std::uint32_t>(a)));
     for (int e = 0; e < 6; ++e) {
       std::uint32_t x = c[kEdge[e][0]].idx(), y = c[kEdge[e][1]].idx();
       if (x == y || local_edge(c, x, y) != e) continue;
       if (x > y) std::swap(x, y);
       ef.emplace_back((std::uint64_t{x} << 32) | y,
-                      edge_fan.find(static_cast<std::uint32_t>(6 * t) +
-                                    static_cast<std::uint32_t>(e)));
+                      fans.edge_fan.find(static_cast<std::uint32_t>(6 * t) +
+                                         static_cast<std::uint32_t>(e)));
     }
   }
   std::sort(nf.begin(), nf.end());
@@ -349,6 +378,19 @@ TetProblems check_tet_mesh(const TetMesh& m, const TetCheckOptions& opt) {
           {NodeId(static_cast<std::uint32_t>(last >> 32)),
            NodeId(static_cast<std::uint32_t>(last & 0xffffffffu))});
     }
+}
+
+}  // namespace
+
+TetProblems check_tet_mesh(const TetMesh& m, const TetCheckOptions& opt) {
+  TetProblems r;
+  std::vector<std::uint8_t> finite, live;
+  check_nodes_and_tets(m, opt, r, finite, live);
+  r.duplicate_nodes = duplicates(m, finite, opt.merge_tolerance);
+  Fans fans(m.num_tets());
+  link_faces(m, live, r, fans);
+  count_components(live, fans.comp, r);
+  nonmanifold_fans(m, live, fans, r);
   return r;
 }
 
@@ -380,15 +422,12 @@ bool removable(const TetMesh& m, TetId t, const std::array<bool, 4>& boundary) {
   return up_bnd || down_bnd;
 }
 
-}  // namespace
+// repair_tet_mesh()'s steps, in its order.
 
-TetRepairReport repair_tet_mesh(TetMesh& m, const TetCheckOptions& opt) {
-  TetRepairReport rep;
-  const TetProblems before = check_tet_mesh(m, opt);
-  if (!before.bad_corner.empty() || !before.non_finite.empty())
-    throw TopologyError("tet mesh cannot be repaired: " + before.describe(opt));
+// 1. merge duplicate nodes into the earliest node of their cluster, and
+// 2. flip inverted tets: a working copy with the same nodes.
+TetMesh merge_and_flip(const TetMesh& m, const TetProblems& before, TetRepairReport& rep) {
   const std::size_t n = m.num_nodes(), nt = m.num_tets();
-  // 1. merge duplicate nodes into the earliest node of their cluster
   std::vector<std::uint32_t> to(n);
   std::iota(to.begin(), to.end(), std::uint32_t{0});
   for (const auto& [v, w] : before.duplicate_nodes) to[v.idx()] = w.idx();
@@ -408,48 +447,56 @@ TetRepairReport repair_tet_mesh(TetMesh& m, const TetCheckOptions& opt) {
     }
     w.add_tet(c, m.material(TetId(t)));
   }
-  // 3. remove flat tets and slivers whose removal opens no hole
-  std::vector<std::uint8_t> live(nt, 1);
-  for (int pass = 0; pass < 64; ++pass) {
-    const std::vector<FaceRec> f = sorted_faces(w, live);
-    std::vector<std::array<bool, 4>> bnd(nt, {false, false, false, false});
-    std::vector<std::vector<std::uint32_t>> nb(0);
-    std::vector<std::uint8_t> touched(nt, 0);
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> adj;
-    for (std::size_t i = 0; i < f.size();) {
-      std::size_t j = i;
-      while (j < f.size() && f[j].key == f[i].key) ++j;
-      if (j - i == 1) bnd[f[i].tet][f[i].local] = true;
-      for (std::size_t a = i; a < j; ++a)
-        for (std::size_t b = i; b < j; ++b)
-          if (a != b) adj.emplace_back(f[a].tet, f[b].tet);
-      i = j;
-    }
-    std::sort(adj.begin(), adj.end());
-    bool changed = false;
-    for (std::size_t t = 0; t < nt; ++t) {
-      if (!live[t] || touched[t]) continue;
-      const TetCorners& c = w.tet(TetId(t));
-      bool bad = repeated(c);
-      if (!bad) {
-        const Point &a = w.point(c[0]), &b = w.point(c[1]),
-                    &cc = w.point(c[2]), &d = w.point(c[3]);
-        bad = orient3d(a, b, cc, d) == 0 ||
-              normalized_volume(a, b, cc, d) < opt.sliver_threshold;
-      }
-      if (!bad || !removable(w, TetId(t), bnd[t])) continue;
-      live[t] = 0;
-      rep.removed.emplace_back(t);
-      changed = true;
-      auto it = std::lower_bound(adj.begin(), adj.end(),
-                                 std::make_pair(static_cast<std::uint32_t>(t),
-                                                std::uint32_t{0}));
-      for (; it != adj.end() && it->first == t; ++it) touched[it->second] = 1;
-    }
-    if (!changed) break;
+  return w;
+}
+
+// One pass of step 3 over the live tets: removes those flat or sliver tets
+// whose removal opens no hole, none next to a tet removed in the same pass.
+// Returns whether it removed any.
+bool removal_pass(const TetMesh& w, const TetCheckOptions& opt, std::vector<std::uint8_t>& live,
+                  TetRepairReport& rep) {
+  const std::size_t nt = w.num_tets();
+  const std::vector<FaceRec> f = sorted_faces(w, live);
+  std::vector<std::array<bool, 4>> bnd(nt, {false, false, false, false});
+  std::vector<std::uint8_t> touched(nt, 0);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> adj;
+  for (std::size_t i = 0; i < f.size();) {
+    std::size_t j = i;
+    while (j < f.size() && f[j].key == f[i].key) ++j;
+    if (j - i == 1) bnd[f[i].tet][f[i].local] = true;
+    for (std::size_t a = i; a < j; ++a)
+      for (std::size_t b = i; b < j; ++b)
+        if (a != b) adj.emplace_back(f[a].tet, f[b].tet);
+    i = j;
   }
-  rep.removed_tets = rep.removed.size();
-  // 4. compact: keep live tets in order, drop unused nodes
+  std::sort(adj.begin(), adj.end());
+  bool changed = false;
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (!live[t] || touched[t]) continue;
+    const TetCorners& c = w.tet(TetId(t));
+    bool bad = repeated(c);
+    if (!bad) {
+      const Point &a = w.point(c[0]), &b = w.point(c[1]),
+                  &cc = w.point(c[2]), &d = w.point(c[3]);
+      bad = orient3d(a, b, cc, d) == 0 ||
+            normalized_volume(a, b, cc, d) < opt.sliver_threshold;
+    }
+    if (!bad || !removable(w, TetId(t), bnd[t])) continue;
+    live[t] = 0;
+    rep.removed.emplace_back(t);
+    changed = true;
+    auto it = std::lower_bound(adj.begin(), adj.end(),
+                               std::make_pair(static_cast<std::uint32_t>(t),
+                                              std::uint32_t{0}));
+    for (; it != adj.end() && it->first == t; ++it) touched[it->second] = 1;
+  }
+  return changed;
+}
+
+// 4. compact: keep live tets in order, drop unused nodes
+TetMesh compact(const TetMesh& w, const std::vector<std::uint8_t>& live,
+                std::size_t merged_nodes, TetRepairReport& rep) {
+  const std::size_t n = w.num_nodes(), nt = w.num_tets();
   std::vector<std::uint32_t> nid(n, 0xffffffffu);
   for (std::size_t t = 0; t < nt; ++t)
     if (live[t])
@@ -461,7 +508,7 @@ TetRepairReport repair_tet_mesh(TetMesh& m, const TetCheckOptions& opt) {
       out.add_node(w.point(NodeId(v)));
       rep.new_to_old_node.push_back(static_cast<std::uint32_t>(v));
     }
-  rep.dropped_nodes = n - out.num_nodes() - rep.merged_nodes;
+  rep.dropped_nodes = n - out.num_nodes() - merged_nodes;
   for (std::size_t t = 0; t < nt; ++t) {
     if (!live[t]) continue;
     TetCorners c = w.tet(TetId(t));
@@ -469,8 +516,12 @@ TetRepairReport repair_tet_mesh(TetMesh& m, const TetCheckOptions& opt) {
     out.add_tet(c, w.material(TetId(t)));
     rep.new_to_old_tet.push_back(static_cast<std::uint32_t>(t));
   }
-  out.material_names() = m.material_names();
-  // 5. what is left must be valid
+  return out;
+}
+
+// 5. what is left must be valid (reported with the input's ids)
+void require_repaired(const TetMesh& out, const TetCheckOptions& opt,
+                      const TetRepairReport& rep) {
   std::vector<std::int64_t> tid, vid;
   TetCheckOptions o2 = opt;
   for (std::uint32_t t : rep.new_to_old_tet)
@@ -486,6 +537,24 @@ TetRepairReport repair_tet_mesh(TetMesh& m, const TetCheckOptions& opt) {
     throw TopologyError("tet mesh cannot be repaired: " +
                         (out.num_tets() ? after.describe(o2)
                                         : std::string("no tets left")));
+}
+
+}  // namespace
+
+TetRepairReport repair_tet_mesh(TetMesh& m, const TetCheckOptions& opt) {
+  TetRepairReport rep;
+  const TetProblems before = check_tet_mesh(m, opt);
+  if (!before.bad_corner.empty() || !before.non_finite.empty())
+    throw TopologyError("tet mesh cannot be repaired: " + before.describe(opt));
+  const TetMesh w = merge_and_flip(m, before, rep);
+  // 3. remove flat tets and slivers whose removal opens no hole
+  std::vector<std::uint8_t> live(m.num_tets(), 1);
+  for (int pass = 0; pass < 64; ++pass)
+    if (!removal_pass(w, opt, live, rep)) break;
+  rep.removed_tets = rep.removed.size();
+  TetMesh out = compact(w, live, rep.merged_nodes, rep);
+  out.material_names() = m.material_names();
+  require_repaired(out, opt, rep);
   m = std::move(out);
   return rep;
 }

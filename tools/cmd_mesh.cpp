@@ -48,59 +48,48 @@ struct Output {
   std::function<void()> gate = [] {};
 };
 
-void dice_and_write(const TetMesh& tets, const std::string& out,
-                    Summary& sum, const Output& opt) {
-  Timer t;
-  DiceStats st;
-  HexMesh hexes;
-  try {
-    hexes = dice(tets, {.build_adjacency = opt.check, .centroid = opt.centroid},
-                 &st);
-  } catch (const Error&) {
-    opt.gate();  // the validation's full report wins over dice's first error
-    throw;
-  }
-  sum.stage("dice", t.seconds(),
-            count(hexes.num_cells(), "hexes") + ", " +
-                count(hexes.num_nodes(), "nodes"));
-  if (!opt.smooth.empty()) {
-    if (!hexes.has_adjacency()) hexes.build_adjacency();
-    SmoothOptions so;
-    so.method = parse_smooth_method(opt.smooth);
-    so.iterations = opt.iterations;
-    const SmoothReport sr = smooth(hexes, so);
-    char what[200];
-    std::snprintf(what, sizeof what,
-                  "%s: scaled Jacobian min %.3g -> %.3g, mean %.3g -> %.3g",
-                  opt.smooth.c_str(), sr.before.min_scaled_jacobian,
-                  sr.after.min_scaled_jacobian, sr.before.mean_scaled_jacobian,
-                  sr.after.mean_scaled_jacobian);
-    sum.stage("smooth", sr.seconds, what);
-    sum.json()
-        .add("smooth_method", opt.smooth)
-        .add("smooth_sweeps", sr.sweeps)
-        .add("smooth_min_scaled_jacobian_before", sr.before.min_scaled_jacobian)
-        .add("smooth_mean_scaled_jacobian_before", sr.before.mean_scaled_jacobian)
-        .add("smooth_volume_change_rel", sr.volume_change_rel);
-  }
-  TopologyReport r;
-  if (opt.check) {
-    Timer tc;
-    r = check_topology(hexes);
-    if (!r.ok())
-      throw TopologyError("diced mesh failed its check: " + r.problems[0]);
-    sum.stage("check", tc.seconds(),
-              count(r.interior_faces, "interior faces") + ", " +
-                  count(r.boundary_faces, "boundary faces") + ", " +
-                  count(r.inverted, "inverted"));
-  }
-  // Every metric when they go into the file (.vtu cell data) or when asked;
-  // otherwise the scaled Jacobian alone (the fast path) and the check's
-  // inverted count.
+// dice_and_write()'s stages after the dicing.
+
+void smooth_stage(HexMesh& hexes, const Output& opt, Summary& sum) {
+  if (!hexes.has_adjacency()) hexes.build_adjacency();
+  SmoothOptions so;
+  so.method = parse_smooth_method(opt.smooth);
+  so.iterations = opt.iterations;
+  const SmoothReport sr = smooth(hexes, so);
+  char what[200];
+  std::snprintf(what, sizeof what,
+                "%s: scaled Jacobian min %.3g -> %.3g, mean %.3g -> %.3g",
+                opt.smooth.c_str(), sr.before.min_scaled_jacobian,
+                sr.after.min_scaled_jacobian, sr.before.mean_scaled_jacobian,
+                sr.after.mean_scaled_jacobian);
+  sum.stage("smooth", sr.seconds, what);
+  sum.json()
+      .add("smooth_method", opt.smooth)
+      .add("smooth_sweeps", sr.sweeps)
+      .add("smooth_min_scaled_jacobian_before", sr.before.min_scaled_jacobian)
+      .add("smooth_mean_scaled_jacobian_before", sr.before.mean_scaled_jacobian)
+      .add("smooth_volume_change_rel", sr.volume_change_rel);
+}
+
+TopologyReport check_stage(const HexMesh& hexes, Summary& sum) {
+  Timer tc;
+  const TopologyReport r = check_topology(hexes);
+  if (!r.ok())
+    throw TopologyError("diced mesh failed its check: " + r.problems[0]);
+  sum.stage("check", tc.seconds(),
+            count(r.interior_faces, "interior faces") + ", " +
+                count(r.boundary_faces, "boundary faces") + ", " +
+                count(r.inverted, "inverted"));
+  return r;
+}
+
+// Every metric when they go into the file (.vtu cell data) or when asked;
+// otherwise the scaled Jacobian alone (the fast path) and the check's
+// inverted count. The figures go into jq.
+void quality_stage(const HexMesh& hexes, const std::string& out, const Output& opt,
+                   Summary& sum, WriteOptions& wo, Json& jq) {
   Timer tq;
   const bool full = opt.full_quality || extension(out) == ".vtu";
-  WriteOptions wo;
-  Json jq;
   if (full) {
     const std::vector<HexQuality> q = compute_quality(hexes, {.threads = 0});
     const QualitySummary qs = summarize(hexes, q);
@@ -134,6 +123,29 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
         .add("scaled_jacobian_mean", me)
         .add("scaled_jacobian_max", mx);
   }
+}
+
+void dice_and_write(const TetMesh& tets, const std::string& out,
+                    Summary& sum, const Output& opt) {
+  Timer t;
+  DiceStats st;
+  HexMesh hexes;
+  try {
+    hexes = dice(tets, {.build_adjacency = opt.check, .centroid = opt.centroid},
+                 &st);
+  } catch (const Error&) {
+    opt.gate();  // the validation's full report wins over dice's first error
+    throw;
+  }
+  sum.stage("dice", t.seconds(),
+            count(hexes.num_cells(), "hexes") + ", " +
+                count(hexes.num_nodes(), "nodes"));
+  if (!opt.smooth.empty()) smooth_stage(hexes, opt, sum);
+  TopologyReport r;
+  if (opt.check) r = check_stage(hexes, sum);
+  WriteOptions wo;
+  Json jq;
+  quality_stage(hexes, out, opt, sum, wo, jq);
   opt.gate();
   Timer tw;
   write_hex_mesh(hexes, out, wo);

@@ -252,6 +252,15 @@ struct Coarsener::Impl {
 
   // Builds the parent of a and b across a's face fa (conforming).
   Stage plan(CellId a, int fa, Plan& p);
+  // plan()'s steps, in its order: the corners (jb: a's near corner k ->
+  // b's local index of it); the staggered-edge refusal; the slots carried
+  // over from a's far side and b's near side; the side faces; the midedge
+  // shift's moves.
+  Stage plan_corners(Plan& p, std::array<int, 8>& jb);
+  Stage staggered_edges(const Plan& p);
+  void plan_carried_slots(Plan& p, const std::array<int, 8>& jb);
+  Stage plan_side_faces(Plan& p, const std::array<int, 8>& jb);
+  void plan_moves(Plan& p);
 
   // 4.7.5 and the exact-boundary rule.
   Stage dimple(const Plan& p);
@@ -294,6 +303,20 @@ struct Coarsener::Impl {
   // boundary surface was updated (else it is exactly as before).
   Stage apply(const Plan& p, std::vector<CellId>& touched, double& parent_sj,
               double& min_sj, bool& surf_changed);
+  // apply()'s steps, in its order: the faces that must stay linked; the
+  // merge and the moves; C6's removal of nodes that are no corner; the
+  // grading checks after relinking (partners still linked, legal graded
+  // patterns, conforming faces alike, midedge nodes on the parent's edges);
+  // 4.7.7's verification of the changed cells.
+  void collect_partners(CellId a, CellId b);
+  void merge_pair(const Plan& p);
+  void remove_orphan_nodes(CellId a, CellId b, std::vector<CellId>& touched);
+  bool grading_kept(const Plan& p, const std::vector<CellId>& touched);
+  bool conforming_faces_match(const std::vector<CellId>& touched);
+  bool parent_edges_carry_midedges(const Plan& p);
+  Stage verify_cells(const Plan& p, const std::vector<CellId>& touched,
+                     double& parent_sj, double& min_sj);
+  void check_scaled_jacobians(const Plan& p);
 
   // Re-centres the hanging nodes of transition elements having a moved node
   // as a corner; appends what moved. False when a boundary node would leave

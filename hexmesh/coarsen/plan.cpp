@@ -14,15 +14,29 @@ Stage Coarsener::Impl::plan(CellId a, int fa, Plan& p) {
   p.fa = fa;
   p.fb = local_face(hb);
   const CellId b = p.b;
-  const HexCorners& ca = m.corners(a);
-  const HexCorners& cb = m.corners(b);
-  const int ax = fa / 2, bx = p.fb / 2;
-  const int oa = ref::kOppositeFace[fa];
-  const int ob = ref::kOppositeFace[p.fb];
   if (m.slot(a, 20 + fa).is_valid() || m.slot(b, 20 + p.fb).is_valid())
     return kBinaryGrading;  // the shared face's centre would be inside
   std::array<int, 8> jb{};  // a's near corner k -> b's local index of it
   p.extra.fill(NodeId());
+  if (const Stage s = plan_corners(p, jb); s != kNone) return s;
+  if (const Stage s = staggered_edges(p); s != kNone) return s;
+  plan_carried_slots(p, jb);
+  if (const Stage s = plan_side_faces(p, jb); s != kNone) return s;
+  if (opt.shift) plan_moves(p);
+  return kNone;
+}
+
+// plan()'s steps, in its order.
+
+// The parent's corners: a's far corners, b's far corners in place of the
+// shared face's; the shared face's corners become the midedge nodes of the
+// edges perpendicular to it (jb: a's near corner -> b's index of it).
+Stage Coarsener::Impl::plan_corners(Plan& p, std::array<int, 8>& jb) {
+  const CellId a = p.a, b = p.b;
+  const int fa = p.fa;
+  const HexCorners& ca = m.corners(a);
+  const HexCorners& cb = m.corners(b);
+  const int ax = fa / 2, bx = p.fb / 2;
   for (int k : ref::kFace[fa]) {
     const NodeId s = ca[k];
     const int j = local_index(cb, s);
@@ -38,11 +52,18 @@ Stage Coarsener::Impl::plan(CellId a, int fa, Plan& p) {
     p.extra[ref::edge_of(k, kf)] = s;
     p.shared.push_back(s);
   }
-  // No staggered edges: a new parent edge (x, y) with midedge s must not
-  // overlap another element's edge (s, z) whose midedge is x or y (two
-  // coarse edges offset by one fine edge). The transition elements stay
-  // conforming, but hanging-node constraints would depend on each other in
-  // a loop, so no solver deck with equations could be written.
+  return kNone;
+}
+
+// No staggered edges: a new parent edge (x, y) with midedge s must not
+// overlap another element's edge (s, z) whose midedge is x or y (two
+// coarse edges offset by one fine edge). The transition elements stay
+// conforming, but hanging-node constraints would depend on each other in
+// a loop, so no solver deck with equations could be written.
+Stage Coarsener::Impl::staggered_edges(const Plan& p) {
+  const CellId a = p.a, b = p.b;
+  const int fa = p.fa, ax = fa / 2;
+  const HexCorners& ca = m.corners(a);
   for (int k : ref::kFace[fa]) {
     const int kf = partner(k, ax);
     const NodeId s = ca[k], x = p.corners[k], y = p.corners[kf];
@@ -58,7 +79,15 @@ Stage Coarsener::Impl::plan(CellId a, int fa, Plan& p) {
       }
     }
   }
-  // far-side edges and midface carry over from a; near side from b
+  return kNone;
+}
+
+// Far-side edges and midface carry over from a; near side from b.
+void Coarsener::Impl::plan_carried_slots(Plan& p, const std::array<int, 8>& jb) {
+  const CellId a = p.a, b = p.b;
+  const int fa = p.fa, bx = p.fb / 2;
+  const int oa = ref::kOppositeFace[fa];
+  const int ob = ref::kOppositeFace[p.fb];
   for (int e = 0; e < 12; ++e) {
     const int k1 = ref::kEdge[e][0], k2 = ref::kEdge[e][1];
     if (face_has(oa, k1) && face_has(oa, k2)) p.extra[e] = m.slot(a, 8 + e);
@@ -69,7 +98,14 @@ Stage Coarsener::Impl::plan(CellId a, int fa, Plan& p) {
   }
   p.extra[20 + oa - 8] = m.slot(a, 20 + oa);
   p.extra[20 + fa - 8] = m.slot(b, 20 + ob);
-  // side faces
+}
+
+// The side faces: the shared edge's midedge node (from a or b, the same if
+// both) becomes the side face's midface node.
+Stage Coarsener::Impl::plan_side_faces(Plan& p, const std::array<int, 8>& jb) {
+  const CellId a = p.a, b = p.b;
+  const int fa = p.fa;
+  const int oa = ref::kOppositeFace[fa];
   for (int lf = 0; lf < 6; ++lf) {
     if (lf == fa || lf == oa) continue;
     int k1 = -1, k2 = -1;
@@ -99,21 +135,28 @@ Stage Coarsener::Impl::plan(CellId a, int fa, Plan& p) {
         if (!p.extra[e].is_valid()) return kGrading;
     }
   }
-  if (opt.shift) {
-    for (int k : ref::kFace[fa]) {
-      const int kf = partner(k, ax);
-      p.moves.emplace_back(ca[k], 0.5 * (m.point(p.corners[k]) +
-                                         m.point(p.corners[kf])));
-    }
-    for (int lf = 0; lf < 6; ++lf) {
-      const NodeId n = p.extra[20 + lf - 8];
-      if (lf == fa || lf == oa || !n.is_valid()) continue;
-      Point c = Point::Zero();
-      for (int k : ref::kFace[lf]) c += 0.25 * m.point(p.corners[k]);
-      p.moves.emplace_back(n, c);
-    }
-  }
   return kNone;
+}
+
+// The midedge shift (eqs 4.1-4.3): the shared face's nodes move to the
+// midpoints of the parent's edges, the side faces' new midface nodes to
+// their faces' centres.
+void Coarsener::Impl::plan_moves(Plan& p) {
+  const HexCorners& ca = m.corners(p.a);
+  const int fa = p.fa, ax = fa / 2;
+  const int oa = ref::kOppositeFace[fa];
+  for (int k : ref::kFace[fa]) {
+    const int kf = partner(k, ax);
+    p.moves.emplace_back(ca[k], 0.5 * (m.point(p.corners[k]) +
+                                       m.point(p.corners[kf])));
+  }
+  for (int lf = 0; lf < 6; ++lf) {
+    const NodeId n = p.extra[20 + lf - 8];
+    if (lf == fa || lf == oa || !n.is_valid()) continue;
+    Point c = Point::Zero();
+    for (int k : ref::kFace[lf]) c += 0.25 * m.point(p.corners[k]);
+    p.moves.emplace_back(n, c);
+  }
 }
 
 // Re-centres the hanging nodes of transition elements having a moved node

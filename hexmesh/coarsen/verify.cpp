@@ -125,9 +125,27 @@ bool Coarsener::Impl::surf_update(const std::vector<CellId>& cells, bool& change
 // boundary surface was updated (else it is exactly as before).
 Stage Coarsener::Impl::apply(const Plan& p, std::vector<CellId>& touched, double& parent_sj,
                              double& min_sj, bool& surf_changed) {
-  const CellId a = p.a, b = p.b;
   surf_changed = false;
-  // faces linked to a or b (other than each other) must stay linked
+  collect_partners(p.a, p.b);
+  merge_pair(p);
+  remove_orphan_nodes(p.a, p.b, touched);
+  m.relink_cells(touched);
+  if (!grading_kept(p, touched)) return kGrading;
+  if (!surf_update(touched, surf_changed)) return kBoundarySurface;
+  // A moved node may be a corner of an older parent: keep that parent's
+  // hanging nodes on its straight edges / face centres (a cascade).
+  std::vector<NodeId>& moved = moved_;
+  if (opt.shift && !recentre(moved)) return kBoundaryPlane;
+  for (NodeId v : moved)
+    if (!hanging_in_place(v)) return kGrading;
+  return verify_cells(p, touched, parent_sj, min_sj);
+}
+
+// apply()'s steps, in its order.
+
+// The faces linked to a or b (other than each other), which must stay
+// linked: into partners_.
+void Coarsener::Impl::collect_partners(CellId a, CellId b) {
   std::vector<HalfFaceId>& partners = partners_;
   partners.clear();
   for (CellId c : {a, b})
@@ -140,6 +158,12 @@ Stage Coarsener::Impl::apply(const Plan& p, std::vector<CellId>& touched, double
         partners.push_back(m.opposite(h));
       }
     }
+}
+
+// a becomes the parent, b is removed (its nodes pass to a), the plan's
+// moves are made; the moved nodes into moved_.
+void Coarsener::Impl::merge_pair(const Plan& p) {
+  const CellId a = p.a, b = p.b;
   std::vector<NodeId>& bnodes = bnodes_;
   bnodes.clear();
   for (int s = 0; s < 26; ++s)
@@ -154,7 +178,11 @@ Stage Coarsener::Impl::apply(const Plan& p, std::vector<CellId>& touched, double
     m.set_point(v, x);
     moved.push_back(v);
   }
-  // C6: nodes that are no element's corner any more are removed
+}
+
+// C6: nodes that are no element's corner any more are removed; touched
+// becomes a, b and every cell that lost such a node.
+void Coarsener::Impl::remove_orphan_nodes(CellId a, CellId b, std::vector<CellId>& touched) {
   touched = {a, b};
   for (int s = 8; s < 26; ++s) {
     const NodeId v = m.slot(a, s);
@@ -174,15 +202,26 @@ Stage Coarsener::Impl::apply(const Plan& p, std::vector<CellId>& touched, double
     }
     m.remove_node(v);
   }
-  m.relink_cells(touched);
-  for (HalfFaceId h : partners)
-    if (m.is_boundary(h)) return kGrading;
+}
+
+// After relinking: the partners are still linked, every graded face around
+// keeps a legal 2- or 4-way pattern, conforming faces match, and the
+// parent's edges carry their midedge nodes in every cell.
+bool Coarsener::Impl::grading_kept(const Plan& p, const std::vector<CellId>& touched) {
+  for (HalfFaceId h : partners_)
+    if (m.is_boundary(h)) return false;
   // every graded face around keeps a legal 2- or 4-way pattern
   for (CellId d : touched)
     if (m.is_alive(d))
       for (int lf = 0; lf < 6; ++lf)
         if (m.is_master(half_face(d, lf)) && !m.legal_master_pattern(d, lf))
-          return kGrading;
+          return false;
+  return conforming_faces_match(touched) && parent_edges_carry_midedges(p);
+}
+
+// Conforming faces of the touched cells carry the same optional nodes on
+// both sides.
+bool Coarsener::Impl::conforming_faces_match(const std::vector<CellId>& touched) {
   for (CellId d : touched) {
     if (!m.is_alive(d)) continue;
     for (int lf = 0; lf < 6; ++lf) {
@@ -199,14 +238,19 @@ Stage Coarsener::Impl::apply(const Plan& p, std::vector<CellId>& touched, double
           const int l2 = local_index(m.corners(e), qh[(i + 1) % 4]);
           if (m.slot(d, 8 + ref::edge_of(k1, k2)) !=
               m.slot(e, 8 + ref::edge_of(l1, l2)))
-            return kGrading;
+            return false;
         }
         if (m.slot(d, 20 + lf) != m.slot(e, 20 + local_face(o)))
-          return kGrading;
+          return false;
       }
     }
   }
-  // every other cell on a parent edge carries its midedge node
+  return true;
+}
+
+// Every other cell on a parent edge carries its midedge node.
+bool Coarsener::Impl::parent_edges_carry_midedges(const Plan& p) {
+  const CellId a = p.a;
   for (int e = 0; e < 12; ++e) {
     const NodeId n1 = p.corners[ref::kEdge[e][0]];
     const NodeId n2 = p.corners[ref::kEdge[e][1]];
@@ -217,47 +261,31 @@ Stage Coarsener::Impl::apply(const Plan& p, std::vector<CellId>& touched, double
       const int k2 = local_index(m.corners(d), n2);
       if (k1 < 0 || k2 < 0) continue;
       const int ed = ref::edge_of(k1, k2);
-      if (ed >= 0 && m.slot(d, 8 + ed) != mid) return kGrading;
+      if (ed >= 0 && m.slot(d, 8 + ed) != mid) return false;
     }
   }
-  if (!surf_update(touched, surf_changed)) return kBoundarySurface;
-  // A moved node may be a corner of an older parent: keep that parent's
-  // hanging nodes on its straight edges / face centres (a cascade).
-  if (opt.shift && !recentre(moved)) return kBoundaryPlane;
-  for (NodeId v : moved)
-    if (!hanging_in_place(v)) return kGrading;
-  // 4.7.7: verification of the parent and of every neighbour whose shape
-  // changed: those around a moved node, and those whose optional nodes
-  // changed (their piecewise geometry). The others are as they were.
+  return true;
+}
+
+// 4.7.7: verification of the parent and of every neighbour whose shape
+// changed: those around a moved node, and those whose optional nodes
+// changed (their piecewise geometry). The others are as they were.
+Stage Coarsener::Impl::verify_cells(const Plan& p, const std::vector<CellId>& touched,
+                                    double& parent_sj, double& min_sj) {
+  const CellId a = p.a;
   check_.clear();
   check_.insert(a);
-  for (NodeId v : moved)
+  for (NodeId v : moved_)
     for (CellId d : m.cells_of(v)) check_.insert(d);
   for (CellId d : touched)
     if (m.is_alive(d)) check_.insert(d);
   const std::vector<CellId>& check = check_.items();
   min_sj = 1;
   parent_sj = 1;
-  // the corner hexes' scaled Jacobians: preverify()'s where it had the
-  // cell with bit-identical points, the others computed at once
-  const std::size_t nc = check.size();
-  ck_pts_.resize(nc);
-  ck_sj_.resize(nc);
-  miss_pts_.clear();
-  miss_at_.clear();
-  for (std::size_t i = 0; i < nc; ++i) {
-    ck_pts_[i] = m.cell_points(check[i]);
-    if (!preverified(p, check[i], ck_pts_[i], ck_sj_[i])) {
-      miss_pts_.push_back(ck_pts_[i]);
-      miss_at_.push_back(i);
-    }
-  }
-  miss_sj_.resize(miss_pts_.size());
-  hex_scaled_jacobians(miss_pts_, miss_sj_);
-  for (std::size_t k = 0; k < miss_at_.size(); ++k)
-    ck_sj_[miss_at_[k]] = miss_sj_[k];
+  check_scaled_jacobians(p);
   // judged in order, cell by cell; det J at the centroid and Gauss points
   // in batches (vectorized), computed a batch ahead of its use
+  const std::size_t nc = check.size();
   constexpr std::size_t kBatch = 8;
   ck_dj_.resize(nc);
   for (std::size_t i = 0; i < nc; ++i) {
@@ -280,6 +308,29 @@ Stage Coarsener::Impl::apply(const Plan& p, std::vector<CellId>& touched, double
     if (d == a) parent_sj = sj;
   }
   return kNone;
+}
+
+// The corner hexes' points and scaled Jacobians of check_'s cells, into
+// ck_pts_ and ck_sj_: preverify()'s where it had the cell with
+// bit-identical points, the others computed at once.
+void Coarsener::Impl::check_scaled_jacobians(const Plan& p) {
+  const std::vector<CellId>& check = check_.items();
+  const std::size_t nc = check.size();
+  ck_pts_.resize(nc);
+  ck_sj_.resize(nc);
+  miss_pts_.clear();
+  miss_at_.clear();
+  for (std::size_t i = 0; i < nc; ++i) {
+    ck_pts_[i] = m.cell_points(check[i]);
+    if (!preverified(p, check[i], ck_pts_[i], ck_sj_[i])) {
+      miss_pts_.push_back(ck_pts_[i]);
+      miss_at_.push_back(i);
+    }
+  }
+  miss_sj_.resize(miss_pts_.size());
+  hex_scaled_jacobians(miss_pts_, miss_sj_);
+  for (std::size_t k = 0; k < miss_at_.size(); ++k)
+    ck_sj_[miss_at_[k]] = miss_sj_[k];
 }
 
 }  // namespace tthex

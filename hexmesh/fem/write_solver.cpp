@@ -272,106 +272,142 @@ class Hanging {
   std::set<std::uint32_t> active_;
 };
 
-}  // namespace
+// make_solver_mesh()'s state and steps: the export's points (the nodes its
+// elements use, in id order, then the lattice points that the exact export
+// adds), whether each is dependent (tied by an equation), and the added
+// edge and face points, shared by the cells around them.
+class SolverMeshBuilder {
+ public:
+  SolverMeshBuilder(const HexMesh& m, bool exact) : m_(m), exact_(exact) {}
 
-SolverMesh make_solver_mesh(const HexMesh& m, TransitionExport mode) {
-  TTHEX_CHECK(m.has_adjacency(), "make_solver_mesh: the mesh has no adjacency");
-  require_solver_mesh(m, std::string("solver export (") +
-                           (mode == TransitionExport::Exact ? "exact" : "constraints") + ")",
-                      mode == TransitionExport::Exact);
-  SolverMesh s;
-  s.material_names = m.material_names();
-  const bool exact = mode == TransitionExport::Exact;
+  SolverMesh build() {
+    s_.material_names = m_.material_names();
+    mark_used();
+    number_nodes();
+    for (std::size_t ci = 0; ci < m_.num_cell_slots(); ++ci) {
+      const CellId c(ci);
+      if (!m_.is_alive(c)) continue;
+      if (!exact_ || !m_.is_transition(c)) {
+        std::array<std::uint32_t, 8> h;
+        for (int k = 0; k < 8; ++k) h[k] = index_[m_.corners(c)[k].idx()];
+        add_hex(h, c);
+        continue;
+      }
+      add_octants(c, exact_lattice(c));
+    }
+    if (!exact_) hanging_equations();
+    hanging_and_boundary();
+    return std::move(s_);
+  }
+
+ private:
   // nodes that elements of the export use
-  std::vector<std::uint8_t> used(m.num_node_slots(), 0);
-  for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
-    const CellId c(ci);
-    if (!m.is_alive(c)) continue;
-    for (NodeId v : m.corners(c)) used[v.idx()] = 1;
-    if (m.is_transition(c)) {
-      ++s.transition_cells;
-      if (exact)
-        for (int k = 8; k < 26; ++k)
-          if (NodeId v = m.slot(c, k); v.is_valid()) used[v.idx()] = 1;
+  void mark_used() {
+    used_.assign(m_.num_node_slots(), 0);
+    for (std::size_t ci = 0; ci < m_.num_cell_slots(); ++ci) {
+      const CellId c(ci);
+      if (!m_.is_alive(c)) continue;
+      for (NodeId v : m_.corners(c)) used_[v.idx()] = 1;
+      if (m_.is_transition(c)) {
+        ++s_.transition_cells;
+        if (exact_)
+          for (int k = 8; k < 26; ++k)
+            if (NodeId v = m_.slot(c, k); v.is_valid()) used_[v.idx()] = 1;
+      }
     }
   }
-  std::vector<std::uint32_t> index(m.num_node_slots(), 0xffffffffu);
-  std::int64_t next_label = 1;
-  for (std::size_t v = 0; v < used.size(); ++v) {
-    next_label = std::max<std::int64_t>(next_label, static_cast<std::int64_t>(v) + 2);
-    if (!used[v]) continue;
-    index[v] = static_cast<std::uint32_t>(s.points.size());
-    s.points.push_back(m.point(NodeId(v)));
-    s.labels.push_back(static_cast<std::int64_t>(v) + 1);
-  }
-  std::vector<std::uint8_t> dependent(s.points.size(), 0);
-  auto add_point = [&](const Point& p) {
-    s.points.push_back(p);
-    s.labels.push_back(next_label++);
-    dependent.push_back(1);
-    return static_cast<std::uint32_t>(s.points.size() - 1);
-  };
-  std::unordered_map<std::uint64_t, std::uint32_t> new_edge;
-  std::map<std::array<std::uint32_t, 4>, std::uint32_t> new_face;
-  ShapeValues sv;
-  for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
-    const CellId c(ci);
-    if (!m.is_alive(c)) continue;
-    const auto& cc = m.corners(c);
-    if (!exact || !m.is_transition(c)) {
-      std::array<std::uint32_t, 8> h;
-      for (int k = 0; k < 8; ++k) h[k] = index[cc[k].idx()];
-      s.hexes.push_back(h);
-      s.materials.push_back(m.material(c));
-      s.parent.push_back(static_cast<std::int64_t>(ci) + 1);
-      continue;
+
+  // the used nodes' points and labels (id + 1); added points are labelled
+  // after the largest node id
+  void number_nodes() {
+    index_.assign(m_.num_node_slots(), 0xffffffffu);
+    for (std::size_t v = 0; v < used_.size(); ++v) {
+      next_label_ = std::max<std::int64_t>(next_label_, static_cast<std::int64_t>(v) + 2);
+      if (!used_[v]) continue;
+      index_[v] = static_cast<std::uint32_t>(s_.points.size());
+      s_.points.push_back(m_.point(NodeId(v)));
+      s_.labels.push_back(static_cast<std::int64_t>(v) + 1);
     }
-    // exact: the 27 lattice points
-    const auto lattice = transition_lattice(m, c);
-    const SlotMask mask = slot_mask(m, c);
+    dependent_.assign(s_.points.size(), 0);
+  }
+
+  std::uint32_t add_point(const Point& p) {
+    s_.points.push_back(p);
+    s_.labels.push_back(next_label_++);
+    dependent_.push_back(1);
+    return static_cast<std::uint32_t>(s_.points.size() - 1);
+  }
+
+  void add_hex(const std::array<std::uint32_t, 8>& h, CellId c) {
+    s_.hexes.push_back(h);
+    s_.materials.push_back(m_.material(c));
+    s_.parent.push_back(static_cast<std::int64_t>(c.idx()) + 1);
+  }
+
+  // exact: the 27 lattice points of transition element c, those without a
+  // node added (shared with the cells around an edge or face) and tied to
+  // c's nodes by the element's shape functions
+  std::array<std::uint32_t, 27> exact_lattice(CellId c) {
+    const auto lattice = transition_lattice(m_, c);
+    const SlotMask mask = slot_mask(m_, c);
     std::array<std::uint32_t, 27> lat;
     lat.fill(0xffffffffu);
     for (int k = 0; k < 26; ++k)
-      if (NodeId v = m.slot(c, k); v.is_valid()) {
+      if (NodeId v = m_.slot(c, k); v.is_valid()) {
         const auto r = ref::slot_rst(k);
-        lat[lattice_index(r[0] + 1, r[1] + 1, r[2] + 1)] = index[v.idx()];
+        lat[lattice_index(r[0] + 1, r[1] + 1, r[2] + 1)] = index_[v.idx()];
       }
     for (int li = 0; li < 27; ++li) {
       if (lat[li] != 0xffffffffu) continue;
       const int i = li % 3, j = (li / 3) % 3, k = li / 9;
-      // the lattice point's slot, to share edge/face points between cells
-      int slot = -1;
-      for (int q = 8; q < 26; ++q) {
-        const auto r = ref::slot_rst(q);
-        if (r[0] == i - 1 && r[1] == j - 1 && r[2] == k - 1) slot = q;
-      }
       std::uint32_t* shared = nullptr;
-      if (slot >= 20) {
-        auto [it, fresh] = new_face.try_emplace(face_key(m.face_corners(c, slot - 20)), 0u);
-        if (!fresh) {
-          lat[li] = it->second;
-          continue;
-        }
-        shared = &it->second;
-      } else if (slot >= 8) {
-        const auto key = edge_key(cc[ref::kEdge[slot - 8][0]], cc[ref::kEdge[slot - 8][1]]);
-        auto [it, fresh] = new_edge.try_emplace(key, 0u);
-        if (!fresh) {
-          lat[li] = it->second;
-          continue;
-        }
-        shared = &it->second;
-      }
+      if (shared_point(c, i, j, k, lat[li], shared)) continue;
       const std::uint32_t p = add_point(lattice[li]);
       if (shared) *shared = p;
       lat[li] = p;
-      transition_shape(mask, i - 1.0, j - 1.0, k - 1.0, sv);
+      transition_shape(mask, i - 1.0, j - 1.0, k - 1.0, sv_);
       NodeEquation eq{p, {}};
       for (int q = 0; q < 26; ++q)
-        if ((mask & (1u << q)) && std::abs(sv.n[q]) > 1e-15)
-          eq.terms.emplace_back(index[m.slot(c, q).idx()], sv.n[q]);
-      s.equations.push_back(std::move(eq));
+        if ((mask & (1u << q)) && std::abs(sv_.n[q]) > 1e-15)
+          eq.terms.emplace_back(index_[m_.slot(c, q).idx()], sv_.n[q]);
+      s_.equations.push_back(std::move(eq));
     }
+    return lat;
+  }
+
+  // The lattice point (i, j, k) of c on an edge or face: true with its
+  // point in `at` when a neighbour added it already; else false, and
+  // `shared` is where to record the point (null inside the element).
+  bool shared_point(CellId c, int i, int j, int k, std::uint32_t& at,
+                    std::uint32_t*& shared) {
+    const auto& cc = m_.corners(c);
+    // the lattice point's slot, to share edge/face points between cells
+    int slot = -1;
+    for (int q = 8; q < 26; ++q) {
+      const auto r = ref::slot_rst(q);
+      if (r[0] == i - 1 && r[1] == j - 1 && r[2] == k - 1) slot = q;
+    }
+    if (slot >= 20) {
+      auto [it, fresh] = new_face_.try_emplace(face_key(m_.face_corners(c, slot - 20)), 0u);
+      if (!fresh) {
+        at = it->second;
+        return true;
+      }
+      shared = &it->second;
+    } else if (slot >= 8) {
+      const auto key = edge_key(cc[ref::kEdge[slot - 8][0]], cc[ref::kEdge[slot - 8][1]]);
+      auto [it, fresh] = new_edge_.try_emplace(key, 0u);
+      if (!fresh) {
+        at = it->second;
+        return true;
+      }
+      shared = &it->second;
+    }
+    return false;
+  }
+
+  // the 8 octants of c as C8 hexes
+  void add_octants(CellId c, const std::array<std::uint32_t, 27>& lat) {
     for (int o = 0; o < 8; ++o) {
       const int oi = o & 1, oj = (o >> 1) & 1, ok = (o >> 2) & 1;
       std::array<std::uint32_t, 8> h;
@@ -380,31 +416,54 @@ SolverMesh make_solver_mesh(const HexMesh& m, TransitionExport mode) {
         h[a] = lat[lattice_index(oi + (rc[0] + 1) / 2, oj + (rc[1] + 1) / 2,
                                  ok + (rc[2] + 1) / 2)];
       }
-      s.hexes.push_back(h);
-      s.materials.push_back(m.material(c));
-      s.parent.push_back(static_cast<std::int64_t>(ci) + 1);
+      add_hex(h, c);
     }
   }
-  if (!exact) {
-    Hanging hg(m);
-    for (std::size_t v = 0; v < used.size(); ++v) {
-      if (!used[v] || !hg.hangs(static_cast<std::uint32_t>(v))) continue;
-      NodeEquation eq{index[v], {}};
+
+  // constraints: every hanging node tied to the free nodes
+  void hanging_equations() {
+    Hanging hg(m_);
+    for (std::size_t v = 0; v < used_.size(); ++v) {
+      if (!used_[v] || !hg.hangs(static_cast<std::uint32_t>(v))) continue;
+      NodeEquation eq{index_[v], {}};
       for (const auto& [q, w] : hg.resolved(static_cast<std::uint32_t>(v))) {
-        TTHEX_CHECK(used[q], "hanging node parent is not an element corner");
-        if (std::abs(w) > 1e-15) eq.terms.emplace_back(index[q], w);
+        TTHEX_CHECK(used_[q], "hanging node parent is not an element corner");
+        if (std::abs(w) > 1e-15) eq.terms.emplace_back(index_[q], w);
       }
-      dependent[index[v]] = 1;
-      s.equations.push_back(std::move(eq));
+      dependent_[index_[v]] = 1;
+      s_.equations.push_back(std::move(eq));
     }
   }
-  for (std::uint32_t i = 0; i < dependent.size(); ++i)
-    if (dependent[i]) s.hanging.push_back(i);
-  for (NodeId v : boundary_nodes(m)) {
-    const std::uint32_t i = index[v.idx()];
-    if (i != 0xffffffffu && !dependent[i]) s.boundary.push_back(i);
+
+  void hanging_and_boundary() {
+    for (std::uint32_t i = 0; i < dependent_.size(); ++i)
+      if (dependent_[i]) s_.hanging.push_back(i);
+    for (NodeId v : boundary_nodes(m_)) {
+      const std::uint32_t i = index_[v.idx()];
+      if (i != 0xffffffffu && !dependent_[i]) s_.boundary.push_back(i);
+    }
   }
-  return s;
+
+  const HexMesh& m_;
+  const bool exact_;
+  SolverMesh s_;
+  std::vector<std::uint8_t> used_;
+  std::vector<std::uint32_t> index_;  // mesh node -> point, or 0xffffffff
+  std::int64_t next_label_ = 1;
+  std::vector<std::uint8_t> dependent_;
+  std::unordered_map<std::uint64_t, std::uint32_t> new_edge_;
+  std::map<std::array<std::uint32_t, 4>, std::uint32_t> new_face_;
+  ShapeValues sv_;
+};
+
+}  // namespace
+
+SolverMesh make_solver_mesh(const HexMesh& m, TransitionExport mode) {
+  TTHEX_CHECK(m.has_adjacency(), "make_solver_mesh: the mesh has no adjacency");
+  require_solver_mesh(m, std::string("solver export (") +
+                           (mode == TransitionExport::Exact ? "exact" : "constraints") + ")",
+                      mode == TransitionExport::Exact);
+  return SolverMeshBuilder(m, mode == TransitionExport::Exact).build();
 }
 
 bool is_solver_extension(const std::string& e) {

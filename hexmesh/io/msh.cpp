@@ -63,11 +63,10 @@ std::string quoted_name(const std::string& s) {
   return r;
 }
 
-template <class Mesh>
-void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
-                    const std::map<int, std::string>& names,
-                    const std::string& path) {
-  // materials, their bounding boxes, and the runs of equal material
+// What the writer's sections need: the materials with their bounding boxes
+// and entity numbers, the live nodes' count and tag range, the cells and
+// the runs of equal material (element blocks).
+struct MshLayout {
   struct Box {
     Point lo = Point::Constant(std::numeric_limits<double>::infinity());
     Point hi = -lo;
@@ -76,11 +75,16 @@ void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
   std::map<int, Box> mats;
   std::size_t nodes = 0, cells = 0, blocks = 0;
   std::size_t min_tag = 0, max_tag = 0;
+};
+
+template <class Mesh>
+MshLayout msh_layout(const Mesh& a, const std::vector<Point>& pts, const std::string& path) {
+  MshLayout l;
   for (std::size_t v = 0; v < a.node_slots(); ++v)
     if (a.node_alive(v)) {
-      if (!nodes) min_tag = v + 1;
-      max_tag = v + 1;
-      ++nodes;
+      if (!l.nodes) l.min_tag = v + 1;
+      l.max_tag = v + 1;
+      ++l.nodes;
     }
   int prev = 0;
   for (std::size_t c = 0; c < a.cell_slots(); ++c) {
@@ -89,10 +93,10 @@ void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
     if (mat < 0)
       throw InvalidInput(path + ": material " + std::to_string(mat) +
                          " cannot be a gmsh physical tag (must be >= 0)");
-    if (!cells || mat != prev) ++blocks;
+    if (!l.cells || mat != prev) ++l.blocks;
     prev = mat;
-    ++cells;
-    Box& b = mats[mat];
+    ++l.cells;
+    MshLayout::Box& b = l.mats[mat];
     for (NodeId v : a.corners(c)) {
       if (!v.is_valid() || v.idx() >= a.node_slots() ||
           !a.node_alive(v.idx()))
@@ -103,12 +107,17 @@ void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
     }
   }
   int next_entity = 1;
-  for (auto& [mat, b] : mats) b.entity = next_entity++;
+  for (auto& [mat, b] : l.mats) b.entity = next_entity++;
+  return l;
+}
 
-  AtomicWriter w(path);
+// $MeshFormat, $PhysicalNames (one per material) and $Entities (a volume
+// per material).
+void write_msh_entities(AtomicWriter& w, const MshLayout& l,
+                        const std::map<int, std::string>& names) {
   w << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
-  w << "$PhysicalNames\n" << mats.size() << '\n';
-  for (const auto& [mat, b] : mats) {
+  w << "$PhysicalNames\n" << l.mats.size() << '\n';
+  for (const auto& [mat, b] : l.mats) {
     auto it = names.find(mat);
     w << "3 " << mat << " \"";
     if (it != names.end() && !it->second.empty())
@@ -118,19 +127,24 @@ void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
     w << "\"\n";
   }
   w << "$EndPhysicalNames\n";
-  w << "$Entities\n0 0 0 " << mats.size() << '\n';
-  for (const auto& [mat, b] : mats) {
+  w << "$Entities\n0 0 0 " << l.mats.size() << '\n';
+  for (const auto& [mat, b] : l.mats) {
     w << b.entity;
     for (int k = 0; k < 3; ++k) w << ' ' << b.lo[k];
     for (int k = 0; k < 3; ++k) w << ' ' << b.hi[k];
     w << " 1 " << mat << " 0\n";
   }
   w << "$EndEntities\n";
-  // all nodes in one block of the first volume entity
-  w << "$Nodes\n" << (nodes ? 1 : 0) << ' ' << nodes << ' ' << min_tag << ' '
-    << max_tag << '\n';
-  if (nodes) {
-    w << "3 1 0 " << nodes << '\n';
+}
+
+// all nodes in one block of the first volume entity
+template <class Mesh>
+void write_msh_nodes(AtomicWriter& w, const Mesh& a, const std::vector<Point>& pts,
+                     const MshLayout& l) {
+  w << "$Nodes\n" << (l.nodes ? 1 : 0) << ' ' << l.nodes << ' ' << l.min_tag << ' '
+    << l.max_tag << '\n';
+  if (l.nodes) {
+    w << "3 1 0 " << l.nodes << '\n';
     for (std::size_t v = 0; v < a.node_slots(); ++v)
       if (a.node_alive(v)) w << v + 1 << '\n';
     for (std::size_t v = 0; v < a.node_slots(); ++v)
@@ -140,8 +154,13 @@ void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
       }
   }
   w << "$EndNodes\n";
-  w << "$Elements\n" << blocks << ' ' << cells << ' ' << (cells ? 1 : 0)
-    << ' ' << cells << '\n';
+}
+
+// one element block per run of equal material, in its material's entity
+template <class Mesh>
+void write_msh_elements(AtomicWriter& w, const Mesh& a, const MshLayout& l) {
+  w << "$Elements\n" << l.blocks << ' ' << l.cells << ' ' << (l.cells ? 1 : 0)
+    << ' ' << l.cells << '\n';
   std::size_t tag = 0, c = 0;
   while (c < a.cell_slots()) {
     if (!a.cell_alive(c)) {
@@ -155,7 +174,7 @@ void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
       if (a.material(e) != mat) break;
       ++n;
     }
-    w << "3 " << mats[mat].entity << ' ' << Mesh::kType << ' ' << n << '\n';
+    w << "3 " << l.mats.at(mat).entity << ' ' << Mesh::kType << ' ' << n << '\n';
     for (; c < e; ++c) {
       if (!a.cell_alive(c)) continue;
       w << ++tag;
@@ -164,6 +183,17 @@ void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
     }
   }
   w << "$EndElements\n";
+}
+
+template <class Mesh>
+void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
+                    const std::map<int, std::string>& names,
+                    const std::string& path) {
+  const MshLayout l = msh_layout(a, pts, path);
+  AtomicWriter w(path);
+  write_msh_entities(w, l, names);
+  write_msh_nodes(w, a, pts, l);
+  write_msh_elements(w, a, l);
   w.commit();
 }
 

@@ -86,19 +86,14 @@ void write_tth(const HexMesh& m, const std::string& path) {
 
 namespace io {
 
-MeshContents read_tth(const std::string& path, std::string_view text) {
-  TextCursor cur(text, path);
-  MeshContents out;
-  const std::size_t head = (cur.skip_space(), cur.pos());
-  if (cur.peek() != "TTHEX") cur.fail_at(head, "not a .tth file (no 'TTHEX' header)");
-  cur.expect("TTHEX");
-  const std::size_t vat = cur.pos();
-  const std::int64_t ver = cur.integer("version");
-  if (ver != kTthVersion)
-    cur.fail_at(vat, "unsupported .tth version " + std::to_string(ver));
-  constexpr auto kIntMin = std::numeric_limits<int>::min();
-  constexpr auto kIntMax = std::numeric_limits<int>::max();
+namespace {
 
+constexpr auto kIntMin = std::numeric_limits<int>::min();
+constexpr auto kIntMax = std::numeric_limits<int>::max();
+
+// read_tth()'s sections, in file order.
+
+void read_tth_materials(TextCursor& cur, MeshContents& out) {
   cur.expect("MATERIALS");
   const std::int64_t nm = cur.integer("number of materials");
   cur.check_count(nm, 2, "material");
@@ -112,7 +107,11 @@ MeshContents read_tth(const std::string& path, std::string_view text) {
       cur.fail_at(at, "material " + std::to_string(mat) + " listed twice");
     if (!name.empty()) out.material_names[mat] = std::string(name);
   }
+}
 
+// The nodes; returns node id -> point index (kNoPoint for an id not
+// listed), indexed up to the last id.
+std::vector<std::uint32_t> read_tth_nodes(TextCursor& cur, MeshContents& out) {
   cur.expect("NODES");
   const std::int64_t nn = cur.integer("number of nodes");
   cur.check_count(nn, 8, "node");
@@ -145,7 +144,12 @@ MeshContents read_tth(const std::string& path, std::string_view text) {
   for (std::size_t i = 0; i < out.node_ids.size(); ++i)
     index[static_cast<std::size_t>(out.node_ids[i] + 1)] =
         static_cast<std::uint32_t>(i);
+  return index;
+}
 
+void read_tth_hexes(TextCursor& cur, std::string_view text,
+                    const std::vector<std::uint32_t>& index, MeshContents& out) {
+  const std::int64_t last = static_cast<std::int64_t>(index.size()) - 1;
   cur.expect("HEXES");
   const std::int64_t nh = cur.integer("number of hexes");
   cur.check_count(nh, 56, "hex");
@@ -188,6 +192,23 @@ MeshContents read_tth(const std::string& path, std::string_view text) {
       std::copy(s.begin() + 8, s.end(), e.second.begin());
     }
   }
+}
+
+}  // namespace
+
+MeshContents read_tth(const std::string& path, std::string_view text) {
+  TextCursor cur(text, path);
+  MeshContents out;
+  const std::size_t head = (cur.skip_space(), cur.pos());
+  if (cur.peek() != "TTHEX") cur.fail_at(head, "not a .tth file (no 'TTHEX' header)");
+  cur.expect("TTHEX");
+  const std::size_t vat = cur.pos();
+  const std::int64_t ver = cur.integer("version");
+  if (ver != kTthVersion)
+    cur.fail_at(vat, "unsupported .tth version " + std::to_string(ver));
+  read_tth_materials(cur, out);
+  const std::vector<std::uint32_t> index = read_tth_nodes(cur, out);
+  read_tth_hexes(cur, text, index, out);
   cur.expect("END");
   if (!cur.at_end()) cur.fail("text after END");
   return out;

@@ -711,68 +711,18 @@ class VtuReader {
   // -- assembling the mesh
   MeshContents build() {
     MeshContents out;
-    const DataArray* pts = find("Points", "", true);
-    if (np_ > 0 && !pts) cur_.fail_at(0, "no <Points> DataArray");
-    if (pts) {
-      if (pts->components != 3)
-        cur_.fail_at(pts->pos, "Points must have 3 components");
-      values(*pts, 3 * np_, [&] { out.points.resize(np_); },
-             [&](std::size_t i, auto v) {
-        const double d = static_cast<double>(v);
-        if (!std::isfinite(d))
-          cur_.fail_at(pts->pos, "point " + std::to_string(i / 3) +
-                                     " has a non-finite coordinate");
-        out.points[i / 3][static_cast<int>(i % 3)] = d;
-      });
-    }
-    if (const DataArray* ids = find("PointData", "node_id")) {
-      values(*ids, np_, [&] { out.node_ids.resize(np_); },
-             [&](std::size_t i, auto v) {
-               out.node_ids[i] = as_int(v, *ids);
-             });
-    }
+    build_points(out);
     if (nc_ == 0) return out;
     const DataArray* con = find("Cells", "connectivity");
     const DataArray* off = find("Cells", "offsets");
     const DataArray* typ = find("Cells", "types");
     if (!con || !off || !typ)
       cur_.fail_at(0, "<Cells> needs connectivity, offsets and types");
-    std::vector<std::int64_t> offsets;
-    std::int64_t prev = 0;
-    values(*off, nc_, [&] { offsets.resize(nc_); }, [&](std::size_t i, auto v) {
-      const std::int64_t o = as_int(v, *off);
-      if (o < prev)
-        cur_.fail_at(off->pos, "offsets decrease at cell " + std::to_string(i));
-      offsets[i] = prev = o;
-    });
-    const auto nconn = static_cast<std::size_t>(offsets.back());
-    std::vector<std::uint32_t> conn;
-    values(*con, nconn, [&] { conn.resize(nconn); }, [&](std::size_t i, auto v) {
-      const std::int64_t x = as_int(v, *con);
-      if (x < 0 || static_cast<std::uint64_t>(x) >= np_)
-        cur_.fail_at(con->pos, "connectivity names missing point " +
-                                   std::to_string(x));
-      conn[i] = static_cast<std::uint32_t>(x);
-    });
-    std::vector<std::uint8_t> types;
-    values(*typ, nc_, [&] { types.resize(nc_); }, [&](std::size_t i, auto v) {
-      const std::int64_t x = as_int(v, *typ);
-      types[i] = (x < 0 || x > 255) ? 0 : static_cast<std::uint8_t>(x);
-    });
-    std::vector<int> mat(nc_, 0);
-    for (const char* n : {"material", "mat", "gmsh:physical", "MaterialIds",
-                          "CellEntityIds", "medit:ref"})
-      if (const DataArray* m = find("CellData", n)) {
-        values(*m, nc_, [] {}, [&](std::size_t i, auto v) {
-          const double d = static_cast<double>(v);
-          if (!(d >= std::numeric_limits<int>::min() &&
-                d <= std::numeric_limits<int>::max()))
-            cur_.fail_at(m->pos, "material of cell " + std::to_string(i) +
-                                     " out of range");
-          mat[i] = static_cast<int>(v);
-        });
-        break;
-      }
+    const std::vector<std::int64_t> offsets = cell_offsets(*off);
+    const std::vector<std::uint32_t> conn =
+        connectivity(*con, static_cast<std::size_t>(offsets.back()));
+    const std::vector<std::uint8_t> types = cell_types(*typ);
+    const std::vector<int> mat = cell_materials();
     for (std::size_t c = 0; c < nc_; ++c) {
       const std::size_t b = c ? static_cast<std::size_t>(offsets[c - 1]) : 0;
       const std::size_t e = static_cast<std::size_t>(offsets[c]);
@@ -798,6 +748,83 @@ class VtuReader {
       }
     }
     return out;
+  }
+
+  // build()'s steps, in its order: the points and node ids; the cells'
+  // offsets, connectivity, types and materials.
+  void build_points(MeshContents& out) {
+    const DataArray* pts = find("Points", "", true);
+    if (np_ > 0 && !pts) cur_.fail_at(0, "no <Points> DataArray");
+    if (pts) {
+      if (pts->components != 3)
+        cur_.fail_at(pts->pos, "Points must have 3 components");
+      values(*pts, 3 * np_, [&] { out.points.resize(np_); },
+             [&](std::size_t i, auto v) {
+        const double d = static_cast<double>(v);
+        if (!std::isfinite(d))
+          cur_.fail_at(pts->pos, "point " + std::to_string(i / 3) +
+                                     " has a non-finite coordinate");
+        out.points[i / 3][static_cast<int>(i % 3)] = d;
+      });
+    }
+    if (const DataArray* ids = find("PointData", "node_id")) {
+      values(*ids, np_, [&] { out.node_ids.resize(np_); },
+             [&](std::size_t i, auto v) {
+               out.node_ids[i] = as_int(v, *ids);
+             });
+    }
+  }
+
+  std::vector<std::int64_t> cell_offsets(const DataArray& off) {
+    std::vector<std::int64_t> offsets;
+    std::int64_t prev = 0;
+    values(off, nc_, [&] { offsets.resize(nc_); }, [&](std::size_t i, auto v) {
+      const std::int64_t o = as_int(v, off);
+      if (o < prev)
+        cur_.fail_at(off.pos, "offsets decrease at cell " + std::to_string(i));
+      offsets[i] = prev = o;
+    });
+    return offsets;
+  }
+
+  std::vector<std::uint32_t> connectivity(const DataArray& con, std::size_t nconn) {
+    std::vector<std::uint32_t> conn;
+    values(con, nconn, [&] { conn.resize(nconn); }, [&](std::size_t i, auto v) {
+      const std::int64_t x = as_int(v, con);
+      if (x < 0 || static_cast<std::uint64_t>(x) >= np_)
+        cur_.fail_at(con.pos, "connectivity names missing point " +
+                                  std::to_string(x));
+      conn[i] = static_cast<std::uint32_t>(x);
+    });
+    return conn;
+  }
+
+  std::vector<std::uint8_t> cell_types(const DataArray& typ) {
+    std::vector<std::uint8_t> types;
+    values(typ, nc_, [&] { types.resize(nc_); }, [&](std::size_t i, auto v) {
+      const std::int64_t x = as_int(v, typ);
+      types[i] = (x < 0 || x > 255) ? 0 : static_cast<std::uint8_t>(x);
+    });
+    return types;
+  }
+
+  // from the first material array found (0 without one)
+  std::vector<int> cell_materials() {
+    std::vector<int> mat(nc_, 0);
+    for (const char* n : {"material", "mat", "gmsh:physical", "MaterialIds",
+                          "CellEntityIds", "medit:ref"})
+      if (const DataArray* m = find("CellData", n)) {
+        values(*m, nc_, [] {}, [&](std::size_t i, auto v) {
+          const double d = static_cast<double>(v);
+          if (!(d >= std::numeric_limits<int>::min() &&
+                d <= std::numeric_limits<int>::max()))
+            cur_.fail_at(m->pos, "material of cell " + std::to_string(i) +
+                                     " out of range");
+          mat[i] = static_cast<int>(v);
+        });
+        break;
+      }
+    return mat;
   }
 
   TextCursor cur_;

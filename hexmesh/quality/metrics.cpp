@@ -141,16 +141,11 @@ void kerlick_klopfer(const Efg& e, HexQuality& q) {
   q.kk_skew_max_deg = amax;
 }
 
-}  // namespace
+// hex_quality()'s steps.
 
-HexQuality hex_quality(const HexPoints& x) {
-  HexQuality q;
-  const Efg e = principal_axes(x);
-  Frame f[8];
-  for (int i = 0; i < 8; ++i) f[i] = corner_frame(x, i);
-
-  // ---- jacobian, scaled jacobian, shear, shape, condition, oddy ----------
-  const double det_c = det3(e.e1, e.e2, e.e3);
+// Jacobian, scaled Jacobian, shear, shape, condition and oddy: the
+// principal axes e (det_c their determinant) and the 8 corner frames f.
+void verdict_frame_metrics(const Efg& e, double det_c, const Frame (&f)[8], HexQuality& q) {
   const double l1 = sq3(e.e1), l2 = sq3(e.e2), l3 = sq3(e.e3);
   double jac = kVerdictMax;
   if (det_c / 64.0 < jac) jac = det_c / 64.0;
@@ -208,12 +203,12 @@ HexQuality hex_quality(const HexPoints& x) {
   else if (cond <= -kVerdictMax) q.max_aspect_frobenius = -kVerdictMax;
   else q.max_aspect_frobenius = cond / 3.0;
   q.condition = q.max_aspect_frobenius;
+}
 
-  // ---- skew, taper, edges, diagonals ---------------------------------------
-  verdict_axes_metrics(x, e, q);
-  verdict_edge_metrics(x, q);
-
-  // ---- Gauss points: volume, distortion, thesis det J ----------------------
+// Volume and distortion from the Gauss points, and the thesis's det J
+// (centroid, Gauss points, corners) and DP.
+void gauss_and_thesis_metrics(const HexPoints& x, double det_c, const Frame (&f)[8],
+                              HexQuality& q) {
   double gd[8];
   gauss_dets(x, gd);
   double vol = 0, gmin = gd[0], gmin_prop = gd[0];
@@ -246,6 +241,23 @@ HexQuality hex_quality(const HexPoints& x) {
   } else {
     q.dp = -kVerdictMax;
   }
+}
+
+}  // namespace
+
+HexQuality hex_quality(const HexPoints& x) {
+  HexQuality q;
+  const Efg e = principal_axes(x);
+  Frame f[8];
+  for (int i = 0; i < 8; ++i) f[i] = corner_frame(x, i);
+  const double det_c = det3(e.e1, e.e2, e.e3);
+  // ---- jacobian, scaled jacobian, shear, shape, condition, oddy ----------
+  verdict_frame_metrics(e, det_c, f, q);
+  // ---- skew, taper, edges, diagonals ---------------------------------------
+  verdict_axes_metrics(x, e, q);
+  verdict_edge_metrics(x, q);
+  // ---- Gauss points: volume, distortion, thesis det J ----------------------
+  gauss_and_thesis_metrics(x, det_c, f, q);
   kerlick_klopfer(e, q);
   return q;
 }
