@@ -15,6 +15,8 @@ foreach(mod core surface tetmesh hexmesh)
       PROPERTIES ENVIRONMENT "TTHEX_PROGRESS=0")
   endif()
 endforeach()
+# core's tests build their hex grids with hexmesh's generator (box_mesh).
+target_link_libraries(core_tests PRIVATE tthex::hexmesh)
 
 # End-to-end CLI tests and cross-checks with independent software: every
 # tests/cli/*.sh and tests/cli/*.py is one ctest case, run with the built

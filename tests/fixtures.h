@@ -1,28 +1,11 @@
-// Procedural fixtures shared by the tests (pmp's helpers.h).
+// Procedural fixtures shared by the tests (pmp's helpers.h); hex grids come
+// from the library's generator, box_mesh() (hexmesh/generate.h).
 #pragma once
 
 #include "core/hex_mesh.h"
 #include "core/tet_mesh.h"
 
 namespace tthex::test {
-
-//! An nx x ny x nz grid of unit hexes, nodes numbered x fastest.
-inline HexMesh hex_grid(int nx, int ny, int nz, double h = 1.0) {
-  HexMesh m;
-  auto id = [&](int i, int j, int k) {
-    return NodeId((k * (ny + 1) + j) * (nx + 1) + i);
-  };
-  for (int k = 0; k <= nz; ++k)
-    for (int j = 0; j <= ny; ++j)
-      for (int i = 0; i <= nx; ++i) m.add_node(Point(i * h, j * h, k * h));
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i)
-        m.add_hex({id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k),
-                   id(i, j + 1, k), id(i, j, k + 1), id(i + 1, j, k + 1),
-                   id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1)});
-  return m;
-}
 
 //! The unit cube split into 6 positively oriented tets (Kuhn/Freudenthal),
 //! which conform across the cube's faces.

@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/predicates.h"
+#include "core/union_find.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,25 +14,6 @@
 namespace tthex {
 
 namespace {
-
-class UnionFind {
- public:
-  explicit UnionFind(std::size_t n) : p_(n) {
-    std::iota(p_.begin(), p_.end(), std::uint32_t{0});
-  }
-  std::uint32_t find(std::uint32_t x) {
-    while (p_[x] != x) x = p_[x] = p_[p_[x]];
-    return x;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) p_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<std::uint32_t> p_;
-};
 
 // Outward faces of a positive tet (a,b,c,d), and the local edges.
 constexpr int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};

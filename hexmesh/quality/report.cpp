@@ -213,6 +213,17 @@ const AcceptableRange* tet_acceptable_range(std::string_view metric) {
   return find_range(kTetRanges, metric);
 }
 
+bool outside_thesis_aspect(const HexQuality& q) {
+  static const double hi = hex_acceptable_range("kk_aspect_ratio_max")->hi;
+  return !(q.kk_aspect_ratio_max < hi);
+}
+
+bool outside_thesis_skew(const HexQuality& q) {
+  static const double lo = hex_acceptable_range("kk_skew_min_deg")->lo;
+  static const double hi = hex_acceptable_range("kk_skew_max_deg")->hi;
+  return !(q.kk_skew_min_deg >= lo && q.kk_skew_max_deg <= hi);
+}
+
 QualitySummary summarize(const HexMesh& m, const std::vector<HexQuality>& q,
                          int histogram_bins) {
   QualitySummary s;
@@ -221,8 +232,8 @@ QualitySummary summarize(const HexMesh& m, const std::vector<HexQuality>& q,
   for (const auto& e : q) {
     if (is_inverted(e)) ++s.inverted;
     if (!(e.dp > 0)) ++s.dp_nonpositive;
-    if (!(e.kk_aspect_ratio_max < 2.5)) ++s.aspect_out;
-    if (!(e.kk_skew_min_deg >= 45 && e.kk_skew_max_deg <= 135)) ++s.skew_out;
+    if (outside_thesis_aspect(e)) ++s.aspect_out;
+    if (outside_thesis_skew(e)) ++s.skew_out;
   }
   s.inverted_pct = pct(s.inverted, s.elements);
   s.dp_nonpositive_pct = pct(s.dp_nonpositive, s.elements);
@@ -297,12 +308,16 @@ std::string format_summary(const QualitySummary& s) {
     os << line;
   }
   if (!s.tets) {
+    const AcceptableRange& ar = *hex_acceptable_range("kk_aspect_ratio_max");
+    const double skew_lo = hex_acceptable_range("kk_skew_min_deg")->lo;
+    const double skew_hi = hex_acceptable_range("kk_skew_max_deg")->hi;
     os << "thesis (TTH tolerances): inverted (det J <= 0 at centroid or a "
           "Gauss point) "
        << s.inverted << " (" << fmt(s.inverted_pct) << " %), DP <= 0 "
        << s.dp_nonpositive << " (" << fmt(s.dp_nonpositive_pct)
-       << " %), aspect ratio >= 2.5 " << s.aspect_out
-       << ", skew outside 45-135 deg " << s.skew_out << "\n";
+       << " %), aspect ratio >= " << ar.hi << " " << s.aspect_out
+       << ", skew outside " << skew_lo << "-" << skew_hi << " deg " << s.skew_out
+       << "\n";
   } else {
     os << "inverted (volume <= 0): " << s.inverted << " ("
        << fmt(s.inverted_pct) << " %)\n";

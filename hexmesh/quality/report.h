@@ -63,8 +63,8 @@ struct QualitySummary {
   double inverted_pct = 0;
   std::size_t dp_nonpositive = 0;  //!< severely distorted, DP <= 0
   double dp_nonpositive_pct = 0;
-  std::size_t aspect_out = 0;  //!< kk_aspect_ratio_max >= 2.5
-  std::size_t skew_out = 0;    //!< a KK skew angle outside [45, 135] deg
+  std::size_t aspect_out = 0;  //!< outside_thesis_aspect()
+  std::size_t skew_out = 0;    //!< outside_thesis_skew()
   std::vector<WorstCell> worst;  //!< up to 10, ascending scaled Jacobian
   std::vector<Histogram> histograms;
 };
@@ -74,6 +74,14 @@ struct QualitySummary {
 //! (via vtkMeshQuality / ParaView docs) for the Verdict set.
 const AcceptableRange* hex_acceptable_range(std::string_view metric);
 const AcceptableRange* tet_acceptable_range(std::string_view metric);
+
+//! The thesis's TTH tolerances, with the bounds of hex_acceptable_range()
+//! (the only place they are written): the KK aspect ratio is not below the
+//! upper end of "kk_aspect_ratio_max"'s range (or is NaN) ...
+bool outside_thesis_aspect(const HexQuality& q);
+//! ... a KK skew angle is outside [lo of "kk_skew_min_deg", hi of
+//! "kk_skew_max_deg"] deg (or is NaN).
+bool outside_thesis_skew(const HexQuality& q);
 
 //! Summary of a hex mesh's metrics; `q` is compute_quality(m).
 QualitySummary summarize(const HexMesh& m, const std::vector<HexQuality>& q,

@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "core/reference_hex.h"
 #include "hexmesh/quality/metrics.h"
+#include "hexmesh/quality/report.h"
 #include "hexmesh/smooth/smooth_detail.h"
 
 #include <algorithm>
@@ -69,8 +70,7 @@ SmoothQuality smooth_quality(const HexMesh& m, unsigned threads) {
     if (is_inverted(h)) ++r.inverted;
     const bool dp = !(h.dp > 0);
     if (dp) ++r.dp_nonpositive;
-    if (dp || !(h.kk_aspect_ratio_max < 2.5) || !(h.kk_skew_min_deg >= 45) ||
-        !(h.kk_skew_max_deg <= 135))
+    if (dp || outside_thesis_aspect(h) || outside_thesis_skew(h))
       ++r.outside_tolerance;
     if (h.scaled_jacobian < 0.2) ++r.scaled_jacobian_below_0_2;
     r.volume += h.volume;

@@ -32,8 +32,8 @@ namespace tthex {
 
 enum class SmoothMethod {
   iso,     //!< thesis eq 3.1, node by node
-  skew,    //!< thesis Skew Rotate (KK skew angle outside [45, 135] deg)
-  ar,      //!< thesis AR Fix (KK aspect ratio > 2.5)
+  skew,    //!< thesis Skew Rotate (KK skew angle outside the thesis's range)
+  ar,      //!< thesis AR Fix (KK aspect ratio above the thesis's bound)
   thesis,  //!< skew, ar, iso in the thesis's order, per iteration
   opt,     //!< scaled-Jacobian optimiser with untangling (the best)
   cond,    //!< condition-number optimiser with untangling (Mesquite/Cubit)
@@ -96,8 +96,8 @@ struct SmoothQuality {
   std::size_t inverted = 0;        //!< det J <= 0 at centroid / Gauss point
   std::size_t dp_nonpositive = 0;  //!< thesis DP <= 0
   double dp_nonpositive_pct = 0;
-  //! Outside the thesis's tolerances: KK aspect ratio >= 2.5, a KK skew
-  //! angle outside [45, 135] deg, or DP <= 0.
+  //! Outside the thesis's tolerances (outside_thesis_aspect(),
+  //! outside_thesis_skew() of hexmesh/quality/report.h), or DP <= 0.
   std::size_t outside_tolerance = 0;
   double outside_tolerance_pct = 0;
   std::size_t scaled_jacobian_below_0_2 = 0;

@@ -2,6 +2,7 @@
 // Skew Rotate and AR Fix. Every move goes through Engine::try_move (the
 // thesis's element verification with revert).
 #include "core/reference_hex.h"
+#include "hexmesh/quality/report.h"
 #include "hexmesh/smooth/smooth_detail.h"
 
 #include <cmath>
@@ -60,14 +61,16 @@ void move_cell(Engine& e, CellId c, const std::array<Point, 8>& d, Scratch& s,
 }  // namespace
 
 // Skew Rotate: for an element whose worst KK skew angle (between two
-// centroid Jacobian columns j_a, j_b) is outside [45, 135] deg, the two
+// centroid Jacobian columns j_a, j_b) is outside the thesis's range
+// (hex_acceptable_range("kk_skew_max_deg")), the two
 // faces across direction b are moved in opposite directions parallel to
 // themselves (along j_a) until j_b is orthogonal to j_a: every corner moves
 // by s_b * Delta with Delta = -(j_b . u_a) u_a, u_a = j_a / |j_a|
 // (s_b = +-1 its side), which changes j_b by exactly Delta.
 void skew_rotate_sweep(Engine& e, Scratch& s, Counters& k) {
   HexMesh& m = e.mesh();
-  const double lo = std::cos(135.0 * std::numbers::pi / 180.0);
+  const double lo =
+      std::cos(hex_acceptable_range("kk_skew_max_deg")->hi * std::numbers::pi / 180.0);
   for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
     const CellId c(ci);
     if (!m.is_alive(c) || !e.cell_ok(c)) continue;
@@ -97,12 +100,14 @@ void skew_rotate_sweep(Engine& e, Scratch& s, Counters& k) {
 }
 
 // AR Fix: for an element whose KK aspect ratio r = |j_i| / |j_j| (longest
-// over shortest centroid Jacobian column) exceeds 2.5, the faces across i
+// over shortest centroid Jacobian column) exceeds the thesis's bound (the
+// upper end of hex_acceptable_range("kk_aspect_ratio_max")), the faces across i
 // move towards each other and those across j apart until the ratio is 2:
 // j_i scales by sqrt(2 / r), j_j by sqrt(r / 2); a corner moves by
 // s_i (f_i - 1) j_i + s_j (f_j - 1) j_j.
 void ar_fix_sweep(Engine& e, Scratch& s, Counters& k) {
   HexMesh& m = e.mesh();
+  const double max_ratio = hex_acceptable_range("kk_aspect_ratio_max")->hi;
   for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
     const CellId c(ci);
     if (!m.is_alive(c) || !e.cell_ok(c)) continue;
@@ -113,7 +118,7 @@ void ar_fix_sweep(Engine& e, Scratch& s, Counters& k) {
       if (j.col(a).norm() < j.col(si).norm()) si = a;
     }
     const double r = j.col(li).norm() / j.col(si).norm();
-    if (!(r > 2.5)) continue;
+    if (!(r > max_ratio)) continue;
     const double fl = std::sqrt(2.0 / r), fs = std::sqrt(r / 2.0);
     std::array<Point, 8> d;
     for (int a = 0; a < 8; ++a)

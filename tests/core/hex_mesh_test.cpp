@@ -2,6 +2,7 @@
 #include "core/hex_mesh.h"
 #include "core/reference_hex.h"
 #include "fixtures.h"
+#include "hexmesh/generate.h"
 
 #include <gtest/gtest.h>
 
@@ -36,8 +37,7 @@ TEST(ReferenceHex, SlotCoordinates) {
 }
 
 TEST(HexMesh, GridAdjacency) {
-  HexMesh m = test::hex_grid(3, 2, 2);
-  m.build_adjacency();
+  HexMesh m = box_mesh(3, 2, 2, 3, 2, 2);
   const auto r = check_topology(m);
   EXPECT_TRUE(r.ok()) << (r.problems.empty() ? "" : r.problems[0]);
   EXPECT_EQ(r.cells, 12u);
@@ -58,7 +58,7 @@ TEST(HexMesh, GridAdjacency) {
 }
 
 TEST(HexMesh, InvertedHexIsReported) {
-  HexMesh m = test::hex_grid(1, 1, 1);
+  HexMesh m = box_mesh(1, 1, 1, 1, 1, 1);
   auto c = m.corners(CellId(0));
   std::swap(c[0], c[4]);
   std::swap(c[1], c[5]);
@@ -72,13 +72,13 @@ TEST(HexMesh, InvertedHexIsReported) {
 }
 
 TEST(HexMesh, FaceSharedByThreeHexesThrows) {
-  HexMesh m = test::hex_grid(2, 1, 1);
+  HexMesh m = box_mesh(2, 1, 1, 2, 1, 1);
   m.add_hex(m.corners(CellId(0)));  // a duplicate: face shared 3 times
   EXPECT_THROW(m.build_adjacency(), TopologyError);
 }
 
 TEST(HexMesh, UnusedNodeIsReported) {
-  HexMesh m = test::hex_grid(1, 1, 1);
+  HexMesh m = box_mesh(1, 1, 1, 1, 1, 1);
   m.add_node(Point(5, 5, 5));
   m.build_adjacency();
   EXPECT_EQ(check_topology(m).unused_nodes, 1u);
@@ -130,7 +130,7 @@ TEST(HexMesh, GradedFaceIsMatched) {
 }
 
 TEST(HexMesh, SlotsClearBackToPlainHex) {
-  HexMesh m = test::hex_grid(1, 1, 1);
+  HexMesh m = box_mesh(1, 1, 1, 1, 1, 1);
   const NodeId v = m.add_node(Point(0.5, 0, 0));
   m.set_slot(CellId(0), 8, v);
   EXPECT_TRUE(m.is_transition(CellId(0)));
@@ -140,8 +140,7 @@ TEST(HexMesh, SlotsClearBackToPlainHex) {
 }
 
 TEST(HexMesh, LocalIncidenceUpdates) {
-  HexMesh m = test::hex_grid(2, 1, 1);
-  m.build_adjacency();
+  HexMesh m = box_mesh(2, 1, 1, 2, 1, 1);
   const NodeId shared = m.corners(CellId(0))[1];
   EXPECT_EQ(m.cells_of(shared).size(), 2u);
   m.remove_incident(shared, CellId(1));

@@ -68,7 +68,7 @@ double mesh_volume(const HexMesh& m) {
 // 60 hexes to 36 with scaled Jacobian and DP 1 everywhere.
 TEST(Coarsen, ThesisPlate) {
   const int nx = 6, ny = 10;
-  HexMesh m = test::hex_grid(nx, ny, 1);
+  HexMesh m = box_mesh(nx, ny, 1, nx, ny, 1);
   ASSERT_EQ(m.num_nodes(), 154u);
   const HexMesh m0 = m;
   Coarsener co(m, {.best_pair = false});
@@ -108,7 +108,7 @@ TEST(Coarsen, ThesisPlate) {
 }
 
 TEST(Coarsen, RefusedAttemptRestoresTheMeshExactly) {
-  HexMesh m = test::hex_grid(4, 4, 4);
+  HexMesh m = box_mesh(4, 4, 4, 4, 4, 4);
   // a bump that makes merges around the centre invert a neighbour
   Coarsener co(m);
   const HexMesh before = m;
@@ -120,7 +120,7 @@ TEST(Coarsen, RefusedAttemptRestoresTheMeshExactly) {
 
 TEST(Coarsen, InteriorBlockAllNodes) {
   for (bool shift : {true, false}) {
-    HexMesh m = test::hex_grid(4, 4, 4);
+    HexMesh m = box_mesh(4, 4, 4, 4, 4, 4);
     const HexMesh m0 = m;
     Coarsener co(m, {.shift = shift});
     const double area0 = co.boundary_area();
@@ -139,7 +139,7 @@ TEST(Coarsen, InteriorBlockAllNodes) {
 // midedge node (non-conforming) before the pattern check; check_topology
 // reports such faces.
 TEST(Coarsen, LongBoxGradedFacesStayLegal) {
-  HexMesh m = test::hex_grid(40, 4, 4);
+  HexMesh m = box_mesh(40, 4, 4, 40, 4, 4);
   const HexMesh m0 = m;
   Coarsener co(m);
   const double area0 = co.boundary_area();

@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "fixtures.h"
+#include "hexmesh/generate.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -45,7 +46,7 @@ bool same_bits(const Point& a, const Point& b) {
 // dead nodes (gaps in the ids, one at the end), a dead cell and, optionally,
 // transition slots.
 HexMesh awkward_mesh(bool transitions) {
-  HexMesh m = test::hex_grid(4, 3, 2, 0.1);
+  HexMesh m = box_mesh(4, 3, 2, 0.4, 0.3, 0.2);
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> d(-1e-3, 1e-3);
   for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
@@ -534,10 +535,10 @@ TEST_F(MeshIo, FailedWriteLeavesNoFile) {
     EXPECT_THROW(write_hex_mesh(m, p), IoError) << ext;
     EXPECT_FALSE(fs::exists(path("missing_dir"))) << ext;
   }
-  HexMesh neg = test::hex_grid(1, 1, 1);
+  HexMesh neg = box_mesh(1, 1, 1, 1, 1, 1);
   neg.set_material(CellId(0), -2);
   EXPECT_THROW(write_msh(neg, path("neg.msh")), InvalidInput);
-  HexMesh dead = test::hex_grid(1, 1, 1);
+  HexMesh dead = box_mesh(1, 1, 1, 1, 1, 1);
   dead.remove_node(NodeId(3));
   EXPECT_THROW(write_hex_mesh(dead, path("dead.tth")), InvalidInput);
   EXPECT_THROW(write_hex_mesh(dead, path("dead.vtu")), InvalidInput);

@@ -3,6 +3,7 @@
 #include "hexmesh/quality/report.h"
 
 #include "fixtures.h"
+#include "hexmesh/generate.h"
 
 #include <gtest/gtest.h>
 
@@ -215,10 +216,28 @@ TEST(HexQualityThesis, KerlickKlopferShearedHex) {
     EXPECT_NEAR(q.scaled_jacobian, 1 / std::sqrt(1 + a * a), 1e-14);
     EXPECT_NEAR(q.volume, 1, 1e-14);
   }
-  // a = 1 sits exactly on the thesis's 45 deg skew tolerance
+  // a = 1 sits exactly on the thesis's skew tolerance (45 deg); beyond it
+  // the hex is outside
   HexPoints x = unit_cube();
   for (int i = 4; i < 8; ++i) x[i].x() += 1.5;
-  EXPECT_LT(hex_quality(x).kk_skew_min_deg, 45);
+  EXPECT_LT(hex_quality(x).kk_skew_min_deg, hex_acceptable_range("kk_skew_min_deg")->lo);
+  EXPECT_TRUE(outside_thesis_skew(hex_quality(x)));
+  for (int i = 4; i < 8; ++i) x[i].x() -= 1.25;  // a = 0.25
+  EXPECT_FALSE(outside_thesis_skew(hex_quality(x)));
+}
+
+// The thesis's aspect-ratio tolerance is open at its upper end: a box of
+// 1 x 1 x L has KK aspect ratio L, outside from L = the bound on.
+TEST(HexQualityThesis, AspectToleranceFromTheRangeTable) {
+  const double hi = hex_acceptable_range("kk_aspect_ratio_max")->hi;
+  for (double len : {1.0, 2.0, hi, 3.0}) {
+    HexPoints x = unit_cube();
+    for (int i = 4; i < 8; ++i) x[i].z() = len;
+    const HexQuality q = hex_quality(x);
+    EXPECT_NEAR(q.kk_aspect_ratio_max, len, 1e-14);
+    EXPECT_EQ(outside_thesis_aspect(q), len >= hi) << len;
+    EXPECT_FALSE(outside_thesis_skew(q)) << len;
+  }
 }
 
 // Top face shrunk by k about the axis: det J at the centroid (1+k)^2/32, at
@@ -345,7 +364,7 @@ TEST(HexQualityDegenerate, DefinedAndFinite) {
 }
 
 HexMesh jittered_grid(int n, unsigned seed) {
-  HexMesh m = test::hex_grid(n, n, n);
+  HexMesh m = box_mesh(n, n, n, n, n, n);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-0.3, 0.3);
   for (std::size_t v = 0; v < m.num_node_slots(); ++v)
@@ -374,7 +393,7 @@ TEST(MeshQuality, ThreadsGiveIdenticalResults) {
 }
 
 TEST(MeshQuality, SkipsDeadCellsAndSummarizes) {
-  HexMesh m = test::hex_grid(3, 3, 3, 2.0);
+  HexMesh m = box_mesh(3, 3, 3, 6, 6, 6);
   m.remove_cell(CellId(4));
   const auto q = compute_quality(m);
   ASSERT_EQ(q.size(), 26u);
@@ -404,7 +423,7 @@ TEST(MeshQuality, SkipsDeadCellsAndSummarizes) {
 }
 
 TEST(MeshQuality, SummaryCountsBadElements) {
-  HexMesh m = test::hex_grid(2, 1, 1);
+  HexMesh m = box_mesh(2, 1, 1, 2, 1, 1);
   // invert cell 1 by pushing a node through
   m.set_point(NodeId(2), Point(-0.5, 0, 0.2));
   const auto q = compute_quality(m);

@@ -1,6 +1,7 @@
 #include "core/error.h"
 #include "core/reference_hex.h"
 #include "fixtures.h"
+#include "hexmesh/generate.h"
 #include "hexmesh/element/shape.h"
 #include "hexmesh/element/transition.h"
 
@@ -278,7 +279,7 @@ TEST(Shape, SubCellIntegrationExactAndStable) {
 TEST(Shape, ElementBasisReproducesLinearFieldsOnDistortedHex) {
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-0.15, 0.15);
-  HexMesh m = test::hex_grid(1, 1, 1);
+  HexMesh m = box_mesh(1, 1, 1, 1, 1, 1);
   for (std::size_t v = 0; v < 8; ++v)
     m.set_point(NodeId(v), m.point(NodeId(v)) + Point(u(rng), u(rng), u(rng)));
   const CellId c(0);
@@ -310,7 +311,7 @@ TEST(Shape, ElementBasisReproducesLinearFieldsOnDistortedHex) {
 }
 
 TEST(Shape, ElementBasisRefusesInvertedHex) {
-  HexMesh m = test::hex_grid(1, 1, 1);
+  HexMesh m = box_mesh(1, 1, 1, 1, 1, 1);
   m.set_point(NodeId(6), Point(-1, -1, -1));
   EXPECT_THROW(element_basis(m, CellId(0)), InvalidInput);
 }

@@ -59,8 +59,7 @@ bool on_grid_boundary(const Point& p, int n) {
 // An n^3 grid whose interior nodes are moved at random by up to `amp`
 // (valid when amp < 0.5 would not guarantee it; invalid moves are undone).
 HexMesh distorted_grid(int n, double amp, unsigned seed, bool allow_inverted) {
-  HexMesh m = test::hex_grid(n, n, n);
-  m.build_adjacency();
+  HexMesh m = box_mesh(n, n, n, n, n, n);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-amp, amp);
   for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
@@ -109,9 +108,9 @@ TEST(Smooth, ParseMethod) {
 }
 
 TEST(Smooth, RejectsBadOptions) {
-  HexMesh m = test::hex_grid(2, 2, 2);
-  EXPECT_THROW(smooth(m), Error);  // no adjacency
-  m.build_adjacency();
+  HexMesh bare = dice(kuhn_tets(1), {.build_adjacency = false});
+  EXPECT_THROW(smooth(bare), Error);  // no adjacency
+  HexMesh m = box_mesh(2, 2, 2, 2, 2, 2);
   EXPECT_THROW(smooth(m, {.iterations = -1}), Error);
   EXPECT_THROW(smooth(m, {.weight = 1.5}), Error);
   EXPECT_THROW(smooth(m, {.joint_target = 1.5}), Error);
@@ -121,8 +120,7 @@ TEST(Smooth, RejectsBadOptions) {
 
 TEST(Smooth, PerfectGridStaysValid) {
   for (SmoothMethod meth : kAll) {
-    HexMesh m = test::hex_grid(3, 3, 3);
-    m.build_adjacency();
+    HexMesh m = box_mesh(3, 3, 3, 3, 3, 3);
     const HexMesh orig = m;
     const SmoothReport r = smooth(m, {.method = meth});
     EXPECT_EQ(r.after.inverted, 0u);
@@ -237,8 +235,7 @@ TEST(Smooth, JointPolishLiftsWhatNodeMovesCannot) {
 // cannot be lifted by any patch: the joint polish skips it (counted as
 // locked) instead of spending a patch on it.
 TEST(Smooth, JointPolishSkipsLockedHexes) {
-  HexMesh m = test::hex_grid(2, 2, 2);
-  m.build_adjacency();
+  HexMesh m = box_mesh(2, 2, 2, 2, 2, 2);
   for (std::size_t v = 0; v < m.num_node_slots(); ++v)
     if (m.point(NodeId(v)) == Point(0, 0, 0)) m.set_point(NodeId(v), Point(0.3, 0.3, 0.3));
   const double before = min_corner_sj(m);

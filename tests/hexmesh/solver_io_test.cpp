@@ -1,5 +1,6 @@
 #include "core/error.h"
 #include "fixtures.h"
+#include "hexmesh/generate.h"
 #include "hexmesh/coarsen/coarsen.h"
 #include "hexmesh/element/shape.h"
 #include "hexmesh/fem/solver_io.h"
@@ -16,7 +17,7 @@ using namespace tthex;
 namespace {
 
 HexMesh coarsened_block() {
-  HexMesh m = test::hex_grid(4, 4, 4);
+  HexMesh m = box_mesh(4, 4, 4, 4, 4, 4);
   Coarsener co(m);
   for (int pass = 0; pass < 2; ++pass)
     for (std::size_t v = 0; v < m.num_node_slots(); ++v)
@@ -103,8 +104,7 @@ TEST(SolverIo, WritersProduceTheirFormats) {
 }
 
 TEST(SolverIo, WritersRefuseBrokenMeshesNamingElements) {
-  HexMesh m = test::hex_grid(2, 1, 1);
-  m.build_adjacency();
+  HexMesh m = box_mesh(2, 1, 1, 2, 1, 1);
   // a midedge node on the shared edge of one hex only
   const NodeId v = m.add_node(Point(1, 0, 0.5));
   m.set_slot(CellId(0), 8 + 9, v);  // edge (1,5) of hex 1 = x=1, y=0
@@ -118,7 +118,7 @@ TEST(SolverIo, WritersRefuseBrokenMeshesNamingElements) {
     EXPECT_NE(std::string(e.what()).find("hex 1 and hex 2"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::ifstream(out).good());
-  HexMesh inv = test::hex_grid(1, 1, 1);
+  HexMesh inv = box_mesh(1, 1, 1, 1, 1, 1);
   inv.set_point(NodeId(6), Point(-2, -2, -2));
   try {
     write_solver_mesh(inv, out);

@@ -1,5 +1,6 @@
 #include "core/error.h"
 #include "fixtures.h"
+#include "hexmesh/generate.h"
 #include "hexmesh/coarsen/coarsen.h"
 #include "hexmesh/fem/solver_io.h"
 #include "hexmesh/fem/verify.h"
@@ -19,7 +20,7 @@ NodeId grid_node(int i, int j, int k, int nx, int ny) {
 // The thesis's plate 6 x 10 x 1, coarsened 60 -> 36 (coarsen_test.cpp).
 HexMesh thesis_plate() {
   const int nx = 6, ny = 10;
-  HexMesh m = test::hex_grid(nx, ny, 1);
+  HexMesh m = box_mesh(nx, ny, 1, nx, ny, 1);
   Coarsener co(m, {.best_pair = false});
   for (int x : {2, 4})
     for (int y = 1; y <= 8; ++y) co.coarsen_at(grid_node(x, y + 1, 1, nx, ny));
@@ -29,7 +30,7 @@ HexMesh thesis_plate() {
 }
 
 HexMesh coarsened_block(int n, bool shift, int passes) {
-  HexMesh m = test::hex_grid(n, n, n);
+  HexMesh m = box_mesh(n, n, n, n, n, n);
   Coarsener co(m, {.shift = shift});
   for (int pass = 0; pass < passes; ++pass)
     for (std::size_t v = 0; v < m.num_node_slots(); ++v)
@@ -49,7 +50,7 @@ void expect_pass(const VerifyReport& r, double tol = 1e-9) {
 }  // namespace
 
 TEST(Verify, RegularAndDistortedGrid) {
-  HexMesh m = test::hex_grid(3, 3, 3);
+  HexMesh m = box_mesh(3, 3, 3, 3, 3, 3);
   expect_pass(verify_patch(m));
   std::mt19937 rng(1);
   std::uniform_real_distribution<double> u(-0.25, 0.25);
@@ -114,7 +115,7 @@ TEST(Verify, RefusesBrokenGrading) {
 }
 
 TEST(Verify, RefusesInvertedElement) {
-  HexMesh m = test::hex_grid(2, 2, 2);
+  HexMesh m = box_mesh(2, 2, 2, 2, 2, 2);
   m.set_point(grid_node(1, 1, 1, 2, 2), Point(5, 5, 5));
   m.build_adjacency();
   const auto chk = check_solver_mesh(m);
