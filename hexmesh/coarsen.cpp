@@ -355,15 +355,13 @@ struct Coarsener::Impl {
     if (opt.shift) {
       for (int k : ref::kFace[fa]) {
         const int kf = partner(k, ax);
-        p.moves.emplace_back(ca[k], 0.5 * (m.point(p.corners[k]) +
-                                           m.point(p.corners[kf])));
+        p.moves.emplace_back(
+            ca[k], slot_position(m, p.corners, 8 + ref::edge_of(k, kf)));
       }
       for (int lf = 0; lf < 6; ++lf) {
         const NodeId n = p.extra[20 + lf - 8];
         if (lf == fa || lf == oa || !n.is_valid()) continue;
-        Point c = Point::Zero();
-        for (int k : ref::kFace[lf]) c += 0.25 * m.point(p.corners[k]);
-        p.moves.emplace_back(n, c);
+        p.moves.emplace_back(n, slot_position(m, p.corners, 20 + lf));
       }
     }
     return kNone;
@@ -721,16 +719,12 @@ struct Coarsener::Impl {
           const NodeId n = m.slot(d, 8 + e);
           if (!n.is_valid() || (ref::kEdge[e][0] != k && ref::kEdge[e][1] != k))
             continue;
-          const Point x = 0.5 * (m.point(m.corners(d)[ref::kEdge[e][0]]) +
-                                 m.point(m.corners(d)[ref::kEdge[e][1]]));
-          if (!place(n, x)) return false;
+          if (!place(n, slot_position(m, m.corners(d), 8 + e))) return false;
         }
         for (int f = 0; f < 6; ++f) {
           const NodeId n = m.slot(d, 20 + f);
           if (!n.is_valid() || !face_has(f, k)) continue;
-          Point x = Point::Zero();
-          for (int c : ref::kFace[f]) x += 0.25 * m.point(m.corners(d)[c]);
-          if (!place(n, x)) return false;
+          if (!place(n, slot_position(m, m.corners(d), 20 + f))) return false;
         }
       }
     }
@@ -750,17 +744,11 @@ struct Coarsener::Impl {
       const HexCorners& q = m.corners(d);
       for (int s = 8; s < 26; ++s) {
         if (m.slot(d, s) != v) continue;
-        Point want = Point::Zero();
-        double len = 0;
-        if (s < 20) {
-          const auto& e = ref::kEdge[s - 8];
-          want = 0.5 * (m.point(q[e[0]]) + m.point(q[e[1]]));
-          len = (m.point(q[e[0]]) - m.point(q[e[1]])).norm();
-        } else {
-          const auto& f = ref::kFace[s - 20];
-          for (int k : f) want += 0.25 * m.point(q[k]);
-          len = (m.point(q[f[0]]) - m.point(q[f[2]])).norm();
-        }
+        const SlotParents ps = slot_parents(q, s);
+        const Point want = hanging_position(m, ps);
+        // the edge's length / the face's diagonal (kFace corners 0 and 2)
+        const double len =
+            (m.point(ps.node[0]) - m.point(ps.node[ps.count == 2 ? 1 : 2])).norm();
         if ((x - want).norm() > 1e-12 * len) return false;
       }
     }

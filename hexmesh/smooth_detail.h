@@ -4,6 +4,7 @@
 
 #include "core/hex_mesh.h"
 #include "hexmesh/smooth.h"
+#include "hexmesh/transition.h"
 
 #include <array>
 #include <cstdint>
@@ -114,11 +115,8 @@ class Engine {
   std::vector<Kind> kind_;
   std::vector<std::uint32_t> cons_idx_;
   std::vector<Constraint> cons_;
-  struct Parents {
-    std::array<NodeId, 4> p;
-    int n = 0;
-  };
-  std::unordered_map<std::uint32_t, Parents> parents_;
+  std::unordered_map<std::uint32_t, SlotParents> parents_;
+  std::unordered_map<std::uint32_t, std::uint32_t> depth_;  // hanging nodes
   std::unordered_map<std::uint32_t, std::vector<NodeId>> deps_;
   std::vector<std::uint8_t> cell_ok_;
 

@@ -101,28 +101,32 @@ void Engine::classify() {
   const std::size_t n = m_.num_node_slots();
   kind_.assign(n, Kind::fixed);
   cons_idx_.assign(n, 0);
-  // hanging nodes: every node in an optional slot of a live cell
-  for (std::size_t ci = 0; ci < m_.num_cell_slots(); ++ci) {
-    const CellId c(ci);
-    if (!m_.is_alive(c) || !m_.is_transition(c)) continue;
-    const auto& q = m_.corners(c);
-    for (int s = ref::kFirstMidEdge; s < ref::kSlots; ++s) {
-      const NodeId u = m_.slot(c, s);
-      if (!u.is_valid() || parents_.count(u.idx())) continue;
-      Parents p;
-      if (s < ref::kFirstMidFace) {
-        p.n = 2;
-        for (int i = 0; i < 2; ++i) p.p[i] = q[ref::kEdge[s - 8][i]];
-      } else {
-        p.n = 4;
-        for (int i = 0; i < 4; ++i) p.p[i] = q[ref::kFace[s - 20][i]];
+  // hanging nodes: every node in an optional slot of a live cell, with the
+  // parents it follows (acyclic: a node whose every parent set leads back
+  // to itself is refused, so roots() and the placement order terminate)
+  const HangingNodes hn(m_);
+  for (NodeId u : hn.nodes()) parents_[u.idx()] = hn.parents(u);
+  for (const auto& [u, p] : parents_)
+    for (int i = 0; i < p.count; ++i)
+      deps_[p.node[i].idx()].push_back(NodeId(u));
+  for (auto& [v, d] : deps_) std::sort(d.begin(), d.end());
+  // a hanging node's depth: 1 + its deepest hanging parent's (placement
+  // follows parents before children)
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (NodeId u : hn.nodes()) {
+      const SlotParents& p = parents_.at(u.idx());
+      std::uint32_t d = 1;
+      for (int i = 0; i < p.count; ++i)
+        if (auto it = depth_.find(p.node[i].idx()); it != depth_.end())
+          d = std::max(d, it->second + 1);
+      auto [it, fresh] = depth_.try_emplace(u.idx(), d);
+      if (fresh || it->second < d) {
+        it->second = d;
+        changed = true;
       }
-      parents_[u.idx()] = p;
     }
   }
-  for (const auto& [u, p] : parents_)
-    for (int i = 0; i < p.n; ++i) deps_[p.p[i].idx()].push_back(NodeId(u));
-  for (auto& [v, d] : deps_) std::sort(d.begin(), d.end());
 
   std::vector<std::uint8_t> on_boundary(n, 0);
   for (std::size_t ci = 0; ci < m_.num_cell_slots(); ++ci) {
@@ -353,7 +357,8 @@ void Engine::roots(NodeId u, std::vector<NodeId>& out) const {
     out.push_back(u);
     return;
   }
-  for (int i = 0; i < it->second.n; ++i) roots(it->second.p[i], out);
+  // terminates: the parent graph is acyclic (classify())
+  for (int i = 0; i < it->second.count; ++i) roots(it->second.node[i], out);
 }
 
 bool Engine::try_move(const NodeId* nodes, const Point* targets, int n,
@@ -385,13 +390,15 @@ bool Engine::try_move(const NodeId* nodes, const Point* targets, int n,
   if (!deps_.empty()) {
     std::vector<NodeId> deps;
     for (std::size_t i = 0; i < moved; ++i) collect_deps(s.nodes[i], deps);
+    // parents before children (the breadth-first order of collect_deps()
+    // need not be one)
+    std::stable_sort(deps.begin(), deps.end(), [this](NodeId a, NodeId b) {
+      return depth_.at(a.idx()) < depth_.at(b.idx());
+    });
     for (NodeId d : deps) {
-      const Parents& p = parents_.at(d.idx());
-      Point x = Point::Zero();
-      for (int i = 0; i < p.n; ++i) x += m_.point(p.p[i]);
       s.nodes.push_back(d);
       s.old.push_back(m_.point(d));
-      m_.set_point(d, x / p.n);
+      m_.set_point(d, hanging_position(m_, parents_.at(d.idx())));
     }
   }
   for (NodeId v : s.nodes)

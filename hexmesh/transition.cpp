@@ -1,6 +1,10 @@
 #include "hexmesh/transition.h"
 
+#include "core/error.h"
 #include "hexmesh/quality.h"
+
+#include <algorithm>
+#include <string>
 
 namespace tthex {
 
@@ -144,6 +148,92 @@ double transition_min_detj(const HexMesh& m, CellId c) {
   for (const double d : dj)
     if (!(d >= mn)) mn = d;
   return mn;
+}
+
+SlotParents slot_parents(const HexCorners& q, int s) {
+  SlotParents p;
+  if (s < ref::kFirstMidFace) {
+    p.count = 2;
+    for (int i = 0; i < 2; ++i) p.node[i] = q[ref::kEdge[s - 8][i]];
+  } else {
+    p.count = 4;
+    for (int i = 0; i < 4; ++i) p.node[i] = q[ref::kFace[s - 20][i]];
+  }
+  return p;
+}
+
+Point hanging_position(const HexMesh& m, const SlotParents& p) {
+  if (p.count == 2) return 0.5 * (m.point(p.node[0]) + m.point(p.node[1]));
+  Point x = Point::Zero();
+  for (int i = 0; i < 4; ++i) x += 0.25 * m.point(p.node[i]);
+  return x;
+}
+
+namespace {
+
+bool same_set(const SlotParents& a, const SlotParents& b) {
+  if (a.count != b.count) return false;
+  for (int i = 0; i < a.count; ++i)
+    if (std::find(b.node.begin(), b.node.begin() + b.count, a.node[i]) ==
+        b.node.begin() + b.count)
+      return false;
+  return true;  // the parents of one slot are distinct nodes
+}
+
+}  // namespace
+
+HangingNodes::HangingNodes(const HexMesh& m) {
+  for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
+    const CellId c(ci);
+    if (!m.is_alive(c) || !m.is_transition(c)) continue;
+    for (int s = ref::kFirstMidEdge; s < ref::kSlots; ++s) {
+      const NodeId v = m.slot(c, s);
+      if (!v.is_valid()) continue;
+      const SlotParents p = slot_parents(m.corners(c), s);
+      auto& sets = sets_[v.idx()];
+      if (std::none_of(sets.begin(), sets.end(),
+                       [&](const SlotParents& q) { return same_set(p, q); }))
+        sets.push_back(p);
+    }
+  }
+  for (const auto& [v, sets] : sets_) nodes_.emplace_back(v);
+  std::sort(nodes_.begin(), nodes_.end());
+  std::set<std::uint32_t> active;
+  for (NodeId v : nodes_)
+    if (!resolve(v.idx(), active)) chosen_[v.idx()] = -1;  // final: none
+}
+
+// Depth first with the nodes being resolved in `active`: a set whose chain
+// comes back to one of them is skipped for the next. Only successes are
+// kept on the way down (a failure may be due to the nodes above).
+bool HangingNodes::resolve(std::uint32_t v, std::set<std::uint32_t>& active) {
+  if (auto it = chosen_.find(v); it != chosen_.end()) return it->second >= 0;
+  if (active.count(v)) return false;
+  active.insert(v);
+  const auto& sets = sets_.at(v);
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    bool ok = true;
+    for (int k = 0; k < sets[i].count && ok; ++k) {
+      const std::uint32_t p = sets[i].node[k].idx();
+      if (sets_.count(p)) ok = resolve(p, active);
+    }
+    if (ok) {
+      active.erase(v);
+      chosen_[v] = static_cast<int>(i);
+      return true;
+    }
+  }
+  active.erase(v);
+  return false;
+}
+
+const SlotParents& HangingNodes::parents(NodeId v) const {
+  const int i = chosen_.at(v.idx());
+  if (i < 0)
+    throw TopologyError("hanging node " + std::to_string(v.idx() + 1) +
+                        " depends on itself through every choice of parents "
+                        "(staggered edges: broken 2:1 grading)");
+  return sets_.at(v.idx())[static_cast<std::size_t>(i)];
 }
 
 }  // namespace tthex

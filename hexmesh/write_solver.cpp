@@ -203,73 +203,32 @@ namespace {
 
 using Terms = std::map<std::uint32_t, double>;  // mesh node idx -> weight
 
-// Hanging-node equations for the constraints export, chains resolved. A
-// node in the slots of several cells has a parent set per cell (its edge's
-// ends or its face's corners); a parent set that leads back to the node
-// (anisotropic 2:1 neighbours) is skipped for another one.
+// Hanging-node equations for the constraints export, chains resolved
+// through the parents HangingNodes chose (transition.h).
 class Hanging {
  public:
-  explicit Hanging(const HexMesh& m) {
-    for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
-      const CellId c(ci);
-      if (!m.is_alive(c) || !m.is_transition(c)) continue;
-      const auto& cc = m.corners(c);
-      for (int s = 8; s < 26; ++s) {
-        const NodeId v = m.slot(c, s);
-        if (!v.is_valid()) continue;
-        Terms t;
-        if (s < 20) {
-          for (int k : ref::kEdge[s - 8]) t[cc[k].idx()] += 0.5;
-        } else {
-          for (int k : ref::kFace[s - 20]) t[cc[k].idx()] += 0.25;
-        }
-        auto& cand = parents_[v.idx()];
-        if (std::find(cand.begin(), cand.end(), t) == cand.end()) cand.push_back(std::move(t));
-      }
-    }
-  }
-  [[nodiscard]] bool hangs(std::uint32_t v) const { return parents_.count(v) != 0; }
-  //! v in terms of free nodes only.
+  explicit Hanging(const HexMesh& m) : hn_(m) {}
+  [[nodiscard]] bool hangs(std::uint32_t v) const { return hn_.hangs(NodeId(v)); }
+  //! v in terms of free nodes only. \throw TopologyError (staggered edges)
   const Terms& resolved(std::uint32_t v) {
-    const Terms* r = try_resolve(v);
-    if (!r)
-      throw TopologyError("hanging node " + std::to_string(v + 1) +
-                          " depends on itself through every choice of parents (staggered edges: "
-                          "broken 2:1 grading)");
-    return *r;
+    if (auto it = done_.find(v); it != done_.end()) return it->second;
+    const SlotParents& ps = hn_.parents(NodeId(v));
+    Terms cand;
+    for (int k = 0; k < ps.count; ++k) cand[ps.node[k].idx()] += ps.weight();
+    Terms out;
+    for (const auto& [p, w] : cand) {
+      if (!hangs(p)) {
+        out[p] += w;
+        continue;
+      }
+      for (const auto& [q, w2] : resolved(p)) out[q] += w * w2;
+    }
+    return done_.emplace(v, std::move(out)).first->second;
   }
 
  private:
-  const Terms* try_resolve(std::uint32_t v) {
-    if (auto it = done_.find(v); it != done_.end()) return &it->second;
-    if (active_.count(v)) return nullptr;
-    active_.insert(v);
-    for (const Terms& cand : parents_.at(v)) {
-      Terms out;
-      bool ok = true;
-      for (const auto& [p, w] : cand) {
-        if (!hangs(p)) {
-          out[p] += w;
-          continue;
-        }
-        const Terms* sub = try_resolve(p);
-        if (!sub) {
-          ok = false;
-          break;
-        }
-        for (const auto& [q, w2] : *sub) out[q] += w * w2;
-      }
-      if (ok) {
-        active_.erase(v);
-        return &done_.emplace(v, std::move(out)).first->second;
-      }
-    }
-    active_.erase(v);
-    return nullptr;
-  }
-  std::unordered_map<std::uint32_t, std::vector<Terms>> parents_;
+  HangingNodes hn_;
   std::unordered_map<std::uint32_t, Terms> done_;
-  std::set<std::uint32_t> active_;
 };
 
 }  // namespace

@@ -2,16 +2,20 @@
 #include "core/predicates.h"
 #include "core/reference_hex.h"
 #include "fixtures.h"
+#include "hexmesh/coarsen.h"
 #include "hexmesh/dice.h"
 #include "hexmesh/generate.h"
 #include "hexmesh/quality.h"
 #include "hexmesh/smooth.h"
+#include "hexmesh/transition.h"
 #include "surface/surface.h"
 #include "tetmesh/tetrahedralize.h"
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <limits>
+#include <map>
 #include <random>
 #include <string>
 
@@ -384,5 +388,82 @@ TEST(Smooth, EveryMethodOnSamples) {
         EXPECT_GT(r.after.mean_scaled_jacobian, r.before.mean_scaled_jacobian);
       }
     }
+  }
+}
+
+// ---- hanging nodes (issue 13) ------------------------------------------------
+
+namespace {
+
+// Staggered edges: coarse A = [0,2]x[0,1]x[0,1] with midedge nodes at x = 1,
+// coarse B = [1,3]x[-1,0]x[-1,0] with midedge nodes at x = 2, unit cubes
+// around them. On the line y = z = 0 their edges overlap by one fine edge,
+// so (1,0,0) hangs from (2,0,0) and (2,0,0) from (1,0,0). Conforming, every
+// node at its place; the same mesh as tests/data/staggered_edges.tth.
+HexMesh staggered_edges() {
+  HexMesh m;
+  std::map<std::array<int, 3>, NodeId> ids;
+  const auto node = [&](int x, int y, int z) {
+    auto [it, fresh] = ids.try_emplace({x, y, z}, NodeId());
+    if (fresh) it->second = m.add_node(Point(x, y, z));
+    return it->second;
+  };
+  const auto box = [&](int x0, int x1, int y0, int y1, int z0, int z1, int mid) {
+    const CellId c = m.add_hex({node(x0, y0, z0), node(x1, y0, z0), node(x1, y1, z0),
+                                node(x0, y1, z0), node(x0, y0, z1), node(x1, y0, z1),
+                                node(x1, y1, z1), node(x0, y1, z1)});
+    if (mid < 0) return;
+    // the 4 edges along x: 0 (0,1), 2 (2,3), 4 (4,5), 6 (6,7)
+    m.set_slot(c, 8 + 0, node(mid, y0, z0));
+    m.set_slot(c, 8 + 2, node(mid, y1, z0));
+    m.set_slot(c, 8 + 4, node(mid, y0, z1));
+    m.set_slot(c, 8 + 6, node(mid, y1, z1));
+  };
+  box(0, 2, 0, 1, 0, 1, 1);  // A
+  box(2, 3, 0, 1, 0, 1, -1);
+  box(0, 1, -1, 0, -1, 0, -1);
+  box(1, 3, -1, 0, -1, 0, 2);  // B
+  for (int x = 0; x < 3; ++x) {
+    box(x, x + 1, -1, 0, 0, 1, -1);
+    box(x, x + 1, 0, 1, -1, 0, -1);
+  }
+  m.build_adjacency();
+  return m;
+}
+
+NodeId node_at(const HexMesh& m, const Point& p) {
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+    if (m.is_alive(NodeId(v)) && m.point(NodeId(v)) == p) return NodeId(v);
+  return NodeId();
+}
+
+}  // namespace
+
+// Before: the smoother's roots() recursed between (1,0,0) and (2,0,0) until
+// the stack overflowed. Now every user of the hanging-node rule refuses the
+// mesh the same way, and smooth() leaves it as it was.
+TEST(Smooth, StaggeredEdgesRefusedNotRecursed) {
+  HexMesh m = staggered_edges();
+  ASSERT_TRUE(check_topology(m).ok());
+  const NodeId a = node_at(m, Point(1, 0, 0)), b = node_at(m, Point(2, 0, 0));
+  const HangingNodes hn(m);
+  ASSERT_TRUE(hn.hangs(a));
+  ASSERT_TRUE(hn.hangs(b));
+  EXPECT_THROW((void)hn.parents(a), TopologyError);
+  EXPECT_THROW((void)hn.parents(b), TopologyError);
+  // the other midedge nodes (y = 1 or z = 1, off the shared line) resolve
+  const NodeId c = node_at(m, Point(1, 1, 1));
+  ASSERT_TRUE(hn.hangs(c));
+  EXPECT_EQ(hanging_position(m, hn.parents(c)), m.point(c));
+  const HexMesh orig = m;
+  for (SmoothMethod meth : kAll) {
+    try {
+      smooth(m, {.method = meth, .iterations = 2});
+      ADD_FAILURE() << to_string(meth) << ": staggered edges accepted";
+    } catch (const TopologyError& e) {
+      EXPECT_NE(std::string(e.what()).find("staggered"), std::string::npos) << e.what();
+    }
+    for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+      EXPECT_EQ(m.point(NodeId(v)), orig.point(NodeId(v)));
   }
 }
