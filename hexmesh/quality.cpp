@@ -527,6 +527,20 @@ double hex_min_detj_reported(const HexPoints& x) {
   return m;
 }
 
+bool hex_valid_reported(const HexPoints& x) {
+  // not inverted: hex_min_detj_reported() is is_inverted()'s test (and > 0
+  // implies det J > 0 at the centroid); then DP > 0 as hex_quality()
+  // computes dp
+  if (!(hex_min_detj_reported(x) > 0)) return false;
+  const Efg e = principal_axes(x);
+  const double dc = det3(e.e1, e.e2, e.e3) * (1.0 / 512.0);
+  double cmin_prop = corner_frame(x, 0).det * 0.125;
+  for (int i = 0; i < 8; ++i)
+    cmin_prop = nan_min(cmin_prop, corner_frame(x, i).det * 0.125);
+  return !std::isnan(cmin_prop) &&
+         fix_nan(clamp_v(cmin_prop / dc), -kVerdictMax) > 0;
+}
+
 void hex_scaled_jacobians(std::span<const HexPoints> x, std::span<double> out) {
   assert(out.size() >= x.size());
   for_batches(x.data(), x.size(), out.data(),

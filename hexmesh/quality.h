@@ -112,6 +112,14 @@ double hex_min_detj_reported(const HexPoints& x);
 inline bool is_inverted(const HexQuality& q) {
   return !(q.detj_centroid > 0 && q.detj_gauss_min > 0);
 }
+//! Thesis Table 2.1: severely distorted when DP <= 0 (a corner's det J <= 0,
+//! or the centroid's; NaN counts).
+inline bool is_dp_nonpositive(const HexQuality& q) { return !(q.dp > 0); }
+//! The report's verdict on a hex without the other metrics: equals
+//! !is_inverted(q) && !is_dp_nonpositive(q) for q = hex_quality(x), to the
+//! bit (the same expressions). A hex that passes has det J > 0 at its
+//! centroid, its 8 Gauss points and its 8 corners.
+bool hex_valid_reported(const HexPoints& x);
 
 //! Metrics of one tet (a,b,c,d), Verdict's definitions.
 struct TetQuality {

@@ -220,7 +220,7 @@ QualitySummary summarize(const HexMesh& m, const std::vector<HexQuality>& q,
   column_stats(s, q, kHexMetricNames, kHexMetricFields, &hex_acceptable_range);
   for (const auto& e : q) {
     if (is_inverted(e)) ++s.inverted;
-    if (!(e.dp > 0)) ++s.dp_nonpositive;
+    if (is_dp_nonpositive(e)) ++s.dp_nonpositive;
     if (!(e.kk_aspect_ratio_max < 2.5)) ++s.aspect_out;
     if (!(e.kk_skew_min_deg >= 45 && e.kk_skew_max_deg <= 135)) ++s.skew_out;
   }

@@ -67,7 +67,7 @@ SmoothQuality smooth_quality(const HexMesh& m, unsigned threads) {
     r.min_scaled_jacobian = std::min(r.min_scaled_jacobian, h.scaled_jacobian);
     sum += h.scaled_jacobian;
     if (is_inverted(h)) ++r.inverted;
-    const bool dp = !(h.dp > 0);
+    const bool dp = is_dp_nonpositive(h);
     if (dp) ++r.dp_nonpositive;
     if (dp || !(h.kk_aspect_ratio_max < 2.5) || !(h.kk_skew_min_deg >= 45) ||
         !(h.kk_skew_max_deg <= 135))
@@ -447,6 +447,7 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
         // the worst corner of the mesh never gets worse: no step may take a
         // corner below the sweep's starting minimum
         sp.floor = sj && opt.sj_keep_worst ? min_corner_sj(m, nt) : -2.0;
+        e.set_dependent_floor(sp.floor);
         // scratch index = thread block; patches follow the same index
         for_colours(colours, nt, scratch, counters,
                     [&](NodeId v, Scratch& s, Counters& k) {
@@ -488,6 +489,7 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
             if (e.movable(u)) nodes.push_back(u);
       }
       sp.floor = opt.sj_keep_worst ? worst : -2.0;
+      e.set_dependent_floor(sp.floor);
       std::sort(nodes.begin(), nodes.end());
       nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
       if (nodes.empty()) break;
@@ -499,6 +501,7 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
       r.polish_nodes += nodes.size();
       if (counters[0].accepted == before) break;
     }
+    e.set_dependent_floor(-2.0);  // the joint polish moves no parent
     if (opt.joint_patches > 0) {
       const auto j0 = std::chrono::steady_clock::now();
       const JointStats js = joint_polish(e, opt.joint_target, opt.joint_patches,

@@ -87,8 +87,16 @@ class Engine {
     return deps_.count(v.idx()) != 0;
   }
   [[nodiscard]] bool cell_ok(CellId c) const { return cell_ok_[c.idx()]; }
-  //! The element check (centroid + Gauss points, octants of transitions).
+  //! The element check: the quality report's (det J > 0 at the centroid,
+  //! the Gauss points and the corners of the corner hex, i.e. not inverted
+  //! and DP > 0), and the centroid + Gauss points of the octants of a
+  //! transition element.
   [[nodiscard]] bool cell_valid(CellId c) const;
+  //! The keep-the-worst rule for the hexes that a move changes through the
+  //! hanging nodes that follow it (the moved node's objective does not see
+  //! that change): no corner scaled Jacobian of a hex with a moved hanging
+  //! node as a corner may end below sj (-2: no such rule, the default).
+  void set_dependent_floor(double sj) { dep_floor_ = sj; }
 
   //! Projects a direction onto the node's freedom (plane / line).
   [[nodiscard]] Point project_dir(NodeId v, const Point& d) const;
@@ -119,12 +127,14 @@ class Engine {
   std::unordered_map<std::uint32_t, std::uint32_t> depth_;  // hanging nodes
   std::unordered_map<std::uint32_t, std::vector<NodeId>> deps_;
   std::vector<std::uint8_t> cell_ok_;
+  double dep_floor_ = -2;
 
   void classify();
   void classify_boundary(NodeId v);
   bool snap(const Constraint& k, bool plane, Point& q) const;
   void collect_deps(NodeId v, std::vector<NodeId>& out) const;
   void roots(NodeId u, std::vector<NodeId>& out) const;
+  bool dependents_above_floor(std::size_t first, const Scratch& s) const;
 };
 
 //! Runs f(node, scratch, counters) for every node, colour by colour; the

@@ -79,12 +79,34 @@ Engine::Engine(HexMesh& m, const SmoothOptions& opt) : m_(m), opt_(opt) {
 }
 
 bool Engine::cell_valid(CellId c) const {
-  if (m_.is_transition(c)) return transition_min_detj(m_, c) > 0;
-  // both summations of det J: the quality report's (which counts inverted
-  // hexes) and hex_geometry's; near 0 they can differ in sign, and a move
-  // that only one of them accepts left one femur hex reported inverted
+  // The quality report's own check of the corner hex: det J > 0 at the
+  // centroid, the Gauss points and the 8 corners (DP > 0). The corners
+  // matter: a hex whose hanging-node corner follows its parents is in no
+  // objective, and a corner of it could fold with every Gauss point still
+  // positive. The report judges a transition element by its corners too.
   const HexPoints x = m_.cell_points(c);
-  return min_detj_centroid_gauss(x) > 0 && hex_min_detj_reported(x) > 0;
+  if (!hex_valid_reported(x)) return false;
+  // and the element's own geometry: the octants of a transition element;
+  // hex_geometry's summation of det J for a plain hex (near 0 it can differ
+  // in sign from the report's, and a move that only one of them accepted
+  // left one femur hex reported inverted)
+  if (m_.is_transition(c)) return transition_min_detj(m_, c) > 0;
+  return min_detj_centroid_gauss(x) > 0;
+}
+
+// The hexes with a hanging node of s.nodes[first..] as a corner.
+bool Engine::dependents_above_floor(std::size_t first, const Scratch& s) const {
+  if (!(dep_floor_ > -2)) return true;
+  for (std::size_t i = first; i < s.nodes.size(); ++i)
+    for (CellId c : m_.cells_of(s.nodes[i])) {
+      if (std::find(m_.corners(c).begin(), m_.corners(c).end(), s.nodes[i]) ==
+          m_.corners(c).end())
+        continue;
+      const HexPoints x = m_.cell_points(c);
+      for (int a = 0; a < 8; ++a)
+        if (sj_corner(corner_matrix(x, a), nullptr) < dep_floor_) return false;
+    }
+  return true;
 }
 
 const Constraint* Engine::constraint(NodeId v) const {
@@ -411,6 +433,7 @@ bool Engine::try_move(const NodeId* nodes, const Point* targets, int n,
     s.ok[i] = cell_valid(s.cells[i]);
     if (cell_ok_[s.cells[i].idx()] && !s.ok[i]) good = false;
   }
+  if (good && s.nodes.size() > moved) good = dependents_above_floor(moved, s);
   if (!good) {
     for (std::size_t i = s.nodes.size(); i-- > 0;)
       m_.set_point(s.nodes[i], s.old[i]);

@@ -467,3 +467,123 @@ TEST(Smooth, StaggeredEdgesRefusedNotRecursed) {
       EXPECT_EQ(m.point(NodeId(v)), orig.point(NodeId(v)));
   }
 }
+
+// ---- graded meshes keep every corner (issue 16) ------------------------------
+
+namespace {
+
+// A coarsened diced CAD solid as a new user makes one: the cross sample
+// tetrahedralized finely, diced (5,412 hexes), coarsened at every node in
+// one pass as `tthex coarsen --all` does (about 600 transition elements).
+HexMesh coarsened_cross() {
+  const TriSurface s = read_surface(std::string(TTHEX_DATA_DIR) + "/cross.off");
+  HexMesh m = dice(tetrahedralize(s, {.max_volume = 0.0005}));
+  Coarsener co(m);
+  const std::size_t n = m.num_node_slots();
+  for (std::size_t v = 0; v < n; ++v)
+    if (m.is_alive(NodeId(v))) co.coarsen_at(NodeId(v));
+  return m;
+}
+
+// What the quality report says, from the quality module alone.
+struct Reported {
+  std::size_t inverted = 0, dp_nonpositive = 0;
+  std::size_t corner_nonpositive = 0;  // detj_corner_min <= 0
+  double min_sj = 0;
+};
+Reported reported(const HexMesh& m) {
+  const std::vector<HexQuality> q = compute_quality(m);
+  const QualitySummary s = summarize(m, q);
+  Reported r;
+  r.inverted = s.inverted;
+  r.dp_nonpositive = s.dp_nonpositive;
+  r.min_sj = std::numeric_limits<double>::infinity();
+  for (const HexQuality& h : q) {
+    if (!(h.detj_corner_min > 0)) ++r.corner_nonpositive;
+    r.min_sj = std::min(r.min_sj, h.scaled_jacobian);
+  }
+  for (const MetricStats& ms : s.metrics) {
+    if (ms.name != "scaled_jacobian") continue;
+    EXPECT_EQ(ms.min, r.min_sj);
+  }
+  return r;
+}
+
+}  // namespace
+
+// On the unfixed smoother iso and thesis left 15-17 hexes with a folded
+// corner (DP <= 0, every Gauss point positive, so "inverted: 0"): a fine hex
+// whose hanging-node corner followed its parents was judged at its centroid
+// and Gauss points only; and opt took the worst scaled Jacobian from 0.050
+// to 0.017 through those hexes, which no node's objective sees.
+TEST(Smooth, CoarsenedDicedMeshKeepsEveryCorner) {
+  const HexMesh graded = coarsened_cross();
+  std::size_t transitions = 0;
+  for (std::size_t c = 0; c < graded.num_cell_slots(); ++c)
+    if (graded.is_alive(CellId(c)) && graded.is_transition(CellId(c))) ++transitions;
+  ASSERT_GT(transitions, 200u);
+  const Reported before = reported(graded);
+  ASSERT_EQ(before.corner_nonpositive, 0u);
+  ASSERT_EQ(before.dp_nonpositive, 0u);
+  ASSERT_EQ(before.inverted, 0u);
+  for (SmoothMethod meth : {SmoothMethod::iso, SmoothMethod::thesis, SmoothMethod::opt}) {
+    HexMesh m = graded;
+    const SmoothReport r =
+        smooth(m, {.method = meth, .iterations = 5, .joint_patches = 0});
+    const Reported after = reported(m);
+    const std::string what(to_string(meth));
+    EXPECT_EQ(after.corner_nonpositive, 0u) << what;
+    EXPECT_LE(after.dp_nonpositive, before.dp_nonpositive) << what;
+    EXPECT_EQ(after.inverted, 0u) << what;
+    if (meth == SmoothMethod::opt) {
+      EXPECT_GE(after.min_sj, before.min_sj) << what;  // the keep-the-worst rule
+      EXPECT_GT(r.after.mean_scaled_jacobian, r.before.mean_scaled_jacobian);
+    }
+    // the smoother's summary is the quality report's
+    EXPECT_EQ(r.before.inverted, before.inverted) << what;
+    EXPECT_EQ(r.before.dp_nonpositive, before.dp_nonpositive) << what;
+    EXPECT_EQ(r.after.inverted, after.inverted) << what;
+    EXPECT_EQ(r.after.dp_nonpositive, after.dp_nonpositive) << what;
+    EXPECT_EQ(r.after.min_scaled_jacobian, after.min_sj) << what;
+    EXPECT_NEAR(r.volume_change_rel, 0, 1e-12) << what;
+    // every hanging node still at its edge's midpoint / face's centre
+    for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
+      if (!m.is_alive(CellId(c)) || !m.is_transition(CellId(c))) continue;
+      const auto& q = m.corners(CellId(c));
+      for (int sl = 8; sl < 26; ++sl) {
+        const NodeId v = m.slot(CellId(c), sl);
+        if (!v.is_valid()) continue;
+        Point want = Point::Zero();
+        const bool edge = sl < 20;
+        for (int i = 0; i < (edge ? 2 : 4); ++i)
+          want += m.point(q[edge ? ref::kEdge[sl - 8][i] : ref::kFace[sl - 20][i]]);
+        want /= edge ? 2 : 4;
+        EXPECT_LT((m.point(v) - want).norm(), 1e-12) << what << " hex " << c;
+      }
+    }
+  }
+}
+
+// hex_valid_reported() is the report's verdict to the bit, on hexes from
+// fine to folded (random corners around a unit cube).
+TEST(Smooth, ValidReportedIsTheReportsVerdict) {
+  std::mt19937 rng(5);
+  std::size_t valid = 0, folded_corner = 0;
+  for (double amp : {0.05, 0.2, 0.35, 0.5, 0.8})
+    for (int i = 0; i < 4000; ++i) {
+      std::uniform_real_distribution<double> u(-amp, amp);
+      HexPoints x;
+      for (int a = 0; a < 8; ++a) {
+        const auto& c = ref::kCornerRst[a];
+        x[a] = Point(0.5 * (c[0] + 1) + u(rng), 0.5 * (c[1] + 1) + u(rng),
+                     0.5 * (c[2] + 1) + u(rng));
+      }
+      const HexQuality q = hex_quality(x);
+      const bool want = !is_inverted(q) && !is_dp_nonpositive(q);
+      ASSERT_EQ(hex_valid_reported(x), want) << "amp " << amp << " #" << i;
+      valid += want;
+      folded_corner += !is_inverted(q) && is_dp_nonpositive(q);
+    }
+  EXPECT_GT(valid, 1000u);
+  EXPECT_GT(folded_corner, 100u);  // the case the smoother used to miss
+}
