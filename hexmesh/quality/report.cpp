@@ -231,7 +231,7 @@ QualitySummary summarize(const HexMesh& m, const std::vector<HexQuality>& q,
   column_stats(s, q, kHexMetricNames, kHexMetricFields, &hex_acceptable_range);
   for (const auto& e : q) {
     if (is_inverted(e)) ++s.inverted;
-    if (!(e.dp > 0)) ++s.dp_nonpositive;
+    if (is_dp_nonpositive(e)) ++s.dp_nonpositive;
     if (outside_thesis_aspect(e)) ++s.aspect_out;
     if (outside_thesis_skew(e)) ++s.skew_out;
   }
