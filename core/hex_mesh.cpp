@@ -809,6 +809,11 @@ TopologyReport check_topology(const HexMesh& m) {
       if (s == 7 && !m.is_transition(CellId(c))) break;
     }
   }
+  const NonConformity open = find_nonconforming_faces(m);
+  r.nonconforming_faces = open.faces;
+  if (open.faces)
+    r.problems.push_back("non-conforming (" + std::to_string(open.faces) + " faces): " +
+                         open.first);
   for (std::size_t v = 0; v < nv; ++v)
     if (m.is_alive(NodeId(v)) && !used[v]) ++r.unused_nodes;
   if (r.unused_nodes)

@@ -237,12 +237,27 @@ class HexMesh {
   [[nodiscard]] SubFaces sub_faces(CellId c, int lf) const;
 };
 
+//! Faces matched on one side only (find_nonconforming_faces()).
+struct NonConformity {
+  std::size_t coarse_faces = 0;  //!< faces covered by finer faces
+  std::size_t faces = 0;         //!< those and the finer faces
+  std::string first;             //!< the first one, described (1-based ids)
+};
+
+//! Faces that the adjacency calls boundary although 2 or 4 finer boundary
+//! faces of other hexes cover them: the nodes hanging on their edges (nodes
+//! that share a hex edge with both ends) are not in their slots. A graded
+//! mesh whose transition elements were lost looks like that. \pre
+//! has_adjacency() (returns nothing otherwise)
+NonConformity find_nonconforming_faces(const HexMesh& m);
+
 //! Result of check_topology(): counts and the first problems found.
 struct TopologyReport {
   std::size_t cells = 0, nodes = 0;
   std::size_t interior_faces = 0, boundary_faces = 0, graded_faces = 0;
   std::size_t nonreciprocal = 0, inverted = 0, bad_nodes = 0;
   std::size_t unused_nodes = 0;
+  std::size_t nonconforming_faces = 0;  //!< NonConformity::faces
   std::vector<std::string> problems;  //!< at most 20 messages
   [[nodiscard]] bool ok() const { return problems.empty(); }
 };
@@ -250,7 +265,8 @@ struct TopologyReport {
 //! Consistency checker: valid and alive node ids, no repeated corner, every
 //! interior face shared by exactly two hexes, adjacency reciprocal, every
 //! element positively oriented (det J > 0 at the centroid and the 8 Gauss
-//! points). \pre has_adjacency()
+//! points), no face matched on one side only ("non-conforming (N faces)").
+//! \pre has_adjacency()
 TopologyReport check_topology(const HexMesh& m);
 
 }  // namespace tthex

@@ -328,7 +328,7 @@ void write_hex_mesh(const HexMesh& m, const std::string& path,
     case Format::kMsh:
       if (!opt.cell_fields.empty())
         throw InvalidInput(path + ": .msh cannot hold cell fields; use .vtu");
-      return write_msh(m, path);
+      return write_msh(m, path, opt);
     case Format::kTth:
       if (!opt.cell_fields.empty())
         throw InvalidInput(path + ": .tth cannot hold cell fields; use .vtu");

@@ -26,19 +26,27 @@ struct CellField {
 
 struct WriteOptions {
   std::vector<CellField> cell_fields;
+  //! Write the corners of transition elements only (the file then holds a
+  //! non-conforming mesh: tthex info says so when it reads it back).
+  bool drop_transitions = false;
 };
 
-//! Writes a hex mesh. .vtu and .msh hold the 8 corners of each hex only (no
-//! standard cell type has the optional midedge/midface slots; the nodes in
-//! them are still written as points); .tth keeps all 26 slots. Live cells are numbered contiguously in id order;
-//! node ids are kept where the format allows (.msh, .tth: tag = id + 1;
-//! .vtu: point data "node_id"), dead nodes are dropped.
-//! \throw InvalidInput for an unknown extension, IoError on write failure
+//! Writes a hex mesh. .tth keeps all 26 slots; .vtu and .msh write the 8
+//! corners of each hex as a linear hex and carry the transition elements'
+//! slots beside (.vtu: cell data "tthex_slots"; .msh: 3-node lines and
+//! 9-node quads in the physical groups "tthex:midedge" / "tthex:midface";
+//! docs/formats.md), which their readers put back. Live cells are numbered
+//! contiguously in id order; node ids are kept as the file's 1-based ids
+//! (.msh, .tth: tag = id + 1; .vtu: point data "node_id" = id + 1), dead
+//! nodes are dropped.
+//! \throw InvalidInput for an unknown extension, for a graded mesh whose
+//! slots .msh cannot express (unless opt.drop_transitions), IoError on write
+//! failure
 void write_hex_mesh(const HexMesh& m, const std::string& path,
                     const WriteOptions& opt = {});
 void write_vtu(const HexMesh& m, const std::string& path,
                const WriteOptions& opt = {});
-void write_msh(const HexMesh& m, const std::string& path);
+void write_msh(const HexMesh& m, const std::string& path, const WriteOptions& opt = {});
 void write_tth(const HexMesh& m, const std::string& path);
 
 //! Writes a tet mesh (.vtu or .msh), material as cell data / physical group.
@@ -58,12 +66,12 @@ struct MeshFile {
 struct MeshContents {
   std::vector<Point> points;
   //! The node id each point asks for (.msh/.tth: tag - 1; .vtu: point data
-  //! "node_id"), or empty when the file names none.
+  //! "node_id" - 1), or empty when the file names none.
   std::vector<std::int64_t> node_ids;
   std::vector<std::array<std::uint32_t, 8>> hexes;  //!< corners, DESIGN order
   std::vector<int> hex_materials;
-  //! Optional slots 8-25 of transition hexes (.tth only): hex index and the
-  //! 18 point indices, kNoPoint where a slot is empty.
+  //! Optional slots 8-25 of transition hexes (.tth, .vtu, .msh): hex index
+  //! and the 18 point indices, kNoPoint where a slot is empty.
   std::vector<std::pair<std::uint32_t, std::array<std::uint32_t, 18>>> extra;
   std::vector<std::array<std::uint32_t, 4>> tets;
   std::vector<int> tet_materials;

@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -131,6 +132,52 @@ class TagMap {
 inline std::int64_t max_kept_node_id(std::size_t nodes) {
   return 8 * static_cast<std::int64_t>(nodes) + (1 << 20);
 }
+
+// ---- transition elements in .vtu and .msh (graded_io.cpp) -----------------
+
+//! The .vtu cell data array of the slot table.
+inline constexpr const char* kVtuSlotArray = "tthex_slots";
+//! The .msh physical groups of the midedge lines and the midface quads.
+inline constexpr const char* kMshMidedgeGroup = "tthex:midedge";
+inline constexpr const char* kMshMidfaceGroup = "tthex:midface";
+
+//! True when a live cell of m is a transition element.
+bool has_transitions(const HexMesh& m);
+//! Why the optional slots e (point indices, kNoPoint = empty) of a hex with
+//! corners q cannot be, or "" when they can: a slot holds a corner, or two
+//! slots hold the same node.
+std::string check_slot_row(const std::array<std::uint32_t, 8>& q,
+                           const std::array<std::uint32_t, 18>& e);
+
+//! A graded mesh as gmsh elements: a 3-node line (ends, midedge node) per
+//! split edge, a 9-node quad (corners, midedge nodes of its edges 0-1 1-2
+//! 2-3 3-0, midface node) per split face.
+struct GradedElements {
+  std::vector<std::array<NodeId, 3>> lines;
+  std::vector<std::array<NodeId, 9>> quads;
+};
+//! Fills out; returns "" or why m's slots cannot be written that way (the
+//! hexes on an edge or face disagree on its slot node, or a midface node
+//! lacks its face's midedge nodes).
+std::string graded_elements(const HexMesh& m, GradedElements& out);
+
+//! The lines and quads as read (point indices) with the file position of
+//! each, for errors.
+struct GradedLine {
+  std::array<std::uint32_t, 3> nodes;
+  std::size_t pos;
+};
+struct GradedQuad {
+  std::array<std::uint32_t, 9> nodes;
+  std::size_t pos;
+};
+//! Sets c.extra from the lines and quads: a hex edge with a line gets its
+//! midedge node, a hex face with a quad its midface node. Calls fail(pos,
+//! what), which must throw, for a line or quad on no hex, two on one edge
+//! or face, or a slot row that check_slot_row() refuses.
+void slots_from_graded(MeshContents& c, const std::vector<GradedLine>& lines,
+                       const std::vector<GradedQuad>& quads,
+                       const std::function<void(std::size_t, const std::string&)>& fail);
 
 // per-format entry points
 MeshContents read_msh(const std::string& path, std::string_view text);

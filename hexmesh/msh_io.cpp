@@ -16,6 +16,8 @@ using io::TextCursor;
 
 constexpr int kMshTet = 4;
 constexpr int kMshHex = 5;
+constexpr int kMshLine3 = 8;
+constexpr int kMshQuad9 = 10;
 
 // ---- writing --------------------------------------------------------------
 
@@ -63,10 +65,46 @@ std::string quoted_name(const std::string& s) {
   return r;
 }
 
+// Bounding box of the nodes of the graded lines or quads.
+template <class Elems>
+std::pair<Point, Point> box_of(const Elems& elems, const std::vector<Point>& pts) {
+  Point lo = Point::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& e : elems)
+    for (NodeId v : e) {
+      lo = lo.cwiseMin(pts[v.idx()]);
+      hi = hi.cwiseMax(pts[v.idx()]);
+    }
+  return {lo, hi};
+}
+
+// A curve or surface entity (tag 1, physical group 1) holding the graded
+// lines or quads.
+template <class Elems>
+void write_graded_entity(AtomicWriter& w, const Elems& elems, const std::vector<Point>& pts) {
+  if (elems.empty()) return;
+  const auto [lo, hi] = box_of(elems, pts);
+  w << 1;
+  for (int k = 0; k < 3; ++k) w << ' ' << lo[k];
+  for (int k = 0; k < 3; ++k) w << ' ' << hi[k];
+  w << " 1 1 0\n";
+}
+
+template <class Elems>
+void write_graded_block(AtomicWriter& w, const Elems& elems, int dim, int type,
+                        std::size_t& tag) {
+  if (elems.empty()) return;
+  w << dim << " 1 " << type << ' ' << elems.size() << '\n';
+  for (const auto& e : elems) {
+    w << ++tag;
+    for (NodeId v : e) w << ' ' << v.idx() + 1;
+    w << '\n';
+  }
+}
+
 template <class Mesh>
 void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
                     const std::map<int, std::string>& names,
-                    const std::string& path) {
+                    const std::string& path, const io::GradedElements& g = {}) {
   // materials, their bounding boxes, and the runs of equal material
   struct Box {
     Point lo = Point::Constant(std::numeric_limits<double>::infinity());
@@ -107,7 +145,10 @@ void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
 
   AtomicWriter w(path);
   w << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
-  w << "$PhysicalNames\n" << mats.size() << '\n';
+  const std::size_t nl = g.lines.size(), nq = g.quads.size();
+  w << "$PhysicalNames\n" << mats.size() + (nl ? 1 : 0) + (nq ? 1 : 0) << '\n';
+  if (nl) w << "1 1 \"" << io::kMshMidedgeGroup << "\"\n";
+  if (nq) w << "2 1 \"" << io::kMshMidfaceGroup << "\"\n";
   for (const auto& [mat, b] : mats) {
     auto it = names.find(mat);
     w << "3 " << mat << " \"";
@@ -118,7 +159,9 @@ void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
     w << "\"\n";
   }
   w << "$EndPhysicalNames\n";
-  w << "$Entities\n0 0 0 " << mats.size() << '\n';
+  w << "$Entities\n0 " << (nl ? 1 : 0) << ' ' << (nq ? 1 : 0) << ' ' << mats.size() << '\n';
+  write_graded_entity(w, g.lines, pts);
+  write_graded_entity(w, g.quads, pts);
   for (const auto& [mat, b] : mats) {
     w << b.entity;
     for (int k = 0; k < 3; ++k) w << ' ' << b.lo[k];
@@ -140,8 +183,9 @@ void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
       }
   }
   w << "$EndNodes\n";
-  w << "$Elements\n" << blocks << ' ' << cells << ' ' << (cells ? 1 : 0)
-    << ' ' << cells << '\n';
+  const std::size_t all = cells + nl + nq;
+  w << "$Elements\n" << blocks + (nl ? 1 : 0) + (nq ? 1 : 0) << ' ' << all << ' '
+    << (all ? 1 : 0) << ' ' << all << '\n';
   std::size_t tag = 0, c = 0;
   while (c < a.cell_slots()) {
     if (!a.cell_alive(c)) {
@@ -163,6 +207,8 @@ void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
       w << '\n';
     }
   }
+  write_graded_block(w, g.lines, 1, kMshLine3, tag);
+  write_graded_block(w, g.quads, 2, kMshQuad9, tag);
   w << "$EndElements\n";
   w.commit();
 }
@@ -224,6 +270,9 @@ class MshReader {
       cur_.expect("$End" + n);
     }
     if (!have_nodes_) cur_.fail("no $Nodes section");
+    io::slots_from_graded(out_, lines_, quads_, [this](std::size_t pos, const std::string& what) {
+      cur_.fail_at(pos, what);
+    });
     return std::move(out_);
   }
 
@@ -247,8 +296,10 @@ class MshReader {
       std::string_view s = cur_.rest_of_line();
       if (s.size() < 2 || s.front() != '"' || s.back() != '"')
         cur_.fail_at(cur_.pos() - 1, "physical name must be quoted");
-      if (dim == 3)
-        out_.material_names[tag] = std::string(s.substr(1, s.size() - 2));
+      const std::string_view name = s.substr(1, s.size() - 2);
+      if (dim == 3) out_.material_names[tag] = std::string(name);
+      if ((dim == 1 && name == io::kMshMidedgeGroup) || (dim == 2 && name == io::kMshMidfaceGroup))
+        graded_phys_[dim - 1] = tag;
     }
   }
 
@@ -267,6 +318,7 @@ class MshReader {
         for (std::int64_t p = 0; p < np; ++p) {
           const std::int64_t ph = cur_.integer("physical tag");
           if (p == 0 && dim == 3) volume_phys_[tag] = clamp_int(ph);
+          if (dim == 1 || dim == 2) graded_entity(dim, tag, ph);
         }
         if (dim > 0) {
           const std::int64_t nb = cur_.integer("number of bounding entities");
@@ -396,7 +448,7 @@ class MshReader {
     cur_.check_count(n, 4, "element");
     std::int64_t total = 0;
     for (std::int64_t b = 0; b < blocks; ++b) {
-      cur_.integer("entity dimension", 0, 3);
+      const int edim = static_cast<int>(cur_.integer("entity dimension", 0, 3));
       const int entity = clamp_int(cur_.integer("entity tag"));
       const int type = clamp_int(cur_.integer("element type"));
       const std::size_t bat = cur_.pos();
@@ -406,6 +458,15 @@ class MshReader {
                               std::to_string(n) + " elements announced");
       total += k;
       cur_.rest_of_line();
+      if (is_graded(type, edim, entity_graded(edim, entity))) {
+        for (std::int64_t i = 0; i < k; ++i) {
+          const std::size_t at = (cur_.skip_space(), cur_.pos());
+          const std::int64_t e = cur_.integer("element tag");
+          graded_element(type, at, [&] { return node_ref(e); });
+          end_of_element_line(e, type == kMshLine3 ? 3 : 9);
+        }
+        continue;
+      }
       if (type != kMshHex && type != kMshTet) {
         for (std::int64_t i = 0; i < k; ++i) {
           if (cur_.pos() >= cur_.text().size())
@@ -442,8 +503,23 @@ class MshReader {
     const std::int64_t n = cur_.integer("number of elements");
     cur_.check_count(n, 6, "element");
     for (std::int64_t i = 0; i < n; ++i) {
+      const std::size_t at = (cur_.skip_space(), cur_.pos());
       const std::int64_t elem = cur_.integer("element tag");
       const int type = clamp_int(cur_.integer("element type"));
+      if (type == kMshLine3 || type == kMshQuad9) {
+        const std::int64_t nt = cur_.integer("number of tags", 0, 64);
+        int phys = 0;
+        for (std::int64_t t = 0; t < nt; ++t) {
+          const int v = clamp_int(cur_.integer("tag"));
+          if (t == 0) phys = v;
+        }
+        const int dim = type == kMshLine3 ? 1 : 2;
+        if (is_graded(type, dim, phys == graded_phys_[dim - 1])) {
+          graded_element(type, at, [&] { return node_ref(elem); });
+          end_of_element_line(elem, type == kMshLine3 ? 3 : 9);
+          continue;
+        }
+      }
       if (type != kMshHex && type != kMshTet) {
         cur_.rest_of_line();
         ++out_.skipped_elements;
@@ -528,6 +604,7 @@ class MshReader {
         for (std::int64_t p = 0; p < np; ++p) {
           const int ph = int_field("physical tag");
           if (p == 0 && dim == 3) volume_phys_[tag] = ph;
+          if (dim == 1 || dim == 2) graded_entity(dim, tag, ph);
         }
         if (dim > 0) {
           const std::int64_t nb = size_field("number of bounding entities");
@@ -595,7 +672,7 @@ class MshReader {
     cur_.check_count(n, 16, "element");
     std::int64_t total = 0;
     for (std::int64_t b = 0; b < blocks; ++b) {
-      int_field("entity dimension");
+      const int edim = int_field("entity dimension");
       const int entity = int_field("entity tag");
       const int type = int_field("element type");
       const std::int64_t k = size_field("elements in block");
@@ -606,6 +683,14 @@ class MshReader {
       const int nn = nodes_of_type(type);
       if (nn == 0) cur_.fail("unknown element type " + std::to_string(type));
       cur_.check_count(k, static_cast<std::size_t>(8 * (nn + 1)), "element");
+      if (is_graded(type, edim, entity_graded(edim, entity))) {
+        for (std::int64_t i = 0; i < k; ++i) {
+          const std::size_t at = cur_.pos();
+          const std::int64_t e = size_field("element tag");
+          graded_element(type, at, [&] { return node_ref_bin(e, size_field("node tag")); });
+        }
+        continue;
+      }
       if (type != kMshHex && type != kMshTet) {
         cur_.set_pos(cur_.pos() + static_cast<std::size_t>(k) *
                                       static_cast<std::size_t>(8 * (nn + 1)));
@@ -675,7 +760,11 @@ class MshReader {
           if (t == 1) elementary = v;
         }
         const int mat = phys != 0 ? phys : elementary;
-        if (type == kMshHex) {
+        const int gdim = type == kMshLine3 ? 1 : 2;
+        if ((type == kMshLine3 || type == kMshQuad9) &&
+            is_graded(type, gdim, phys == graded_phys_[gdim - 1])) {
+          graded_element(type, cur_.pos(), [&] { return node_ref_bin(e, int_field("node tag")); });
+        } else if (type == kMshHex) {
           auto& q = out_.hexes.emplace_back();
           for (auto& v : q) v = node_ref_bin(e, int_field("node tag"));
           out_.hex_materials.push_back(mat);
@@ -691,19 +780,67 @@ class MshReader {
     }
   }
 
+  // ---- the transition elements' lines and quads ---------------------------
+
+  // Entities of dimension 1 and 2 in our physical groups.
+  void graded_entity(int dim, std::int64_t tag, std::int64_t phys) {
+    if (phys == graded_phys_[dim - 1]) graded_entities_[dim - 1].push_back(tag);
+  }
+  bool entity_graded(int dim, std::int64_t tag) const {
+    if (dim != 1 && dim != 2) return false;
+    const auto& e = graded_entities_[dim - 1];
+    return std::find(e.begin(), e.end(), tag) != e.end();
+  }
+  // A line or quad of our groups; any other element of those groups is an
+  // error (the groups hold nothing else).
+  bool is_graded(int type, int dim, bool in_group) {
+    if (!in_group) return false;
+    if ((dim == 1 && type != kMshLine3) || (dim == 2 && type != kMshQuad9))
+      cur_.fail(std::string("physical group ") +
+                (dim == 1 ? io::kMshMidedgeGroup : io::kMshMidfaceGroup) +
+                " holds elements of type " + std::to_string(type) + ", expected " +
+                (dim == 1 ? "3-node lines (8)" : "9-node quads (10)"));
+    return true;
+  }
+  template <class Node>
+  void graded_element(int type, std::size_t at, Node&& node) {
+    if (type == kMshLine3) {
+      auto& l = lines_.emplace_back();
+      l.pos = at;
+      for (auto& v : l.nodes) v = node();
+    } else {
+      auto& q = quads_.emplace_back();
+      q.pos = at;
+      for (auto& v : q.nodes) v = node();
+    }
+  }
+
   TextCursor cur_;
   bool binary_ = false, swap_ = false;
   bool v4_ = true;
   bool have_nodes_ = false;
   io::TagMap tags_;
   std::unordered_map<std::int64_t, int> volume_phys_;
+  std::array<std::int64_t, 2> graded_phys_{std::numeric_limits<std::int64_t>::min(),
+                                           std::numeric_limits<std::int64_t>::min()};
+  std::array<std::vector<std::int64_t>, 2> graded_entities_;
+  std::vector<io::GradedLine> lines_;
+  std::vector<io::GradedQuad> quads_;
   MeshContents out_;
 };
 
 }  // namespace
 
-void write_msh(const HexMesh& m, const std::string& path) {
-  write_msh_impl(HexAccess{m}, m.points(), m.material_names(), path);
+void write_msh(const HexMesh& m, const std::string& path, const WriteOptions& opt) {
+  io::GradedElements g;
+  if (!opt.drop_transitions && io::has_transitions(m)) {
+    const std::string why = io::graded_elements(m, g);
+    if (!why.empty())
+      throw InvalidInput(path + ": .msh cannot carry this mesh's transition elements (" + why +
+                         "); write .tth or .vtu, or a solver deck with tthex export, or drop "
+                         "them (--drop-transitions)");
+  }
+  write_msh_impl(HexAccess{m}, m.points(), m.material_names(), path, g);
 }
 
 namespace io {

@@ -21,142 +21,6 @@ using io::TextCursor;
 constexpr int kVtkTetra = 10;
 constexpr int kVtkHexahedron = 12;
 
-// ---- writing --------------------------------------------------------------
-
-std::string xml_escape(const std::string& s) {
-  std::string r;
-  for (char c : s) {
-    switch (c) {
-      case '&': r += "&amp;"; break;
-      case '<': r += "&lt;"; break;
-      case '>': r += "&gt;"; break;
-      case '"': r += "&quot;"; break;
-      case '\n': r += "&#10;"; break;
-      default: r += c;
-    }
-  }
-  return r;
-}
-
-// Writes one cell type's mesh; Cells(c) gives the corners of live cell c.
-template <class Mesh>
-struct VtuSource;
-
-template <>
-struct VtuSource<HexMesh> {
-  const HexMesh& m;
-  static constexpr int kNodes = 8, kType = kVtkHexahedron;
-  [[nodiscard]] std::size_t node_slots() const { return m.num_node_slots(); }
-  [[nodiscard]] bool node_alive(std::size_t v) const { return m.is_alive(NodeId(v)); }
-  [[nodiscard]] std::size_t cell_slots() const { return m.num_cell_slots(); }
-  [[nodiscard]] bool cell_alive(std::size_t c) const { return m.is_alive(CellId(c)); }
-  [[nodiscard]] int material(std::size_t c) const { return m.material(CellId(c)); }
-  [[nodiscard]] const HexCorners& corners(std::size_t c) const { return m.corners(CellId(c)); }
-  [[nodiscard]] const Point& point(std::size_t v) const { return m.point(NodeId(v)); }
-  [[nodiscard]] std::size_t live_cells() const { return m.num_cells(); }
-  [[nodiscard]] std::size_t live_nodes() const { return m.num_nodes(); }
-};
-
-template <>
-struct VtuSource<TetMesh> {
-  const TetMesh& m;
-  static constexpr int kNodes = 4, kType = kVtkTetra;
-  [[nodiscard]] std::size_t node_slots() const { return m.num_nodes(); }
-  [[nodiscard]] bool node_alive(std::size_t) const { return true; }
-  [[nodiscard]] std::size_t cell_slots() const { return m.num_tets(); }
-  [[nodiscard]] bool cell_alive(std::size_t) const { return true; }
-  [[nodiscard]] int material(std::size_t c) const { return m.material(TetId(c)); }
-  [[nodiscard]] const TetCorners& corners(std::size_t c) const { return m.tet(TetId(c)); }
-  [[nodiscard]] const Point& point(std::size_t v) const { return m.point(NodeId(v)); }
-  [[nodiscard]] std::size_t live_cells() const { return m.num_tets(); }
-  [[nodiscard]] std::size_t live_nodes() const { return m.num_nodes(); }
-};
-
-template <class Mesh>
-void write_vtu_impl(const VtuSource<Mesh>& a, const std::string& path,
-                    const WriteOptions& opt) {
-  using S = VtuSource<Mesh>;
-  const std::size_t nc = a.live_cells(), np = a.live_nodes();
-  for (const auto& f : opt.cell_fields)
-    if (f.values.size() != nc)
-      throw InvalidInput(path + ": cell field '" + f.name + "' has " +
-                         std::to_string(f.values.size()) + " values for " +
-                         std::to_string(nc) + " cells");
-  // new point index of every live node
-  std::vector<std::uint32_t> index(a.node_slots(), MeshContents::kNoPoint);
-  std::uint32_t next = 0;
-  for (std::size_t v = 0; v < a.node_slots(); ++v)
-    if (a.node_alive(v)) index[v] = next++;
-  for (std::size_t c = 0; c < a.cell_slots(); ++c) {
-    if (!a.cell_alive(c)) continue;
-    for (NodeId v : a.corners(c))
-      if (!v.is_valid() || v.idx() >= index.size() ||
-          index[v.idx()] == MeshContents::kNoPoint)
-        throw InvalidInput(path + ": cell " + std::to_string(c) +
-                           " uses a missing or dead node");
-  }
-
-  AtomicWriter w(path);
-  w << "<?xml version=\"1.0\"?>\n"
-       "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
-       "byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-       "<UnstructuredGrid>\n"
-    << "<Piece NumberOfPoints=\"" << np << "\" NumberOfCells=\"" << nc
-    << "\">\n";
-  w << "<PointData>\n<DataArray type=\"Int64\" Name=\"node_id\" "
-       "format=\"ascii\">\n";
-  for (std::size_t v = 0; v < a.node_slots(); ++v)
-    if (a.node_alive(v)) w << v << '\n';
-  w << "</DataArray>\n</PointData>\n";
-  w << "<CellData>\n<DataArray type=\"Int32\" Name=\"material\" "
-       "format=\"ascii\">\n";
-  for (std::size_t c = 0; c < a.cell_slots(); ++c)
-    if (a.cell_alive(c)) w << a.material(c) << '\n';
-  w << "</DataArray>\n";
-  for (const auto& f : opt.cell_fields) {
-    w << "<DataArray type=\"Float64\" Name=\"" << xml_escape(f.name)
-      << "\" format=\"ascii\">\n";
-    for (double v : f.values) {
-      // VTK's ASCII reader takes nan/inf as strtod does
-      if (std::isfinite(v))
-        w << v;
-      else
-        w << (std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf"));
-      w << '\n';
-    }
-    w << "</DataArray>\n";
-  }
-  w << "</CellData>\n";
-  w << "<Points>\n<DataArray type=\"Float64\" Name=\"Points\" "
-       "NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (std::size_t v = 0; v < a.node_slots(); ++v)
-    if (a.node_alive(v)) {
-      const Point& p = a.point(v);
-      w << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
-    }
-  w << "</DataArray>\n</Points>\n";
-  w << "<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
-       "format=\"ascii\">\n";
-  for (std::size_t c = 0; c < a.cell_slots(); ++c) {
-    if (!a.cell_alive(c)) continue;
-    bool first = true;
-    for (NodeId v : a.corners(c)) {
-      if (!first) w << ' ';
-      first = false;
-      w << index[v.idx()];
-    }
-    w << '\n';
-  }
-  w << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" "
-       "format=\"ascii\">\n";
-  for (std::size_t c = 1; c <= nc; ++c) w << c * S::kNodes << '\n';
-  w << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" "
-       "format=\"ascii\">\n";
-  for (std::size_t c = 0; c < nc; ++c) w << S::kType << '\n';
-  w << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
-  w.commit();
-}
-
 // ---- reading: a small XML scanner ---------------------------------------
 
 struct XmlTag {
@@ -730,6 +594,14 @@ class VtuReader {
              [&](std::size_t i, auto v) {
                out.node_ids[i] = as_int(v, *ids);
              });
+      file_ids_ = out.node_ids;
+      // node_id holds the file's 1-based ids; files that tthex wrote before
+      // held 0-based ones, told apart by a 0 (no 1-based file has one)
+      if (std::find(out.node_ids.begin(), out.node_ids.end(), 0) != out.node_ids.end())
+        out.warnings.push_back("point data node_id starts at 0: read as 0-based ids "
+                               "(a file written by an older tthex)");
+      else
+        for (auto& v : out.node_ids) v -= 1;
     }
     if (nc_ == 0) return out;
     const DataArray* con = find("Cells", "connectivity");
@@ -773,6 +645,7 @@ class VtuReader {
         });
         break;
       }
+    std::vector<std::uint32_t> hex_of_cell(nc_, MeshContents::kNoPoint);
     for (std::size_t c = 0; c < nc_; ++c) {
       const std::size_t b = c ? static_cast<std::size_t>(offsets[c - 1]) : 0;
       const std::size_t e = static_cast<std::size_t>(offsets[c]);
@@ -783,6 +656,7 @@ class VtuReader {
                                      std::to_string(types[c]) + " has " +
                                      std::to_string(e - b) + " nodes");
         if (k == 8) {
+          hex_of_cell[c] = static_cast<std::uint32_t>(out.hexes.size());
           auto& q = out.hexes.emplace_back();
           std::copy(conn.begin() + static_cast<std::ptrdiff_t>(b),
                     conn.begin() + static_cast<std::ptrdiff_t>(e), q.begin());
@@ -797,7 +671,49 @@ class VtuReader {
         ++out.skipped_elements;
       }
     }
+    if (const DataArray* st = find("CellData", io::kVtuSlotArray))
+      slot_table(*st, hex_of_cell, out);
     return out;
+  }
+
+  // The transition elements' slot table (docs/formats.md): 18 node_id
+  // values per cell, 0 for an empty slot; only hexes may have any.
+  void slot_table(const DataArray& a, const std::vector<std::uint32_t>& hex_of_cell,
+                  MeshContents& out) {
+    const std::string what = std::string("cell data ") + io::kVtuSlotArray;
+    if (a.components != 18)
+      cur_.fail_at(a.pos, what + " has " + std::to_string(a.components) +
+                              " components, 18 expected (slots 8-25)");
+    if (file_ids_.empty())
+      cur_.fail_at(a.pos, what + " names nodes by point data node_id, which is missing");
+    io::TagMap ids;
+    ids.build(file_ids_, cur_, a.pos);
+    std::vector<std::int64_t> raw;
+    values(a, 18 * nc_, [&] { raw.resize(18 * nc_); },
+           [&](std::size_t i, auto v) { raw[i] = as_int(v, a); });
+    auto bad = [&](std::size_t c, std::size_t k, const std::string& why) {
+      cur_.fail_at(a.pos, what + ": cell " + std::to_string(c + 1) + ", slot " +
+                              std::to_string(k + 8) + ": " + why);
+    };
+    for (std::size_t c = 0; c < nc_; ++c) {
+      std::array<std::uint32_t, 18> e;
+      bool any = false;
+      for (std::size_t k = 0; k < 18; ++k) {
+        const std::int64_t v = raw[18 * c + k];
+        e[k] = MeshContents::kNoPoint;
+        if (v == 0) continue;
+        if (hex_of_cell[c] == MeshContents::kNoPoint) bad(c, k, "the cell is no hexahedron");
+        if (v < 0) bad(c, k, "node_id " + std::to_string(v) + " out of range");
+        e[k] = ids.find(v);
+        if (e[k] == MeshContents::kNoPoint)
+          bad(c, k, "node_id " + std::to_string(v) + " is no point's node_id");
+        any = true;
+      }
+      if (!any) continue;
+      const std::string err = io::check_slot_row(out.hexes[hex_of_cell[c]], e);
+      if (!err.empty()) cur_.fail_at(a.pos, what + ": cell " + std::to_string(c + 1) + ": " + err);
+      out.extra.emplace_back(hex_of_cell[c], e);
+    }
   }
 
   TextCursor cur_;
@@ -810,20 +726,12 @@ class VtuReader {
   std::size_t appended_ = 0;
   bool appended_b64_ = true;
   std::vector<std::pair<std::string, DataArray>> arrays_;
+  std::vector<std::int64_t> file_ids_;  // node_id as written
 };
 
 }  // namespace
 
-void write_vtu(const HexMesh& m, const std::string& path,
-               const WriteOptions& opt) {
-  write_vtu_impl(VtuSource<HexMesh>{m}, path, opt);
-}
-
 namespace io {
-
-void write_vtu_tets(const TetMesh& m, const std::string& path) {
-  write_vtu_impl(VtuSource<TetMesh>{m}, path, {});
-}
 
 MeshContents read_vtu(const std::string& path, std::string_view text) {
   return VtuReader(path, text).read();

@@ -166,6 +166,13 @@ SolverMeshCheck check_solver_mesh(const HexMesh& m, bool element_traces) {
         }
     if (nodes_ok && element_traces) check_traces(m, h, nc, r);
   }
+  // faces matched on one side only: the finer side's nodes hang free
+  const NonConformity nonconf = find_nonconforming_faces(m);
+  if (nonconf.coarse_faces) {
+    note(r, r.broken_grading,
+         "non-conforming (" + std::to_string(nonconf.faces) + " faces): " + nonconf.first);
+    r.broken_grading += nonconf.coarse_faces - 1;
+  }
   return r;
 }
 

@@ -97,7 +97,7 @@ std::vector<NodeId> select_nodes(const Args& a, const HexMesh& m) {
 int run(int argc, char** argv) {
   const Args a = parse(argc, argv, 2,
                        {"output", "node", "nodes", "region", "passes", "log", "json", "min-quality"},
-                       {"all", "no-shift", "first-pair"});
+                       {"all", "no-shift", "first-pair", "drop-transitions"});
   if (a.positional.size() != 1 || !a.has("output"))
     throw InvalidInput("usage: tthex coarsen IN -o OUT (--node ID ... | --nodes FILE | --region ... | --all)");
   if (!a.has("node") && !a.has("nodes") && !a.has("region") && !a.has("all"))
@@ -129,6 +129,10 @@ int run(int argc, char** argv) {
   }
   HexMesh input = m;
   if (!input.has_adjacency()) input.build_adjacency();
+  // faces matched on one side only would pass for boundary
+  if (const NonConformity nc = find_nonconforming_faces(input); nc.faces)
+    throw TopologyError(in + ": non-conforming (" + std::to_string(nc.faces) +
+                        " faces): " + nc.first + "; coarsening needs a conforming mesh");
   std::vector<CellId> merged_cells, parents;
   Timer tc;
   CoarsenOptions copt;
@@ -168,7 +172,9 @@ int run(int argc, char** argv) {
   const TopologyReport r = check_topology(m);
   if (!r.ok()) throw TopologyError("coarsened mesh failed its check: " + r.problems[0]);
   Timer tw;
-  write_hex_mesh(m, out);
+  WriteOptions wo;
+  wo.drop_transitions = a.has("drop-transitions");
+  write_hex_mesh(m, out, wo);
   sum.stage("write", tw.seconds(), out);
   if (log) log->commit();
   std::printf("  hexes %zu -> %zu, nodes %zu -> %zu, merged %zu, refused %zu\n", cells0,
@@ -240,7 +246,7 @@ int run(int argc, char** argv) {
 const Register reg("coarsen", run,
                    "coarsen IN -o OUT (--node ID ... | --nodes FILE | --region box:x0,y0,z0,x1,y1,z1 | "
                    "--region sphere:x,y,z,r | --all) [--passes N] [--log LOG.jsonl] [--no-shift] "
-                   "[--first-pair] [--min-quality SJ] [--json OUT]");
+                   "[--first-pair] [--min-quality SJ] [--drop-transitions] [--json OUT]");
 
 }  // namespace
 

@@ -166,16 +166,25 @@ int run(int argc, char** argv) {
                   h.num_cells(), transition, h.num_nodes());
       b.print();
       print_materials(mats, h.material_names());
+      // faces matched on one side only come first: they are what a lost
+      // slot table looks like
+      const std::string topo =
+          r.ok() ? "ok"
+          : r.nonconforming_faces
+              ? "non-conforming (" + std::to_string(r.nonconforming_faces) + " faces)"
+              : r.problems[0];
       std::printf("  volume         %.10g\n  faces          %zu interior, %zu boundary, %zu graded\n"
                   "  inverted       %zu\n  topology       %s\n",
                   vol, r.interior_faces, r.boundary_faces, r.graded_faces,
-                  r.inverted, r.ok() ? "ok" : r.problems[0].c_str());
+                  r.inverted, topo.c_str());
+      for (const auto& p : r.problems)
+        if (p.rfind("non-conforming", 0) == 0) std::printf("                 %s\n", p.c_str());
       j.add("kind", "hexes").add("hexes", h.num_cells()).add("transition", transition)
           .add("nodes", h.num_nodes()).add_raw("bounding_box", b.json())
           .add_raw("materials", materials_json(mats)).add("volume", vol)
           .add("interior_faces", r.interior_faces).add("boundary_faces", r.boundary_faces)
           .add("graded_faces", r.graded_faces).add("inverted", r.inverted)
-          .add("topology_ok", r.ok());
+          .add("nonconforming_faces", r.nonconforming_faces).add("topology_ok", r.ok());
     }
   }
   if (a.has("json")) write_text(a.get("json"), j.str() + "\n");

@@ -46,6 +46,7 @@ struct Output {
   //! Called before anything is written, and before a dicing error is
   //! reported: `dice` validates the tets concurrently and throws from here.
   std::function<void()> gate = [] {};
+  bool drop_transitions = false;  //!< WriteOptions::drop_transitions
 };
 
 void dice_and_write(const TetMesh& tets, const std::string& out,
@@ -100,6 +101,7 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
   Timer tq;
   const bool full = opt.full_quality || extension(out) == ".vtu";
   WriteOptions wo;
+  wo.drop_transitions = opt.drop_transitions;
   Json jq;
   if (full) {
     const std::vector<HexQuality> q = compute_quality(hexes, {.threads = 0});
@@ -160,7 +162,7 @@ int run_mesh(int argc, char** argv) {
                         "min-dihedral", "max-dihedral", "tets", "json",
                         "smooth", "iterations",
                         "centroid"},
-                       {"verbose", "quality", "no-smooth"});
+                       {"verbose", "quality", "no-smooth", "drop-transitions"});
   if (a.positional.size() != 1 || !a.has("output"))
     throw InvalidInput("usage: tthex mesh INPUT(.stl|.off) -o OUT");
   if (a.has("no-smooth") && (a.has("smooth") || a.has("iterations")))
@@ -218,14 +220,15 @@ int run_mesh(int argc, char** argv) {
                  {.full_quality = a.has("quality"), .check = true,
                   .smooth = a.has("no-smooth") ? "" : a.get("smooth", "opt"),
                   .iterations = static_cast<int>(a.integer("iterations", 15)),
-                  .centroid = centroid});
+                  .centroid = centroid,
+                  .drop_transitions = a.has("drop-transitions")});
   if (a.has("json")) sum.write_json(a.get("json"));
   return 0;
 }
 
 int run_dice(int argc, char** argv) {
   const Args a = parse(argc, argv, 2, {"output", "json", "centroid"},
-                       {"quality", "check", "repair"});
+                       {"quality", "check", "repair", "drop-transitions"});
   if (a.positional.size() != 1 || !a.has("output"))
     throw InvalidInput("usage: tthex dice TETS -o OUT");
   const std::string in = a.positional[0];
@@ -259,7 +262,7 @@ int run_dice(int argc, char** argv) {
     dice_and_write(tets, out, sum,
                    {.full_quality = a.has("quality"), .check = a.has("check"),
                     .smooth = "", .iterations = 0, .centroid = centroid,
-                    .gate = [] {}});
+                    .gate = [] {}, .drop_transitions = a.has("drop-transitions")});
   } else {
     Timer tv;
     auto pending = std::async(std::launch::async,
@@ -279,7 +282,7 @@ int run_dice(int argc, char** argv) {
       dice_and_write(tets, out, sum,
                      {.full_quality = a.has("quality"), .check = a.has("check"),
                       .smooth = "", .iterations = 0, .centroid = centroid,
-                      .gate = gate});
+                      .gate = gate, .drop_transitions = a.has("drop-transitions")});
     } catch (...) {
       if (pending.valid()) pending.wait();  // never leave the thread running
       throw;
@@ -297,11 +300,11 @@ const Register reg_mesh(
     "[--centroid volume|shape] "
     "[--smooth opt|cond|iso|skew|ar|thesis [--iterations N] | --no-smooth] "
     "[--json SUMMARY.json] "
-    "[--quality] [--verbose]");
+    "[--quality] [--verbose] [--drop-transitions]");
 const Register reg_dice("dice", run_dice,
                         "dice TETS(.vtu .msh .node/.ele .unv .inp .cdb .ans .mesh .vtk) "
                         "-o OUT(.vtu|.msh|.tth) [--centroid volume|shape] [--repair] "
-                        "[--check] [--quality] "
+                        "[--check] [--quality] [--drop-transitions] "
                         "[--json SUMMARY.json]");
 
 }  // namespace

@@ -30,7 +30,7 @@ int run(int argc, char** argv) {
   const Args a = parse(argc, argv, 2,
                        {"output", "method", "iterations", "weight", "json",
                         "threads", "polish", "joint", "joint-target"},
-                       {"no-slide"});
+                       {"no-slide", "drop-transitions"});
   if (a.positional.size() != 1 || !a.has("output"))
     throw InvalidInput(
         "usage: tthex smooth IN -o OUT [--method opt|cond|iso|skew|ar|thesis] "
@@ -61,8 +61,14 @@ int run(int argc, char** argv) {
 
   HexMesh m = read_hex_mesh(in);
   if (!m.has_adjacency()) m.build_adjacency();
+  // the finer side of a face matched on one side only is smoothed as boundary
+  if (const NonConformity nc = find_nonconforming_faces(m); nc.faces)
+    std::printf("warning: %s is non-conforming (%zu faces): %s\n", in.c_str(), nc.faces,
+                nc.first.c_str());
   const SmoothReport r = smooth(m, opt);
-  write_hex_mesh(m, out);
+  WriteOptions wo;
+  wo.drop_transitions = a.has("drop-transitions");
+  write_hex_mesh(m, out, wo);
   std::printf("tthex smooth %s -> %s\n%s", in.c_str(), out.c_str(),
               format_smooth_report(r).c_str());
   if (a.has("json")) {
@@ -96,7 +102,7 @@ const Register reg("smooth", run,
                    "smooth IN -o OUT [--method opt|cond|iso|skew|ar|thesis] "
                    "[--iterations N] [--polish N] [--joint N] "
                    "[--joint-target SJ] [--weight W] [--threads N] [--no-slide] "
-                   "[--json OUT]   smooth a hex mesh; no element is ever "
+                   "[--drop-transitions] [--json OUT]   smooth a hex mesh; no element is ever "
                    "inverted and the boundary stays where it is");
 
 }  // namespace

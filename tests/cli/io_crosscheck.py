@@ -114,8 +114,8 @@ def check_vtu(tmp, nx, ny, nz, h, mats):
     check(ma is not None and [int(ma.GetValue(i)) for i in range(n)] == mats,
           "VTK: cell data 'material' matches")
     ids = g.GetPointData().GetArray("node_id")
-    check(ids is not None and all(ids.GetValue(i) == i for i in range(g.GetNumberOfPoints())),
-          "VTK: point data 'node_id' = 0..n-1")
+    check(ids is not None and all(ids.GetValue(i) == i + 1 for i in range(g.GetNumberOfPoints())),
+          "VTK: point data 'node_id' = the file's ids 1..n")
 
     # VTK writes the grid in its own encodings; tthex must read each back
     modes = [("ascii", lambda w: w.SetDataModeToAscii()),

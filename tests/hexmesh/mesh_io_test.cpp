@@ -122,7 +122,10 @@ TEST_F(MeshIo, TthRoundTripKeepsEverything) {
 }
 
 TEST_F(MeshIo, MshRoundTrip) {
-  const HexMesh m = awkward_mesh(true);
+  // (awkward_mesh(true)'s slots are no function of its edges and faces: .msh
+  // refuses them, graded_io_test.cpp)
+  EXPECT_THROW(write_hex_mesh(awkward_mesh(true), path("t.msh")), InvalidInput);
+  const HexMesh m = awkward_mesh(false);
   write_hex_mesh(m, path("a.msh"));
   const HexMesh r = read_hex_mesh(path("a.msh"));
   expect_same(m, r, false);
@@ -500,7 +503,9 @@ TEST_F(MeshIo, CorruptedFilesNeverCrash) {
   std::mt19937 rng(3);
   for (const char* ext : {".tth", ".msh", ".vtu"}) {
     const std::string good = path(std::string("good") + ext);
-    write_hex_mesh(m, good);
+    // .msh cannot hold awkward_mesh's slots (graded_io_test.cpp fuzzes a
+    // graded .msh)
+    write_hex_mesh(m, good, {.cell_fields = {}, .drop_transitions = true});
     const std::string text = read_file(good);
     const std::string p = path(std::string("bad") + ext);
     int errors = 0;
@@ -531,7 +536,8 @@ TEST_F(MeshIo, FailedWriteLeavesNoFile) {
   const HexMesh m = awkward_mesh(true);
   for (const char* ext : {".vtu", ".msh", ".tth"}) {
     const std::string p = path(std::string("missing_dir/x") + ext);
-    EXPECT_THROW(write_hex_mesh(m, p), IoError) << ext;
+    EXPECT_THROW(write_hex_mesh(m, p, {.cell_fields = {}, .drop_transitions = true}), IoError)
+        << ext;
     EXPECT_FALSE(fs::exists(path("missing_dir"))) << ext;
   }
   HexMesh neg = test::hex_grid(1, 1, 1);

@@ -1,0 +1,149 @@
+// tthex -- faces matched on one side only: a hex face that the adjacency
+// calls boundary although finer faces of other hexes cover it, because the
+// hanging nodes on its edges are not in its slots (a graded mesh whose
+// transition elements were lost, or a mesh that was never conforming).
+#include "core/hex_mesh.h"
+#include "core/reference_hex.h"
+
+#include <algorithm>
+#include <unordered_set>
+
+namespace tthex {
+
+namespace {
+
+bool has_corner(const HexCorners& q, NodeId v) {
+  return std::find(q.begin(), q.end(), v) != q.end();
+}
+
+// The 3 corners that share an edge with corner k.
+constexpr auto kCornerNeighbours = [] {
+  std::array<std::array<int, 3>, 8> t{};
+  std::array<int, 8> n{};
+  for (const auto& e : ref::kEdge) {
+    t[e[0]][n[e[0]]++] = e[1];
+    t[e[1]][n[e[1]]++] = e[0];
+  }
+  return t;
+}();
+
+// The nodes that share an edge of a live hex with v (with repeats).
+void edge_neighbours(const HexMesh& m, NodeId v, std::vector<NodeId>& out) {
+  out.clear();
+  for (CellId d : m.cells_of(v)) {
+    if (!m.is_alive(d)) continue;
+    const auto& q = m.corners(d);
+    for (int k = 0; k < 8; ++k)
+      if (q[k] == v)
+        for (int j : kCornerNeighbours[k]) out.push_back(q[j]);
+  }
+}
+
+// The node that hangs on the edge (a, b) of cell c: a node that is no
+// corner of c and shares a hex edge with a and one with b. Invalid if none.
+NodeId hanging_on(const HexMesh& m, CellId c, NodeId a, NodeId b) {
+  thread_local std::vector<NodeId> na, nb;
+  edge_neighbours(m, a, na);
+  edge_neighbours(m, b, nb);
+  const auto& cc = m.corners(c);
+  for (NodeId o : na)
+    if (o != b && !has_corner(cc, o) && std::find(nb.begin(), nb.end(), o) != nb.end()) return o;
+  return NodeId();
+}
+
+// A boundary half-face of another cell than c with exactly the corners q.
+HalfFaceId free_face(const HexMesh& m, const std::array<NodeId, 4>& q, CellId c) {
+  const HalfFaceId g = m.find_face(q, c);
+  return g.is_valid() && m.is_boundary(g) ? g : HalfFaceId();
+}
+
+// The 4th corner x of a boundary face (a, b, x, d) of a cell other than c.
+NodeId fourth_corner(const HexMesh& m, CellId c, NodeId a, NodeId b, NodeId d) {
+  for (CellId e : m.cells_of(a)) {
+    if (e == c || !m.is_alive(e)) continue;
+    const auto& q = m.corners(e);
+    if (!has_corner(q, b) || !has_corner(q, d)) continue;
+    for (int lf = 0; lf < 6; ++lf) {
+      const auto f = m.face_corners(e, lf);
+      int k = 0;
+      while (k < 4 && f[k] != a) ++k;
+      if (k == 4) continue;
+      // a's two face neighbours are b and d, in either direction
+      const NodeId n1 = f[(k + 1) % 4], n3 = f[(k + 3) % 4];
+      if ((n1 == b && n3 == d) || (n1 == d && n3 == b)) return f[(k + 2) % 4];
+    }
+  }
+  return NodeId();
+}
+
+// The finer boundary faces that cover boundary face lf of c, or none.
+std::vector<HalfFaceId> covering_faces(const HexMesh& m, CellId c, int lf) {
+  const auto q = m.face_corners(c, lf);
+  std::array<NodeId, 4> mid;
+  for (int k = 0; k < 4; ++k) {
+    const NodeId a = q[k], b = q[(k + 1) % 4];
+    NodeId s;
+    for (int e = 0; e < 12; ++e) {
+      const auto& cc = m.corners(c);
+      if ((cc[ref::kEdge[e][0]] == a && cc[ref::kEdge[e][1]] == b) ||
+          (cc[ref::kEdge[e][0]] == b && cc[ref::kEdge[e][1]] == a))
+        s = m.slot(c, 8 + e);
+    }
+    mid[k] = s.is_valid() ? s : hanging_on(m, c, a, b);
+  }
+  auto all = [&](std::initializer_list<std::array<NodeId, 4>> faces) {
+    std::vector<HalfFaceId> r;
+    for (const auto& f : faces) {
+      const HalfFaceId g = free_face(m, f, c);
+      if (!g.is_valid()) return std::vector<HalfFaceId>();
+      r.push_back(g);
+    }
+    return r;
+  };
+  if (mid[0].is_valid() && mid[1].is_valid() && mid[2].is_valid() && mid[3].is_valid()) {
+    const NodeId f = fourth_corner(m, c, q[0], mid[0], mid[3]);
+    if (f.is_valid()) {
+      auto r = all({{q[0], mid[0], f, mid[3]},
+                    {q[1], mid[1], f, mid[0]},
+                    {q[2], mid[2], f, mid[1]},
+                    {q[3], mid[3], f, mid[2]}});
+      if (!r.empty()) return r;
+    }
+  }
+  if (mid[0].is_valid() && mid[2].is_valid()) {
+    auto r = all({{q[0], mid[0], mid[2], q[3]}, {mid[0], q[1], q[2], mid[2]}});
+    if (!r.empty()) return r;
+  }
+  if (mid[1].is_valid() && mid[3].is_valid())
+    return all({{q[0], q[1], mid[1], mid[3]}, {mid[3], mid[1], q[2], q[3]}});
+  return {};
+}
+
+}  // namespace
+
+NonConformity find_nonconforming_faces(const HexMesh& m) {
+  NonConformity r;
+  if (!m.has_adjacency()) return r;
+  std::unordered_set<std::uint32_t> seen;
+  for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
+    const CellId c(ci);
+    if (!m.is_alive(c)) continue;
+    for (int lf = 0; lf < 6; ++lf) {
+      const HalfFaceId h = half_face(c, lf);
+      if (!m.is_boundary(h) || seen.count(h.idx())) continue;
+      const std::vector<HalfFaceId> fine = covering_faces(m, c, lf);
+      if (fine.empty()) continue;
+      seen.insert(h.idx());
+      for (HalfFaceId g : fine) seen.insert(g.idx());
+      ++r.coarse_faces;
+      if (r.first.empty())
+        r.first = "face " + std::to_string(lf) + " of hex " + std::to_string(ci + 1) +
+                  " is covered by " + std::to_string(fine.size()) +
+                  " finer faces it is not linked to (their hanging nodes are no slots of it)";
+    }
+  }
+  r.faces = seen.size();
+  return r;
+}
+
+}  // namespace tthex

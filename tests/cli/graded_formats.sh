@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# Graded meshes in every format we write: coarsen -> .vtu / .msh / .tth ->
+# read back -> the same nodes, hexes, slots, topology and `tthex verify`
+# result; gmsh's own re-save (4.1, 2.2, binary) and VTK's keep the slots;
+# --drop-transitions gives a mesh that info calls non-conforming and export
+# refuses; a broken slot table is refused in one line.
+source "$(dirname "$0")/lib.sh"
+# the .tth from NODES on: .msh adds names (material_0) to unnamed materials
+body() { sed -n '/^NODES/,$p' "$1"; }
+same_mesh() { cmp -s <(body "$1") <(body "$2"); }
+same_keys() {  # same_keys A.json B.json KEY...: equal values
+  local a="$1" b="$2"; shift 2
+  /usr/bin/python3 -c "
+import json,sys
+a=json.load(open(sys.argv[1])); b=json.load(open(sys.argv[2]))
+bad=[k for k in sys.argv[3:] if a[k]!=b[k]]
+assert not bad, [(k,a[k],b[k]) for k in bad]" "$a" "$b" "$@"
+}
+
+"$TTHEX" generate plate -o "$WORK/plate.tth" >/dev/null
+"$TTHEX" generate box --n 6,6,3 -o "$WORK/box.tth" >/dev/null
+for base in plate box; do
+  fz=""; [ $base = plate ] && fz=--free-z
+  B="$WORK/${base}_c"
+  "$TTHEX" coarsen "$WORK/$base.tth" -o "$B.tth" --all --passes 3 >/dev/null
+  "$TTHEX" info "$B.tth" --json "$B.info.json" >/dev/null
+  "$TTHEX" verify "$B.tth" $fz --json "$B.verify.json" >/dev/null
+  check "$base: graded (transition elements and graded faces)" /usr/bin/python3 -c "
+import json; d=json.load(open('$B.info.json')); assert d['transition']>=4 and d['graded_faces']>0 and d['topology_ok'], d"
+  for ext in vtu msh; do
+    # coarsen writes the format itself; convert reads it back to .tth
+    "$TTHEX" coarsen "$WORK/$base.tth" -o "$B.$ext" --all --passes 3 >/dev/null
+    "$TTHEX" convert "$B.$ext" "$B.$ext.tth" >/dev/null
+    check "$base .$ext: same nodes, hexes and slots as .tth" same_mesh "$B.tth" "$B.$ext.tth"
+    "$TTHEX" info "$B.$ext" --json "$B.$ext.info.json" >/dev/null
+    check "$base .$ext: same topology" same_keys "$B.info.json" "$B.$ext.info.json" \
+      hexes transition nodes interior_faces boundary_faces graded_faces nonconforming_faces topology_ok volume
+    "$TTHEX" verify "$B.$ext" $fz --json "$B.$ext.verify.json" >/dev/null
+    check "$base .$ext: same verify result" same_keys "$B.verify.json" "$B.$ext.verify.json" \
+      hexes transition_elements nodes boundary_nodes fixed_nodes slot_nodes passed
+  done
+  # gmsh saves the .msh again (its own writer, three encodings)
+  for fmt in "" "-format msh22" "-bin"; do
+    rm -f "$B.g.msh"
+    gmsh "$B.msh" -save $fmt -o "$B.g.msh" >/dev/null 2>&1
+    check "$base: gmsh -save $fmt wrote a file" test -s "$B.g.msh"
+    "$TTHEX" convert "$B.g.msh" "$B.g.tth" >/dev/null
+    if [ "$fmt" = "-format msh22" ]; then
+      # gmsh's 2.2 writer numbers the nodes 1..n: the ids change, the slots follow
+      "$TTHEX" info "$B.g.msh" --json "$B.g.json" >/dev/null
+      check "$base: slots survive gmsh -save $fmt (nodes renumbered)" same_keys "$B.info.json" \
+        "$B.g.json" hexes transition nodes interior_faces boundary_faces graded_faces topology_ok volume
+    else
+      check "$base: slots survive gmsh -save $fmt" same_mesh "$B.tth" "$B.g.tth"
+    fi
+  done
+  # VTK (ParaView's writer: appended, zlib) saves the .vtu again
+  /usr/bin/python3 -c "
+import vtk,sys
+r=vtk.vtkXMLUnstructuredGridReader(); r.SetFileName(sys.argv[1]); r.Update()
+w=vtk.vtkXMLUnstructuredGridWriter(); w.SetInputData(r.GetOutput()); w.SetFileName(sys.argv[2])
+w.SetCompressorTypeToZLib(); w.SetDataModeToAppended(); w.Write()
+t=r.GetOutput().GetCellData().GetArray('transition')
+assert t is not None and sum(t.GetValue(i) for i in range(t.GetNumberOfTuples()))>=4
+" "$B.vtu" "$B.vtk.vtu"
+  "$TTHEX" convert "$B.vtk.vtu" "$B.vtk.tth" >/dev/null
+  check "$base: slots survive a VTK re-save (and ParaView sees 'transition')" same_mesh "$B.tth" "$B.vtk.tth"
+done
+
+# without the slots the mesh is non-conforming, and says so
+"$TTHEX" convert "$WORK/box_c.tth" "$WORK/drop.vtu" --drop-transitions >/dev/null
+"$TTHEX" info "$WORK/drop.vtu" > "$WORK/drop.txt"
+"$TTHEX" info "$WORK/drop.vtu" --json "$WORK/drop.json" >/dev/null
+check "dropped: info says non-conforming (N faces)" grep -qE "topology +non-conforming \([0-9]+ faces\)" "$WORK/drop.txt"
+check "dropped: info never says topology ok" bash -c "! grep -q 'topology  *ok' '$WORK/drop.txt'"
+check "dropped: json topology_ok false, nonconforming_faces > 0" /usr/bin/python3 -c "
+import json; d=json.load(open('$WORK/drop.json')); assert not d['topology_ok'] and d['nonconforming_faces']>0 and d['transition']==0, d"
+expect_refusal "dropped: export refuses" "$WORK/drop.inp" "non-conforming \([0-9]+ faces\)" -- \
+  "$TTHEX" export "$WORK/drop.vtu" -o "$WORK/drop.inp"
+expect_refusal "dropped: coarsen refuses" "$WORK/drop2.vtu" "non-conforming" -- \
+  "$TTHEX" coarsen "$WORK/drop.vtu" -o "$WORK/drop2.vtu" --all
+"$TTHEX" convert "$WORK/box_c.tth" "$WORK/drop.msh" --drop-transitions >/dev/null
+check "dropped .msh has no graded elements" bash -c "! grep -q tthex: '$WORK/drop.msh'"
+
+# a slot table that is broken is refused in one line
+sed 's/Name="tthex_slots" NumberOfComponents="18"/Name="tthex_slots" NumberOfComponents="17"/' \
+  "$WORK/box_c.vtu" > "$WORK/c17.vtu"
+expect_refusal "slot table with 17 components" "" "c17\.vtu: line [0-9]+: .*17 components, 18 expected" -- \
+  "$TTHEX" info "$WORK/c17.vtu"
+/usr/bin/python3 - "$WORK/box_c.vtu" "$WORK/range.vtu" <<'EOF'
+import re,sys
+t=open(sys.argv[1]).read()
+a=t.index('Name="tthex_slots"'); b=t.index('\n',a)+1
+row=t[b:t.index('\n',b)].split(); row[0]='99999'
+open(sys.argv[2],'w').write(t[:b]+' '.join(row)+t[t.index('\n',b):])
+EOF
+expect_refusal "slot id out of range" "" "range\.vtu: line [0-9]+: .*cell 1, slot 8: node_id 99999 is no point's node_id" -- \
+  "$TTHEX" convert "$WORK/range.vtu" "$WORK/range.tth"
+head -c $(( $(stat -c %s "$WORK/box_c.msh") - 300 )) "$WORK/box_c.msh" > "$WORK/trunc.msh"
+expect_refusal "truncated graded .msh" "$WORK/trunc.tth" "trunc\.msh: line [0-9]+: " -- \
+  "$TTHEX" convert "$WORK/trunc.msh" "$WORK/trunc.tth"
+finish
