@@ -6,6 +6,7 @@
 #include "core/reference_hex.h"
 
 #include <algorithm>
+#include <span>
 #include <unordered_set>
 
 namespace tthex {
@@ -27,9 +28,8 @@ constexpr auto kCornerNeighbours = [] {
   return t;
 }();
 
-// The nodes that share an edge of a live hex with v (with repeats).
+// The nodes that share an edge of a live hex with v, sorted.
 void edge_neighbours(const HexMesh& m, NodeId v, std::vector<NodeId>& out) {
-  out.clear();
   for (CellId d : m.cells_of(v)) {
     if (!m.is_alive(d)) continue;
     const auto& q = m.corners(d);
@@ -39,15 +39,49 @@ void edge_neighbours(const HexMesh& m, NodeId v, std::vector<NodeId>& out) {
   }
 }
 
-// The node that hangs on the edge (a, b) of cell c: a node that is no
-// corner of c and shares a hex edge with a and one with b. Invalid if none.
-NodeId hanging_on(const HexMesh& m, CellId c, NodeId a, NodeId b) {
-  thread_local std::vector<NodeId> na, nb;
-  edge_neighbours(m, a, na);
-  edge_neighbours(m, b, nb);
-  const auto& cc = m.corners(c);
-  for (NodeId o : na)
-    if (o != b && !has_corner(cc, o) && std::find(nb.begin(), nb.end(), o) != nb.end()) return o;
+// Edge neighbours of the nodes asked for, each gathered once (a boundary
+// node is a corner of several boundary faces).
+class Neighbours {
+ public:
+  explicit Neighbours(const HexMesh& m)
+      : m_(m), begin_(m.num_node_slots(), kNone), len_(m.num_node_slots(), 0) {}
+  std::span<const NodeId> of(NodeId v) {
+    if (begin_[v.idx()] == kNone) {
+      begin_[v.idx()] = static_cast<std::uint32_t>(pool_.size());
+      edge_neighbours(m_, v, pool_);
+      std::sort(pool_.begin() + begin_[v.idx()], pool_.end());
+      pool_.erase(std::unique(pool_.begin() + begin_[v.idx()], pool_.end()), pool_.end());
+      len_[v.idx()] = static_cast<std::uint32_t>(pool_.size() - begin_[v.idx()]);
+    }
+    return {pool_.data() + begin_[v.idx()], len_[v.idx()]};
+  }
+
+ private:
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  const HexMesh& m_;
+  std::vector<std::uint32_t> begin_;
+  std::vector<std::uint32_t> len_;
+  std::vector<NodeId> pool_;
+};
+
+// The node that hangs on the edge (a, b) of cell c, from the edge
+// neighbours na of a and nb of b: a node that is no corner of c and shares a
+// hex edge with a and one with b. Invalid if none.
+NodeId hanging_on(const HexCorners& cc, NodeId b, std::span<const NodeId> na,
+                  std::span<const NodeId> nb) {
+  // the two sorted lists' common nodes
+  auto i = na.begin(), j = nb.begin();
+  while (i != na.end() && j != nb.end()) {
+    if (*i < *j) {
+      ++i;
+    } else if (*j < *i) {
+      ++j;
+    } else {
+      if (*i != b && !has_corner(cc, *i)) return *i;
+      ++i;
+      ++j;
+    }
+  }
   return NodeId();
 }
 
@@ -77,20 +111,24 @@ NodeId fourth_corner(const HexMesh& m, CellId c, NodeId a, NodeId b, NodeId d) {
 }
 
 // The finer boundary faces that cover boundary face lf of c, or none.
-std::vector<HalfFaceId> covering_faces(const HexMesh& m, CellId c, int lf) {
+std::vector<HalfFaceId> covering_faces(const HexMesh& m, CellId c, int lf, Neighbours& nb) {
   const auto q = m.face_corners(c, lf);
+  const auto& cc = m.corners(c);
+  std::array<std::span<const NodeId>, 4> nbr;
+  for (int k = 0; k < 4; ++k) nbr[k] = nb.of(q[k]);
   std::array<NodeId, 4> mid;
+  bool any = false;
   for (int k = 0; k < 4; ++k) {
     const NodeId a = q[k], b = q[(k + 1) % 4];
     NodeId s;
-    for (int e = 0; e < 12; ++e) {
-      const auto& cc = m.corners(c);
+    for (int e = 0; e < 12; ++e)
       if ((cc[ref::kEdge[e][0]] == a && cc[ref::kEdge[e][1]] == b) ||
           (cc[ref::kEdge[e][0]] == b && cc[ref::kEdge[e][1]] == a))
         s = m.slot(c, 8 + e);
-    }
-    mid[k] = s.is_valid() ? s : hanging_on(m, c, a, b);
+    mid[k] = s.is_valid() ? s : hanging_on(cc, b, nbr[k], nbr[(k + 1) % 4]);
+    any = any || (mid[k].is_valid() && !s.is_valid());
   }
+  if (!any) return {};  // nothing hangs on this face's edges
   auto all = [&](std::initializer_list<std::array<NodeId, 4>> faces) {
     std::vector<HalfFaceId> r;
     for (const auto& f : faces) {
@@ -125,13 +163,14 @@ NonConformity find_nonconforming_faces(const HexMesh& m) {
   NonConformity r;
   if (!m.has_adjacency()) return r;
   std::unordered_set<std::uint32_t> seen;
+  Neighbours nb(m);
   for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
     const CellId c(ci);
     if (!m.is_alive(c)) continue;
     for (int lf = 0; lf < 6; ++lf) {
       const HalfFaceId h = half_face(c, lf);
       if (!m.is_boundary(h) || seen.count(h.idx())) continue;
-      const std::vector<HalfFaceId> fine = covering_faces(m, c, lf);
+      const std::vector<HalfFaceId> fine = covering_faces(m, c, lf, nb);
       if (fine.empty()) continue;
       seen.insert(h.idx());
       for (HalfFaceId g : fine) seen.insert(g.idx());
