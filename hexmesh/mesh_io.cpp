@@ -163,15 +163,45 @@ Format writable_format_of(const std::string& path) {
   return f;
 }
 
-MeshContents contents_of(TetFile&& f) {
+// What each tet-file reader reads, for refusals.
+std::string kinds_read(const std::string& format) {
+  if (format == "inp") return "C3D4/C3D10 tets and C3D8 hexes (C3D20/C3D27 as their corners)";
+  if (format == "k") return "*ELEMENT_SOLID hexes and tets";
+  if (format == "unv") return "4- and 10-node tets (FE ids 111, 118)";
+  if (format == "medit") return "Tetrahedra";
+  if (format == "vtk") return "VTK_TETRA and VTK_QUADRATIC_TETRA cells";
+  if (format == "cdb" || format == "ans") return "4- and 10-node tets, or bricks in the I,J,K,K,L,L,L,L form";
+  return "4- and 10-node tets";
+}
+
+MeshContents contents_of(TetFile&& f, const std::string& path) {
   MeshContents c;
   c.points = std::move(f.points);
   c.node_ids = std::move(f.node_ids);
   c.tets = std::move(f.tets);
   c.tet_materials = std::move(f.materials);
   c.material_names = std::move(f.material_names);
-  c.skipped_elements = f.skipped_elements;
+  c.skipped_elements = f.skipped_elements - f.hexes.size();
   c.warnings = std::move(f.warnings);
+  // a deck's hexes in element-id order (.inp groups them by material):
+  // tthex export numbers them in cell order
+  std::vector<std::size_t> order(f.hexes.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return f.hex_ids[a] < f.hex_ids[b]; });
+  for (std::size_t i : order) {
+    c.hexes.push_back(f.hexes[i]);
+    c.hex_materials.push_back(f.hex_materials[i]);
+  }
+  if (c.tets.empty() && c.hexes.empty() && c.skipped_elements)
+    throw InvalidInput(path + ": none of its " + std::to_string(c.skipped_elements) +
+                       " elements is of a kind tthex reads from " + extension(path) + " (" +
+                       kinds_read(f.format) + ")");
+  if (!c.hexes.empty()) {
+    // a hex mesh keeps the file's ids, 1-based in solver decks
+    for (auto& v : c.node_ids) v -= 1;
+    io::graded_from_deck(c, f, path);
+  }
   return c;
 }
 
@@ -204,7 +234,7 @@ std::size_t node_ids_of(const MeshContents& c, std::vector<std::uint32_t>& id) {
   return n;
 }
 
-HexMesh to_hex_mesh(MeshContents&& c) {
+HexMesh to_hex_mesh(const MeshContents& c) {
   HexMesh m;
   std::vector<std::uint32_t> id;
   const std::size_t slots = node_ids_of(c, id);
@@ -226,7 +256,7 @@ HexMesh to_hex_mesh(MeshContents&& c) {
     for (int s = 0; s < 18; ++s)
       if (e[s] != MeshContents::kNoPoint)
         m.set_slot(CellId(h), 8 + s, NodeId(id[e[s]]));
-  m.material_names() = std::move(c.material_names);
+  m.material_names() = c.material_names;
   return m;
 }
 
@@ -245,9 +275,11 @@ TetMesh to_tet_mesh(MeshContents&& c) {
 
 }  // namespace
 
+HexMesh io::hex_mesh_of(const MeshContents& c) { return to_hex_mesh(c); }
+
 MeshContents read_mesh_contents(const std::string& path) {
   const Format f = format_of(path);
-  if (f == Format::kTet) return contents_of(read_tet_file(path));
+  if (f == Format::kTet) return contents_of(read_tet_file(path), path);
   const std::string text = read_file(path);
   switch (f) {
     case Format::kVtu:
@@ -263,7 +295,16 @@ MeshContents read_mesh_contents(const std::string& path) {
 
 TetFile read_tet_contents(const std::string& path) {
   const Format f = format_of(path);
-  if (f == Format::kTet) return read_tet_file(path);
+  if (f == Format::kTet) {
+    TetFile t = read_tet_file(path);
+    if (t.tets.empty() && !t.hexes.empty())
+      throw InvalidInput(path + ": holds hexes, a tet mesh was expected");
+    if (t.tets.empty() && t.skipped_elements)
+      throw InvalidInput(path + ": none of its " + std::to_string(t.skipped_elements) +
+                         " elements is of a kind tthex reads from " + extension(path) + " (" +
+                         kinds_read(t.format) + ")");
+    return t;
+  }
   MeshContents c = read_mesh_contents(path);
   if (!c.hexes.empty())
     throw InvalidInput(path + ": holds hexes, a tet mesh was expected");

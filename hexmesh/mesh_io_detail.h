@@ -179,6 +179,19 @@ void slots_from_graded(MeshContents& c, const std::vector<GradedLine>& lines,
                        const std::vector<GradedQuad>& quads,
                        const std::function<void(std::size_t, const std::string&)>& fail);
 
+// ---- solver decks read back (deck_io.cpp) ----------------------------------
+
+//! Rebuilds in c the graded mesh that a deck of tthex export describes (f:
+//! its equations and TTHEX PARENTS table; c: its points, hexes with node ids
+//! = label - 1): the constraints export's hanging nodes become the slots of
+//! the hexes they hang on, the exact export's 8 sub-hexes per transition
+//! element become that element. Then the deck must be exactly what tthex
+//! export writes for the rebuilt mesh. A deck without ties or table is left
+//! alone. \throw InvalidInput naming file (and line) otherwise
+void graded_from_deck(MeshContents& c, const TetFile& f, const std::string& path);
+//! The HexMesh of c (mesh_io.cpp's conversion: the file's node ids kept).
+HexMesh hex_mesh_of(const MeshContents& c);
+
 // per-format entry points
 MeshContents read_msh(const std::string& path, std::string_view text);
 MeshContents read_vtu(const std::string& path, std::string_view text);

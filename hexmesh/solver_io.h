@@ -105,6 +105,10 @@ bool is_solver_extension(const std::string& ext);
 
 //! MAT<id>[_NAME]: the material's name as .inp/.k/.exo write it.
 std::string solver_material_name(const SolverMesh& s, int material);
+//! The source element of each solver hex, numbered 1..n over the source's
+//! live cells (SolverMesh::parent made contiguous): the "TTHEX PARENTS"
+//! comment table of an exact export, which lets tthex read the deck back.
+std::vector<std::int64_t> solver_parents(const SolverMesh& s);
 
 void write_inp(const SolverMesh& s, const std::string& path,
                const SolverWriteOptions& opt);

@@ -27,6 +27,15 @@ void write_id_list(AtomicWriter& w, const std::vector<std::int64_t>& ids) {
 
 }  // namespace
 
+std::vector<std::int64_t> solver_parents(const SolverMesh& s) {
+  std::vector<std::int64_t> r;
+  r.reserve(s.parent.size());
+  std::int64_t n = 0;
+  for (std::size_t e = 0; e < s.parent.size(); ++e)
+    r.push_back(e && s.parent[e] == s.parent[e - 1] ? n : ++n);
+  return r;
+}
+
 std::string solver_material_name(const SolverMesh& s, int k) {
   std::string base = "MAT" + std::to_string(k);
   if (auto it = s.material_names.find(k); it != s.material_names.end() && !it->second.empty()) {
@@ -65,6 +74,13 @@ void write_inp(const SolverMesh& s, const std::string& path, const SolverWriteOp
       for (std::uint32_t v : s.hexes[e]) w << ", " << s.labels[v];
       w << "\n";
     }
+  }
+  if (exact) {
+    // for tthex to read the deck back (a comment: solvers skip it)
+    const auto par = solver_parents(s);
+    w << "** TTHEX PARENTS " << par.size() << "\n";
+    for (std::size_t i = 0; i < par.size(); ++i)
+      w << (i % 16 ? ", " : "** ") << par[i] << ((i % 16 == 15 || i + 1 == par.size()) ? "\n" : "");
   }
   w << "*ELSET, ELSET=EALL\n";
   {

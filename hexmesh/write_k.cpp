@@ -66,6 +66,13 @@ void write_k(const SolverMesh& s, const std::string& path, const SolverWriteOpti
     for (std::uint32_t v : s.hexes[e]) w << i8(s.labels[v]);
     w << "\n";
   }
+  if (exact) {
+    // for tthex to read the deck back (a comment: LS-DYNA skips it)
+    const auto par = solver_parents(s);
+    w << "$ TTHEX PARENTS " << par.size() << "\n";
+    for (std::size_t i = 0; i < par.size(); ++i)
+      w << (i % 16 ? ", " : "$ ") << par[i] << ((i % 16 == 15 || i + 1 == par.size()) ? "\n" : "");
+  }
   auto nset = [&](int sid, const std::vector<std::uint32_t>& idx) {
     if (idx.empty()) return;
     w << "*SET_NODE_LIST\n$#     sid\n" << i10(sid) << "\n";

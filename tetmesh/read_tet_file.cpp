@@ -21,7 +21,8 @@ TetMesh to_tet_mesh(const TetFile& f) {
 
 bool is_tet_file_extension(const std::string& ext) {
   return ext == ".node" || ext == ".ele" || ext == ".unv" || ext == ".inp" ||
-         ext == ".cdb" || ext == ".ans" || ext == ".mesh" || ext == ".vtk";
+         ext == ".cdb" || ext == ".ans" || ext == ".mesh" || ext == ".vtk" ||
+         ext == ".k" || ext == ".key";
 }
 
 namespace {
@@ -61,6 +62,7 @@ TetFile read_tet_file(const std::string& path) {
   if (ext == ".cdb") return read_cdb(path, text);
   if (ext == ".ans") return read_ans(path, text);
   if (ext == ".mesh") return read_medit(path, text);
+  if (ext == ".k" || ext == ".key") return read_k(path, text);
   return read_vtk_legacy(path, text);
 }
 

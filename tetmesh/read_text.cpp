@@ -271,6 +271,16 @@ void Builder::add_tet(std::int64_t id, const std::array<std::uint32_t, 4>& q,
   out_.tet_lines.push_back(static_cast<std::uint32_t>(line));
 }
 
+void Builder::add_hex(std::int64_t id, const std::array<std::uint32_t, 8>& q,
+                      int material, std::size_t line) {
+  if (out_.hexes.size() >= 0xfffffff0u) fail_line(file_, line, "too many hexes");
+  out_.hexes.push_back(q);
+  out_.hex_ids.push_back(id);
+  out_.hex_materials.push_back(material);
+  out_.hex_lines.push_back(static_cast<std::uint32_t>(line));
+  ++out_.skipped_elements;  // not a tet
+}
+
 TetFile Builder::take(const char* format) {
   out_.format = format;
   std::size_t dropped = 0;
@@ -283,6 +293,10 @@ TetFile Builder::take(const char* format) {
     }
     for (const auto& q : out_.tets)
       for (std::uint32_t v : q) keep[v] = 1;
+    for (const auto& q : out_.hexes)
+      for (std::uint32_t v : q) keep[v] = 1;
+    for (const auto& e : out_.equations)
+      for (const auto& t : e.terms) keep[t.first] = 1;
     std::vector<std::uint32_t> to(n);
     std::size_t k = 0;
     for (std::size_t v = 0; v < n; ++v) {
@@ -299,13 +313,35 @@ TetFile Builder::take(const char* format) {
     out_.node_lines.resize(k);
     for (auto& q : out_.tets)
       for (std::uint32_t& v : q) v = to[v];
+    for (auto& q : out_.hexes)
+      for (std::uint32_t& v : q) v = to[v];
+    for (auto& e : out_.equations)
+      for (auto& t : e.terms) t.first = to[t.first];
   }
-  if (out_.quadratic_tets)
-    out_.warnings.push_back(std::to_string(out_.quadratic_tets) +
-                            " quadratic (10-node) tets read as their 4 "
-                            "corners; " + std::to_string(dropped) +
-                            " midside nodes dropped");
+  if (out_.quadratic_tets || out_.quadratic_hexes)
+    out_.warnings.push_back(
+        (out_.quadratic_tets ? std::to_string(out_.quadratic_tets) +
+                                   " quadratic (10-node) tets read as their 4 corners; "
+                             : std::string()) +
+        (out_.quadratic_hexes ? std::to_string(out_.quadratic_hexes) +
+                                    " quadratic (20/27-node) hexes read as their 8 corners; "
+                              : std::string()) +
+        std::to_string(dropped) + " midside nodes dropped");
   return std::move(out_);
+}
+
+bool named_material(const std::string& set, int& id, std::string& name) {
+  const std::string u = upper(set);
+  std::size_t p = 0;
+  if (u.rfind("PHYSICALVOLUME", 0) == 0) p = 14;
+  else if (u.rfind("MAT", 0) == 0) p = 3;
+  else return false;
+  std::size_t e = p;
+  while (e < u.size() && e < p + 9 && u[e] >= '0' && u[e] <= '9') ++e;
+  if (e == p || (e < u.size() && (p == 14 || u[e] != '_'))) return false;
+  id = std::stoi(u.substr(p, e - p));
+  name = p == 3 && e < u.size() ? set.substr(e + 1) : (p == 14 ? set : std::string());
+  return true;
 }
 
 }  // namespace tthex::tetio

@@ -126,6 +126,11 @@ void check_count(std::int64_t count, std::size_t min_bytes,
                  std::size_t bytes_left, const char* what,
                  const std::string& file, std::size_t line);
 
+//! The material a set or part name asks for: N for gmsh's "PhysicalVolumeN"
+//! (name: the set's) and tthex export's "MAT<N>[_NAME]" (name: NAME);
+//! false for any other name.
+bool named_material(const std::string& set, int& id, std::string& name);
+
 //! Builds a TetFile: nodes by file id, then tets naming ids.
 class Builder {
  public:
@@ -138,6 +143,8 @@ class Builder {
     return index_.count(id) != 0;
   }
   void add_tet(std::int64_t id, const std::array<std::uint32_t, 4>& q,
+               int material, std::size_t line);
+  void add_hex(std::int64_t id, const std::array<std::uint32_t, 8>& q,
                int material, std::size_t line);
   //! Checks the element id (negative or duplicate fails).
   void check_elem_id(std::int64_t id, std::size_t line);

@@ -1,7 +1,8 @@
 // tthex -- readers of tetrahedral meshes written by other tools: TetGen
 // .node/.ele(/.face), I-DEAS universal .unv, Abaqus/CalculiX .inp, ANSYS .cdb
 // (NBLOCK/EBLOCK) and the PREP7 command form .ans, Medit .mesh and VTK legacy
-// .vtk. (Gmsh .msh and .vtu are read by hexmesh/mesh_io.h, which also
+// .vtk, and the solver decks tthex export writes (.inp hexes with *EQUATION,
+// LS-DYNA .k). (Gmsh .msh and .vtu are read by hexmesh/mesh_io.h, which also
 // dispatches to these readers by extension.)
 //
 // Every reader keeps the file's element order and node ids, carries
@@ -37,6 +38,28 @@ struct TetFile {
   std::size_t quadratic_tets = 0;    //!< 10-node tets read as corners
   std::size_t skipped_elements = 0;  //!< elements of other kinds
   std::vector<std::string> warnings;
+
+  // Solver decks (.inp, .k) hold hexes too; a tet mesh does not use them
+  // (they are counted in skipped_elements as well), hexmesh/mesh_io.h does.
+  //! Linear hexes (corners in DESIGN.md order, indices into points).
+  std::vector<std::array<std::uint32_t, 8>> hexes;
+  std::vector<std::int64_t> hex_ids;      //!< the file's id of each hex
+  std::vector<int> hex_materials;         //!< one per hex
+  std::vector<std::uint32_t> hex_lines;   //!< line of each hex
+  std::size_t quadratic_hexes = 0;        //!< 20/27-node hexes read as corners
+  //! One linear constraint of one dof (*EQUATION, *CONSTRAINED_LINEAR_GLOBAL):
+  //! sum coef_i u_i = 0 over (point index, coef) terms, in file order.
+  struct Equation {
+    int dof = 0;
+    std::vector<std::pair<std::uint32_t, double>> terms;
+    std::uint32_t line = 0;
+  };
+  std::vector<Equation> equations;
+  //! tthex's exact export names the element each hex came from in a comment
+  //! table ("TTHEX PARENTS", docs/solvers.md): one 1-based id per hex, in
+  //! element order. Empty when the file has none.
+  std::vector<std::int64_t> hex_parents;
+  std::uint32_t parents_line = 0;
 };
 
 //! The TetMesh of a TetFile: node i = point i, tet i = element i.
@@ -63,5 +86,8 @@ TetFile read_cdb(const std::string& path, std::string_view text);
 TetFile read_ans(const std::string& path, std::string_view text);
 TetFile read_medit(const std::string& path, std::string_view text);
 TetFile read_vtk_legacy(const std::string& path, std::string_view text);
+//! LS-DYNA keyword file (.k, .key): *NODE, *ELEMENT_SOLID (hexes; tets as
+//! 8 nodes with n4 repeated), *PART, *CONSTRAINED_LINEAR_GLOBAL.
+TetFile read_k(const std::string& path, std::string_view text);
 
 }  // namespace tthex

@@ -88,8 +88,13 @@ int run(int argc, char** argv) {
     std::optional<TetFile> tf;
     MeshFile f;
     if (is_tet_file_extension(ext)) {
-      tf = read_tet_contents(in);
-      f.tets = to_tet_mesh(*tf);
+      TetFile t = read_tet_file(in);
+      if (t.tets.empty()) {
+        f = read_mesh(in);  // a hex deck (tthex export's), or the refusal naming what is read
+      } else {
+        tf = std::move(t);
+        f.tets = to_tet_mesh(*tf);
+      }
     } else {
       f = read_mesh(in);
     }

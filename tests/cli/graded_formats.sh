@@ -67,6 +67,24 @@ assert t is not None and sum(t.GetValue(i) for i in range(t.GetNumberOfTuples())
   check "$base: slots survive a VTK re-save (and ParaView sees 'transition')" same_mesh "$B.tth" "$B.vtk.tth"
 done
 
+# our own solver decks read back as the graded mesh (both exports, .inp and .k)
+for mode in constraints exact; do
+  for ext in inp k; do
+    D="$WORK/box_c.$mode.$ext"
+    "$TTHEX" export "$WORK/box_c.tth" -o "$D" --transition $mode >/dev/null
+    "$TTHEX" convert "$D" "$D.tth" >/dev/null
+    check "deck $mode .$ext reads back as the graded mesh" same_mesh "$WORK/box_c.tth" "$D.tth"
+    "$TTHEX" verify "$D" --json "$D.verify.json" >/dev/null
+    check "deck $mode .$ext: same verify result" same_keys "$WORK/box_c.verify.json" "$D.verify.json" \
+      hexes transition_elements nodes boundary_nodes fixed_nodes slot_nodes passed
+  done
+done
+sed 's/^\*\* TTHEX PARENTS/** parents/' "$WORK/box_c.exact.inp" > "$WORK/nopar.inp"
+expect_refusal "exact deck without its parents table" "$WORK/nopar.tth" "nopar\.inp: line [0-9]+: .*TTHEX PARENTS comment is missing" -- \
+  "$TTHEX" convert "$WORK/nopar.inp" "$WORK/nopar.tth"
+expect_refusal "dice refuses a hex deck" "$WORK/d.tth" "holds hexes, a tet mesh was expected" -- \
+  "$TTHEX" dice "$WORK/box_c.constraints.inp" -o "$WORK/d.tth"
+
 # without the slots the mesh is non-conforming, and says so
 "$TTHEX" convert "$WORK/box_c.tth" "$WORK/drop.vtu" --drop-transitions >/dev/null
 "$TTHEX" info "$WORK/drop.vtu" > "$WORK/drop.txt"
