@@ -300,9 +300,9 @@ void HexMesh::build_incidence() {
       const NodeId v = slot(CellId(c), s);
       if (v.is_valid()) {
         if (v.idx() >= nv)
-          throw TopologyError("hex " + std::to_string(c) +
+          throw TopologyError("hex " + std::to_string(c + 1) +
                               " references missing node " +
-                              std::to_string(v.idx()));
+                              std::to_string(v.idx() + 1));
         ++inc_offset_[v.idx() + 1];
       }
       if (s == 7 && transition_[c] == kNone) break;
@@ -527,15 +527,15 @@ void HexMesh::build_adjacency() {
           }
       }
       if (found > 1)
-        throw TopologyError("face (" + std::to_string(key[0].idx()) + "," +
-                            std::to_string(key[1].idx()) + "," +
-                            std::to_string(key[2].idx()) + "," +
-                            std::to_string(key[3].idx()) + ") of hex " +
-                            std::to_string(c) + " is shared by " +
+        throw TopologyError("face (" + std::to_string(key[0].idx() + 1) + "," +
+                            std::to_string(key[1].idx() + 1) + "," +
+                            std::to_string(key[2].idx() + 1) + "," +
+                            std::to_string(key[3].idx() + 1) + ") of hex " +
+                            std::to_string(c + 1) + " is shared by " +
                             std::to_string(found + 1) + " hexes");
       if (found == 1) {
         if (matched[other.idx()])
-          throw TopologyError("hex " + std::to_string(c) +
+          throw TopologyError("hex " + std::to_string(c + 1) +
                               " has a face matched twice");
         link(h, other);
         matched[h.idx()] = matched[other.idx()] = 1;
@@ -710,7 +710,7 @@ void check_cells(const HexMesh& m, std::size_t begin, std::size_t end,
     if (std::adjacent_find(q.begin(), q.end()) != q.end()) nodes_ok = false;
     if (!nodes_ok) {
       ++r.bad_nodes;
-      problem("hex " + std::to_string(ci) +
+      problem("hex " + std::to_string(ci + 1) +
               " has a missing, dead or repeated node");
       continue;
     }
@@ -718,7 +718,7 @@ void check_cells(const HexMesh& m, std::size_t begin, std::size_t end,
     if (!(d > 0)) {
       ++r.inverted;
       std::ostringstream os;
-      os << "hex " << ci << " is inverted (min det J " << d << ")";
+      os << "hex " << ci + 1 << " is inverted (min det J " << d << ")";
       problem(os.str());
     }
     for (int lf = 0; lf < 6; ++lf) {
@@ -728,14 +728,14 @@ void check_cells(const HexMesh& m, std::size_t begin, std::size_t end,
         if (!m.legal_master_pattern(c, lf)) {
           ++r.nonreciprocal;
           problem("graded face " + std::to_string(lf) + " of hex " +
-                  std::to_string(ci) +
+                  std::to_string(ci + 1) +
                   " has optional nodes beyond its 2- or 4-way split");
         }
         const NcFace* nc = m.nc_face(h);
         for (int i = 0; i < nc->count; ++i)
           if (m.opposite(nc->slaves[i]) != h) {
             ++r.nonreciprocal;
-            problem("graded face of hex " + std::to_string(ci) +
+            problem("graded face of hex " + std::to_string(ci + 1) +
                     " is not reciprocal");
           }
         continue;
@@ -747,20 +747,20 @@ void check_cells(const HexMesh& m, std::size_t begin, std::size_t end,
       }
       if (!m.is_alive(cell_of(o))) {
         ++r.nonreciprocal;
-        problem("hex " + std::to_string(ci) + " face " + std::to_string(lf) +
-                " links to removed hex " + std::to_string(cell_of(o).idx()));
+        problem("hex " + std::to_string(ci + 1) + " face " + std::to_string(lf) +
+                " links to removed hex " + std::to_string(cell_of(o).idx() + 1));
         continue;
       }
       if (m.is_master(o)) continue;  // slave side of a graded face
       if (m.opposite(o) != h) {
         ++r.nonreciprocal;
-        problem("hex " + std::to_string(ci) + " face " + std::to_string(lf) +
+        problem("hex " + std::to_string(ci + 1) + " face " + std::to_string(lf) +
                 " adjacency is not reciprocal");
         continue;
       }
       if (sorted(m.face_corners(h)) != sorted(m.face_corners(o))) {
         ++r.nonreciprocal;
-        problem("hex " + std::to_string(ci) + " face " + std::to_string(lf) +
+        problem("hex " + std::to_string(ci + 1) + " face " + std::to_string(lf) +
                 " is linked to a face with other corners");
         continue;
       }

@@ -346,13 +346,13 @@ HexMesh dice(const TetMesh& tm, const DiceOptions& opt, DiceStats* stats) {
     const auto& c = tets[t];
     for (int i = 0; i < 4; ++i)
       if (!c[i].is_valid() || c[i].idx() >= nv)
-        throw InvalidInput("tet " + std::to_string(t) +
+        throw InvalidInput("tet " + std::to_string(t + 1) +
                            " references missing node " +
-                           std::to_string(c[i].idx()));
+                           std::to_string(c[i].idx() + 1));
     const int o = orient3d(pts[c[0].idx()], pts[c[1].idx()], pts[c[2].idx()],
                            pts[c[3].idx()]);
     if (o <= 0)
-      throw InvalidInput("tet " + std::to_string(t) +
+      throw InvalidInput("tet " + std::to_string(t + 1) +
                          (o == 0 ? " is flat (zero volume)"
                                  : " is inverted (negative volume)") +
                          "; repair the tet mesh before dicing");

@@ -312,17 +312,20 @@ TetFile read_tet_contents(const std::string& path) {
   TetFile t;
   t.format = f == Format::kMsh ? "msh" : f == Format::kVtu ? "vtu" : "tth";
   t.points = std::move(c.points);
+  // the file's ids (docs/formats.md, "Numbering"): tags, node_id, or the
+  // position counted from 1
   t.node_ids = std::move(c.node_ids);
+  for (auto& v : t.node_ids) v += 1;
   if (t.node_ids.size() != t.points.size()) {
     t.node_ids.resize(t.points.size());
     for (std::size_t i = 0; i < t.points.size(); ++i)
-      t.node_ids[i] = static_cast<std::int64_t>(i);
+      t.node_ids[i] = static_cast<std::int64_t>(i) + 1;
   }
   t.tets = std::move(c.tets);
   t.materials = std::move(c.tet_materials);
   t.tet_ids.resize(t.tets.size());
   for (std::size_t i = 0; i < t.tets.size(); ++i)
-    t.tet_ids[i] = static_cast<std::int64_t>(i);
+    t.tet_ids[i] = static_cast<std::int64_t>(i) + 1;
   t.material_names = std::move(c.material_names);
   t.skipped_elements = c.skipped_elements;
   t.warnings = std::move(c.warnings);

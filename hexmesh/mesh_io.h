@@ -98,9 +98,10 @@ TetMesh read_tet_mesh(const std::string& path);
 
 //! A tet mesh file of any supported format with what the reader kept beside
 //! the mesh (file node and element ids, source lines, warnings); see
-//! tetmesh/tet_io.h. For .msh the node ids are tag - 1, for .vtu the point
-//! data "node_id" or the point index. \throw InvalidInput as read_mesh, and
-//! when the file holds hexes or no tets
+//! tetmesh/tet_io.h. The ids are the file's (docs/formats.md, "Numbering"):
+//! .msh node tags, .vtu point data "node_id", else the position counted from
+//! 1; element ids are positions counted from 1 for .msh/.vtu. \throw
+//! InvalidInput as read_mesh, and when the file holds hexes or no tets
 TetFile read_tet_contents(const std::string& path);
 
 }  // namespace tthex

@@ -194,7 +194,10 @@ struct Histogram {
 //! One of the worst elements by scaled Jacobian.
 struct WorstCell {
   std::size_t row = 0;  //!< position in compute_quality()'s output
-  std::uint32_t id = 0;  //!< cell (or tet) id
+  //! The element's id as files and messages give it: hex: cell id + 1 (the
+  //! file's element id for a mesh read from a file); tet: position + 1, or
+  //! the file's id where the caller maps it (tthex quality does).
+  std::int64_t id = 0;
   double scaled_jacobian = 0;
   Point centroid = Point::Zero();
 };
@@ -237,11 +240,12 @@ std::string format_histograms(const QualitySummary& s, int width = 50);
 //! An SVG page of the summary's histograms, acceptable ranges shaded.
 std::string histogram_svg(const QualitySummary& s, const std::string& title);
 
-//! Writes --cells CSV: header "id," + metric names, one row per element.
-//! \throw IoError
-void write_quality_csv(const std::string& path,
-                       const std::vector<HexQuality>& q);
-void write_quality_csv(const std::string& path,
-                       const std::vector<TetQuality>& q);
+//! Writes --cells CSV: header "id," + metric names, one row per element;
+//! id is ids[i] when given (the file's element ids), else i + 1 (position in
+//! file order, counted from 1). \throw IoError
+void write_quality_csv(const std::string& path, const std::vector<HexQuality>& q,
+                       const std::vector<std::int64_t>* ids = nullptr);
+void write_quality_csv(const std::string& path, const std::vector<TetQuality>& q,
+                       const std::vector<std::int64_t>* ids = nullptr);
 
 }  // namespace tthex

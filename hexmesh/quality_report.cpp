@@ -1,5 +1,6 @@
 // tthex -- quality report: acceptable ranges, summary statistics, worst
 // elements, text and SVG histograms, per-cell CSV.
+#include "core/error.h"
 #include "core/file_io.h"
 #include "hexmesh/quality.h"
 
@@ -235,7 +236,7 @@ QualitySummary summarize(const HexMesh& m, const std::vector<HexQuality>& q,
   for (std::size_t i = 0; i < q.size(); ++i) sj[i] = q[i].scaled_jacobian;
   s.worst = worst_by_sj(sj, [&](std::size_t row, WorstCell& w) {
     if (row >= ids.size()) return;
-    w.id = ids[row].idx();
+    w.id = static_cast<std::int64_t>(ids[row].idx()) + 1;
     const HexPoints x = m.cell_points(ids[row]);
     Point c = Point::Zero();
     for (const auto& p : x) c += p;
@@ -264,7 +265,7 @@ QualitySummary summarize(const TetMesh& m, const std::vector<TetQuality>& q,
   std::vector<double> sj(q.size());
   for (std::size_t i = 0; i < q.size(); ++i) sj[i] = q[i].scaled_jacobian;
   s.worst = worst_by_sj(sj, [&](std::size_t row, WorstCell& w) {
-    w.id = static_cast<std::uint32_t>(row);
+    w.id = static_cast<std::int64_t>(row) + 1;
     if (row >= m.num_tets()) return;
     const auto& t = m.tet(TetId(row));
     Point c = Point::Zero();
@@ -311,8 +312,8 @@ std::string format_summary(const QualitySummary& s) {
     os << "worst " << s.worst.size() << " by scaled Jacobian (id: value at "
                                          "centroid):\n";
     for (const auto& w : s.worst) {
-      std::snprintf(line, sizeof line, "  %10u: %-12s at (%.6g, %.6g, %.6g)\n",
-                    w.id, fmt(w.scaled_jacobian).c_str(), w.centroid.x(),
+      std::snprintf(line, sizeof line, "  %10lld: %-12s at (%.6g, %.6g, %.6g)\n",
+                    static_cast<long long>(w.id), fmt(w.scaled_jacobian).c_str(), w.centroid.x(),
                     w.centroid.y(), w.centroid.z());
       os << line;
     }
@@ -447,13 +448,16 @@ namespace {
 template <class T, std::size_t N>
 void write_csv(const std::string& path, const std::vector<T>& q,
                const std::array<std::string_view, N>& names,
-               const std::array<double T::*, N>& fields) {
+               const std::array<double T::*, N>& fields, const std::vector<std::int64_t>* ids) {
+  if (ids && ids->size() != q.size())
+    throw InvalidInput(path + ": " + std::to_string(ids->size()) + " ids for " +
+                       std::to_string(q.size()) + " elements");
   AtomicWriter w(path);
   w << "id";
   for (auto n : names) w << ',' << n;
   w << '\n';
   for (std::size_t i = 0; i < q.size(); ++i) {
-    w << static_cast<unsigned long long>(i);
+    w << (ids ? (*ids)[i] : static_cast<std::int64_t>(i) + 1);
     for (std::size_t k = 0; k < N; ++k) w << ',' << q[i].*fields[k];
     w << '\n';
   }
@@ -461,13 +465,13 @@ void write_csv(const std::string& path, const std::vector<T>& q,
 }
 }  // namespace
 
-void write_quality_csv(const std::string& path,
-                       const std::vector<HexQuality>& q) {
-  write_csv(path, q, kHexMetricNames, kHexMetricFields);
+void write_quality_csv(const std::string& path, const std::vector<HexQuality>& q,
+                       const std::vector<std::int64_t>* ids) {
+  write_csv(path, q, kHexMetricNames, kHexMetricFields, ids);
 }
-void write_quality_csv(const std::string& path,
-                       const std::vector<TetQuality>& q) {
-  write_csv(path, q, kTetMetricNames, kTetMetricFields);
+void write_quality_csv(const std::string& path, const std::vector<TetQuality>& q,
+                       const std::vector<std::int64_t>* ids) {
+  write_csv(path, q, kTetMetricNames, kTetMetricFields, ids);
 }
 
 }  // namespace tthex

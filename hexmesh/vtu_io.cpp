@@ -614,7 +614,7 @@ class VtuReader {
     values(*off, nc_, [&] { offsets.resize(nc_); }, [&](std::size_t i, auto v) {
       const std::int64_t o = as_int(v, *off);
       if (o < prev)
-        cur_.fail_at(off->pos, "offsets decrease at cell " + std::to_string(i));
+        cur_.fail_at(off->pos, "offsets decrease at cell " + std::to_string(i + 1));
       offsets[i] = prev = o;
     });
     const auto nconn = static_cast<std::size_t>(offsets.back());
@@ -639,7 +639,7 @@ class VtuReader {
           const double d = static_cast<double>(v);
           if (!(d >= std::numeric_limits<int>::min() &&
                 d <= std::numeric_limits<int>::max()))
-            cur_.fail_at(m->pos, "material of cell " + std::to_string(i) +
+            cur_.fail_at(m->pos, "material of cell " + std::to_string(i + 1) +
                                      " out of range");
           mat[i] = static_cast<int>(v);
         });
@@ -652,7 +652,7 @@ class VtuReader {
       if (types[c] == kVtkHexahedron || types[c] == kVtkTetra) {
         const std::size_t k = types[c] == kVtkHexahedron ? 8 : 4;
         if (e - b != k)
-          cur_.fail_at(off->pos, "cell " + std::to_string(c) + " of type " +
+          cur_.fail_at(off->pos, "cell " + std::to_string(c + 1) + " of type " +
                                      std::to_string(types[c]) + " has " +
                                      std::to_string(e - b) + " nodes");
         if (k == 8) {

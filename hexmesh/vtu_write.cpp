@@ -138,6 +138,10 @@ void write_vtu_impl(const VtuSource<Mesh>& a, const std::string& path,
   for (std::size_t c = 0; c < a.cell_slots(); ++c)
     if (a.cell_alive(c)) w << a.material(c) << '\n';
   w << "</DataArray>\n";
+  // the element ids of .tth/.msh and of tthex's messages, for ParaView
+  w << "<DataArray type=\"Int64\" Name=\"element_id\" format=\"ascii\">\n";
+  for (std::size_t c = 1; c <= nc; ++c) w << c << '\n';
+  w << "</DataArray>\n";
   if (slots) write_slot_table(w, a);
   for (const auto& f : opt.cell_fields) {
     w << "<DataArray type=\"Float64\" Name=\"" << xml_escape(f.name)

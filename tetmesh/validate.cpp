@@ -159,15 +159,17 @@ std::vector<std::pair<NodeId, NodeId>> duplicates(
   return out;
 }
 
+// The file's ids when known, else the position in file order counted from
+// 1 (docs/formats.md, "Numbering").
 std::string tet_name(TetId t, const TetCheckOptions& o) {
   if (o.tet_ids && t.idx() < o.tet_ids->size())
     return std::to_string((*o.tet_ids)[t.idx()]);
-  return std::to_string(t.idx());
+  return std::to_string(t.idx() + 1);
 }
 std::string node_name(NodeId v, const TetCheckOptions& o) {
   if (o.node_ids && v.idx() < o.node_ids->size())
     return std::to_string((*o.node_ids)[v.idx()]);
-  return std::to_string(v.idx());
+  return std::to_string(v.idx() + 1);
 }
 
 template <class T, class F>

@@ -31,7 +31,8 @@ struct TetCheckOptions {
   double sliver_threshold = 1e-6;
   //! Nodes closer than this times the bounding-box diagonal are duplicates.
   double merge_tolerance = 1e-10;
-  //! File ids for messages (TetFile::tet_ids / node_ids); indices if null.
+  //! File ids for messages (TetFile::tet_ids / node_ids); when null, the
+  //! position in file order counted from 1.
   const std::vector<std::int64_t>* tet_ids = nullptr;
   const std::vector<std::int64_t>* node_ids = nullptr;
 };

@@ -239,7 +239,12 @@ int run_dice(int argc, char** argv) {
   Summary sum;
   std::printf("tthex dice %s -> %s\n", in.c_str(), out.c_str());
   Timer t;
-  TetMesh tets = read_tet_mesh(in);
+  // the file's ids, for messages (docs/formats.md, "Numbering")
+  const TetFile file = read_tet_contents(in);
+  TetMesh tets = to_tet_mesh(file);
+  TetCheckOptions ids;
+  ids.tet_ids = &file.tet_ids;
+  ids.node_ids = &file.node_ids;
   sum.stage("read", t.seconds(),
             count(tets.num_tets(), "tets") + ", " +
                 count(tets.num_nodes(), "nodes"));
@@ -250,9 +255,9 @@ int run_dice(int argc, char** argv) {
   // until it has passed.
   if (a.has("repair")) {
     Timer tv;
-    const TetProblems pr = check_tet_mesh(tets);
+    const TetProblems pr = check_tet_mesh(tets, ids);
     if (!pr.ok()) {
-      const TetRepairReport rep = repair_tet_mesh(tets);
+      const TetRepairReport rep = repair_tet_mesh(tets, ids);
       sum.stage("repair", tv.seconds(), rep.describe());
       sum.json().add("repaired", rep.describe());
     } else {
@@ -266,14 +271,14 @@ int run_dice(int argc, char** argv) {
   } else {
     Timer tv;
     auto pending = std::async(std::launch::async,
-                              [&tets] { return check_tet_mesh(tets); });
+                              [&tets, &ids] { return check_tet_mesh(tets, ids); });
     bool checked = false;
     auto gate = [&] {
       if (checked) return;
       checked = true;
       const TetProblems pr = pending.get();
       if (!pr.ok())
-        throw InvalidInput(in + ": " + pr.describe() +
+        throw InvalidInput(in + ": " + pr.describe(ids) +
                            (pr.unrepairable() ? "" : " (--repair fixes this)"));
       sum.stage("validate", tv.seconds(), "ok (alongside dicing)");
     };

@@ -1,5 +1,6 @@
 // tthex quality: element quality report of a hex or tet mesh file.
 #include "core/error.h"
+#include "core/file_io.h"
 #include "hexmesh/mesh_io.h"
 #include "hexmesh/quality.h"
 #include "tools/cli.h"
@@ -67,7 +68,20 @@ int run(int argc, char** argv) {
   if (threads < 0) throw InvalidInput("--threads: must be >= 0");
   const QualityOptions opt{.threads = static_cast<unsigned>(threads)};
 
-  MeshFile f = read_mesh(in);
+  // a tet file's own element ids name its elements (docs/formats.md)
+  MeshFile f;
+  std::vector<std::int64_t> tet_ids;
+  if (is_tet_file_extension(extension(in))) {
+    TetFile t = read_tet_file(in);
+    if (t.tets.empty()) {
+      f = read_mesh(in);  // a hex deck, or the refusal naming what is read
+    } else {
+      f.tets = to_tet_mesh(t);
+      tet_ids = std::move(t.tet_ids);
+    }
+  } else {
+    f = read_mesh(in);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   QualitySummary s;
   if (f.hexes) {
@@ -77,7 +91,9 @@ int run(int argc, char** argv) {
   } else if (f.tets) {
     const auto q = compute_quality(*f.tets, opt);
     s = summarize(*f.tets, q);
-    if (a.has("cells")) write_quality_csv(a.get("cells"), q);
+    if (!tet_ids.empty())
+      for (auto& w : s.worst) w.id = tet_ids[w.row];
+    if (a.has("cells")) write_quality_csv(a.get("cells"), q, tet_ids.empty() ? nullptr : &tet_ids);
   } else {
     throw InvalidInput(in + ": no hexahedra or tetrahedra");
   }

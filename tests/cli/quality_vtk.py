@@ -186,7 +186,8 @@ def compare_hex_file(name, pts, cells, tmp, verdict_volume=None):
         return
     check(header == ["id"] + HEX_COLUMNS, name + ": CSV header " + ",".join(header))
     check(len(rows) == len(cells), "%s: %d rows for %d cells" % (name, len(rows), len(cells)))
-    check(all(int(r[0]) == i for i, r in enumerate(rows)), name + ": ids in file order")
+    check(all(int(r[0]) == i + 1 for i, r in enumerate(rows)),
+          name + ": ids in file order, counted from 1 (docs/formats.md)")
     check(all(not math.isnan(v) and abs(v) <= VERDICT_MAX for r in rows for v in r),
           name + ": every value defined (no NaN, |v| <= 1e30)")
     ug = read_vtu(path)

@@ -142,7 +142,8 @@ TEST(Dice, InvertedTetIsRefused) {
     dice(t);
     FAIL() << "no exception";
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("tet 2 is inverted"),
+    // the third tet: numbers count from 1 in file order
+    EXPECT_NE(std::string(e.what()).find("tet 3 is inverted"),
               std::string::npos);
   }
 }

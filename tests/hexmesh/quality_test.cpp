@@ -390,7 +390,8 @@ TEST(MeshQuality, SkipsDeadCellsAndSummarizes) {
     }
   }
   ASSERT_EQ(s.worst.size(), 10u);
-  EXPECT_NE(s.worst[4].id, 4u);  // dead cell 4 is not reported
+  for (const auto& w : s.worst) EXPECT_NE(w.id, 5);  // dead cell 4 (id 5) is not reported
+  EXPECT_GE(s.worst.back().id, 1);                     // ids count from 1
   EXPECT_NEAR(s.worst[0].centroid.z(), 1, 1e-12);
   EXPECT_FALSE(format_summary(s).empty());
   EXPECT_FALSE(format_histograms(s).empty());
