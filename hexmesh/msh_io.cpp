@@ -19,6 +19,14 @@ constexpr int kMshHex = 5;
 constexpr int kMshLine3 = 8;
 constexpr int kMshQuad9 = 10;
 
+// Material 0 is written as this physical tag: gmsh does not keep physical
+// tag 0 when it saves a file (its $PhysicalNames entry comes back as tag 1
+// while the entity keeps 0; gmsh 4.8.4), and in MSH 2.2 a physical tag 0
+// means "none". Read back as 0 (docs/formats.md).
+constexpr int kMaterial0Tag = std::numeric_limits<int>::max();
+int physical_tag(int material) { return material == 0 ? kMaterial0Tag : material; }
+int material_of(int tag) { return tag == kMaterial0Tag ? 0 : tag; }
+
 // ---- writing --------------------------------------------------------------
 
 // Uniform access to the two mesh kinds for the writer.
@@ -124,6 +132,9 @@ void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
   for (std::size_t c = 0; c < a.cell_slots(); ++c) {
     if (!a.cell_alive(c)) continue;
     const int mat = a.material(c);
+    if (mat == kMaterial0Tag)
+      throw InvalidInput(path + ": material " + std::to_string(mat) +
+                         " cannot be written to .msh (its physical tag stands for material 0)");
     if (mat < 0)
       throw InvalidInput(path + ": material " + std::to_string(mat) +
                          " cannot be a gmsh physical tag (must be >= 0)");
@@ -151,7 +162,7 @@ void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
   if (nq) w << "2 1 \"" << io::kMshMidfaceGroup << "\"\n";
   for (const auto& [mat, b] : mats) {
     auto it = names.find(mat);
-    w << "3 " << mat << " \"";
+    w << "3 " << physical_tag(mat) << " \"";
     if (it != names.end() && !it->second.empty())
       w << quoted_name(it->second);
     else
@@ -166,7 +177,7 @@ void write_msh_impl(const Mesh& a, const std::vector<Point>& pts,
     w << b.entity;
     for (int k = 0; k < 3; ++k) w << ' ' << b.lo[k];
     for (int k = 0; k < 3; ++k) w << ' ' << b.hi[k];
-    w << " 1 " << mat << " 0\n";
+    w << " 1 " << physical_tag(mat) << " 0\n";
   }
   w << "$EndEntities\n";
   // all nodes in one block of the first volume entity
@@ -297,7 +308,7 @@ class MshReader {
       if (s.size() < 2 || s.front() != '"' || s.back() != '"')
         cur_.fail_at(cur_.pos() - 1, "physical name must be quoted");
       const std::string_view name = s.substr(1, s.size() - 2);
-      if (dim == 3) out_.material_names[tag] = std::string(name);
+      if (dim == 3) out_.material_names[material_of(tag)] = std::string(name);
       if ((dim == 1 && name == io::kMshMidedgeGroup) || (dim == 2 && name == io::kMshMidfaceGroup))
         graded_phys_[dim - 1] = tag;
     }
@@ -317,7 +328,7 @@ class MshReader {
         cur_.check_count(np, 2, "physical tag");
         for (std::int64_t p = 0; p < np; ++p) {
           const std::int64_t ph = cur_.integer("physical tag");
-          if (p == 0 && dim == 3) volume_phys_[tag] = clamp_int(ph);
+          if (p == 0 && dim == 3) volume_phys_[tag] = material_of(clamp_int(ph));
           if (dim == 1 || dim == 2) graded_entity(dim, tag, ph);
         }
         if (dim > 0) {
@@ -532,7 +543,7 @@ class MshReader {
         if (t == 0) phys = v;
         if (t == 1) elementary = v;
       }
-      add_element(type, elem, phys != 0 ? phys : elementary);
+      add_element(type, elem, phys != 0 ? material_of(phys) : elementary);
     }
   }
 
@@ -603,7 +614,7 @@ class MshReader {
         cur_.check_count(np, 4, "physical tag");
         for (std::int64_t p = 0; p < np; ++p) {
           const int ph = int_field("physical tag");
-          if (p == 0 && dim == 3) volume_phys_[tag] = ph;
+          if (p == 0 && dim == 3) volume_phys_[tag] = material_of(ph);
           if (dim == 1 || dim == 2) graded_entity(dim, tag, ph);
         }
         if (dim > 0) {
@@ -759,7 +770,7 @@ class MshReader {
           if (t == 0) phys = v;
           if (t == 1) elementary = v;
         }
-        const int mat = phys != 0 ? phys : elementary;
+        const int mat = phys != 0 ? material_of(phys) : elementary;
         const int gdim = type == kMshLine3 ? 1 : 2;
         if ((type == kMshLine3 || type == kMshQuad9) &&
             is_graded(type, gdim, phys == graded_phys_[gdim - 1])) {

@@ -181,6 +181,66 @@ TEST_F(Readers, GmshFormatsAgree) {
   }
 }
 
+// .inp materials: *SOLID SECTION sets win, else the *ELSET blocks that
+// partition the volume elements, else one per *ELEMENT block's ELSET;
+// PhysicalVolumeN (gmsh) and MAT<N>[_NAME] (tthex export) name material N.
+TEST_F(Readers, InpMaterialRules) {
+  // four tets in two *ELEMENT blocks per elementary volume, as gmsh writes
+  // them: Volume1..4 on the element lines, PhysicalVolume1/2 apart
+  std::string nodes = "*NODE\n";
+  for (int i = 0; i < 8; ++i)
+    nodes += std::to_string(i + 1) + ", " + std::to_string(i) + ", 0, 0\n";
+  for (int i = 0; i < 8; ++i)
+    nodes += std::to_string(i + 9) + ", " + std::to_string(i) + ", 1, 0\n";
+  nodes += "17, 0, 0, 1\n";
+  std::string els;
+  for (int v = 0; v < 4; ++v) {
+    els += "*ELEMENT, TYPE=C3D4, ELSET=Volume" + std::to_string(v + 1) + "\n";
+    const int a = 2 * v + 1;
+    els += std::to_string(v + 1) + ", " + std::to_string(a) + ", " + std::to_string(a + 1) +
+           ", " + std::to_string(a + 8) + ", 17\n";
+  }
+  const std::string phys = "*ELSET, ELSET=PhysicalVolume1\n1, 2\n*ELSET, ELSET=PhysicalVolume2\n3, 4\n";
+  auto mats = [&](const std::string& text) {
+    const TetFile f = read_tet_file(put("m.inp", text));
+    return f.materials;
+  };
+  // no sets apart: one material per *ELEMENT block
+  EXPECT_EQ(mats(nodes + els), (std::vector<int>{1, 2, 3, 4}));
+  // the physical sets partition the tets: they win (gmsh's tags)
+  EXPECT_EQ(mats(nodes + els + phys), (std::vector<int>{1, 1, 2, 2}));
+  // an "all" set beside them changes nothing
+  EXPECT_EQ(mats(nodes + els + "*ELSET, ELSET=EALL\n1, 2, 3, 4\n" + phys),
+            (std::vector<int>{1, 1, 2, 2}));
+  // sets that overlap are no partition: back to the *ELEMENT blocks
+  EXPECT_EQ(mats(nodes + els + phys + "*ELSET, ELSET=Odd\n1, 3\n"),
+            (std::vector<int>{1, 2, 3, 4}));
+  // *SOLID SECTION wins over both; its materials count 1, 2, ... in order
+  const TetFile s = read_tet_file(put("s.inp", nodes + els + phys +
+                                                   "*SOLID SECTION, ELSET=Volume4, MATERIAL=Steel\n"
+                                                   "*SOLID SECTION, ELSET=PhysicalVolume1, MATERIAL=Alu\n"));
+  EXPECT_EQ(s.materials, (std::vector<int>{2, 2, 0, 1}));
+  EXPECT_EQ(s.material_names.at(1), "Steel");
+  EXPECT_EQ(s.material_names.at(2), "Alu");
+  // tthex export's MAT<N>[_NAME]
+  const TetFile t = read_tet_file(put("t.inp", nodes + els +
+                                                   "*ELSET, ELSET=MAT0\n1, 2\n*ELSET, ELSET=MAT7_STEEL\n3, 4\n"
+                                                   "*SOLID SECTION, ELSET=MAT0, MATERIAL=MAT0\n"
+                                                   "*SOLID SECTION, ELSET=MAT7_STEEL, MATERIAL=MAT7_STEEL\n"));
+  EXPECT_EQ(t.materials, (std::vector<int>{0, 0, 7, 7}));
+  EXPECT_EQ(t.material_names.at(7), "STEEL");
+  EXPECT_EQ(t.material_names.count(0), 0u);
+  // a section naming no set
+  try {
+    read_tet_file(put("u.inp", nodes + els + "*SOLID SECTION, ELSET=Nope, MATERIAL=X\n"));
+    ADD_FAILURE() << "read";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("line 27: *SOLID SECTION names undefined element set 'NOPE'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // ---- malformed input ---------------------------------------------------
 
 struct Sample {
