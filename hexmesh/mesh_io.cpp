@@ -340,6 +340,12 @@ MeshFile read_mesh(const std::string& path) {
     throw InvalidInput(path + ": mixed tets and hexes not supported (" +
                        std::to_string(c.tets.size()) + " tets, " +
                        std::to_string(c.hexes.size()) + " hexes)");
+  if (c.hexes.empty() && c.tets.empty() && c.skipped_elements)
+    throw InvalidInput(path + ": none of its " + std::to_string(c.skipped_elements) +
+                       " elements is of a kind tthex reads from " + extension(path) + " (" +
+                       (extension(path) == ".vtu" ? "VTK_TETRA and VTK_HEXAHEDRON cells"
+                                                  : "4-node tets and 8-node hexes") +
+                       ")");
   if (!c.tets.empty())
     r.tets = to_tet_mesh(std::move(c));
   else

@@ -100,6 +100,25 @@ expect_refusal "dropped: coarsen refuses" "$WORK/drop2.vtu" "non-conforming" -- 
 "$TTHEX" convert "$WORK/box_c.tth" "$WORK/drop.msh" --drop-transitions >/dev/null
 check "dropped .msh has no graded elements" bash -c "! grep -q tthex: '$WORK/drop.msh'"
 
+# a mesh whose slots .msh cannot express (a midface node without its face's
+# midedge nodes) is refused in one line naming the formats that can
+"$TTHEX" generate box --n 2,1,1 -o "$WORK/two.tth" >/dev/null
+/usr/bin/python3 - "$WORK/two.tth" <<'EOF'
+import sys
+t=open(sys.argv[1]).read().split('\n')
+i=t.index('NODES 12'); t[i]='NODES 13'; t.insert(i+13, '13 0.5 0.5 0')
+j=t.index('HEXES 2'); row=t[j+1].split(); row[2+24]='13'; t[j+1]=' '.join(row)
+open(sys.argv[1],'w').write('\n'.join(t))
+EOF
+expect_refusal ".msh refuses slots it cannot express" "$WORK/two.msh" \
+  "two\.msh: \.msh cannot carry this mesh's transition elements \(hex 1 has a midface node .*\.tth or \.vtu, or a solver deck with tthex export.*--drop-transitions" -- \
+  "$TTHEX" convert "$WORK/two.tth" "$WORK/two.msh"
+"$TTHEX" convert "$WORK/two.tth" "$WORK/two.msh" --drop-transitions >/dev/null
+check "--drop-transitions writes it" test -s "$WORK/two.msh"
+"$TTHEX" convert "$WORK/two.tth" "$WORK/two.vtu" >/dev/null
+"$TTHEX" convert "$WORK/two.vtu" "$WORK/two2.tth" >/dev/null
+check ".vtu carries any slot set, as .tth does" same_mesh "$WORK/two.tth" "$WORK/two2.tth"
+
 # a slot table that is broken is refused in one line
 sed 's/Name="tthex_slots" NumberOfComponents="18"/Name="tthex_slots" NumberOfComponents="17"/' \
   "$WORK/box_c.vtu" > "$WORK/c17.vtu"

@@ -239,6 +239,12 @@ TEST_F(DeckIo, ReadersSayWhatTheyRead) {
                                "1 1 0 0\n0 1 0 0\n0 0 1 0\n1 0 1 0\n1 1 1 0\n0 1 1 0\n"
                                "Hexahedra\n1\n1 2 3 4 5 6 7 8 1\nEnd\n"),
                  "none of its 1 elements is of a kind tthex reads from \\.mesh \\(Tetrahedra\\)");
+  // .msh and .vtu of other kinds only (gmsh's 2D mesh: triangles)
+  expect_refused(put("tri.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n"
+                                "2 1 0 0\n3 0 1 0\n$EndNodes\n$Elements\n1\n1 2 2 0 1 1 2 3\n"
+                                "$EndElements\n"),
+                 "none of its 1 elements is of a kind tthex reads from \\.msh \\(4-node tets and "
+                 "8-node hexes\\)");
   // a hex deck where tets are expected
   write_solver_mesh(box_mesh(1, 1, 1, 1, 1, 1), path("b.inp"));
   try {
