@@ -221,8 +221,9 @@ class DeckReader {
       v.erase(std::unique(v.begin(), v.end()), v.end());
     }
     // the tied node on all of the given points' edges, not in `not_in`
+    // (slot: the slot it would fill, for the message)
     auto common = [&](std::initializer_list<std::uint32_t> pts, const auto& not_in,
-                      std::size_t h, const std::string& where) {
+                      std::size_t h, int slot) {
       std::uint32_t found = MeshContents::kNoPoint;
       for (std::uint32_t o : nb[*pts.begin()]) {
         if (!tied(o) || std::find(not_in.begin(), not_in.end(), o) != not_in.end()) continue;
@@ -230,8 +231,8 @@ class DeckReader {
         for (std::uint32_t p : pts) all = all && std::binary_search(nb[p].begin(), nb[p].end(), o);
         if (!all || !is_mean_of(o, pts)) continue;
         if (found != MeshContents::kNoPoint)
-          fail(0, "hex " + std::to_string(h + 1) + ": two tied nodes hang on its " + where + " (" +
-                      label(found) + ", " + label(o) + ")");
+          fail(0, "hex " + std::to_string(h + 1) + ": two tied nodes would fill its slot " +
+                      std::to_string(slot) + " (" + label(found) + ", " + label(o) + ")");
         found = o;
       }
       return found;
@@ -244,7 +245,7 @@ class DeckReader {
       bool any = false;
       for (int k = 0; k < 12; ++k) {
         const std::uint32_t a = q[ref::kEdge[k][0]], b = q[ref::kEdge[k][1]];
-        e[k] = common({a, b}, q, h, "edge " + label(a) + "-" + label(b));
+        e[k] = common({a, b}, q, h, 8 + k);
         any = any || e[k] != MeshContents::kNoPoint;
       }
       for (int f = 0; f < 6 && any; ++f) {
@@ -252,8 +253,7 @@ class DeckReader {
         if (e[fe[0]] == MeshContents::kNoPoint || e[fe[1]] == MeshContents::kNoPoint ||
             e[fe[2]] == MeshContents::kNoPoint || e[fe[3]] == MeshContents::kNoPoint)
           continue;
-        e[12 + f] = common({e[fe[0]], e[fe[1]], e[fe[2]], e[fe[3]]}, q, h,
-                           "face " + std::to_string(f));
+        e[12 + f] = common({e[fe[0]], e[fe[1]], e[fe[2]], e[fe[3]]}, q, h, 20 + f);
       }
       if (!any) continue;
       for (std::uint32_t v : e)
