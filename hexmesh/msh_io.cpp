@@ -308,7 +308,9 @@ class MshReader {
       if (s.size() < 2 || s.front() != '"' || s.back() != '"')
         cur_.fail_at(cur_.pos() - 1, "physical name must be quoted");
       const std::string_view name = s.substr(1, s.size() - 2);
-      if (dim == 3) out_.material_names[material_of(tag)] = std::string(name);
+      // "material_<id>" is the name the writer gives an unnamed material
+      if (dim == 3 && name != "material_" + std::to_string(material_of(tag)))
+        out_.material_names[material_of(tag)] = std::string(name);
       if ((dim == 1 && name == io::kMshMidedgeGroup) || (dim == 2 && name == io::kMshMidfaceGroup))
         graded_phys_[dim - 1] = tag;
     }

@@ -5,9 +5,8 @@
 # --drop-transitions gives a mesh that info calls non-conforming and export
 # refuses; a broken slot table is refused in one line.
 source "$(dirname "$0")/lib.sh"
-# the .tth from NODES on: .msh adds names (material_0) to unnamed materials
-body() { sed -n '/^NODES/,$p' "$1"; }
-same_mesh() { cmp -s <(body "$1") <(body "$2"); }
+# the same .tth, byte for byte (materials and their names too)
+same_mesh() { cmp -s "$1" "$2"; }
 same_keys() {  # same_keys A.json B.json KEY...: equal values
   local a="$1" b="$2"; shift 2
   /usr/bin/python3 -c "

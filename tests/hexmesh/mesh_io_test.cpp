@@ -131,8 +131,11 @@ TEST_F(MeshIo, MshRoundTrip) {
   expect_same(m, r, false);
   EXPECT_EQ(r.material_names().at(0), "steel");
   EXPECT_EQ(r.material_names().at(2), "aluminium alloy 6061");
-  EXPECT_EQ(r.material_names().at(1), "material_1");
-  EXPECT_EQ(r.material_names().at(10), "material_10");
+  // the writer's "material_<id>" for an unnamed material reads as no name
+  EXPECT_EQ(read_file(path("a.msh")).find("\"material_1\"") != std::string::npos, true);
+  EXPECT_EQ(r.material_names().count(1), 0u);
+  EXPECT_EQ(r.material_names().count(10), 0u);
+  EXPECT_EQ(r.material_names(), m.material_names());
   write_msh(r, path("b.msh"));
   EXPECT_EQ(read_file(path("a.msh")), read_file(path("b.msh")));
 }
