@@ -70,7 +70,7 @@ tthex_module(tetmesh PUBLIC tthex::core tthex::surface PRIVATE TetGen::TetGen CG
 tthex_module(hexmesh_element DIR hexmesh/element PUBLIC tthex::core)
 tthex_module(hexmesh_quality DIR hexmesh/quality PUBLIC tthex::core)
 tthex_module(hexmesh_io DIR hexmesh/io PUBLIC tthex::core tthex::tetmesh
-  PRIVATE ZLIB::ZLIB)
+  PRIVATE ZLIB::ZLIB tthex::hexmesh_element tthex::hexmesh_fem)
 target_compile_definitions(tthex_hexmesh_io PRIVATE TTHEX_HAVE_ZLIB)
 tthex_module(hexmesh_smooth DIR hexmesh/smooth PUBLIC tthex::core
   PRIVATE tthex::hexmesh_element tthex::hexmesh_quality)

@@ -76,6 +76,14 @@ struct Option {
   std::string_view only_for = {};
 };
 
+//! --drop-transitions, one row for every command that writes a hex mesh:
+//! .vtu and .msh carry transition elements (docs/formats.md); this asks for
+//! the corner hexes alone (a non-conforming mesh) instead.
+inline constexpr Option kDropTransitionsOption{
+    .name = "drop-transitions",
+    .help = "write a graded mesh's transition elements as their corner hexes alone "
+            "(the hanging-node ties are lost: the mesh is then non-conforming)"};
+
 struct Positional {
   std::string_view name = {};  //!< "INPUT"
   Type type = Type::Input;  //!< Input, Output, Text or Choice

@@ -19,6 +19,7 @@ int run(const Args& a) {
   MeshFile f = read_mesh(in);
   const auto t1 = std::chrono::steady_clock::now();
   std::size_t nodes = 0, cells = 0, transition = 0;
+  NonConformity nonconforming;
   const char* kind = "hexes";
   if (f.tets) {
     kind = "tets";
@@ -28,12 +29,16 @@ int run(const Args& a) {
       throw InvalidInput(in + ": holds tets; .tth holds hex meshes only (use .vtu or .msh)");
     files.write(out, [&](const std::string& tmp) { write_tet_mesh(*f.tets, tmp); });
   } else {
-    const HexMesh& m = *f.hexes;
+    HexMesh& m = *f.hexes;
+    m.build_adjacency();
+    nonconforming = find_nonconforming_faces(m);
     nodes = m.num_nodes();
     cells = m.num_cells();
     for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
       if (m.is_alive(CellId(c)) && m.is_transition(CellId(c))) ++transition;
-    files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp); });
+    WriteOptions wo;
+    wo.drop_transitions = a.has("drop-transitions");
+    files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp, wo); });
   }
   files.commit();
   const auto t2 = std::chrono::steady_clock::now();
@@ -43,6 +48,7 @@ int run(const Args& a) {
     Json j;
     j.add("input", in).add("output", out).add("kind", kind);
     j.add("nodes", nodes).add("cells", cells).add("transition", transition);
+    j.add("nonconforming_faces", nonconforming.faces);
     j.add("read_seconds", tr).add("write_seconds", tw);
     std::printf("%s\n", j.str().c_str());
   } else {
@@ -50,6 +56,12 @@ int run(const Args& a) {
                 cells, kind);
     if (transition) std::printf(" (%zu transition)", transition);
     std::printf("; read %.2f s, write %.2f s\n", tr, tw);
+    if (nonconforming.faces)
+      std::printf("warning: %s is non-conforming (%zu faces): %s\n", in.c_str(),
+                  nonconforming.faces, nonconforming.first.c_str());
+    if (transition && a.has("drop-transitions") && extension(out) != ".tth")
+      std::printf("warning: --drop-transitions: %s holds the corners of the %zu transition "
+                  "elements only; it is non-conforming\n", out.c_str(), transition);
   }
   return kExitOk;
 }
@@ -61,7 +73,8 @@ const Register reg(Command{
              {"OUT", Type::Output, "the mesh to write (.tth: hexes only)",
               ".vtu|.msh|.tth"}},
     .options = {{.name = "json",
-                 .help = "print the summary as JSON on stdout instead of a line"}},
+                 .help = "print the summary as JSON on stdout instead of a line"},
+                kDropTransitionsOption},
     .run = run});
 
 }  // namespace

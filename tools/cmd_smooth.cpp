@@ -48,8 +48,14 @@ int run(const Args& a) {
 
   HexMesh m = read_hex_mesh(in);
   if (!m.has_adjacency()) m.build_adjacency();
+  // the finer side of a face matched on one side only is smoothed as boundary
+  if (const NonConformity nc = find_nonconforming_faces(m); nc.faces)
+    std::printf("warning: %s is non-conforming (%zu faces): %s\n", in.c_str(), nc.faces,
+                nc.first.c_str());
   const SmoothReport r = smooth(m, opt);
-  files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp); });
+  WriteOptions wo;
+  wo.drop_transitions = a.has("drop-transitions");
+  files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp, wo); });
   std::printf("tthex smooth %s -> %s\n%s", in.c_str(), out.c_str(),
               format_smooth_report(r).c_str());
   if (a.has("json")) {
@@ -117,7 +123,8 @@ const Register reg(Command{
           .help = "keep every boundary node fixed (by default they slide inside exactly "
                   "planar patches and along exactly straight edges)"},
          {.name = "json", .type = Type::Output, .meta = "FILE",
-          .help = "also write the report as JSON (keys in docs/cli.md)"}},
+          .help = "also write the report as JSON (keys in docs/cli.md)"},
+         kDropTransitionsOption},
     .run = run});
 
 }  // namespace

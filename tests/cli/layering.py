@@ -14,7 +14,7 @@ ALLOWED = {
     "tetmesh": {"core", "surface"},
     "hexmesh/element": {"core"},
     "hexmesh/quality": {"core"},
-    "hexmesh/io": {"core", "tetmesh"},
+    "hexmesh/io": {"core", "tetmesh", "hexmesh/element", "hexmesh/fem"},
     "hexmesh/smooth": {"core", "hexmesh/element", "hexmesh/quality"},
     "hexmesh/coarsen": {"core", "hexmesh/element", "hexmesh/quality", "surface"},
     "hexmesh/fem": {"core", "hexmesh/element"},

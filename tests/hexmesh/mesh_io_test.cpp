@@ -123,14 +123,20 @@ TEST_F(MeshIo, TthRoundTripKeepsEverything) {
 }
 
 TEST_F(MeshIo, MshRoundTrip) {
-  const HexMesh m = awkward_mesh(true);
+  // (awkward_mesh(true)'s slots are no function of its edges and faces: .msh
+  // refuses them, graded_io_test.cpp)
+  EXPECT_THROW(write_hex_mesh(awkward_mesh(true), path("t.msh")), InvalidInput);
+  const HexMesh m = awkward_mesh(false);
   write_hex_mesh(m, path("a.msh"));
   const HexMesh r = read_hex_mesh(path("a.msh"));
   expect_same(m, r, false);
   EXPECT_EQ(r.material_names().at(0), "steel");
   EXPECT_EQ(r.material_names().at(2), "aluminium alloy 6061");
-  EXPECT_EQ(r.material_names().at(1), "material_1");
-  EXPECT_EQ(r.material_names().at(10), "material_10");
+  // the writer's "material_<id>" for an unnamed material reads as no name
+  EXPECT_EQ(read_file(path("a.msh")).find("\"material_1\"") != std::string::npos, true);
+  EXPECT_EQ(r.material_names().count(1), 0u);
+  EXPECT_EQ(r.material_names().count(10), 0u);
+  EXPECT_EQ(r.material_names(), m.material_names());
   write_msh(r, path("b.msh"));
   EXPECT_EQ(read_file(path("a.msh")), read_file(path("b.msh")));
 }
@@ -501,7 +507,9 @@ TEST_F(MeshIo, CorruptedFilesNeverCrash) {
   std::mt19937 rng(3);
   for (const char* ext : {".tth", ".msh", ".vtu"}) {
     const std::string good = path(std::string("good") + ext);
-    write_hex_mesh(m, good);
+    // .msh cannot hold awkward_mesh's slots (graded_io_test.cpp fuzzes a
+    // graded .msh)
+    write_hex_mesh(m, good, {.cell_fields = {}, .drop_transitions = true});
     const std::string text = read_file(good);
     const std::string p = path(std::string("bad") + ext);
     int errors = 0;
@@ -532,7 +540,8 @@ TEST_F(MeshIo, FailedWriteLeavesNoFile) {
   const HexMesh m = awkward_mesh(true);
   for (const char* ext : {".vtu", ".msh", ".tth"}) {
     const std::string p = path(std::string("missing_dir/x") + ext);
-    EXPECT_THROW(write_hex_mesh(m, p), IoError) << ext;
+    EXPECT_THROW(write_hex_mesh(m, p, {.cell_fields = {}, .drop_transitions = true}), IoError)
+        << ext;
     EXPECT_FALSE(fs::exists(path("missing_dir"))) << ext;
   }
   HexMesh neg = box_mesh(1, 1, 1, 1, 1, 1);
