@@ -21,6 +21,8 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+# oneTBB (Debian libtbb-dev): every parallel loop runs through core/parallel.h
+find_package(TBB REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(OpenMesh REQUIRED CONFIG)
 find_package(TetGen REQUIRED)
@@ -62,7 +64,8 @@ function(tthex_module name)
 endfunction()
 
 # Modules; a module links only the ones listed before it (docs/architecture.md).
-tthex_module(core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE CGAL::CGAL)
+tthex_module(core PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE CGAL::CGAL TBB::tbb)
 tthex_module(surface PUBLIC tthex::core PRIVATE CGAL::CGAL OpenMeshCore)
 tthex_module(tetmesh PUBLIC tthex::core tthex::surface PRIVATE TetGen::TetGen CGAL::CGAL)
 # hexmesh/'s rooms, then hexmesh/ itself (dicing, generators), which also

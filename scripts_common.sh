@@ -4,7 +4,7 @@ set -euo pipefail
 TTHEX_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 TTHEX_PACKAGES=(cmake ninja-build g++ pkg-config libcgal-dev libgmp-dev libmpfr-dev
   libopenmesh-dev libtet1.5-dev tetgen libeigen3-dev libboost-dev libgtest-dev
-  libgmock-dev libbenchmark-dev zlib1g-dev libexodusii-dev python3 python3-numpy python3-vtk9 gmsh python3-gmsh
+  libgmock-dev libbenchmark-dev libtbb-dev zlib1g-dev libexodusii-dev python3 python3-numpy python3-vtk9 gmsh python3-gmsh
   time calculix-ccx clang libclang-rt-14-dev)
 
 tthex_install_deps() {

@@ -1,13 +1,13 @@
 #include "core/hex_mesh.h"
 
 #include "core/error.h"
+#include "core/parallel.h"
 
 #include <algorithm>
 #include <cassert>
 #include <optional>
 #include <sstream>
 #include <tuple>
-#include <thread>
 
 namespace tthex {
 
@@ -781,15 +781,13 @@ TopologyReport check_topology(const HexMesh& m) {
   const std::size_t nv = m.num_node_slots();
   const std::size_t nc = m.num_cell_slots();
   std::vector<std::uint8_t> used(nv, 0);
-  const std::size_t nthreads = std::clamp<std::size_t>(
-      std::thread::hardware_concurrency(), 1, nc / 65536 + 1);
-  std::vector<TopologyReport> part(nthreads);
-  std::vector<std::thread> pool;
-  for (std::size_t t = 0; t < nthreads; ++t)
-    pool.emplace_back([&, t] {
-      check_cells(m, nc * t / nthreads, nc * (t + 1) / nthreads, part[t]);
-    });
-  for (auto& th : pool) th.join();
+  // blocks in cell order, each with its own report: the first problems
+  // are the same for every thread count
+  std::vector<TopologyReport> part(resolve_threads(0));
+  parallel_blocks(nc, 0, 32768,
+                  [&](std::size_t b, std::size_t lo, std::size_t hi) {
+                    check_cells(m, lo, hi, part[b]);
+                  });
   for (const auto& p : part) {
     r.cells += p.cells;
     r.interior_faces += p.interior_faces;

@@ -9,6 +9,7 @@
 #include "hexmesh/quality/metrics.h"
 
 #include "core/hex_jacobian_detail.h"
+#include "core/parallel.h"
 
 #include <algorithm>
 #include <cassert>
@@ -16,7 +17,6 @@
 #include <cstdint>
 #include <cstring>
 #include <numbers>
-#include <thread>
 
 namespace tthex {
 
@@ -334,29 +334,8 @@ TetQuality tet_quality(const Point& p0, const Point& p1, const Point& p2,
 
 namespace {
 
-unsigned resolve_threads(unsigned t, std::size_t n) {
-  if (t == 0) t = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t min_block = 4096;
-  const std::size_t useful = std::max<std::size_t>(1, n / min_block);
-  return static_cast<unsigned>(std::min<std::size_t>(t, useful));
-}
-
-// Runs f(begin, end) over contiguous blocks of [0, n).
-template <class F>
-void parallel_blocks(std::size_t n, unsigned threads, F&& f) {
-  const unsigned t = resolve_threads(threads, n);
-  if (t <= 1) {
-    f(std::size_t{0}, n);
-    return;
-  }
-  std::vector<std::thread> pool;
-  pool.reserve(t);
-  for (unsigned b = 0; b < t; ++b) {
-    const std::size_t lo = n * b / t, hi = n * (b + 1) / t;
-    pool.emplace_back([&f, lo, hi] { f(lo, hi); });
-  }
-  for (auto& th : pool) th.join();
-}
+// Cells per block at least: below this a block costs more than it saves.
+constexpr std::size_t kMinBlock = 4096;
 
 std::vector<CellId> live_cells(const HexMesh& m) {
   std::vector<CellId> ids;
@@ -372,13 +351,15 @@ std::vector<CellId> live_cells(const HexMesh& m) {
 template <class F>
 void for_live_cells(const HexMesh& m, unsigned threads, F&& f) {
   if (m.num_cells() == m.num_cell_slots()) {  // no dead cells: row = id
-    parallel_blocks(m.num_cells(), threads, [&](std::size_t lo, std::size_t hi) {
+    parallel_blocks(m.num_cells(), threads, kMinBlock,
+                    [&](std::size_t lo, std::size_t hi) {
       for (std::size_t i = lo; i < hi; ++i) f(i, m.cell_points(CellId(i)));
     });
     return;
   }
   const std::vector<CellId> ids = live_cells(m);
-  parallel_blocks(ids.size(), threads, [&](std::size_t lo, std::size_t hi) {
+  parallel_blocks(ids.size(), threads, kMinBlock,
+                  [&](std::size_t lo, std::size_t hi) {
     for (std::size_t i = lo; i < hi; ++i) f(i, m.cell_points(ids[i]));
   });
 }
@@ -399,7 +380,8 @@ std::vector<double> compute_scaled_jacobian(const HexMesh& m,
   const bool dense = m.num_cells() == m.num_cell_slots();
   if (!dense) ids = live_cells(m);
   auto cell = [&](std::size_t i) { return dense ? CellId(i) : ids[i]; };
-  parallel_blocks(out.size(), opt.threads, [&](std::size_t lo, std::size_t hi) {
+  parallel_blocks(out.size(), opt.threads, kMinBlock,
+                  [&](std::size_t lo, std::size_t hi) {
     double x[8][3][kSjLanes], r[kSjLanes];
     std::size_t i = lo;
     for (; i + kSjLanes <= hi; i += kSjLanes) {
@@ -423,7 +405,8 @@ std::vector<double> compute_scaled_jacobian(const HexMesh& m,
 std::vector<TetQuality> compute_quality(const TetMesh& m,
                                         const QualityOptions& opt) {
   std::vector<TetQuality> out(m.num_tets());
-  parallel_blocks(out.size(), opt.threads, [&](std::size_t lo, std::size_t hi) {
+  parallel_blocks(out.size(), opt.threads, kMinBlock,
+                  [&](std::size_t lo, std::size_t hi) {
     for (std::size_t i = lo; i < hi; ++i) {
       const auto& t = m.tet(TetId(i));
       out[i] = tet_quality(m.point(t[0]), m.point(t[1]), m.point(t[2]),

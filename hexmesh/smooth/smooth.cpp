@@ -3,6 +3,7 @@
 #include "hexmesh/smooth/smooth.h"
 
 #include "core/error.h"
+#include "core/parallel.h"
 #include "core/reference_hex.h"
 #include "hexmesh/quality/metrics.h"
 #include "hexmesh/smooth/smooth_detail.h"
@@ -13,7 +14,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <thread>
 
 namespace tthex {
 
@@ -359,21 +359,13 @@ double cell_min_corner_sj(const HexMesh& m, CellId c) {
 double min_corner_sj(const HexMesh& m, unsigned threads) {
   const std::size_t n = m.num_cell_slots();
   std::vector<double> part(threads, 1.0);
-  auto run = [&](unsigned b) {
-    for (std::size_t c = n * b / threads; c < n * (b + 1) / threads; ++c)
+  parallel_blocks(n, threads, 1,
+                  [&](std::size_t b, std::size_t lo, std::size_t hi) {
+    for (std::size_t c = lo; c < hi; ++c)
       if (m.is_alive(CellId(c)))
         part[b] = std::min(part[b], cell_min_corner_sj(m, CellId(c)));
-  };
-  std::vector<std::thread> pool;
-  for (unsigned b = 1; b < threads; ++b) pool.emplace_back(run, b);
-  run(0);
-  for (auto& t : pool) t.join();
+  });
   return *std::min_element(part.begin(), part.end());
-}
-
-unsigned resolve_threads(unsigned t) {
-  if (t == 0) t = std::max(1u, std::thread::hardware_concurrency());
-  return t;
 }
 
 }  // namespace

@@ -3,12 +3,12 @@
 #pragma once
 
 #include "core/hex_mesh.h"
+#include "core/parallel.h"
 #include "hexmesh/smooth/smooth.h"
 
 #include <array>
 #include <cstdint>
 #include <unordered_map>
-#include <thread>
 #include <vector>
 
 namespace tthex::smooth_detail {
@@ -145,16 +145,10 @@ void for_colours(const std::vector<std::vector<NodeId>>& colours,
       for (NodeId v : col) f(v, scratch[0], counters[0]);
       continue;
     }
-    std::vector<std::thread> pool;
-    pool.reserve(t);
-    for (unsigned b = 0; b < t; ++b) {
-      const std::size_t lo = n * b / t, hi = n * (b + 1) / t;
-      pool.emplace_back([&, b, lo, hi] {
-        for (std::size_t i = lo; i < hi; ++i)
-          f(col[i], scratch[b], counters[b]);
-      });
-    }
-    for (auto& th : pool) th.join();
+    parallel_blocks(n, t, 1,
+                    [&](std::size_t b, std::size_t lo, std::size_t hi) {
+      for (std::size_t i = lo; i < hi; ++i) f(col[i], scratch[b], counters[b]);
+    });
   }
 }
 
