@@ -20,6 +20,7 @@ endforeach()
 # tthex on PATH.
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh
   ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.py)
+list(FILTER cli_tests EXCLUDE REGEX "/lib\\.sh$")  # the helpers the scripts source
 foreach(t ${cli_tests})
   get_filename_component(n ${t} NAME)
   if(n MATCHES "\\.py$")
