@@ -771,12 +771,15 @@ void check_cells(const HexMesh& m, std::size_t begin, std::size_t end,
 
 }  // namespace
 
+void require_adjacency(const HexMesh& m, std::string_view who) {
+  if (!m.has_adjacency())
+    throw InvalidInput(std::string(who) +
+                       ": the mesh has no adjacency (call HexMesh::build_adjacency() first)");
+}
+
 TopologyReport check_topology(const HexMesh& m) {
+  require_adjacency(m, "check_topology");
   TopologyReport r;
-  if (!m.has_adjacency()) {
-    r.problems.push_back("adjacency not built");
-    return r;
-  }
   r.nodes = m.num_nodes();
   const std::size_t nv = m.num_node_slots();
   const std::size_t nc = m.num_cell_slots();

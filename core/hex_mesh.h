@@ -11,6 +11,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -247,10 +248,17 @@ struct TopologyReport {
   [[nodiscard]] bool ok() const { return problems.empty(); }
 };
 
+//! The one answer of a function that needs the adjacency, takes the mesh
+//! const and is given one without it (docs/architecture.md, "Adjacency"; a
+//! function taking HexMesh& builds it instead).
+//! \throw InvalidInput "<who>: the mesh has no adjacency (call
+//! HexMesh::build_adjacency() first)" when !m.has_adjacency()
+void require_adjacency(const HexMesh& m, std::string_view who);
+
 //! Consistency checker: valid and alive node ids, no repeated corner, every
 //! interior face shared by exactly two hexes, adjacency reciprocal, every
 //! element positively oriented (det J > 0 at the centroid and the 8 Gauss
-//! points). \pre has_adjacency()
+//! points). \throw InvalidInput without adjacency (require_adjacency())
 TopologyReport check_topology(const HexMesh& m);
 
 }  // namespace tthex

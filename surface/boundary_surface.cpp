@@ -91,6 +91,7 @@ struct BoundarySurface::Impl {
 
 BoundarySurface::BoundarySurface(const HexMesh& m)
     : impl_(std::make_unique<Impl>()) {
+  require_adjacency(m, "BoundarySurface");
   // OpenMesh prints "complex edge" warnings to omerr on failure; we report.
   omerr().disable();
   std::size_t failed = 0;

@@ -13,7 +13,8 @@ namespace tthex {
 class BoundarySurface {
  public:
   //! Builds the surface from every boundary half-face of m.
-  //! \pre m.has_adjacency()  \throw TopologyError when it is not manifold
+  //! \throw TopologyError when it is not manifold, InvalidInput without
+  //! adjacency (require_adjacency())
   explicit BoundarySurface(const HexMesh& m);
   ~BoundarySurface();
   BoundarySurface(BoundarySurface&&) noexcept;

@@ -51,7 +51,6 @@ struct Output {
 // dice_and_write()'s stages after the dicing.
 
 void smooth_stage(HexMesh& hexes, const Output& opt, Summary& sum) {
-  if (!hexes.has_adjacency()) hexes.build_adjacency();
   SmoothOptions so;
   so.method = parse_smooth_method(opt.smooth);
   so.iterations = opt.iterations;

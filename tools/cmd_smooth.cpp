@@ -60,7 +60,6 @@ int run(int argc, char** argv) {
     throw InvalidInput("--joint-target: must be in (-1, 1]");
 
   HexMesh m = read_hex_mesh(in);
-  if (!m.has_adjacency()) m.build_adjacency();
   const SmoothReport r = smooth(m, opt);
   write_hex_mesh(m, out);
   std::printf("tthex smooth %s -> %s\n%s", in.c_str(), out.c_str(),

@@ -78,8 +78,8 @@ std::vector<NodeId> nodes_in(const HexMesh& m, const Region& r) {
 CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
                          const CoarsenRunOptions& opt) {
   const std::vector<double> sj0 = slot_scaled_jacobians(m);
+  if (!m.has_adjacency()) m.build_adjacency();
   HexMesh input = m;  // for the region's neighbours before
-  if (!input.has_adjacency()) input.build_adjacency();
   std::vector<CellId> merged_cells, parents;
   Coarsener co(m, opt.coarsen);
   CoarsenRun run;

@@ -42,7 +42,8 @@ struct CoarsenRun {
 std::vector<NodeId> nodes_in(const HexMesh& m, const Region& r);
 
 //! Coarsens m at each node in turn (nodes removed by an earlier merge are
-//! skipped), for opt.passes passes, reporting progress.
+//! skipped), for opt.passes passes, reporting progress. Builds the
+//! adjacency when m has none.
 //! \throw TopologyError as Coarsener's constructor
 CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
                          const CoarsenRunOptions& opt = {});

@@ -49,14 +49,14 @@ struct SolverMeshCheck {
 //! faces' traces (no midedge node parallel to a 2:1 split without the
 //! matching midface node, say). The constraints export does not need that:
 //! its coarse hexes are trilinear and the hanging nodes are tied to them.
-//! \pre m.has_adjacency()
+//! \throw InvalidInput without adjacency (require_adjacency())
 SolverMeshCheck check_solver_mesh(const HexMesh& m, bool element_traces = true);
 //! \throw TopologyError naming the elements when check_solver_mesh() fails
 void require_solver_mesh(const HexMesh& m, const std::string& what,
                          bool element_traces = true);
 
 //! Nodes on the boundary: corners and slot nodes of boundary half-faces.
-//! \pre m.has_adjacency()
+//! \throw InvalidInput without adjacency (require_adjacency())
 std::vector<NodeId> boundary_nodes(const HexMesh& m);
 
 enum class TransitionExport { Constraints, Exact };
@@ -82,7 +82,8 @@ struct SolverMesh {
   std::size_t transition_cells = 0;
 };
 
-//! \pre m.has_adjacency(); \throw TopologyError when check_solver_mesh fails
+//! \throw TopologyError when check_solver_mesh fails, InvalidInput without
+//! adjacency (require_adjacency())
 SolverMesh make_solver_mesh(const HexMesh& m, TransitionExport mode);
 
 struct SolverWriteOptions {
@@ -96,9 +97,10 @@ struct SolverWriteOptions {
 };
 
 //! Writes a solver mesh by extension: .inp, .k (.key), .exo (.e), .mesh.
-//! Builds adjacency on a copy when m has none. Atomic (temporary + rename).
+//! Atomic (temporary + rename).
 //! \throw TopologyError for a mesh check failure, InvalidInput for an
-//! unknown extension, IoError on write failure
+//! unknown extension or a mesh without adjacency (require_adjacency()),
+//! IoError on write failure
 void write_solver_mesh(const HexMesh& m, const std::string& path,
                        const SolverWriteOptions& opt = {});
 bool is_solver_extension(const std::string& ext);

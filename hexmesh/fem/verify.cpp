@@ -287,15 +287,8 @@ void elasticity_stiffness(double lambda, double mu, const ElementBasis::Point_& 
 
 }  // namespace
 
-VerifyReport verify_patch(const HexMesh& m0, const VerifyOptions& opt) {
-  HexMesh copy;
-  const HexMesh* mp = &m0;
-  if (!m0.has_adjacency()) {
-    copy = m0;
-    copy.build_adjacency();
-    mp = &copy;
-  }
-  const HexMesh& m = *mp;
+VerifyReport verify_patch(const HexMesh& m, const VerifyOptions& opt) {
+  require_adjacency(m, "verify_patch");
   if (opt.check_mesh) require_solver_mesh(m, "verify");
   VerifyReport rep;
   const Fields fld(m, opt);

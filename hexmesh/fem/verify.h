@@ -55,9 +55,10 @@ struct VerifyReport {
   }
 };
 
-//! Runs the patch tests. Builds adjacency on a copy when m has none.
+//! Runs the patch tests.
 //! \throw TopologyError when check_solver_mesh() fails (inverted elements,
-//! broken grading), BackendError when the solver fails
+//! broken grading), BackendError when the solver fails, InvalidInput
+//! without adjacency (require_adjacency())
 VerifyReport verify_patch(const HexMesh& m, const VerifyOptions& opt = {});
 
 }  // namespace tthex

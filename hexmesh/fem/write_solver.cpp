@@ -99,6 +99,7 @@ void check_traces(const HexMesh& m, HalfFaceId master, const NcFace& nc, SolverM
 }  // namespace
 
 SolverMeshCheck check_solver_mesh(const HexMesh& m, bool element_traces) {
+  require_adjacency(m, "check_solver_mesh");
   SolverMeshCheck r;
   std::unordered_map<std::uint64_t, std::pair<NodeId, CellId>> edges;
   std::map<std::array<std::uint32_t, 4>, std::pair<NodeId, CellId>> faces;
@@ -170,6 +171,7 @@ SolverMeshCheck check_solver_mesh(const HexMesh& m, bool element_traces) {
 }
 
 void require_solver_mesh(const HexMesh& m, const std::string& what, bool element_traces) {
+  require_adjacency(m, "require_solver_mesh");
   const SolverMeshCheck r = check_solver_mesh(m, element_traces);
   if (r.ok()) return;
   std::string msg = what + ": the mesh is not fit for a solver (" + std::to_string(r.inverted) +
@@ -180,7 +182,7 @@ void require_solver_mesh(const HexMesh& m, const std::string& what, bool element
 }
 
 std::vector<NodeId> boundary_nodes(const HexMesh& m) {
-  TTHEX_CHECK(m.has_adjacency(), "boundary_nodes: the mesh has no adjacency");
+  require_adjacency(m, "boundary_nodes");
   std::vector<std::uint8_t> on(m.num_node_slots(), 0);
   for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
     const CellId c(ci);
@@ -459,7 +461,7 @@ class SolverMeshBuilder {
 }  // namespace
 
 SolverMesh make_solver_mesh(const HexMesh& m, TransitionExport mode) {
-  TTHEX_CHECK(m.has_adjacency(), "make_solver_mesh: the mesh has no adjacency");
+  require_adjacency(m, "make_solver_mesh");
   require_solver_mesh(m, std::string("solver export (") +
                            (mode == TransitionExport::Exact ? "exact" : "constraints") + ")",
                       mode == TransitionExport::Exact);
@@ -476,14 +478,8 @@ void write_solver_mesh(const HexMesh& m, const std::string& path,
   if (!is_solver_extension(e))
     throw InvalidInput(path + ": unknown solver format '" + e +
                        "' (use .inp, .k, .exo or .mesh)");
-  HexMesh copy;
-  const HexMesh* mp = &m;
-  if (!m.has_adjacency()) {
-    copy = m;
-    copy.build_adjacency();
-    mp = &copy;
-  }
-  const SolverMesh s = make_solver_mesh(*mp, opt.transition);
+  require_adjacency(m, "write_solver_mesh");
+  const SolverMesh s = make_solver_mesh(m, opt.transition);
   if (e == ".inp") {
     write_inp(s, path, opt);
   } else if (e == ".k" || e == ".key") {

@@ -379,13 +379,12 @@ unsigned resolve_threads(unsigned t) {
 }  // namespace
 
 SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
-  if (!m.has_adjacency())
-    throw InvalidInput("smooth: the mesh has no adjacency (build_adjacency())");
   if (opt.iterations < 0) throw InvalidInput("smooth: iterations must be >= 0");
   if (!(opt.weight >= 0 && opt.weight <= 1))
     throw InvalidInput("smooth: weight must be in [0, 1]");
   if (!(opt.joint_target > -1 && opt.joint_target <= 1))
     throw InvalidInput("smooth: joint_target must be in (-1, 1]");
+  if (!m.has_adjacency()) m.build_adjacency();
   SmoothReport r;
   r.method = opt.method;
   r.before = smooth_quality(m, opt.threads);

@@ -134,10 +134,10 @@ struct SmoothReport {
 //! Quality figures of a mesh (threads as in SmoothOptions).
 SmoothQuality smooth_quality(const HexMesh& m, unsigned threads = 0);
 
-//! Smooths m in place. Node ids, cells and topology are unchanged.
-//! \pre m.has_adjacency()
+//! Smooths m in place. Node ids, cells and topology are unchanged. Builds
+//! the adjacency when m has none.
 //! \throw InvalidInput for a bad option (iterations < 0, weight outside
-//! [0, 1]) or a mesh without adjacency
+//! [0, 1], joint_target outside (-1, 1])
 SmoothReport smooth(HexMesh& m, const SmoothOptions& opt = {});
 
 //! One-line-per-figure text of a report (the CLI prints it).

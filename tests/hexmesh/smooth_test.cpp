@@ -108,9 +108,10 @@ TEST(Smooth, ParseMethod) {
 }
 
 TEST(Smooth, RejectsBadOptions) {
-  HexMesh bare = dice(kuhn_tets(1), {.build_adjacency = false});
-  EXPECT_THROW(smooth(bare), Error);  // no adjacency
-  HexMesh m = box_mesh(2, 2, 2, 2, 2, 2);
+  HexMesh m = dice(kuhn_tets(1), {.build_adjacency = false});
+  EXPECT_THROW(smooth(m, {.iterations = -1}), Error);
+  EXPECT_FALSE(m.has_adjacency());  // refused before anything was built
+  m = box_mesh(2, 2, 2, 2, 2, 2);
   EXPECT_THROW(smooth(m, {.iterations = -1}), Error);
   EXPECT_THROW(smooth(m, {.weight = 1.5}), Error);
   EXPECT_THROW(smooth(m, {.joint_target = 1.5}), Error);
