@@ -106,6 +106,9 @@ if(TTHEX_BUILD_TOOLS)
   file(GLOB tool_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*.cpp)
   add_executable(tthex ${tool_srcs})
   target_link_libraries(tthex PRIVATE tthex::tthex tthex_warnings)
+  # The version that `tthex --version` prints, from project(VERSION) above.
+  configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/generated/tthex_version.h @ONLY)
+  target_include_directories(tthex PRIVATE ${PROJECT_BINARY_DIR}/generated)
   install(TARGETS tthex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

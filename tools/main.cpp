@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/file_io.h"
+#include "tthex_version.h"  // generated from CMake's project(VERSION)
 
 namespace tthex::cli {
 
@@ -159,7 +160,7 @@ void usage(std::FILE* f) {
   std::fprintf(f,
                "tthex %s -- graded all-hexahedral meshes from solids\n\n"
                "usage: tthex COMMAND [ARGS]\n\ncommands:\n",
-               "0.1.0");
+               TTHEX_VERSION);
   for (const auto& c : tthex::cli::registry())
     std::fprintf(f, "  %s\n", c.usage);
   std::fprintf(f, "\nOutput formats follow the extension. "
@@ -179,7 +180,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (cmd == "--version") {
-    std::printf("tthex 0.1.0\n");
+    std::printf("tthex %s\n", TTHEX_VERSION);
     return 0;
   }
   for (const auto& c : tthex::cli::registry()) {
