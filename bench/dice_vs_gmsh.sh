@@ -4,7 +4,7 @@
 #
 #   bench/dice_vs_gmsh.sh [SURFACE] [RADIUS_EDGE]
 #
-# Makes a tet mesh of >= 1M tets (default: ../shared/data/cgal/cheese.off with
+# Makes a tet mesh of >= 1M tets (default: data/cheese.off with
 # TetGen -q1.414, about 1.2M tets), writes it as .msh, then times
 #   tthex dice tets.msh -o hexes.msh
 #   gmsh tets.msh -3 -setnumber Mesh.SubdivisionAlgorithm 2 \
@@ -16,7 +16,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 tthex="${TTHEX:-$root/build/tthex}"
-surf="${1:-$root/../shared/data/cgal/cheese.off}"
+surf="${1:-$root/data/cheese.off}"
 q="${2:-1.414}"
 work="${WORK:-$(mktemp -d)}"
 command -v gmsh >/dev/null || { echo "gmsh is not installed (apt-get install gmsh)"; exit 1; }

@@ -15,7 +15,7 @@ W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
 SAMPLES=("$@")
 [ ${#SAMPLES[@]} -eq 0 ] && SAMPLES=("$SRC/data/joint.off" "$SRC/data/cube.off" \
   "$SRC/data/cross.off" "$SRC/data/part1.stl" "$SRC/data/hinge.stl" \
-  "$SRC/data/fandisk.off" "$SRC/../shared/data/cgal/femur.off")
+  "$SRC/data/fandisk.off" "$SRC/data/femur.off")
 row() {  # name json(before/after) which
   python3 - "$@" <<'PY'
 import json,sys

@@ -40,9 +40,9 @@ inline constexpr std::array<std::array<int, 2>, 12> kEdge = {{
     {0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
     {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}}};
 
-//! Face f in the DESIGN.md slot order (x-, x+, y-, y+, z-, z+); its midface
-//! slot is 20+f. Corners are listed so that the right-hand normal points OUT
-//! of the element (the x- and z- faces of DESIGN.md's list reversed).
+//! Face f in the midface slots' order above (x-, x+, y-, y+, z-, z+); its
+//! midface slot is 20+f. Corners are listed so that the right-hand normal
+//! points OUT of the element (the x- and z- faces of the list above reversed).
 inline constexpr std::array<std::array<int, 4>, 6> kFace = {{
     {0, 4, 7, 3}, {1, 2, 6, 5}, {0, 1, 5, 4},
     {2, 3, 7, 6}, {0, 3, 2, 1}, {4, 5, 6, 7}}};

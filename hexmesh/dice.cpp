@@ -17,7 +17,8 @@ namespace tthex {
 
 namespace {
 
-// Verdict's corner frames (quality.cpp): at corner i the edges to kNbr[i].
+// Verdict's corner frames (core/hex_jacobian_detail.h): at corner i the
+// edges to kNbr[i].
 constexpr int kNbr[8][3] = {{1, 3, 4}, {2, 0, 5}, {3, 1, 6}, {0, 2, 7},
                             {7, 5, 0}, {4, 6, 1}, {5, 7, 2}, {6, 4, 3}};
 
@@ -73,10 +74,10 @@ std::uint32_t number_unique(std::size_t n_items, std::size_t n_vertices,
 // ---- centroid placement by shape (thesis footnote 5) ----------------------
 //
 // In each of a tet's 4 hexes the centroid T is corner 6. Of the 9 terms of
-// Verdict's scaled Jacobian (quality.cpp: the principal axes and the frames
-// at the 8 corners, frame i = edges to kNbr[i]) T enters 5: the principal
-// axes (each has +x6), the frame at 6 (edges to 5, 7, 2) and one edge of the
-// frames at 2, 5 and 7. The frames at 0, 1, 3, 4 do not depend on T. Each
+// Verdict's scaled Jacobian (core/hex_jacobian_detail.h: the principal axes
+// and the frames at the 8 corners, frame i = edges to kNbr[i]) T enters 5:
+// the principal axes (each has +x6), the frame at 6 (edges to 5, 7, 2) and
+// one edge of the frames at 2, 5 and 7. The frames at 0, 1, 3, 4 do not depend on T. Each
 // term is det(u,v,w) / sqrt(|u|^2 |v|^2 |w|^2) with every vector an affine
 // function p + s T, s in {-1, 0, 1}.
 struct SjTerm {

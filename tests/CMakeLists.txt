@@ -9,8 +9,7 @@ foreach(mod core surface tetmesh hexmesh)
     target_link_libraries(${mod}_tests PRIVATE tthex::${mod} GTest::gtest_main tthex_warnings)
     target_include_directories(${mod}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(${mod}_tests PRIVATE
-      TTHEX_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-      TTHEX_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+      TTHEX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
     gtest_discover_tests(${mod}_tests DISCOVERY_TIMEOUT 60
       PROPERTIES ENVIRONMENT "TTHEX_PROGRESS=0")
   endif()

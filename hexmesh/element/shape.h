@@ -1,5 +1,5 @@
 // tthex -- shape functions of the 8- to 26-node linear transition hexahedron
-// (../shared/facts/transition-element.md, in DESIGN.md's slot numbering) and
+// (docs/transition-element.md, in core/reference_hex.h's slot numbering) and
 // the sub-cell quadrature it needs.
 //
 // With B_k(r,s,t) = f(r,c1) f(s,c2) f(t,c3), f(x,0) = 1-|x| (hat) and

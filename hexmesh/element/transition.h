@@ -1,5 +1,5 @@
 // tthex -- geometry of the 8- to 26-node linear transition hexahedron
-// (../shared/facts/transition-element.md, in DESIGN.md's numbering): the
+// (docs/transition-element.md, in core/reference_hex.h's numbering): the
 // element is piecewise trilinear on the 8 octants of its 3x3x3 lattice.
 #pragma once
 

@@ -49,7 +49,7 @@ struct HexQuality {
   double shear = 0;
   double shape = 0;
   double distortion = 0;  //!< 8 * min det J (Gauss pts, nodes) / volume
-  double edge_ratio = 0;  //!< Verdict's formula, see quality.cpp
+  double edge_ratio = 0;  //!< Verdict's formula, see metrics.cpp
   double stretch = 0;
   double diagonal = 0;
   // thesis (det J in [-1,1]^3 parameters)

@@ -1,8 +1,10 @@
-// tthex -- smoothing of a hex mesh: the thesis's three smoothers (3.1.3:
-// Skew Rotate, AR Fix, isoparametric smoothing of eq 3.1) and an
-// optimisation-based smoother/untangler (per-node condition-number
-// minimisation with an untangling phase, as Mesquite's and Cubit's
-// condition-number smoothers).
+// tthex -- smoothing of a hex mesh (SmoothMethod): the thesis's three
+// smoothers (3.1.3: isoparametric smoothing of eq 3.1 `iso`, Skew Rotate
+// `skew`, AR Fix `ar`, and the three in the thesis's order, `thesis`) and two
+// optimisation-based smoothers/untanglers, each per node with an untangling
+// phase: `opt` raises the corners' scaled Jacobians (the default, then a
+// polish of the poor hexes and the joint polish), `cond` lowers the
+// condition number (as Mesquite's and Cubit's condition-number smoothers).
 //
 // Invariants of every method (docs/smoothing.md):
 //  - a node move is kept only if no touched element that was valid becomes
@@ -39,7 +41,7 @@ enum class SmoothMethod {
   cond,    //!< condition-number optimiser with untangling (Mesquite/Cubit)
 };
 
-//! "iso", "skew", "ar", "thesis", "opt".
+//! "iso", "skew", "ar", "thesis", "opt", "cond".
 std::string_view to_string(SmoothMethod m);
 //! \throw InvalidInput for an unknown name
 SmoothMethod parse_smooth_method(std::string_view name);

@@ -1,5 +1,7 @@
-// tthex -- smoothing internals shared by smooth.cpp and smooth_thesis.cpp
-// (not installed API).
+// tthex -- smoothing internals (private, not installed) shared by the
+// smoother's files: smooth.cpp (the driver, the optimisers, the report),
+// engine.cpp (node classes, the guarded move, the colouring), joint.cpp (the
+// joint polish) and thesis.cpp (the thesis's smoothers).
 #pragma once
 
 #include "core/hex_mesh.h"
@@ -13,7 +15,9 @@
 
 namespace tthex::smooth_detail {
 
-//! Corner b = kNbr[a][k] is corner a with its k-th reference sign flipped.
+//! Corner nbr[a][k] is corner a with the sign of its k-th reference
+//! coordinate flipped (its edge neighbour along axis k); opp[a] is the
+//! opposite corner (all three flipped).
 struct CornerTables {
   int nbr[8][3];
   int opp[8];
@@ -158,7 +162,7 @@ void for_colours(const std::vector<std::vector<NodeId>>& colours,
   }
 }
 
-//! Joint polish (smooth_joint.cpp): for the hexes whose smallest corner
+//! Joint polish (joint.cpp): for the hexes whose smallest corner
 //! scaled Jacobian is under `target`, worst first, all movable corners of
 //! the hex move together to raise the smallest corner scaled Jacobian that
 //! depends on them (soft-min ascent, accepted only when the exact smallest
@@ -170,7 +174,8 @@ struct JointStats {
 JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
                         const std::vector<double>& ref_len, Scratch& s, Counters& k);
 
-//! Thesis routines (smooth_thesis.cpp); each returns the moves it made.
+//! Thesis routines (thesis.cpp); each counts the moves it tried, kept and
+//! reverted in the Counters.
 void iso_sweep(Engine& e, const std::vector<std::vector<NodeId>>& colours,
                double w, std::vector<Scratch>& s, std::vector<Counters>& k);
 void skew_rotate_sweep(Engine& e, Scratch& s, Counters& k);

@@ -4,7 +4,6 @@ set -uo pipefail
 PASS=0; FAIL=0
 WORK=$(mktemp -d); trap 'rm -rf "$WORK"' EXIT
 DATA="$TTHEX_SRC/data"
-SHARED="$TTHEX_SRC/../shared/data"
 ok() { PASS=$((PASS+1)); echo "ok   $*"; }
 bad() { FAIL=$((FAIL+1)); echo "FAIL $*"; }
 check() { local what="$1"; shift; if "$@"; then ok "$what"; else bad "$what"; fi; }

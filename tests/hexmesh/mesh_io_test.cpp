@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kFacts = TTHEX_SHARED_DATA_DIR "/../facts/formats/";
+const std::string kFormats = TTHEX_DATA_DIR "/formats/";
 
 class MeshIo : public ::testing::Test {
  protected:
@@ -210,12 +210,12 @@ void expect_sample(const MeshContents& c, const std::string& what) {
 }
 
 TEST_F(MeshIo, ReadsGmshAndMeshioSamples) {
-  expect_sample(read_mesh_contents(kFacts + "g41.msh"), "g41.msh");
-  expect_sample(read_mesh_contents(kFacts + "m22.msh"), "m22.msh");
-  expect_sample(read_mesh_contents(kFacts + "m.vtu"), "m.vtu");
+  expect_sample(read_mesh_contents(kFormats + "g41.msh"), "g41.msh");
+  expect_sample(read_mesh_contents(kFormats + "m22.msh"), "m22.msh");
+  expect_sample(read_mesh_contents(kFormats + "m.vtu"), "m.vtu");
   for (const char* f : {"g41.msh", "m22.msh", "m.vtu"}) {
     try {
-      read_mesh(kFacts + f);
+      read_mesh(kFormats + f);
       ADD_FAILURE() << f << " should be refused";
     } catch (const InvalidInput& e) {
       EXPECT_NE(std::string(e.what()).find("mixed tets and hexes"), std::string::npos);
