@@ -113,6 +113,9 @@ if(TTHEX_BUILD_TOOLS)
   if(TTHEX_HAVE_EXODUS)  # `tthex export x.exo` refuses before reading without it
     target_compile_definitions(tthex PRIVATE TTHEX_HAVE_EXODUS)
   endif()
+  # The version that `tthex --version` prints, from project(VERSION) above.
+  configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/generated/tthex_version.h @ONLY)
+  target_include_directories(tthex PRIVATE ${PROJECT_BINARY_DIR}/generated)
   install(TARGETS tthex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

@@ -17,6 +17,8 @@
 #include <cstring>
 #include <filesystem>
 
+#include "tthex_version.h"  // generated from CMake's project(VERSION)
+
 namespace tthex::cli {
 
 namespace fs = std::filesystem;
@@ -584,7 +586,7 @@ std::string help_text(const Command& c) {
 
 std::string overview_text() {
   std::string out =
-      "tthex 0.1.0 -- graded all-hexahedral meshes from solids\n\n"
+      "tthex " TTHEX_VERSION " -- graded all-hexahedral meshes from solids\n\n"
       "usage: tthex COMMAND [ARGS] [options]\n\ncommands:\n";
   // the pipeline's order, not the link order of the registrations
   static constexpr std::string_view kOrder[] = {

@@ -9,6 +9,8 @@
 #include <new>
 #include <string>
 
+#include "tthex_version.h"  // generated from CMake's project(VERSION)
+
 namespace {
 
 void overview() { std::fputs(tthex::cli::overview_text().c_str(), stdout); }
@@ -35,7 +37,7 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
   if (cmd == "--version") {
-    std::printf("tthex 0.1.0\n");
+    std::printf("tthex %s\n", TTHEX_VERSION);
     return kExitOk;
   }
   for (const Command& c : registry()) {
