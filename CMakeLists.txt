@@ -104,11 +104,17 @@ target_link_libraries(tthex_all INTERFACE tthex::core tthex::surface
 install(TARGETS tthex_all tthex_warnings EXPORT tthexTargets)
 
 if(TTHEX_BUILD_TOOLS)
+  # tthex view's server and page (view/); optional, like Exodus output.
+  add_subdirectory(view)
   file(GLOB tool_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*.cpp)
   add_executable(tthex ${tool_srcs})
   target_link_libraries(tthex PRIVATE tthex::tthex tthex_warnings)
   if(TTHEX_HAVE_EXODUS)  # `tthex export x.exo` refuses before reading without it
     target_compile_definitions(tthex PRIVATE TTHEX_HAVE_EXODUS)
+  endif()
+  if(TARGET tthex_view)
+    target_link_libraries(tthex PRIVATE tthex_view)
+    target_compile_definitions(tthex PRIVATE TTHEX_HAVE_VIEW)
   endif()
   install(TARGETS tthex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -3,9 +3,11 @@
 set -euo pipefail
 TTHEX_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 # What building and running tthex needs (./run.sh): the compiler and build
-# tools, and the libraries tthex links (libexodusii-dev for `export x.exo`).
+# tools, and the libraries tthex links (libexodusii-dev for `export x.exo`,
+# cpp-httplib and nlohmann-json for `tthex view`).
 TTHEX_RUN_PACKAGES=(cmake ninja-build g++ pkg-config libcgal-dev libgmp-dev libmpfr-dev
-  libopenmesh-dev libtet1.5-dev libeigen3-dev libboost-dev zlib1g-dev libexodusii-dev)
+  libopenmesh-dev libtet1.5-dev libeigen3-dev libboost-dev zlib1g-dev libexodusii-dev
+  libcpp-httplib-dev nlohmann-json3-dev)
 # What only the tests, benchmarks and fuzzers need (./test.sh adds them):
 # GoogleTest and Google Benchmark, the independent software the results are
 # checked against (TetGen's program, gmsh, VTK, CalculiX) with Python to

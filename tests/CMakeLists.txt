@@ -34,3 +34,15 @@ foreach(t ${cli_tests})
     ENVIRONMENT "TTHEX=$<TARGET_FILE:tthex>;TTHEX_SRC=${PROJECT_SOURCE_DIR};TTHEX_BUILD=${PROJECT_BINARY_DIR};TTHEX_PROGRESS=0"
     TIMEOUT 900)
 endforeach()
+
+# tthex view (docs/view.md): the API without a browser, then the page in
+# Debian's headless chromium driven by playwright-core (view/web's npm ci).
+if(TARGET tthex_view)
+  set(view_env "TTHEX=$<TARGET_FILE:tthex>;TTHEX_SRC=${PROJECT_SOURCE_DIR};TTHEX_BUILD=${PROJECT_BINARY_DIR};TTHEX_PROGRESS=0")
+  add_test(NAME view/api COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/view/api_test.py)
+  set_tests_properties(view/api PROPERTIES ENVIRONMENT "${view_env}" TIMEOUT 600)
+  if(TARGET view_web)
+    add_test(NAME view/browser COMMAND ${TTHEX_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/view/browser_test.mjs)
+    set_tests_properties(view/browser PROPERTIES ENVIRONMENT "${view_env}" TIMEOUT 900)
+  endif()
+endif()

@@ -20,6 +20,8 @@ ALLOWED = {
     "hexmesh/fem": {"core", "hexmesh/element"},
 }
 ALLOWED["hexmesh"] = {"core", "surface", "tetmesh"} | {r for r in ALLOWED if r.startswith("hexmesh/")}
+# tthex view's server: a front end over every library room, as tools/ is.
+ALLOWED["view"] = set(ALLOWED) - {"view"}
 PRIVATE_EXTRA = {"core/hex_jacobian_detail.h": {"hexmesh/quality"}}
 
 
