@@ -12,6 +12,8 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include <atomic>
+#include <chrono>
 #include <csignal>
 #include <fcntl.h>
 #include <cstdio>
@@ -90,12 +92,17 @@ fs::path self_dir() {
 }
 
 Assets load_assets() {
+  // TTHEX_VIEW_WEB, when set, is the only place looked at; else the build
+  // tree's bundle, then the installed one.
   std::vector<fs::path> dirs;
-  if (const char* e = std::getenv("TTHEX_VIEW_WEB")) dirs.emplace_back(e);
+  if (const char* e = std::getenv("TTHEX_VIEW_WEB")) {
+    dirs.emplace_back(e);
+  } else {
 #ifdef TTHEX_VIEW_WEB_BUILD_DIR
-  dirs.emplace_back(TTHEX_VIEW_WEB_BUILD_DIR);
+    dirs.emplace_back(TTHEX_VIEW_WEB_BUILD_DIR);
 #endif
-  dirs.push_back(self_dir() / "../share/tthex/view");
+    dirs.push_back(self_dir() / "../share/tthex/view");
+  }
   for (const fs::path& d : dirs) {
     if (!fs::exists(d / "index.html") || !fs::exists(d / "app.js")) continue;
     Assets a{d, {}};
@@ -260,14 +267,18 @@ int run_view(const ViewOptions& opt) {
   std::fflush(stdout);
   std::fprintf(stderr, "tthex view: %s, serving on 127.0.0.1:%d (Ctrl-C stops)\n",
                so.source.c_str(), port);
-  bool failed = false;
+  std::atomic<bool> failed = false, done = false;
   std::thread listener([&] {
     failed = !svr.listen_after_bind();
+    done = true;
     kill(getpid(), SIGTERM);  // wakes sigwait if the server stops by itself
   });
   if (opt.open_browser) open_browser(url);
   int sig = 0;
   sigwait(&sigs, &sig);
+  // stop() does nothing before the listener runs: a signal right after the
+  // URL line must not leave it serving
+  while (!svr.is_running() && !done) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   svr.stop();
   listener.join();
   std::fprintf(stderr, "tthex view: stopped\n");

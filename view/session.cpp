@@ -309,7 +309,11 @@ json Session::save(const json& req) {
   }
   std::error_code ec;
   const auto bytes = fs::file_size(p, ec);
-  return {{"saved", rel}, {"bytes", ec ? 0 : bytes}, {"summary", summary_locked()}};
+  json r = {{"saved", rel}, {"bytes", ec ? 0 : bytes}, {"summary", summary_locked()}};
+  if ((ext == ".vtu" || ext == ".msh") && r["summary"]["transition"].get<std::size_t>() > 0)
+    r["note"] = ext + " holds the 8 corners of each hex (and every node); .tth keeps the "
+                      "transition elements' midedge and midface nodes";
+  return r;
 }
 
 std::string Session::boundary() {

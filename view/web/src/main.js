@@ -4,7 +4,7 @@ import { ApiError, getBlob, getJson, postJson } from './api.js';
 import { drawHistogram, drawLegend, formatValue } from './colour.js';
 import { View } from './scene.js';
 
-const $ = (id) => document.getElementById(id);
+const $ = (id) => document.getElementById(id) || document.querySelector(`[data-testid="${id}"]`);
 const AXES = { x: 0, y: 1, z: 2 };
 
 const state = {
@@ -121,14 +121,20 @@ async function reload(summary) {
   const t0 = performance.now();
   const [s, boundary] = await Promise.all([summary ? Promise.resolve(summary) : getJson('/api/summary'),
     getBlob('/api/boundary')]);
+  const t1 = performance.now();
   showSummary(s);
   view.setSurface(boundary);
   view.setEdges($('edges').checked);
+  const t2 = performance.now();
   await loadMetric();
   await loadCut();
   if (!window.__tthex.loads) view.fit();
   if (state.node) await selectNode(state.node.id, false);
+  const t3 = performance.now();
   view.renderNow();
+  const t4 = performance.now();
+  // where the time goes: fetch, build, colour/clip, first frame (seconds)
+  window.__tthex.phases = [t1 - t0, t2 - t1, t3 - t2, t4 - t3].map((t) => +(t / 1000).toFixed(3));
   window.__tthex.loads++;
   window.__tthex.version = s.version;
   window.__tthex.loadSeconds = (performance.now() - t0) / 1000;
@@ -266,7 +272,7 @@ function wire() {
   $('save').addEventListener('click', async () => {
     const path = $('save-path').value.trim();
     const r = await step(`save ${path}`, () => postJson('/api/save', { path }));
-    if (r) message(`saved ${r.saved} (${(r.bytes / 1024).toFixed(1)} KiB)`, 'ok');
+    if (r) message(`saved ${r.saved} (${(r.bytes / 1024).toFixed(1)} KiB)${r.note ? `\nnote: ${r.note}` : ''}`, 'ok');
   });
   $('fit').addEventListener('click', () => view.fit());
   $('edges').addEventListener('change', () => view.setEdges($('edges').checked));
