@@ -50,3 +50,23 @@ tthex_build() {
     cmake --build "$TTHEX_ROOT/build" --parallel "$(nproc)" --target tthex
   fi
 }
+
+# tthex view's page and its browser tests (test.sh; run.sh needs node only):
+# node and npm (the machine's own Node 20 when present: Debian's npm package
+# conflicts with it, so Debian's nodejs and npm only when node is missing),
+# Debian's chromium for the tests (no browser download), view/web's npm ci.
+tthex_install_web_deps() {
+  local extra=("$@")
+  command -v node >/dev/null 2>&1 || extra+=(nodejs npm)
+  ((${#extra[@]})) && tthex_install_deps "${extra[@]}"
+  (cd "$TTHEX_ROOT/view/web" && npm ci --no-audit --no-fund --prefer-offline >/dev/null)
+}
+
+# tthex_build_web: the page of tthex view (the view_web target: esbuild over
+# view/web), when build/ has it (cpp-httplib and node were found); ./run.sh
+# builds only tthex otherwise.
+tthex_build_web() {
+  if ninja -C "$TTHEX_ROOT/build" -t query view_web >/dev/null 2>&1; then
+    cmake --build "$TTHEX_ROOT/build" --target view_web
+  fi
+}

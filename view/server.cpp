@@ -245,7 +245,8 @@ int run_view(const ViewOptions& opt) {
   if (ec) throw IoError("tthex view: cannot resolve the save folder: " + ec.message());
   HexMesh m = load(opt.mesh, so.source);
   Session session(std::move(m), so);
-  session.summary();  // the quality, before the page asks
+  session.summary();  // the quality and the boundary, before the page asks
+  session.boundary();
   const std::string token = random_token();
 
   // SIGINT/SIGTERM go to sigwait below: block them before any thread starts.

@@ -58,6 +58,7 @@ void Session::changed() {
   quality_.reset();
   rows_.reset();
   boundary_.reset();
+  summary_.reset();
 }
 
 void Session::push_undo(HexMesh before, std::string what) {
@@ -87,6 +88,16 @@ json Session::summary() {
 }
 
 json Session::summary_locked() {
+  if (!summary_) summary_ = build_summary();
+  (*summary_)["undo"] = undo_.size();
+  (*summary_)["redo"] = redo_.size();
+  json steps = json::array();
+  for (const Step& s : undo_) steps.push_back(s.what);
+  (*summary_)["undo_steps"] = steps;
+  return *summary_;
+}
+
+json Session::build_summary() {
   const QualitySummary qs = summarize(m_, quality(), 20);
   json metrics = json::object();
   for (const MetricStats& s : qs.metrics) {
@@ -104,8 +115,6 @@ json Session::summary_locked() {
     for (int lf = 0; lf < 6; ++lf) boundary_faces += m_.is_boundary(half_face(CellId(c), lf));
   }
   const Bounds b = bounds(m_);
-  json steps = json::array();
-  for (const Step& s : undo_) steps.push_back(s.what);
   return {{"version", version_},
           {"source", opt_.source},
           {"hexes", m_.num_cells()},
@@ -117,9 +126,6 @@ json Session::summary_locked() {
           {"quality", {{"elements", qs.elements}, {"inverted", qs.inverted},
                        {"dp_nonpositive", qs.dp_nonpositive}, {"metrics", metrics}}},
           {"metrics", metric_names()},
-          {"undo", undo_.size()},
-          {"redo", redo_.size()},
-          {"undo_steps", steps},
           {"coarsen_built", {{"2", true}, {"4", false}, {"8", false}}}};
 }
 

@@ -77,6 +77,7 @@ class Session {
   const std::vector<HexQuality>& quality();
   const std::vector<std::uint32_t>& rows();
   nlohmann::json summary_locked();
+  nlohmann::json build_summary();
   void push_undo(HexMesh before, std::string what);
   void changed();
   NodeId parse_node(const nlohmann::json& v) const;
@@ -91,6 +92,7 @@ class Session {
   std::optional<std::vector<HexQuality>> quality_;
   std::optional<std::vector<std::uint32_t>> rows_;
   std::optional<std::string> boundary_;
+  std::optional<nlohmann::json> summary_;
 };
 
 //! The rule a coarsening refusal names (CoarsenAttempt::rule), in words.

@@ -44,7 +44,7 @@ try {
 
   v = await startView(sample, work);
   browser = await launchBrowser();
-  const page = await browser.newPage({ viewport: { width: 1360, height: 860 } });
+  const page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
   const canvas = page.getByTestId('canvas');
@@ -181,9 +181,17 @@ try {
     await other.close();
   });
 
-  // the docs' screenshot: a clip through a coarsened region
-  await page.getByTestId('clip-axis').selectOption('y');
-  await page.getByTestId('clip-offset').fill('520');
+  // the docs' screenshot: a crinkle clip through the coarsened region and
+  // an edge node's refusal beside it
+  await page.getByTestId('save-path').fill('out.vtu');
+  await page.getByTestId('clip-axis').selectOption('x');
+  await page.getByTestId('clip-offset').fill('540');
+  await idle();
+  await page.getByTestId('node-input').fill(String(edge));
+  await page.getByTestId('node-go').click();
+  await waitText('node-info', `t.startsWith('node ${edge}\\n')`);
+  await page.getByTestId('coarsen-2').click();
+  await page.getByTestId('refusal').waitFor({ state: 'visible', timeout: 60000 });
   await idle();
   const png = join(process.env.TTHEX_BUILD || dir, 'view_screenshot.png');
   await page.screenshot({ path: png });

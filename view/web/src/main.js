@@ -20,7 +20,7 @@ const state = {
   busy: 0,
 };
 // For tests and the bench: readiness, timings, versions.
-window.__tthex = { ready: false, loads: 0 };
+window.__tthex = { ready: false, loads: 0, moduleStart: performance.now() / 1000 };
 
 const view = new View($('view'));
 
@@ -75,8 +75,10 @@ function showSummary(s) {
   }
 }
 
-async function loadMetric() {
-  const b = await getBlob(`/api/metric?name=${encodeURIComponent(state.metric)}`);
+const metricPath = () => `/api/metric?name=${encodeURIComponent(state.metric)}`;
+
+async function loadMetric(prefetched = null) {
+  const b = prefetched || await getBlob(metricPath());
   state.values = b.arrays.values;
   state.lo = b.meta.min ?? 0;
   state.hi = b.meta.max ?? 1;
@@ -119,14 +121,16 @@ async function loadCut() {
 // Everything after the mesh changed (or at start).
 async function reload(summary) {
   const t0 = performance.now();
-  const [s, boundary] = await Promise.all([summary ? Promise.resolve(summary) : getJson('/api/summary'),
-    getBlob('/api/boundary')]);
+  // all three at once: the server answers them one after the other, the
+  // page decodes one while the next arrives
+  const [s, boundary, metric] = await Promise.all([summary ? Promise.resolve(summary) : getJson('/api/summary'),
+    getBlob('/api/boundary'), getBlob(metricPath())]);
   const t1 = performance.now();
   showSummary(s);
   view.setSurface(boundary);
   view.setEdges($('edges').checked);
   const t2 = performance.now();
-  await loadMetric();
+  await loadMetric(metric);
   await loadCut();
   if (!window.__tthex.loads) view.fit();
   if (state.node) await selectNode(state.node.id, false);
@@ -205,8 +209,12 @@ async function coarsen(body, label) {
   } else {
     const first = r.attempts.find((a) => !a.merged);
     const rules = Object.entries(r.refused_by).map(([k, n]) => `${k} ${n}`).join(', ');
-    message(`${label}: nothing merged (${rules})\n${first ? first.explanation : ''}`, 'error');
-    if (first && state.node && first.node === state.node.id) showRefusal(first);
+    if (first && state.node && first.node === state.node.id) {
+      message(`${label}: nothing merged (${rules})`, 'error');
+      showRefusal(first);  // the rule in words, next to the node
+    } else {
+      message(`${label}: nothing merged (${rules})\n${first ? first.explanation : ''}`, 'error');
+    }
   }
 }
 
@@ -223,7 +231,7 @@ function wire() {
   $('metric').addEventListener('change', async () => {
     state.metric = $('metric').value;
     state.threshold = -Infinity;
-    await step(`colour by ${state.metric}`, loadMetric);
+    await step(`colour by ${state.metric}`, () => loadMetric());
   });
   $('threshold').addEventListener('input', () => {
     state.threshold = state.lo + ($('threshold').value / 1000) * (state.hi - state.lo);

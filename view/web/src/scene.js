@@ -220,9 +220,9 @@ export class View {
     if (this.marker) this.world.remove(this.marker);
     this.marker = null;
     if (local) {
-      const r = (this.radius || 1) * 0.012;
-      this.marker = new THREE.Mesh(new THREE.SphereGeometry(r, 16, 12),
-        new THREE.MeshBasicMaterial({ color: 0x4aa3ff, depthTest: false }));
+      const r = (this.radius || 1) * 0.018;
+      this.marker = new THREE.Mesh(new THREE.SphereGeometry(r, 20, 14),
+        new THREE.MeshBasicMaterial({ color: 0x33b5ff, depthTest: false }));
       this.marker.renderOrder = 10;
       this.marker.position.copy(local);
       this.world.add(this.marker);

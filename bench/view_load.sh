@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# tthex view's load time on a 1M-hex mesh: dices TetGen's tets of the cube
+# (edge size 0.09 -> about a million hexes, not smoothed), serves it and
+# loads the page in headless chromium; prints the figure (target < 5 s).
+# usage: bench/view_load.sh [TTHEX] [MESH]   (env: RUNS=3, EDGE=0.09)
+set -euo pipefail
+SRC=$(cd "$(dirname "$0")/.." && pwd)
+T=${1:-$SRC/build/tthex}
+W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
+MESH=${2:-}
+if [ -z "$MESH" ]; then
+  MESH=$W/cube1m.tth
+  "$T" mesh "$SRC/data/cube.off" --edge-size "${EDGE:-0.09}" --no-smooth -o "$MESH" >/dev/null
+fi
+TTHEX="$T" TTHEX_SRC="$SRC" node "$SRC/bench/view_load.mjs" "$MESH" "${RUNS:-3}"
