@@ -24,8 +24,8 @@ try {
     await waitReady(page, 1, 300000);
     const wall = (performance.now() - t1) / 1000 - 0.15;  // waitReady's settle time
     const t = await page.evaluate(() => window.__tthex);
-    console.log(`run ${i + 1}: page load ${wall.toFixed(2)} s (navigation to first frame); the app starts at ${t.moduleStart.toFixed(2)} s, then ` +
-      `${t.firstLoadSeconds.toFixed(2)} s = fetch ${t.phases[0]} + build ${t.phases[1]} + colour/clip ${t.phases[2]} + frame ${t.phases[3]}`);
+    console.log(`run ${i + 1}: page load ${wall.toFixed(2)} s (navigation to first frame); the app starts at ${t.moduleStart.toFixed(2)} s, ready at ` +
+      `${t.firstLoadSeconds.toFixed(2)} s; last ${t.loadSeconds.toFixed(2)} s: fetch ${t.phases[0]} + build ${t.phases[1]} + colour/clip ${t.phases[2]} + frame ${t.phases[3]}`);
     best = Math.min(best, wall);
     await page.close();
   }

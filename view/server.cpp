@@ -107,8 +107,9 @@ Assets load_assets() {
     if (!fs::exists(d / "index.html") || !fs::exists(d / "app.js")) continue;
     Assets a{d, {}};
     const std::pair<const char*, const char*> kFiles[] = {
-        {"index.html", "text/html; charset=utf-8"}, {"app.js", "text/javascript; charset=utf-8"},
-        {"app.css", "text/css; charset=utf-8"}, {"app.js.map", "application/json"}};
+        {"index.html", "text/html; charset=utf-8"},
+        {"app.js", "application/javascript; charset=utf-8"},
+        {"app.css", "text/css; charset=utf-8"}, {"app.js.map", "application/json; charset=utf-8"}};
     for (const auto& [name, type] : kFiles)
       if (fs::exists(d / name)) a.files[name] = {type, read_file((d / name).string())};
     return a;
@@ -119,9 +120,13 @@ Assets load_assets() {
                 where + "); build them with: cmake --build build --target view_web");
 }
 
+// Debian's cpp-httplib brotli- or gzip-compresses "text/*", exactly
+// "application/javascript" and exactly "application/json" when the browser
+// accepts it: seconds for the 0.6 MB script on a busy machine, for nothing
+// on 127.0.0.1. With a charset parameter the types are not compressed.
 void send_json(httplib::Response& res, int status, const json& j) {
   res.status = status;
-  res.set_content(j.dump(), "application/json");
+  res.set_content(j.dump(), "application/json; charset=utf-8");
 }
 
 // Runs a handler, turning refusals into 4xx/5xx answers with a message.

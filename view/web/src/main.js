@@ -22,6 +22,13 @@ const state = {
 // For tests and the bench: readiness, timings, versions.
 window.__tthex = { ready: false, loads: 0, moduleStart: performance.now() / 1000 };
 
+// The first answers are asked for before WebGL starts (its context takes
+// seconds in a software renderer), so the two overlap.
+const firstFetch = {
+  summary: getJson('/api/summary'),
+  boundary: getBlob('/api/boundary'),
+  metric: getBlob('/api/metric?name=scaled_jacobian'),
+};
 const view = new View($('view'));
 
 function status(text, busy = false) {
@@ -123,8 +130,11 @@ async function reload(summary) {
   const t0 = performance.now();
   // all three at once: the server answers them one after the other, the
   // page decodes one while the next arrives
-  const [s, boundary, metric] = await Promise.all([summary ? Promise.resolve(summary) : getJson('/api/summary'),
-    getBlob('/api/boundary'), getBlob(metricPath())]);
+  const first = window.__tthex.loads === 0;
+  const [s, boundary, metric] = await Promise.all([
+    first ? firstFetch.summary : summary ? Promise.resolve(summary) : getJson('/api/summary'),
+    first ? firstFetch.boundary : getBlob('/api/boundary'),
+    first ? firstFetch.metric : getBlob(metricPath())]);
   const t1 = performance.now();
   showSummary(s);
   view.setSurface(boundary);
@@ -333,10 +343,9 @@ function setRegion(box) {
 async function start() {
   wire();
   status('loading the boundary...', true);
-  const t0 = performance.now();
   try {
     const b = await reload();
-    const secs = (performance.now() - t0) / 1000;
+    const secs = performance.now() / 1000;  // since the page was opened
     window.__tthex.firstLoadSeconds = secs;
     status(`ready: ${b.meta.faces} boundary faces, ${state.summary.hexes} hexes, loaded in ${secs.toFixed(2)} s`);
     window.__tthex.ready = true;
