@@ -21,6 +21,7 @@ class FaceSet {
     row_.push_back(rows_[c.idx()]);
   }
   [[nodiscard]] std::size_t faces() const { return row_.size(); }
+  [[nodiscard]] const std::vector<std::uint32_t>& rows() const { return row_; }
 
   Blob blob() {
     Blob b;
@@ -106,8 +107,21 @@ Blob boundary_blob(const HexMesh& m, const std::vector<std::uint32_t>& rows,
   return b;
 }
 
+std::vector<std::uint32_t> boundary_face_rows(const HexMesh& m,
+                                              const std::vector<std::uint32_t>& rows) {
+  std::vector<std::uint32_t> r;
+  for (std::size_t i = 0; i < m.num_cell_slots(); ++i) {
+    const CellId c(i);
+    if (!m.is_alive(c)) continue;
+    for (int lf = 0; lf < ref::kFaces; ++lf)
+      if (m.is_boundary(half_face(c, lf))) r.push_back(rows[i]);
+  }
+  return r;
+}
+
 Blob cut_blob(const HexMesh& m, const std::vector<std::uint32_t>& rows,
-              const Point& origin, int axis, double offset) {
+              const Point& origin, int axis, double offset,
+              std::vector<std::uint32_t>* face_rows) {
   // removed[c]: the clip takes the whole cell away
   std::vector<std::uint8_t> removed(m.num_cell_slots(), 1);
   std::vector<CellId> cut;
@@ -141,6 +155,7 @@ Blob cut_blob(const HexMesh& m, const std::vector<std::uint32_t>& rows,
       if (exposed) fs.add(c, lf);
     }
   }
+  if (face_rows) *face_rows = fs.rows();
   Blob b = fs.blob();
   b.meta()["cut_cells"] = cut.size();
   b.meta()["kept_cells"] = kept;

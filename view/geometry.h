@@ -37,8 +37,14 @@ Blob boundary_blob(const HexMesh& m, const std::vector<std::uint32_t>& rows,
 //! kept and reaches offset. The blob holds the faces of cut cells whose
 //! neighbour is removed (same arrays as boundary_blob but face_cell_min);
 //! meta: faces, nodes, cut_cells, kept_cells. \pre m.has_adjacency()
+//! face_rows, when given, receives the rows of the faces' cells too.
 Blob cut_blob(const HexMesh& m, const std::vector<std::uint32_t>& rows,
-              const Point& origin, int axis, double offset);
+              const Point& origin, int axis, double offset,
+              std::vector<std::uint32_t>* face_rows = nullptr);
+
+//! The row of each boundary face's cell, in boundary_blob's order.
+std::vector<std::uint32_t> boundary_face_rows(const HexMesh& m,
+                                              const std::vector<std::uint32_t>& rows);
 
 //! True when v is a corner, midedge or midface node of a boundary face.
 bool on_boundary(const HexMesh& m, NodeId v);

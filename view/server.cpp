@@ -190,7 +190,8 @@ void routes(httplib::Server& svr, Session& s, const Assets& assets, const std::s
   post_json("/api/save", [&s](const json& j) { return s.save(j); });
   get_blob("/api/boundary", [&s](const httplib::Request&) { return s.boundary(); });
   get_blob("/api/cut", [&s](const httplib::Request& r) {
-    return s.cut(r.get_param_value("axis"), r.get_param_value("offset"));
+    return s.cut(r.get_param_value("axis"), r.get_param_value("offset"),
+                 r.has_param("metric") ? r.get_param_value("metric") : "scaled_jacobian");
   });
   get_blob("/api/metric", [&s](const httplib::Request& r) {
     return s.metric(r.has_param("name") ? r.get_param_value("name") : "scaled_jacobian");

@@ -32,6 +32,7 @@ std::size_t mesh_bytes(const HexMesh& m) {
 // The page's pseudo-metric beside the quality metrics: occupied node slots
 // (8 for a plain hex, up to 26 for a transition element).
 constexpr const char* kSlotsMetric = "nodes_per_element";
+constexpr std::size_t kHistogramBins = 1000;
 
 json metric_names() {
   json names = json::array();
@@ -58,6 +59,7 @@ void Session::changed() {
   quality_.reset();
   rows_.reset();
   boundary_.reset();
+  boundary_rows_.reset();
   summary_.reset();
 }
 
@@ -332,43 +334,77 @@ std::string Session::boundary() {
   return *boundary_;
 }
 
-std::string Session::cut(const std::string& axis, const std::string& offset) {
+std::string Session::cut(const std::string& axis, const std::string& offset,
+                         const std::string& metric) {
   std::lock_guard lock(mu_);
+  const std::vector<float> v = metric_values(metric);
   if (axis.size() != 1 || axis.find_first_of("xyz") != 0)
     throw RequestError(400, "cut: axis must be x, y or z, got '" + axis + "'");
   char* end = nullptr;
   const double d = std::strtod(offset.c_str(), &end);
   if (offset.empty() || *end != '\0' || !std::isfinite(d))
     throw RequestError(400, "cut: offset must be a number, got '" + offset + "'");
-  Blob b = cut_blob(m_, rows(), origin_, axis[0] - 'x', d);
+  std::vector<std::uint32_t> face_rows;
+  Blob b = cut_blob(m_, rows(), origin_, axis[0] - 'x', d, &face_rows);
+  std::vector<float> faces;
+  faces.reserve(face_rows.size());
+  for (std::uint32_t r : face_rows) faces.push_back(v[r]);
+  b.add("face_values", std::move(faces));
   b.meta()["version"] = version_;
+  b.meta()["metric"] = metric;
   return b.str();
 }
 
-std::string Session::metric(const std::string& name) {
-  std::lock_guard lock(mu_);
+std::vector<float> Session::metric_values(const std::string& name) {
   std::vector<float> v;
   v.reserve(m_.num_cells());
   if (name == kSlotsMetric) {
     for (std::size_t c = 0; c < m_.num_cell_slots(); ++c)
       if (m_.is_alive(CellId(c))) v.push_back(static_cast<float>(m_.num_slots_used(CellId(c))));
-  } else {
-    const auto it = std::find(kHexMetricNames.begin(), kHexMetricNames.end(), name);
-    if (it == kHexMetricNames.end())
-      throw RequestError(400, "unknown metric '" + name + "' (one of " + metric_names().dump() + ")");
-    const auto field = kHexMetricFields[static_cast<std::size_t>(it - kHexMetricNames.begin())];
-    for (const HexQuality& q : quality()) v.push_back(static_cast<float>(q.*field));
+    return v;
   }
+  const auto it = std::find(kHexMetricNames.begin(), kHexMetricNames.end(), name);
+  if (it == kHexMetricNames.end())
+    throw RequestError(400, "unknown metric '" + name + "' (one of " + metric_names().dump() + ")");
+  const auto field = kHexMetricFields[static_cast<std::size_t>(it - kHexMetricNames.begin())];
+  for (const HexQuality& q : quality()) v.push_back(static_cast<float>(q.*field));
+  return v;
+}
+
+// The page needs the values of the faces it draws, and the histogram of
+// all cells: kHistogramBins bins over [min, max], so that the threshold
+// slider's 1000 steps are bin edges and the count under it is exact.
+std::string Session::metric(const std::string& name) {
+  std::lock_guard lock(mu_);
+  const std::vector<float> v = metric_values(name);
   float lo = INFINITY, hi = -INFINITY;
   for (float x : v)
     if (std::abs(x) < 1e29f) lo = std::min(lo, x), hi = std::max(hi, x);
+  std::vector<std::uint32_t> hist(kHistogramBins, 0);
+  std::uint32_t degenerate = 0;
+  const double span = hi > lo ? double(hi) - lo : 1.0;
+  for (float x : v) {
+    if (!(std::abs(x) < 1e29f)) {
+      ++degenerate;
+      continue;
+    }
+    const auto b = static_cast<long>((double(x) - lo) / span * kHistogramBins);
+    ++hist[static_cast<std::size_t>(std::clamp(b, 0L, long(kHistogramBins) - 1))];
+  }
+  std::vector<float> faces;
+  if (!boundary_rows_) boundary_rows_ = boundary_face_rows(m_, rows());
+  faces.reserve(boundary_rows_->size());
+  for (std::uint32_t r : *boundary_rows_) faces.push_back(v[r]);
   Blob b;
   b.meta()["name"] = name;
   b.meta()["version"] = version_;
+  b.meta()["cells"] = v.size();
+  b.meta()["degenerate"] = degenerate;
   b.meta()["min"] = std::isfinite(lo) ? json(lo) : json(nullptr);
   b.meta()["max"] = std::isfinite(hi) ? json(hi) : json(nullptr);
   if (const AcceptableRange* r = hex_acceptable_range(name)) b.meta()["range"] = {r->lo, r->hi};
-  b.add("values", std::move(v));
+  b.add("boundary_values", std::move(faces));
+  b.add("histogram", std::move(hist));
   return b.str();
 }
 

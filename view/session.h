@@ -63,9 +63,13 @@ class Session {
 
   //! GET /api/boundary (binary, see geometry.h).
   std::string boundary();
-  //! GET /api/cut?axis=x|y|z&offset=D (binary).
-  std::string cut(const std::string& axis, const std::string& offset);
-  //! GET /api/metric?name=M: one float per cell row, meta min/max/range.
+  //! GET /api/cut?axis=x|y|z&offset=D&metric=M (binary; face_values: M of
+  //! each exposed face's cell).
+  std::string cut(const std::string& axis, const std::string& offset,
+                  const std::string& metric);
+  //! GET /api/metric?name=M: M of each boundary face's cell (in
+  //! boundary()'s order) and a 1000-bin histogram of all cells over
+  //! [min, max]; meta min/max/range.
   std::string metric(const std::string& name);
 
  private:
@@ -81,6 +85,8 @@ class Session {
   void push_undo(HexMesh before, std::string what);
   void changed();
   NodeId parse_node(const nlohmann::json& v) const;
+  //! One value per cell row. \throw RequestError for an unknown metric
+  std::vector<float> metric_values(const std::string& name);
 
   std::mutex mu_;
   HexMesh m_;
@@ -93,6 +99,7 @@ class Session {
   std::optional<std::vector<std::uint32_t>> rows_;
   std::optional<std::string> boundary_;
   std::optional<nlohmann::json> summary_;
+  std::optional<std::vector<std::uint32_t>> boundary_rows_;
 };
 
 //! The rule a coarsening refusal names (CoarsenAttempt::rule), in words.

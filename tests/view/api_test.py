@@ -268,12 +268,17 @@ def _():
     # every exposed face faces up (+z side removed) and sits at z >= cut cells' bottom
     meta2, _ = blob(v.req("/api/cut?axis=z&offset=5")[1])
     assert meta2["cut_cells"] == 0 and meta2["faces"] == 0 and meta2["kept_cells"] == s0["hexes"]
+    meta, a = blob(v.req("/api/cut?axis=z&offset=0.1&metric=nodes_per_element")[1])
+    assert len(a["face_values"]) == meta["faces"] and set(a["face_values"]) == {8.0}
     meta, a = blob(v.req("/api/metric?name=scaled_jacobian")[1])
-    assert len(a["values"]) == s0["hexes"]
+    assert len(a["boundary_values"]) == s0["boundary_faces"] and meta["cells"] == s0["hexes"]
+    assert sum(a["histogram"]) + meta["degenerate"] == s0["hexes"] and len(a["histogram"]) == 1000
     q = s0["quality"]["metrics"]["scaled_jacobian"]
-    assert abs(min(a["values"]) - q["min"]) < 1e-6 and abs(meta["max"] - q["max"]) < 1e-6
+    assert abs(meta["min"] - q["min"]) < 1e-6 and abs(meta["max"] - q["max"]) < 1e-6, (meta, q)
+    assert a["histogram"][0] >= 1 and a["histogram"][-1] >= 1  # min and max in the end bins
+    assert q["min"] - 1e-6 <= min(a["boundary_values"]) and max(a["boundary_values"]) <= q["max"] + 1e-6
     meta, a = blob(v.req("/api/metric?name=nodes_per_element")[1])
-    assert set(a["values"]) == {8.0}
+    assert set(a["boundary_values"]) == {8.0}
 
 
 @case("save: inside the folder only; '..', absolute paths and symlinks out refused; no file written")

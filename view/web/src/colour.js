@@ -62,21 +62,17 @@ export function drawLegend(canvas, lo, hi, name) {
   g.fillText(name, w / 2, 18);
 }
 
-// Histogram of all cells' values, bars in the map's colours, the
-// threshold as a line; returns the number of values under it.
-export function drawHistogram(canvas, values, lo, hi, threshold, bins = 40) {
+// Histogram of all cells from the server's fine bins (hist[i]: cells in
+// [lo + i w, lo + (i + 1) w), w = (hi - lo) / hist.length), shown in `bins`
+// bars; the threshold is at fine-bin edge k (0: off). Returns the number of
+// cells under it.
+export function drawHistogram(canvas, hist, cells, lo, hi, k, bins = 40) {
   const { g, w, h } = setup(canvas);
-  const counts = new Array(bins).fill(0);
-  const span = hi - lo || 1;
+  const per = Math.ceil(hist.length / bins), counts = new Array(bins).fill(0);
   let under = 0;
-  for (let i = 0; i < values.length; i++) {
-    const v = values[i];
-    if (!(Math.abs(v) < 1e29)) continue;
-    let b = Math.floor(((v - lo) / span) * bins);
-    if (b >= bins) b = bins - 1;
-    if (b < 0) b = 0;
-    counts[b]++;
-    if (v < threshold) under++;
+  for (let i = 0; i < hist.length; i++) {
+    counts[Math.min(bins - 1, Math.floor(i / per))] += hist[i];
+    if (i < k) under += hist[i];
   }
   const max = Math.max(1, ...counts);
   const bw = w / bins;
@@ -92,8 +88,8 @@ export function drawHistogram(canvas, values, lo, hi, threshold, bins = 40) {
   g.moveTo(0, plotH + 0.5);
   g.lineTo(w, plotH + 0.5);
   g.stroke();
-  if (threshold > lo) {
-    const x = ((threshold - lo) / span) * w;
+  if (k > 0) {
+    const x = (k / hist.length) * w;
     g.strokeStyle = css(HIGHLIGHT);
     g.lineWidth = 2;
     g.beginPath();
@@ -105,8 +101,8 @@ export function drawHistogram(canvas, values, lo, hi, threshold, bins = 40) {
   g.font = '10px system-ui, sans-serif';
   g.textBaseline = 'top';
   g.textAlign = 'left';
-  g.fillText(`${values.length} cells, sqrt scale`, 0, plotH + 2);
+  g.fillText(`${cells} cells, sqrt scale`, 0, plotH + 2);
   g.textAlign = 'right';
-  g.fillText(`max bin ${max}`, w, plotH + 2);
+  g.fillText(`max bar ${max}`, w, plotH + 2);
   return under;
 }

@@ -86,7 +86,9 @@ const metricPath = () => `/api/metric?name=${encodeURIComponent(state.metric)}`;
 
 async function loadMetric(prefetched = null) {
   const b = prefetched || await getBlob(metricPath());
-  state.values = b.arrays.values;
+  if (view.surface) view.surface.values = b.arrays.boundary_values;
+  state.values = b.arrays.histogram;
+  state.cells = b.meta.cells;
   state.lo = b.meta.min ?? 0;
   state.hi = b.meta.max ?? 1;
   if (state.hi <= state.lo) state.hi = state.lo + 1e-9;
@@ -102,10 +104,10 @@ async function loadMetric(prefetched = null) {
 
 function recolour() {
   if (!state.values) return;
-  const thr = $('threshold').value === '0' ? -Infinity : state.threshold;
-  view.colourBy(state.values, state.lo, state.hi, thr);
+  const k = Number($('threshold').value), thr = k === 0 ? -Infinity : state.threshold;
+  view.colourBy(state.lo, state.hi, thr);
   drawLegend($('legend'), state.lo, state.hi, state.metric.replace(/_/g, ' '));
-  const under = drawHistogram($('histogram'), state.values, state.lo, state.hi, thr);
+  const under = drawHistogram($('histogram'), state.values, state.cells, state.lo, state.hi, k);
   $('threshold-value').textContent = Number.isFinite(thr) ? formatValue(thr) : 'off';
   $('highlight-count').textContent = under;
 }
@@ -118,7 +120,8 @@ async function loadCut() {
     return;
   }
   const a = AXES[state.clipAxis];
-  const b = await getBlob(`/api/cut?axis=${state.clipAxis}&offset=${state.clipOffset}`);
+  const b = await getBlob(`/api/cut?axis=${state.clipAxis}&offset=${state.clipOffset}` +
+    `&metric=${encodeURIComponent(state.metric)}`);
   view.setCut(b.meta.faces ? b : null);
   view.setClip(a, state.clipOffset - state.origin[a]);
   $('clip-info').textContent = `${b.meta.cut_cells} cells cut, ${b.meta.kept_cells} kept, ${b.meta.faces} faces exposed`;
@@ -241,7 +244,10 @@ function wire() {
   $('metric').addEventListener('change', async () => {
     state.metric = $('metric').value;
     state.threshold = -Infinity;
-    await step(`colour by ${state.metric}`, () => loadMetric());
+    await step(`colour by ${state.metric}`, async () => {
+      await loadMetric();
+      await loadCut();  // the cut faces carry their values
+    });
   });
   $('threshold').addEventListener('input', () => {
     state.threshold = state.lo + ($('threshold').value / 1000) * (state.hi - state.lo);

@@ -16,6 +16,7 @@ class QuadLayer {
     this.quads = arrays.quads;
     this.faceRow = arrays.face_row;
     this.faceCellMin = arrays.face_cell_min || null;
+    this.values = arrays.face_values || null;  // cut faces carry their metric
     this.faces = meta.faces;
     const nf = this.faces;
     const p = new Float32Array(nf * 12);
@@ -62,10 +63,12 @@ class QuadLayer {
     this.lineGeometry.setIndex(new THREE.BufferAttribute(seg.subarray(0, 8 * n), 1));
   }
 
-  colourBy(values, lo, hi, threshold) {
-    const c = this.colour.array, rgb = [0, 0, 0], span = hi - lo || 1;
+  // Colours each face by this.values (the metric of its cell, per face).
+  colourBy(lo, hi, threshold) {
+    const c = this.colour.array, rgb = [0, 0, 0], span = hi - lo || 1, values = this.values;
+    if (!values) return;
     for (let f = 0; f < this.faces; f++) {
-      const v = values[this.faceRow[f]];
+      const v = values[f];
       if (v < threshold) rgb.splice(0, 3, ...HIGHLIGHT);
       else colourAt((v - lo) / span, rgb);
       for (let k = 0; k < 3; k++) {
@@ -171,8 +174,8 @@ export class View {
     this.render();
   }
 
-  colourBy(values, lo, hi, threshold) {
-    for (const l of [this.surface, this.cut]) if (l) l.colourBy(values, lo, hi, threshold);
+  colourBy(lo, hi, threshold) {
+    for (const l of [this.surface, this.cut]) if (l) l.colourBy(lo, hi, threshold);
     this.render();
   }
 
