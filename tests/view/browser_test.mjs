@@ -92,6 +92,35 @@ try {
     await idle();
   });
 
+  await test('orbit, zoom and fit move the picture; fit brings it back', async () => {
+    const box = await canvas.boundingBox();
+    const cx = box.x + box.width / 2, cy = box.y + box.height / 2;
+    const before = await shot();
+    await page.mouse.move(cx, cy);
+    await page.mouse.down();
+    await page.mouse.move(cx + 120, cy + 40, { steps: 6 });
+    await page.mouse.up();
+    await page.waitForTimeout(300);
+    const orbited = await shot();
+    check(pixelDiff(before, orbited) > 0.05, 'orbit changed nothing');
+    await page.mouse.wheel(0, -400);
+    await page.waitForTimeout(300);
+    check(pixelDiff(orbited, await shot()) > 0.05, 'zoom changed nothing');
+    await page.getByTestId('fit').click();
+    await page.waitForTimeout(300);
+    const d = pixelDiff(before, await shot());
+    check(d < 0.01, `fit is ${(100 * d).toFixed(2)} % away from the first picture`);
+  });
+
+  await test('a click on the surface selects the node under it', async () => {
+    const box = await canvas.boundingBox();
+    await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
+    await waitText('node-info', "/^node \\d+\\n/.test(t)");
+    const info = await text('node-info');
+    check(/on the boundary/.test(info), `node info: ${info}`);
+    check(await page.getByTestId('coarsen-2').isEnabled(), 'coarsen 2 not enabled after a pick');
+  });
+
   await test('type a node id, coarsen 2: one hex fewer; undo: back; redo, undo', async () => {
     await page.getByTestId('node-input').fill(String(merge));
     await page.getByTestId('node-go').click();
