@@ -107,6 +107,8 @@ target_link_libraries(tthex_all INTERFACE tthex::core tthex::surface
 install(TARGETS tthex_all tthex_warnings EXPORT tthexTargets)
 
 if(TTHEX_BUILD_TOOLS)
+  # tthex view's server and page (view/); optional, like Exodus output.
+  add_subdirectory(view)
   file(GLOB tool_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*.cpp)
   add_executable(tthex ${tool_srcs})
   target_link_libraries(tthex PRIVATE tthex::tthex tthex_warnings)
@@ -116,6 +118,10 @@ if(TTHEX_BUILD_TOOLS)
   # The version that `tthex --version` prints, from project(VERSION) above.
   configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/generated/tthex_version.h @ONLY)
   target_include_directories(tthex PRIVATE ${PROJECT_BINARY_DIR}/generated)
+  if(TARGET tthex_view)
+    target_link_libraries(tthex PRIVATE tthex_view)
+    target_compile_definitions(tthex PRIVATE TTHEX_HAVE_VIEW)
+  endif()
   install(TARGETS tthex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
