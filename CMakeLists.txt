@@ -21,6 +21,8 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+# oneTBB (Debian libtbb-dev): every parallel loop runs through core/parallel.h
+find_package(TBB REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(OpenMesh REQUIRED CONFIG)
 find_package(TetGen REQUIRED)
@@ -62,7 +64,8 @@ function(tthex_module name)
 endfunction()
 
 # Modules; a module links only the ones listed before it (docs/architecture.md).
-tthex_module(core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE CGAL::CGAL)
+tthex_module(core PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE CGAL::CGAL TBB::tbb)
 tthex_module(surface PUBLIC tthex::core PRIVATE CGAL::CGAL OpenMeshCore)
 tthex_module(tetmesh PUBLIC tthex::core tthex::surface PRIVATE TetGen::TetGen CGAL::CGAL)
 # hexmesh/'s rooms, then hexmesh/ itself (dicing, generators), which also
@@ -70,7 +73,7 @@ tthex_module(tetmesh PUBLIC tthex::core tthex::surface PRIVATE TetGen::TetGen CG
 tthex_module(hexmesh_element DIR hexmesh/element PUBLIC tthex::core)
 tthex_module(hexmesh_quality DIR hexmesh/quality PUBLIC tthex::core)
 tthex_module(hexmesh_io DIR hexmesh/io PUBLIC tthex::core tthex::tetmesh
-  PRIVATE ZLIB::ZLIB)
+  PRIVATE ZLIB::ZLIB tthex::hexmesh_element tthex::hexmesh_fem)
 target_compile_definitions(tthex_hexmesh_io PRIVATE TTHEX_HAVE_ZLIB)
 tthex_module(hexmesh_smooth DIR hexmesh/smooth PUBLIC tthex::core
   PRIVATE tthex::hexmesh_element tthex::hexmesh_quality)
@@ -104,11 +107,20 @@ target_link_libraries(tthex_all INTERFACE tthex::core tthex::surface
 install(TARGETS tthex_all tthex_warnings EXPORT tthexTargets)
 
 if(TTHEX_BUILD_TOOLS)
+  # tthex view's server and page (view/); optional, like Exodus output.
+  add_subdirectory(view)
   file(GLOB tool_srcs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*.cpp)
   add_executable(tthex ${tool_srcs})
   target_link_libraries(tthex PRIVATE tthex::tthex tthex_warnings)
   if(TTHEX_HAVE_EXODUS)  # `tthex export x.exo` refuses before reading without it
     target_compile_definitions(tthex PRIVATE TTHEX_HAVE_EXODUS)
+  endif()
+  # The version that `tthex --version` prints, from project(VERSION) above.
+  configure_file(cmake/version.h.in ${PROJECT_BINARY_DIR}/generated/tthex_version.h @ONLY)
+  target_include_directories(tthex PRIVATE ${PROJECT_BINARY_DIR}/generated)
+  if(TARGET tthex_view)
+    target_link_libraries(tthex PRIVATE tthex_view)
+    target_compile_definitions(tthex PRIVATE TTHEX_HAVE_VIEW)
   endif()
   install(TARGETS tthex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -17,7 +17,8 @@ namespace tthex {
 
 namespace {
 
-// Verdict's corner frames (quality.cpp): at corner i the edges to kNbr[i].
+// Verdict's corner frames (core/hex_jacobian_detail.h): at corner i the
+// edges to kNbr[i].
 constexpr int kNbr[8][3] = {{1, 3, 4}, {2, 0, 5}, {3, 1, 6}, {0, 2, 7},
                             {7, 5, 0}, {4, 6, 1}, {5, 7, 2}, {6, 4, 3}};
 
@@ -73,10 +74,10 @@ std::uint32_t number_unique(std::size_t n_items, std::size_t n_vertices,
 // ---- centroid placement by shape (thesis footnote 5) ----------------------
 //
 // In each of a tet's 4 hexes the centroid T is corner 6. Of the 9 terms of
-// Verdict's scaled Jacobian (quality.cpp: the principal axes and the frames
-// at the 8 corners, frame i = edges to kNbr[i]) T enters 5: the principal
-// axes (each has +x6), the frame at 6 (edges to 5, 7, 2) and one edge of the
-// frames at 2, 5 and 7. The frames at 0, 1, 3, 4 do not depend on T. Each
+// Verdict's scaled Jacobian (core/hex_jacobian_detail.h: the principal axes
+// and the frames at the 8 corners, frame i = edges to kNbr[i]) T enters 5:
+// the principal axes (each has +x6), the frame at 6 (edges to 5, 7, 2) and
+// one edge of the frames at 2, 5 and 7. The frames at 0, 1, 3, 4 do not depend on T. Each
 // term is det(u,v,w) / sqrt(|u|^2 |v|^2 |w|^2) with every vector an affine
 // function p + s T, s in {-1, 0, 1}.
 struct SjTerm {
@@ -334,13 +335,13 @@ void validate_tets(const TetMesh& tm) {
     const auto& c = tets[t];
     for (int i = 0; i < 4; ++i)
       if (!c[i].is_valid() || c[i].idx() >= nv)
-        throw InvalidInput("tet " + std::to_string(t) +
+        throw InvalidInput("tet " + std::to_string(t + 1) +
                            " references missing node " +
-                           std::to_string(c[i].idx()));
+                           std::to_string(c[i].idx() + 1));
     const int o = orient3d(pts[c[0].idx()], pts[c[1].idx()], pts[c[2].idx()],
                            pts[c[3].idx()]);
     if (o <= 0)
-      throw InvalidInput("tet " + std::to_string(t) +
+      throw InvalidInput("tet " + std::to_string(t + 1) +
                          (o == 0 ? " is flat (zero volume)"
                                  : " is inverted (negative volume)") +
                          "; repair the tet mesh before dicing");

@@ -99,6 +99,11 @@ int run(const Args& a) {
   ro.coarsen.best_pair = !a.has("first-pair");
   ro.coarsen.min_scaled_jacobian = a.real("min-quality");
   ro.passes = passes;
+  if (!m.has_adjacency()) m.build_adjacency();
+  // faces matched on one side only would pass for boundary
+  if (const NonConformity nc = find_nonconforming_faces(m); nc.faces)
+    throw TopologyError(in + ": non-conforming (" + std::to_string(nc.faces) +
+                        " faces): " + nc.first + "; coarsening needs a conforming mesh");
   std::unique_ptr<AtomicWriter> log;
   if (a.has("log")) log = std::make_unique<AtomicWriter>(files.stage(a.text("log")));
   if (log) ro.on_attempt = [&log](const CoarsenAttempt& at) { *log << to_json(at) << '\n'; };
@@ -111,7 +116,9 @@ int run(const Args& a) {
   const TopologyReport r = check_topology(m);
   if (!r.ok()) throw TopologyError("coarsened mesh failed its check: " + r.problems[0]);
   Timer tw;
-  files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp); });
+  WriteOptions wo;
+  wo.drop_transitions = a.has("drop-transitions");
+  files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp, wo); });
   sum.stage("write", tw.seconds(), out);
   if (log) log->commit();
   std::printf("  hexes %zu -> %zu, nodes %zu -> %zu, merged %zu, refused %zu\n", cells0,
@@ -190,6 +197,7 @@ const Register reg(Command{
                   "best one"},
          {.name = "log", .type = Type::Output, .meta = "FILE",
           .help = "also write one JSON line per attempt (docs/coarsening.md)"},
+         kDropTransitionsOption,
          {.name = "json", .type = Type::Output, .meta = "FILE",
           .help = "also write the summary as JSON (keys in docs/cli.md)"}},
     .exclusive = {{"all", "node"}, {"all", "nodes"}, {"all", "region"}},

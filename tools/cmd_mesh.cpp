@@ -35,6 +35,7 @@ struct Output {
   //! Called before anything is written, and before a dicing error is
   //! reported: `dice` validates the tets concurrently and throws from here.
   std::function<void()> gate = [] {};
+  bool drop_transitions = false;  //!< WriteOptions::drop_transitions
 };
 
 void dice_and_write(const TetMesh& tets, const std::string& out,
@@ -89,6 +90,7 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
   Timer tq;
   const bool full = opt.full_quality || extension(out) == ".vtu";
   WriteOptions wo;
+  wo.drop_transitions = opt.drop_transitions;
   Json jq;
   if (full) {
     const std::vector<HexQuality> q = compute_quality(hexes, {.threads = 0});
@@ -187,7 +189,8 @@ int run_mesh(const Args& a) {
                  {.full_quality = a.has("quality"), .check = true,
                   .smooth = a.has("no-smooth") ? "" : a.text("smooth"),
                   .iterations = static_cast<int>(a.integer("iterations")),
-                  .centroid = centroid});
+                  .centroid = centroid,
+                  .drop_transitions = a.has("drop-transitions")});
   if (a.has("json")) sum.write_json(files, a.text("json"));
   files.commit();
   return kExitOk;
@@ -201,7 +204,12 @@ int run_dice(const Args& a) {
   Summary sum;
   std::printf("tthex dice %s -> %s\n", in.c_str(), out.c_str());
   Timer t;
-  TetMesh tets = read_tet_mesh(in);
+  // the file's ids, for messages (docs/formats.md, "Numbering")
+  const TetFile file = read_tet_contents(in);
+  TetMesh tets = to_tet_mesh(file);
+  TetCheckOptions ids;
+  ids.tet_ids = &file.tet_ids;
+  ids.node_ids = &file.node_ids;
   sum.stage("read", t.seconds(),
             count(tets.num_tets(), "tets") + ", " +
                 count(tets.num_nodes(), "nodes"));
@@ -212,9 +220,9 @@ int run_dice(const Args& a) {
   // until it has passed.
   if (a.has("repair")) {
     Timer tv;
-    const TetProblems pr = check_tet_mesh(tets);
+    const TetProblems pr = check_tet_mesh(tets, ids);
     if (!pr.ok()) {
-      const TetRepairReport rep = repair_tet_mesh(tets);
+      const TetRepairReport rep = repair_tet_mesh(tets, ids);
       sum.stage("repair", tv.seconds(), rep.describe());
       sum.json().add("repaired", rep.describe());
     } else {
@@ -224,18 +232,18 @@ int run_dice(const Args& a) {
     dice_and_write(tets, out, files, sum,
                    {.full_quality = a.has("quality"), .check = a.has("check"),
                     .smooth = "", .iterations = 0, .centroid = centroid,
-                    .gate = [] {}});
+                    .gate = [] {}, .drop_transitions = a.has("drop-transitions")});
   } else {
     Timer tv;
     auto pending = std::async(std::launch::async,
-                              [&tets] { return check_tet_mesh(tets); });
+                              [&tets, &ids] { return check_tet_mesh(tets, ids); });
     bool checked = false;
     auto gate = [&] {
       if (checked) return;
       checked = true;
       const TetProblems pr = pending.get();
       if (!pr.ok())
-        throw InvalidInput(in + ": " + pr.describe() +
+        throw InvalidInput(in + ": " + pr.describe(ids) +
                            (pr.unrepairable() ? "" : " (--repair fixes this)"));
       sum.stage("validate", tv.seconds(), "ok (alongside dicing)");
     };
@@ -244,7 +252,7 @@ int run_dice(const Args& a) {
       dice_and_write(tets, out, files, sum,
                      {.full_quality = a.has("quality"), .check = a.has("check"),
                       .smooth = "", .iterations = 0, .centroid = centroid,
-                      .gate = gate});
+                      .gate = gate, .drop_transitions = a.has("drop-transitions")});
     } catch (...) {
       if (pending.valid()) pending.wait();  // never leave the thread running
       throw;
@@ -314,6 +322,7 @@ const Register reg_mesh(Command{
           .help = "keep the raw dicing (every hex convex with planar faces)"},
          kJson,
          kQuality,
+         kDropTransitionsOption,
          {.name = "verbose", .help = "show TetGen's own output"}},
     .exclusive = {{"max-volume", "edge-size"},
                   {"no-smooth", "smooth"},
@@ -342,7 +351,7 @@ const Register reg_dice(Command{
                 {.name = "check",
                  .help = "also build the half-face adjacency and run the "
                          "topology check (as mesh always does)"},
-                kQuality, kJson},
+                kQuality, kDropTransitionsOption, kJson},
     .run = run_dice});
 
 }  // namespace

@@ -1,5 +1,6 @@
 // tthex quality: element quality report of a hex or tet mesh file.
 #include "core/error.h"
+#include "core/file_io.h"
 #include "hexmesh/io/mesh_io.h"
 #include "hexmesh/quality/report.h"
 #include "tools/cli.h"
@@ -61,7 +62,20 @@ int run(const Args& a) {
   const QualityOptions opt{.threads = static_cast<unsigned>(a.integer("threads"))};
   Outputs files;
 
-  MeshFile f = read_mesh(in);
+  // a tet file's own element ids name its elements (docs/formats.md)
+  MeshFile f;
+  std::vector<std::int64_t> tet_ids;
+  if (is_tet_file_extension(extension(in))) {
+    TetFile t = read_tet_file(in);
+    if (t.tets.empty()) {
+      f = read_mesh(in);  // a hex deck, or the refusal naming what is read
+    } else {
+      f.tets = to_tet_mesh(t);
+      tet_ids = std::move(t.tet_ids);
+    }
+  } else {
+    f = read_mesh(in);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   QualitySummary s;
   if (f.hexes) {
@@ -73,9 +87,12 @@ int run(const Args& a) {
   } else if (f.tets) {
     const auto q = compute_quality(*f.tets, opt);
     s = summarize(*f.tets, q);
+    if (!tet_ids.empty())
+      for (auto& w : s.worst) w.id = tet_ids[w.row];
     if (a.has("cells"))
-      files.write(a.text("cells"),
-                  [&](const std::string& tmp) { write_quality_csv(tmp, q); });
+      files.write(a.text("cells"), [&](const std::string& tmp) {
+        write_quality_csv(tmp, q, tet_ids.empty() ? nullptr : &tet_ids);
+      });
   } else {
     throw InvalidInput(in + ": no hexahedra or tetrahedra");
   }

@@ -14,12 +14,14 @@ ALLOWED = {
     "tetmesh": {"core", "surface"},
     "hexmesh/element": {"core"},
     "hexmesh/quality": {"core"},
-    "hexmesh/io": {"core", "tetmesh"},
+    "hexmesh/io": {"core", "tetmesh", "hexmesh/element", "hexmesh/fem"},
     "hexmesh/smooth": {"core", "hexmesh/element", "hexmesh/quality"},
     "hexmesh/coarsen": {"core", "hexmesh/element", "hexmesh/quality", "surface"},
     "hexmesh/fem": {"core", "hexmesh/element"},
 }
 ALLOWED["hexmesh"] = {"core", "surface", "tetmesh"} | {r for r in ALLOWED if r.startswith("hexmesh/")}
+# tthex view's server: a front end over every library room, as tools/ is.
+ALLOWED["view"] = set(ALLOWED) - {"view"}
 PRIVATE_EXTRA = {"core/hex_jacobian_detail.h": {"hexmesh/quality"}}
 
 
