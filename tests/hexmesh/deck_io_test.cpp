@@ -4,11 +4,11 @@
 // line; readers say what they read when a file holds nothing they do.
 #include "core/error.h"
 #include "core/file_io.h"
-#include "hexmesh/coarsen.h"
+#include "hexmesh/coarsen/coarsen.h"
 #include "hexmesh/generate.h"
-#include "hexmesh/mesh_io.h"
-#include "hexmesh/solver_io.h"
-#include "hexmesh/verify.h"
+#include "hexmesh/io/mesh_io.h"
+#include "hexmesh/fem/solver_io.h"
+#include "hexmesh/fem/verify.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
