@@ -74,7 +74,6 @@ tthex_module(hexmesh_element DIR hexmesh/element PUBLIC tthex::core)
 tthex_module(hexmesh_quality DIR hexmesh/quality PUBLIC tthex::core)
 tthex_module(hexmesh_io DIR hexmesh/io PUBLIC tthex::core tthex::tetmesh
   PRIVATE ZLIB::ZLIB tthex::hexmesh_element tthex::hexmesh_fem)
-target_compile_definitions(tthex_hexmesh_io PRIVATE TTHEX_HAVE_ZLIB)
 tthex_module(hexmesh_smooth DIR hexmesh/smooth PUBLIC tthex::core
   PRIVATE tthex::hexmesh_element tthex::hexmesh_quality)
 tthex_module(hexmesh_coarsen DIR hexmesh/coarsen PUBLIC tthex::core

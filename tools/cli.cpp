@@ -17,6 +17,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "hexmesh/io/mesh_io.h"
 #include "tthex_version.h"  // generated from CMake's project(VERSION)
 
 namespace tthex::cli {
@@ -712,6 +713,13 @@ std::string Json::str(int indent) const {
          ": " + items_[i].second;
   }
   return r + "\n" + pad + "}";
+}
+
+WriteOptions write_options(const Args& a) {
+  WriteOptions wo;
+  wo.drop_transitions = a.command().find("drop-transitions") && a.has("drop-transitions");
+  wo.vtu_ascii = a.command().find("ascii") && a.has("ascii");
+  return wo;
 }
 
 }  // namespace tthex::cli

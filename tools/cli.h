@@ -14,6 +14,10 @@
 #include <utility>
 #include <vector>
 
+namespace tthex {
+struct WriteOptions;
+}
+
 namespace tthex::cli {
 
 //! The command line itself is wrong: an unknown option, a value that does
@@ -47,11 +51,12 @@ enum class Type {
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The formats the readers take, by extension (Positional::values).
-inline constexpr std::string_view kHexFormats = ".vtu|.msh|.tth";
+// (.inp and .k: the decks tthex export writes, read back as the graded mesh)
+inline constexpr std::string_view kHexFormats = ".vtu|.msh|.tth|.inp|.k";
 inline constexpr std::string_view kTetFormats =
     ".vtu|.msh|.node|.ele|.unv|.inp|.cdb|.ans|.mesh|.vtk";
 inline constexpr std::string_view kMeshFormats =
-    ".vtu|.msh|.tth|.node|.ele|.unv|.inp|.cdb|.ans|.mesh|.vtk";
+    ".vtu|.msh|.tth|.node|.ele|.unv|.inp|.k|.cdb|.ans|.mesh|.vtk";
 
 //! One row of a command's option table. The parser, `--help` and the
 //! docs/cli.md test all read this row, so they cannot disagree.
@@ -83,6 +88,12 @@ inline constexpr Option kDropTransitionsOption{
     .name = "drop-transitions",
     .help = "write a graded mesh's transition elements as their corner hexes alone "
             "(the hanging-node ties are lost: the mesh is then non-conforming)"};
+
+//! --ascii, for every command that writes a mesh: .vtu as text.
+inline constexpr Option kAsciiOption{
+    .name = "ascii",
+    .help = "write .vtu arrays as ASCII text (default: binary, appended and "
+            "zlib-compressed, as ParaView writes)"};
 
 struct Positional {
   std::string_view name = {};  //!< "INPUT"
@@ -177,6 +188,11 @@ std::string overview_text();
 //! the same format) and renamed onto it by commit(), after everything has
 //! succeeded. Without commit() the destructor removes the temporaries, so a
 //! failure at any point leaves no file behind and overwrites none.
+class Args;
+//! The mesh writers' options from --drop-transitions and --ascii (either
+//! may be absent from a command's table).
+WriteOptions write_options(const Args& a);
+
 class Outputs {
  public:
   Outputs() = default;

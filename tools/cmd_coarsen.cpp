@@ -116,8 +116,7 @@ int run(const Args& a) {
   const TopologyReport r = check_topology(m);
   if (!r.ok()) throw TopologyError("coarsened mesh failed its check: " + r.problems[0]);
   Timer tw;
-  WriteOptions wo;
-  wo.drop_transitions = a.has("drop-transitions");
+  const WriteOptions wo = write_options(a);
   files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp, wo); });
   sum.stage("write", tw.seconds(), out);
   if (log) log->commit();
@@ -197,7 +196,7 @@ const Register reg(Command{
                   "best one"},
          {.name = "log", .type = Type::Output, .meta = "FILE",
           .help = "also write one JSON line per attempt (docs/coarsening.md)"},
-         kDropTransitionsOption,
+         kDropTransitionsOption, kAsciiOption,
          {.name = "json", .type = Type::Output, .meta = "FILE",
           .help = "also write the summary as JSON (keys in docs/cli.md)"}},
     .exclusive = {{"all", "node"}, {"all", "nodes"}, {"all", "region"}},

@@ -27,7 +27,7 @@ int run(const Args& a) {
     cells = f.tets->num_tets();
     if (extension(out) == ".tth")
       throw InvalidInput(in + ": holds tets; .tth holds hex meshes only (use .vtu or .msh)");
-    files.write(out, [&](const std::string& tmp) { write_tet_mesh(*f.tets, tmp); });
+    files.write(out, [&](const std::string& tmp) { write_tet_mesh(*f.tets, tmp, write_options(a).vtu_ascii); });
   } else {
     HexMesh& m = *f.hexes;
     m.build_adjacency();
@@ -36,8 +36,7 @@ int run(const Args& a) {
     cells = m.num_cells();
     for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
       if (m.is_alive(CellId(c)) && m.is_transition(CellId(c))) ++transition;
-    WriteOptions wo;
-    wo.drop_transitions = a.has("drop-transitions");
+    const WriteOptions wo = write_options(a);
     files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp, wo); });
   }
   files.commit();
@@ -74,7 +73,7 @@ const Register reg(Command{
               ".vtu|.msh|.tth"}},
     .options = {{.name = "json",
                  .help = "print the summary as JSON on stdout instead of a line"},
-                kDropTransitionsOption},
+                kDropTransitionsOption, kAsciiOption},
     .run = run});
 
 }  // namespace

@@ -35,7 +35,7 @@ int run(const Args& a) {
   const TopologyReport r = check_topology(m);
   if (!r.ok()) throw TopologyError("generated mesh failed its check: " + r.problems[0]);
   Outputs files;
-  files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp); });
+  files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp, write_options(a)); });
   files.commit();
   std::printf("tthex generate %s: %zu hexes, %zu nodes -> %s\n", kind.c_str(),
               m.num_cells(), m.num_nodes(), out.c_str());
@@ -52,6 +52,7 @@ const Register reg(Command{
     .options =
         {{.name = "output", .type = Type::Output, .meta = "OUT",
           .help = "the hex mesh to write", .values = ".vtu|.msh|.tth", .required = true},
+         kAsciiOption,
          {.name = "n", .type = Type::Ints, .meta = "COUNTS",
           .help = "box: NX,NY,NZ hexes (default 4,4,4); cylinder: N, the core's N x N "
                   "hexes (default 8)",

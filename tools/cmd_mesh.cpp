@@ -35,7 +35,7 @@ struct Output {
   //! Called before anything is written, and before a dicing error is
   //! reported: `dice` validates the tets concurrently and throws from here.
   std::function<void()> gate = [] {};
-  bool drop_transitions = false;  //!< WriteOptions::drop_transitions
+  WriteOptions write;  //!< --drop-transitions, --ascii
 };
 
 void dice_and_write(const TetMesh& tets, const std::string& out,
@@ -84,13 +84,12 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
                   count(r.boundary_faces, "boundary faces") + ", " +
                   count(r.inverted, "inverted"));
   }
-  // Every metric when they go into the file (.vtu cell data) or when asked;
-  // otherwise the scaled Jacobian alone (the fast path) and the check's
-  // inverted count.
+  // Every metric when asked (and then as .vtu cell data); otherwise the
+  // scaled Jacobian alone (the fast path, and the one cell array of a .vtu:
+  // 21 arrays made a 6M-hex file several GB) and the check's inverted count.
   Timer tq;
-  const bool full = opt.full_quality || extension(out) == ".vtu";
-  WriteOptions wo;
-  wo.drop_transitions = opt.drop_transitions;
+  const bool full = opt.full_quality;
+  WriteOptions wo = opt.write;
   Json jq;
   if (full) {
     const std::vector<HexQuality> q = compute_quality(hexes, {.threads = 0});
@@ -124,6 +123,7 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
     jq.add("scaled_jacobian_min", mn)
         .add("scaled_jacobian_mean", me)
         .add("scaled_jacobian_max", mx);
+    if (extension(out) == ".vtu") wo.cell_fields = {{"scaled_jacobian", sjv}};
   }
   opt.gate();
   Timer tw;
@@ -176,7 +176,7 @@ int run_mesh(const Args& a) {
   if (a.has("tets")) {
     Timer tw;
     files.write(a.text("tets"),
-                [&](const std::string& tmp) { write_tet_mesh(tets, tmp); });
+                [&](const std::string& tmp) { write_tet_mesh(tets, tmp, write_options(a).vtu_ascii); });
     sum.stage("write tets", tw.seconds(), a.text("tets"));
   }
   sum.json()
@@ -190,7 +190,7 @@ int run_mesh(const Args& a) {
                   .smooth = a.has("no-smooth") ? "" : a.text("smooth"),
                   .iterations = static_cast<int>(a.integer("iterations")),
                   .centroid = centroid,
-                  .drop_transitions = a.has("drop-transitions")});
+                  .write = write_options(a)});
   if (a.has("json")) sum.write_json(files, a.text("json"));
   files.commit();
   return kExitOk;
@@ -232,7 +232,7 @@ int run_dice(const Args& a) {
     dice_and_write(tets, out, files, sum,
                    {.full_quality = a.has("quality"), .check = a.has("check"),
                     .smooth = "", .iterations = 0, .centroid = centroid,
-                    .gate = [] {}, .drop_transitions = a.has("drop-transitions")});
+                    .gate = [] {}, .write = write_options(a)});
   } else {
     Timer tv;
     auto pending = std::async(std::launch::async,
@@ -252,7 +252,7 @@ int run_dice(const Args& a) {
       dice_and_write(tets, out, files, sum,
                      {.full_quality = a.has("quality"), .check = a.has("check"),
                       .smooth = "", .iterations = 0, .centroid = centroid,
-                      .gate = gate, .drop_transitions = a.has("drop-transitions")});
+                      .gate = gate, .write = write_options(a)});
     } catch (...) {
       if (pending.valid()) pending.wait();  // never leave the thread running
       throw;
@@ -272,8 +272,8 @@ const Option kCentroid{
     .def = "volume", .values = "volume|shape"};
 const Option kQuality{
     .name = "quality",
-    .help = "compute every quality metric (always done for .vtu output, where they "
-            "become cell data); otherwise the scaled Jacobian alone"};
+    .help = "compute every quality metric (a .vtu output then holds them all as cell "
+            "data); otherwise the scaled Jacobian alone (a .vtu holds that one)"};
 const Option kJson{.name = "json", .type = Type::Output, .meta = "FILE",
                    .help = "also write the summary as JSON (keys in docs/cli.md)"};
 const Option kHexOut{.name = "output", .type = Type::Output, .meta = "OUT",
@@ -322,7 +322,7 @@ const Register reg_mesh(Command{
           .help = "keep the raw dicing (every hex convex with planar faces)"},
          kJson,
          kQuality,
-         kDropTransitionsOption,
+         kDropTransitionsOption, kAsciiOption,
          {.name = "verbose", .help = "show TetGen's own output"}},
     .exclusive = {{"max-volume", "edge-size"},
                   {"no-smooth", "smooth"},
@@ -351,7 +351,7 @@ const Register reg_dice(Command{
                 {.name = "check",
                  .help = "also build the half-face adjacency and run the "
                          "topology check (as mesh always does)"},
-                kQuality, kDropTransitionsOption, kJson},
+                kQuality, kDropTransitionsOption, kAsciiOption, kJson},
     .run = run_dice});
 
 }  // namespace

@@ -53,8 +53,7 @@ int run(const Args& a) {
     std::printf("warning: %s is non-conforming (%zu faces): %s\n", in.c_str(), nc.faces,
                 nc.first.c_str());
   const SmoothReport r = smooth(m, opt);
-  WriteOptions wo;
-  wo.drop_transitions = a.has("drop-transitions");
+  const WriteOptions wo = write_options(a);
   files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp, wo); });
   std::printf("tthex smooth %s -> %s\n%s", in.c_str(), out.c_str(),
               format_smooth_report(r).c_str());
@@ -124,7 +123,7 @@ const Register reg(Command{
                   "planar patches and along exactly straight edges)"},
          {.name = "json", .type = Type::Output, .meta = "FILE",
           .help = "also write the report as JSON (keys in docs/cli.md)"},
-         kDropTransitionsOption},
+         kDropTransitionsOption, kAsciiOption},
     .run = run});
 
 }  // namespace

@@ -244,6 +244,14 @@ void open_browser(const std::string& url) {
 
 int run_view(const ViewOptions& opt) {
   if (opt.port < 0 || opt.port > 65535) throw InvalidInput("--port: expected 0 to 65535");
+  // SIGINT/SIGTERM go to sigwait below: block them before any thread starts
+  // (the library's thread pool starts its workers on the first parallel
+  // loop, while the mesh loads; they inherit this mask)
+  sigset_t sigs;
+  sigemptyset(&sigs);
+  sigaddset(&sigs, SIGINT);
+  sigaddset(&sigs, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
   const Assets assets = load_assets();
   SessionOptions so;
   std::error_code ec;
@@ -254,13 +262,6 @@ int run_view(const ViewOptions& opt) {
   session.summary();  // the quality and the boundary, before the page asks
   session.boundary();
   const std::string token = random_token();
-
-  // SIGINT/SIGTERM go to sigwait below: block them before any thread starts.
-  sigset_t sigs;
-  sigemptyset(&sigs);
-  sigaddset(&sigs, SIGINT);
-  sigaddset(&sigs, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
 
   httplib::Server svr;
   configure(svr, token);

@@ -388,10 +388,10 @@ void write_hex_mesh(const HexMesh& m, const std::string& path,
   }
 }
 
-void write_tet_mesh(const TetMesh& m, const std::string& path) {
+void write_tet_mesh(const TetMesh& m, const std::string& path, bool vtu_ascii) {
   switch (writable_format_of(path)) {
     case Format::kVtu:
-      return io::write_vtu_tets(m, path);
+      return io::write_vtu_tets(m, path, vtu_ascii);
     case Format::kMsh:
       return io::write_msh_tets(m, path);
     case Format::kTth:

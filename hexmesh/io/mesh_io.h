@@ -24,6 +24,9 @@ struct WriteOptions {
   //! Write the corners of transition elements only (the file then holds a
   //! non-conforming mesh: tthex info says so when it reads it back).
   bool drop_transitions = false;
+  //! .vtu: ASCII arrays instead of the default binary ones (appended, zlib
+  //! blocks, as ParaView writes); for reading the file by eye or diffing it.
+  bool vtu_ascii = false;
 };
 
 //! Writes a hex mesh. .tth keeps all 26 slots; .vtu and .msh write the 8
@@ -45,7 +48,7 @@ void write_msh(const HexMesh& m, const std::string& path, const WriteOptions& op
 void write_tth(const HexMesh& m, const std::string& path);
 
 //! Writes a tet mesh (.vtu or .msh), material as cell data / physical group.
-void write_tet_mesh(const TetMesh& m, const std::string& path);
+void write_tet_mesh(const TetMesh& m, const std::string& path, bool vtu_ascii = false);
 
 //! What a mesh file holds.
 struct MeshFile {

@@ -197,6 +197,6 @@ MeshContents read_msh(const std::string& path, std::string_view text);
 MeshContents read_vtu(const std::string& path, std::string_view text);
 MeshContents read_tth(const std::string& path, std::string_view text);
 void write_msh_tets(const TetMesh& m, const std::string& path);
-void write_vtu_tets(const TetMesh& m, const std::string& path);
+void write_vtu_tets(const TetMesh& m, const std::string& path, bool ascii);
 
 }  // namespace tthex::io

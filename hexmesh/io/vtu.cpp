@@ -9,9 +9,7 @@
 #include <cstring>
 #include <limits>
 
-#if defined(TTHEX_HAVE_ZLIB)
 #include <zlib.h>
-#endif
 
 namespace tthex {
 namespace {
@@ -547,7 +545,6 @@ class VtuReader {
     if (total != nbytes)
       bad("holds " + std::to_string(total) + " bytes, " +
           std::to_string(nbytes) + " expected");
-#if defined(TTHEX_HAVE_ZLIB)
     out.resize(nbytes);
     std::vector<unsigned char> comp;
     std::size_t at = 0;
@@ -565,11 +562,6 @@ class VtuReader {
       at += static_cast<std::size_t>(want);
     }
     return out;
-#else
-    bad("zlib-compressed data is not supported by this build; save with "
-        "SetCompressorTypeToNone()");
-    return out;
-#endif
   }
 
   // -- assembling the mesh
