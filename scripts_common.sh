@@ -56,11 +56,15 @@ tthex_build() {
 # node and npm (the machine's own Node 20 when present: Debian's npm package
 # conflicts with it, so Debian's nodejs and npm only when node is missing),
 # Debian's chromium for the tests (no browser download), view/web's npm ci.
+# With packages (./test.sh: chromium) the test-only npm packages come too
+# (playwright-core, devDependencies); without (./run.sh) only what building
+# the page needs (three.js, esbuild).
 tthex_install_web_deps() {
-  local extra=("$@")
+  local extra=("$@") omit=(--omit=dev)
+  ((${#extra[@]})) && omit=()
   command -v node >/dev/null 2>&1 || extra+=(nodejs npm)
   ((${#extra[@]})) && tthex_install_deps "${extra[@]}"
-  (cd "$TTHEX_ROOT/view/web" && npm ci --no-audit --no-fund --prefer-offline >/dev/null)
+  (cd "$TTHEX_ROOT/view/web" && npm ci "${omit[@]}" --no-audit --no-fund --prefer-offline >/dev/null)
 }
 
 # tthex_build_web: the page of tthex view (the view_web target: esbuild over

@@ -1,33 +1,31 @@
 #include "core/parse.h"
 
 #include "core/error.h"
+#include "core/text_scan.h"
 
-#include <charconv>
-#include <cmath>
 #include <string>
 
 namespace tthex {
 
 double parse_real(std::string_view s, std::string_view what) {
   double v = 0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (r.ec == std::errc::result_out_of_range)
+  const text::Scan r = text::scan_real(s, v);
+  if (r == text::Scan::kOutOfRange)
     throw InvalidInput(std::string(what) + ": number out of range: '" +
                        std::string(s) + "'");
-  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size() ||
-      !std::isfinite(v))
+  if (r != text::Scan::kOk)
     throw InvalidInput(std::string(what) + ": not a finite number: '" +
                        std::string(s) + "'");
   return v;
 }
 
 long long parse_integer(std::string_view s, std::string_view what) {
-  long long v = 0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (r.ec == std::errc::result_out_of_range)
+  std::int64_t v = 0;
+  const text::Scan r = text::scan_int(s, v);
+  if (r == text::Scan::kOutOfRange)
     throw InvalidInput(std::string(what) + ": integer out of range: '" +
                        std::string(s) + "'");
-  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size())
+  if (r != text::Scan::kOk)
     throw InvalidInput(std::string(what) + ": not a whole number: '" +
                        std::string(s) + "'");
   return v;

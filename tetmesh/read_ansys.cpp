@@ -3,7 +3,7 @@
 // (.ans: N, E, EN, TYPE, MAT, ET) that Pro/ENGINEER exported. Both files may
 // mix the two; other commands are skipped. Tets are 4- or 10-node elements,
 // or the degenerate brick form I,J,K,K,L,L,L,L (8 or 20 nodes).
-#include "tetmesh/read_text.h"
+#include "tetmesh/read_text_detail.h"
 
 #include <limits>
 #include <unordered_map>

@@ -7,7 +7,7 @@
 // Materials (docs/formats.md): from the *SOLID SECTION element sets; else
 // from the separate *ELSET blocks when they partition the volume elements
 // (gmsh's PhysicalVolumeN); else one per *ELEMENT block's ELSET.
-#include "tetmesh/read_text.h"
+#include "tetmesh/read_text_detail.h"
 
 #include <algorithm>
 #include <map>

@@ -4,7 +4,7 @@
 // exact export. Cards are fixed-width (I8 / E16 for *NODE, I8 for
 // *ELEMENT_SOLID, I10 / E10 otherwise) or free format with commas; "$"
 // starts a comment line; other keywords are skipped.
-#include "tetmesh/read_text.h"
+#include "tetmesh/read_text_detail.h"
 
 #include <algorithm>
 #include <map>

@@ -1,6 +1,6 @@
 // tthex -- Medit .mesh reader (ASCII; the INRIA libMeshb keywords that
 // gmsh, CGAL, libigl, meshio and TetGen -g write).
-#include "tetmesh/read_text.h"
+#include "tetmesh/read_text_detail.h"
 
 #include <limits>
 

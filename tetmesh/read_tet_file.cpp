@@ -1,6 +1,6 @@
 // tthex -- tet-mesh reader dispatch by extension, and TetFile -> TetMesh.
 #include "core/file_io.h"
-#include "tetmesh/read_text.h"
+#include "tetmesh/read_text_detail.h"
 
 #include <filesystem>
 

@@ -1,6 +1,6 @@
 // tthex -- TetGen .node/.ele/.face reader (TetGen 1.5 file formats).
 #include "core/file_io.h"
-#include "tetmesh/read_text.h"
+#include "tetmesh/read_text_detail.h"
 
 #include <cmath>
 #include <filesystem>

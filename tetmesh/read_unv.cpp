@@ -2,7 +2,7 @@
 // (elements: FE id 111 linear tet; 118 quadratic tet read as its corners),
 // 2467/2477 (groups, used as materials); every other dataset is skipped.
 // Reals may carry Fortran D exponents.
-#include "tetmesh/read_text.h"
+#include "tetmesh/read_text_detail.h"
 
 #include <limits>
 #include <map>

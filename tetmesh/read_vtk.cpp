@@ -4,7 +4,7 @@
 // (24, corners first); other cells are skipped. Materials come from the cell
 // data array gmsh:physical, CellEntityIds, material, mat, MaterialIds or
 // medit:ref, in that order of preference.
-#include "tetmesh/read_text.h"
+#include "tetmesh/read_text_detail.h"
 
 #include <algorithm>
 #include <bit>

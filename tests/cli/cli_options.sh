@@ -82,15 +82,16 @@ check "mesh: exit 0 writes the mesh, the tets and the summary" [ -s "$O/x.tth" -
 check "mesh: nothing else" [ "$(ls "$O" | wc -l)" -eq 3 ]
 # a failure after the tets are written: the main output cannot be (a file
 # size limit its hexes exceed, the signal ignored so the write fails)
-new; "${M[@]}" -o "$O/big.vtu" --tets "$O/t.vtu" >/dev/null
+# (ASCII: the binary files are too small to tell apart by a KiB limit)
+new; "${M[@]}" -o "$O/big.vtu" --tets "$O/t.vtu" --ascii >/dev/null
 tets_kb=$(( $(stat -c %s "$O/t.vtu") / 1024 + 1 )) hex_kb=$(( $(stat -c %s "$O/big.vtu") / 1024 ))
 check "mesh: the hexes' file is larger than the tets' ($tets_kb KiB < $hex_kb KiB)" [ "$tets_kb" -lt "$hex_kb" ]
 new; expect_exit 1 "mesh: the main output fails after --tets was written" "" "x\.vtu: write failed" -- \
-  bash -c "trap '' XFSZ; ulimit -f $tets_kb; exec '$TTHEX' mesh '$CUBE' -o '$O/x.vtu' --tets '$O/t.vtu' --json '$O/s.json'"
+  bash -c "trap '' XFSZ; ulimit -f $tets_kb; exec '$TTHEX' mesh '$CUBE' -o '$O/x.vtu' --tets '$O/t.vtu' --json '$O/s.json' --ascii"
 check "mesh: --tets and --json not left behind either" empty "$O"
 new; echo keep > "$O/x.vtu"
 expect_exit 1 "mesh: a failed run over an existing output" "" "write failed" -- \
-  bash -c "trap '' XFSZ; ulimit -f $tets_kb; exec '$TTHEX' mesh '$CUBE' -o '$O/x.vtu' --tets '$O/t.vtu'"
+  bash -c "trap '' XFSZ; ulimit -f $tets_kb; exec '$TTHEX' mesh '$CUBE' -o '$O/x.vtu' --tets '$O/t.vtu' --ascii"
 check "mesh: the existing output is kept as it was, nothing else left" [ "$(cat "$O/x.vtu")" = keep -a "$(ls "$O")" = x.vtu ]
 
 echo "# dice"
@@ -99,7 +100,9 @@ new; refuse 2 "--smooth is not a dice option" "unknown option '--smooth'" "$TTHE
 new; refuse 1 "--json into a missing folder, before the (garbage) input is read" "nodir" \
   "$TTHEX" dice "$GARBAGE" -o "$O/x.tth" --json "$O/nodir/d.json"
 new; refuse 2 "a surface is not a tet mesh" "cube\.off: unknown format '\.off'" "$TTHEX" dice "$CUBE" -o "$O/x.tth"
-new; refuse 2 "smooth takes hex meshes" "unknown format '\.inp'" "$TTHEX" smooth "$DATA/box_static.inp" -o "$O/x.tth"
+new; refuse 2 "smooth takes hex meshes" "unknown format '\.off'" "$TTHEX" smooth "$CUBE" -o "$O/x.tth"
+new; refuse 1 "a tet deck is no hex mesh (.inp reads hex decks back)" "holds tets, a hex mesh was expected" \
+  "$TTHEX" smooth "$DATA/box_static.inp" -o "$O/x.tth"
 
 echo "# smooth"
 S=("$TTHEX" smooth "$HEX")

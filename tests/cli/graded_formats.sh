@@ -118,12 +118,17 @@ check "--drop-transitions writes it" test -s "$WORK/two.msh"
 "$TTHEX" convert "$WORK/two.vtu" "$WORK/two2.tth" >/dev/null
 check ".vtu carries any slot set, as .tth does" same_mesh "$WORK/two.tth" "$WORK/two2.tth"
 
+# the same mesh as ASCII .vtu: the same mesh again, and text to break below
+"$TTHEX" convert "$WORK/box_c.tth" "$WORK/box_a.vtu" --ascii >/dev/null
+"$TTHEX" convert "$WORK/box_a.vtu" "$WORK/box_a.tth" >/dev/null
+check "box: ASCII .vtu (--ascii) reads back as the binary one" same_mesh "$WORK/box_c.vtu.tth" "$WORK/box_a.tth"
+check "box: the binary .vtu is the smaller" [ "$(stat -c %s "$WORK/box_c.vtu")" -lt "$(stat -c %s "$WORK/box_a.vtu")" ]
 # a slot table that is broken is refused in one line
 sed 's/Name="tthex_slots" NumberOfComponents="18"/Name="tthex_slots" NumberOfComponents="17"/' \
-  "$WORK/box_c.vtu" > "$WORK/c17.vtu"
+  "$WORK/box_a.vtu" > "$WORK/c17.vtu"
 expect_refusal "slot table with 17 components" "" "c17\.vtu: line [0-9]+: .*17 components, 18 expected" -- \
   "$TTHEX" info "$WORK/c17.vtu"
-/usr/bin/python3 - "$WORK/box_c.vtu" "$WORK/range.vtu" <<'EOF'
+/usr/bin/python3 - "$WORK/box_a.vtu" "$WORK/range.vtu" <<'EOF'
 import re,sys
 t=open(sys.argv[1]).read()
 a=t.index('Name="tthex_slots"'); b=t.index('\n',a)+1

@@ -5,7 +5,7 @@
 # list and the .vtu's element_id agree; messages about a TetGen file name the
 # file's own ids.
 source "$(dirname "$0")/lib.sh"
-"$TTHEX" generate plate -o "$WORK/plate.vtu" >/dev/null
+"$TTHEX" generate plate -o "$WORK/plate.vtu" --ascii >/dev/null  # the text is edited below
 "$TTHEX" convert "$WORK/plate.vtu" "$WORK/plate.msh" >/dev/null
 # the node at (2, 2, 1), as ParaView shows it: point data node_id
 ID=$(/usr/bin/python3 -c "

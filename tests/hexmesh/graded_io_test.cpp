@@ -117,7 +117,7 @@ TEST_F(GradedIo, CoarsenedMeshesRoundTripExactly) {
 
 TEST_F(GradedIo, VtuHasSlotTableAndTransitionFlags) {
   const HexMesh m = coarsened(false);
-  write_hex_mesh(m, path("c.vtu"));
+  write_hex_mesh(m, path("c.vtu"), {.vtu_ascii = true});
   const std::string t = read_file(path("c.vtu"));
   EXPECT_NE(t.find("Name=\"tthex_slots\" NumberOfComponents=\"18\""), std::string::npos);
   EXPECT_NE(t.find("Name=\"transition\""), std::string::npos);
@@ -128,6 +128,18 @@ TEST_F(GradedIo, VtuHasSlotTableAndTransitionFlags) {
   // a mesh without transition elements writes neither
   write_hex_mesh(box_mesh(2, 2, 2, 1, 1, 1), path("p.vtu"));
   EXPECT_EQ(read_file(path("p.vtu")).find("tthex_slots"), std::string::npos);
+  // by default binary as ParaView writes (appended, zlib), the same arrays:
+  // it reads back as the ASCII file does, slots included, and is smaller
+  write_hex_mesh(m, path("b.vtu"));
+  const std::string b = read_file(path("b.vtu"));
+  EXPECT_NE(b.find("compressor=\"vtkZLibDataCompressor\""), std::string::npos);
+  EXPECT_NE(b.find("Name=\"tthex_slots\" NumberOfComponents=\"18\" format=\"appended\""),
+            std::string::npos);
+  EXPECT_NE(b.find("<AppendedData encoding=\"raw\">"), std::string::npos);
+  EXPECT_LT(b.size(), t.size());
+  write_tth(read_hex_mesh(path("b.vtu")), path("b.tth"));
+  write_tth(read_hex_mesh(path("c.vtu")), path("c.tth"));
+  EXPECT_EQ(read_file(path("b.tth")), read_file(path("c.tth")));
 }
 
 TEST_F(GradedIo, DroppedTransitionsAreNonConforming) {
@@ -211,9 +223,9 @@ TEST_F(GradedIo, MshRefusesSlotsItCannotExpress) {
 TEST_F(GradedIo, CorruptedGradedFilesNeverCrash) {
   const HexMesh m = coarsened(true);
   std::mt19937 rng(5);
-  for (const char* ext : {".msh", ".vtu"}) {
+  for (const char* ext : {".msh", ".vtu", ".ascii.vtu"}) {
     const std::string good = path(std::string("good") + ext);
-    write_hex_mesh(m, good);
+    write_hex_mesh(m, good, {.vtu_ascii = std::string(ext) == ".ascii.vtu"});
     const std::string text = read_file(good);
     // the graded part is at the end of a .msh: cut and flip there as well
     const std::size_t tail = std::string(ext) == ".msh" ? text.rfind("1 1 8 ") : 0;
