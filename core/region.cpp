@@ -14,6 +14,12 @@ bool Region::contains(const Point& p) const {
   return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
 }
 
+double Region::distance(const Point& p) const {
+  if (kind == Kind::kSphere) return std::max(0.0, (p - centre).norm() - radius);
+  const Point out = (lo - p).cwiseMax(p - hi).cwiseMax(Point::Zero());
+  return out.norm();
+}
+
 Region parse_region(const std::string& spec, const std::string& option) {
   const auto colon = spec.find(':');
   const std::string kind = spec.substr(0, colon);

@@ -17,6 +17,8 @@ struct Region {
   double radius = 0;
   //! Closed: points on the surface are inside.
   [[nodiscard]] bool contains(const Point& p) const;
+  //! Euclidean distance from p to the region (0 inside).
+  [[nodiscard]] double distance(const Point& p) const;
 };
 
 //! Parses "box:x0,y0,z0,x1,y1,z1" (corners in any order) or

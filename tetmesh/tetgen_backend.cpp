@@ -33,10 +33,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <new>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/parse.h"
 #include "core/predicates.h"
 #include "tetmesh/tetrahedralize.h"
 
@@ -288,6 +290,14 @@ void validate(const TriSurface& s, const TetOptions& opt) {
     throw InvalidInput("tetrahedralize: maximum dihedral angle " +
                        fmt(opt.max_dihedral) +
                        " outside (70.6, 180) degrees (0 = TetGen's own)");
+  if (!opt.zones.empty() && opt.radius_edge <= 0)
+    throw InvalidInput("tetrahedralize: size zones need quality meshing "
+                       "(a radius-edge bound > 0: TetGen asks for sizes only while it refines)");
+  if (!opt.zones.empty() && !(opt.grading > 1 && std::isfinite(opt.grading)))
+    throw InvalidInput("tetrahedralize: grading " + fmt(opt.grading) + " must be > 1");
+  for (const SizeZone& z : opt.zones)
+    if (!(z.size > 0 && std::isfinite(z.size)))
+      throw InvalidInput("tetrahedralize: a size zone's size " + fmt(z.size) + " must be > 0");
   if (opt.optimize_level < 0 || opt.optimize_level > 10)
     throw InvalidInput("tetrahedralize: optimize level " +
                        std::to_string(opt.optimize_level) + " outside 0-10");
@@ -381,7 +391,45 @@ double max_tet_volume(const TetMesh& m) {
   return v;
 }
 
+
+// The zones of the run in progress: TetGen's callback takes no user data.
+// Set before the fork, so the TetGen child reads its own copy.
+const TetOptions* g_sizing = nullptr;
+
+// TetGen's tetunsuitable callback: split a tet whose volume exceeds a
+// regular tet's of the target edge length at its centroid (the -a bound's
+// rule, applied pointwise).
+bool size_unsuitable(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL) {
+  const Point pa(a[0], a[1], a[2]), pb(b[0], b[1], b[2]), pc(c[0], c[1], c[2]),
+      pd(d[0], d[1], d[2]);
+  const double h = target_edge_size(*g_sizing, 0.25 * (pa + pb + pc + pd));
+  if (!std::isfinite(h)) return false;
+  const double v = std::abs((pb - pa).dot((pc - pa).cross(pd - pa))) / 6.0;
+  return v > h * h * h / (6.0 * std::sqrt(2.0));
+}
+
 }  // namespace
+
+SizeZone parse_size_zone(const std::string& spec, const std::string& option) {
+  const auto colon = spec.rfind(':');
+  if (std::count(spec.begin(), spec.end(), ':') < 2 || spec.compare(0, 5, "near:") == 0)
+    throw InvalidInput(option + ": expected box:x0,y0,z0,x1,y1,z1:H or sphere:x,y,z,r:H, got '" +
+                       spec + "'" +
+                       (spec.compare(0, 5, "near:") == 0 ? " (near:FILE zones are not built yet)" : ""));
+  SizeZone z;
+  z.region = parse_region(spec.substr(0, colon), option);
+  z.size = parse_real(spec.substr(colon + 1), option + " " + spec + ": the size");
+  if (!(z.size > 0))
+    throw InvalidInput(option + " " + spec + ": the size must be > 0");
+  return z;
+}
+
+double target_edge_size(const TetOptions& opt, const Point& p) {
+  double h = opt.edge_size > 0 ? opt.edge_size : std::numeric_limits<double>::infinity();
+  for (const SizeZone& z : opt.zones)
+    h = std::min(h, z.size + (opt.grading - 1) * z.region.distance(p));
+  return h;
+}
 
 std::string tetgen_switches(const TetOptions& opt) {
   std::string sw = "pz";  // PLC input, zero-based numbering
@@ -402,6 +450,10 @@ TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt,
   validate(s, opt);
   tetgenio in;
   fill_input(s, in);
+  if (!opt.zones.empty()) {
+    g_sizing = &opt;
+    in.tetunsuitable = &size_unsuitable;
+  }
   const double bound = volume_bound(opt);
   TetOptions o = opt;
   o.max_volume = bound;

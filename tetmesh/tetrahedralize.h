@@ -1,10 +1,20 @@
 // tthex -- tetrahedralization of a closed surface (TetGen's library).
 #pragma once
 
+#include "core/region.h"
 #include "core/tet_mesh.h"
 #include "surface/surface.h"
 
+#include <string>
+#include <vector>
+
 namespace tthex {
+
+//! A size zone: inside the region the tets' target edge length is `size`.
+struct SizeZone {
+  Region region;
+  double size = 0;
+};
 
 struct TetOptions {
   //! Maximum tet volume (TetGen -a); 0 = no bound.
@@ -25,7 +35,22 @@ struct TetOptions {
   double max_dihedral = 0;
   //! Print TetGen's own output.
   bool verbose = false;
+  //! Where the mesh must be finer than edge_size (or than no bound): the
+  //! target edge length at x is the smallest of edge_size (when set) and
+  //! zone.size + (grading - 1) * distance(x, zone) over the zones, so sizes
+  //! grow by the factor `grading` per layer of elements away from a zone.
+  //! Needs quality meshing (radius_edge > 0): TetGen asks for sizes only
+  //! while it refines.
+  std::vector<SizeZone> zones;
+  double grading = 1.3;  //!< > 1
 };
+
+//! Parses "box:x0,y0,z0,x1,y1,z1:H" or "sphere:x,y,z,r:H" (a region and
+//! its edge length H > 0). \throw InvalidInput naming the spec
+SizeZone parse_size_zone(const std::string& spec, const std::string& option = "--size");
+
+//! The target tet edge length at p under opt (inf where nothing bounds it).
+double target_edge_size(const TetOptions& opt, const Point& p);
 
 //! Tetrahedralizes the solid bounded by s, which must be closed and
 //! non-self-intersecting (check with require_solid()). Every tet is

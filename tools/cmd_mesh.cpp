@@ -151,6 +151,14 @@ int run_mesh(const Args& a) {
   opt.min_dihedral = a.real("min-dihedral");
   opt.max_dihedral = a.real("max-dihedral");
   opt.verbose = a.has("verbose");
+  for (const auto& z : a.all("size")) try {
+      opt.zones.push_back(parse_size_zone(z));
+    } catch (const InvalidInput& e) {
+      throw UsageError(e.what());  // the command line's own mistake
+    }
+  opt.grading = a.real("grading");
+  if (!opt.zones.empty() && opt.radius_edge == 0)
+    throw UsageError("--size needs quality meshing, which --radius-edge 0 turns off");
   if (opt.radius_edge == 0 && opt.min_dihedral > 0)
     throw UsageError("--min-dihedral is part of the quality bound, which "
                      "--radius-edge 0 turns off");
@@ -296,6 +304,13 @@ const Register reg_mesh(Command{
           .help = "target tet edge length: the volume bound H^3/(6 sqrt 2) of a "
                   "regular tet of edge H",
           .min = 0, .min_open = true},
+         {.name = "size", .type = Type::Text, .meta = "SPEC",
+          .help = "a finer zone: box:x0,y0,z0,x1,y1,z1:H or sphere:x,y,z,r:H, tets of edge H "
+                  "inside, growing by --grading per layer away from it",
+          .repeat = true},
+         {.name = "grading", .type = Type::Real, .meta = "G",
+          .help = "growth of the edge length per layer away from a --size zone",
+          .def = "1.3", .min = 1, .max = 4, .min_open = true},
          {.name = "radius-edge", .type = Type::Real, .meta = "Q",
           .help = "TetGen's quality bound on the radius-edge ratio (-q); 0 turns "
                   "quality meshing off",
