@@ -71,7 +71,13 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
         .add("smooth_sweeps", sr.sweeps)
         .add("smooth_min_scaled_jacobian_before", sr.before.min_scaled_jacobian)
         .add("smooth_mean_scaled_jacobian_before", sr.before.mean_scaled_jacobian)
-        .add("smooth_volume_change_rel", sr.volume_change_rel);
+        .add("smooth_volume_change_rel", sr.volume_change_rel)
+        .add("smooth_classify_seconds", sr.classify_seconds)
+        .add("smooth_sweeps_seconds", sr.iterate_seconds)
+        .add("smooth_polish_seconds", sr.polish_seconds)
+        .add("smooth_joint_seconds", sr.joint_seconds)
+        .add("smooth_polish_passes", sr.polish_sweeps)
+        .add("smooth_joint_patches", sr.joint_patches);
   }
   TopologyReport r;
   if (opt.check) {

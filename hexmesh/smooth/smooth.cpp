@@ -461,6 +461,8 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
     for (const auto& c : counters) after += c.accepted;
     if (after == before) break;
   }
+  const auto ti = std::chrono::steady_clock::now();
+  r.iterate_seconds = std::chrono::duration<double>(ti - t1).count();
   // opt's polish: the nodes of the hexes still under the barrier's floor,
   // serially in id order (so the same for every thread count), a few steps
   // each, until none improves
@@ -492,6 +494,8 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
       r.polish_nodes += nodes.size();
       if (counters[0].accepted == before) break;
     }
+    r.polish_seconds = std::chrono::duration<double>(
+                           std::chrono::steady_clock::now() - ti).count();
     e.set_dependent_floor(-2.0);  // the joint polish moves no parent
     if (opt.joint_patches > 0) {
       const auto j0 = std::chrono::steady_clock::now();

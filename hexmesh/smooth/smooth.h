@@ -126,6 +126,8 @@ struct SmoothReport {
   //! edge neighbours are all fixed (nothing can lift them)
   std::size_t joint_locked = 0;
   double joint_seconds = 0;  //!< the joint polish's share of sweep_seconds
+  double iterate_seconds = 0;  //!< the sweeps' share of sweep_seconds
+  double polish_seconds = 0;   //!< the polish passes' share of sweep_seconds
   double volume_change = 0;      //!< after.volume - before.volume
   double volume_change_rel = 0;  //!< relative to before.volume
   double seconds = 0;            //!< smoothing alone (no quality figures)
