@@ -355,17 +355,190 @@ double cell_min_corner_sj(const HexMesh& m, CellId c) {
   return mn;
 }
 
-// The smallest corner scaled Jacobian of the mesh.
-double min_corner_sj(const HexMesh& m, unsigned threads) {
-  const std::size_t n = m.num_cell_slots();
-  std::vector<double> part(threads, 1.0);
-  parallel_blocks(n, threads, 1,
-                  [&](std::size_t b, std::size_t lo, std::size_t hi) {
+
+
+// ---- opt's and cond's driver ------------------------------------------------
+//
+// The first full_sweeps sweeps visit every movable node; after them only the
+// active set: the nodes of the hexes under active_below and of the hexes
+// around a node that moved by more than active_move times its reference
+// edge in the last sweep (a move changes its neighbours' objective, so the
+// set grows back there). The sweeps stop when the active set's worst hex
+// and its count of hexes under active_below stop improving.
+
+// Per cell: the smallest corner scaled Jacobian (2 for a dead slot).
+// Per-cell writes: the same for every thread count.
+void cell_minima(const HexMesh& m, unsigned nt, std::vector<double>& q) {
+  q.assign(m.num_cell_slots(), 2.0);
+  parallel_blocks(q.size(), nt, 4096, [&](std::size_t lo, std::size_t hi) {
     for (std::size_t c = lo; c < hi; ++c)
-      if (m.is_alive(CellId(c)))
-        part[b] = std::min(part[b], cell_min_corner_sj(m, CellId(c)));
+      if (m.is_alive(CellId(c))) q[c] = cell_min_corner_sj(m, CellId(c));
   });
-  return *std::min_element(part.begin(), part.end());
+}
+
+double min_of(const std::vector<double>& q) {
+  double mn = 1;
+  for (double v : q) mn = std::min(mn, v);
+  return mn;
+}
+
+struct OptRun {
+  OptRun(Engine& en, const SmoothOptions& o, unsigned threads)
+      : e(en), opt(o), nt(threads) {}
+  Engine& e;
+  const SmoothOptions& opt;
+  unsigned nt;
+  std::vector<Scratch> scratch;
+  std::vector<Counters> counters;
+  std::vector<Patch> patches;
+  std::vector<double> ref_len;      // per node: shortest edge before
+  std::vector<float> step_memory;   // per node
+  std::vector<std::uint8_t> moved;  // per node: moved far in the last sweep
+  std::vector<std::uint8_t> on;     // per node: in the active set
+  std::vector<double> q;            // per cell: smallest corner sj
+  SjParams sp{0, 0, 0};
+
+  [[nodiscard]] std::size_t accepted() const {
+    std::size_t a = 0;
+    for (const Counters& c : counters) a += c.accepted;
+    return a;
+  }
+};
+
+// One sweep over `lists` (colour by colour), `inner` steps per node.
+void opt_sweep(OptRun& r, const std::vector<std::vector<NodeId>>& lists,
+               int inner) {
+  const bool sj = r.opt.method == SmoothMethod::opt;
+  const SjParams& sp = r.sp;
+  const auto sj_obj = [&sp](const Patch& pa, const Point& p, Point* g) {
+    const double f = -sj_objective(pa, p, g, sp);
+    if (g) *g = -*g;
+    return f;
+  };
+  const HexMesh& m = r.e.mesh();
+  for_colours(lists, r.nt, r.scratch, r.counters,
+              [&](NodeId v, Scratch& s, Counters& k) {
+    // scratch index = thread block; patches follow the same index
+    Patch& pa = r.patches[static_cast<std::size_t>(&s - r.scratch.data())];
+    const std::size_t i = v.idx();
+    const Point p0 = m.point(v);
+    if (sj)
+      opt_node(r.e, v, inner, s, k, pa, r.step_memory[i], r.ref_len[i],
+               sp.beta, sj_obj);
+    else
+      opt_node(r.e, v, inner, s, k, pa, r.step_memory[i], r.ref_len[i], 0.0,
+               energy);
+    const double tol = r.opt.active_move * r.ref_len[i];
+    r.moved[i] = (m.point(v) - p0).squaredNorm() > tol * tol;
+  });
+}
+
+// The active set (r.on) and its lists per colour, in the colours' order:
+// the movable corners of the hexes under `below` and of the hexes with a
+// corner that moved far. Returns the set's size; worst and under get the
+// smallest quality of its hexes and their count under `below`.
+std::size_t active_lists(OptRun& r,
+                         const std::vector<std::vector<NodeId>>& colours,
+                         double below, std::vector<std::vector<NodeId>>& lists,
+                         double& worst, std::size_t& under) {
+  const HexMesh& m = r.e.mesh();
+  std::fill(r.on.begin(), r.on.end(), std::uint8_t{0});
+  worst = 1;
+  under = 0;
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
+    if (!m.is_alive(CellId(c))) continue;
+    const auto& cs = m.corners(CellId(c));
+    bool hot = r.q[c] < below;
+    under += hot ? 1 : 0;
+    for (int a = 0; a < 8 && !hot; ++a) hot = r.moved[cs[a].idx()] != 0;
+    if (!hot) continue;
+    worst = std::min(worst, r.q[c]);
+    for (NodeId u : cs) r.on[u.idx()] = 1;
+  }
+  std::size_t n = 0;
+  lists.resize(colours.size());
+  for (std::size_t k = 0; k < colours.size(); ++k) {
+    lists[k].clear();
+    for (NodeId v : colours[k])
+      if (r.on[v.idx()]) lists[k].push_back(v);
+    n += lists[k].size();
+  }
+  return n;
+}
+
+std::size_t movable_count(const std::vector<std::vector<NodeId>>& colours) {
+  std::size_t n = 0;
+  for (const auto& c : colours) n += c.size();
+  return n;
+}
+
+// The sweeps: full ones first, then the active set's.
+void opt_sweeps(OptRun& r, const std::vector<std::vector<NodeId>>& colours,
+                bool active, SmoothReport& rep) {
+  const SmoothOptions& opt = r.opt;
+  const bool sj = opt.method == SmoothMethod::opt;
+  HexMesh& m = r.e.mesh();
+  std::vector<std::vector<NodeId>> lists;
+  double prev_worst = -2;
+  std::size_t prev_under = std::numeric_limits<std::size_t>::max();
+  for (int it = 0; it < opt.iterations; ++it) {
+    const std::size_t before = r.accepted();
+    cell_minima(m, r.nt, r.q);
+    // the worst corner of the mesh never gets worse: no step may take a
+    // corner below the sweep's starting minimum
+    r.sp.floor = sj && opt.sj_keep_worst ? min_of(r.q) : -2.0;
+    r.e.set_dependent_floor(r.sp.floor);
+    const int fs = opt.full_sweeps;
+    const double ab = opt.active_below;
+    const bool full = !active || it < fs;
+    std::size_t n = movable_count(colours);
+    if (!full) {
+      double worst = 1;
+      std::size_t under = 0;
+      n = active_lists(r, colours, ab, lists, worst, under);
+      if (n == 0) break;
+      if (it > fs && !(worst > prev_worst) && under >= prev_under)
+        break;  // the active set stopped improving
+      prev_worst = worst;
+      prev_under = under;
+    }
+    opt_sweep(r, full ? colours : lists, opt.inner_steps);
+    ++rep.sweeps;
+    rep.sweep_visits += n;
+    if (r.accepted() == before) break;
+  }
+}
+
+// opt's polish: the nodes of the hexes still under the barrier's floor, 4
+// steps each, colour by colour as the sweeps (so the same for every thread
+// count); it stops when a pass stops gaining (neither the worst of those
+// hexes rose nor their count fell) or accepts nothing.
+void polish_passes(OptRun& r, const std::vector<std::vector<NodeId>>& colours,
+                   SmoothReport& rep) {
+  const SmoothOptions& opt = r.opt;
+  std::vector<std::vector<NodeId>> lists;
+  double prev_worst = -2;
+  std::size_t prev_under = std::numeric_limits<std::size_t>::max();
+  std::fill(r.moved.begin(), r.moved.end(), std::uint8_t{0});
+  for (int it = 0; it < opt.polish_sweeps; ++it) {
+    cell_minima(r.e.mesh(), r.nt, r.q);
+    r.sp.floor = opt.sj_keep_worst ? min_of(r.q) : -2.0;
+    r.e.set_dependent_floor(r.sp.floor);
+    double worst = 1;
+    std::size_t under = 0;
+    const std::size_t n =
+        active_lists(r, colours, opt.sj_floor, lists, worst, under);
+    if (n == 0) break;
+    if (it > 0 && !(worst > prev_worst) && under >= prev_under) break;
+    prev_worst = worst;
+    prev_under = under;
+    const std::size_t before = r.accepted();
+    opt_sweep(r, lists, 4);
+    std::fill(r.moved.begin(), r.moved.end(), std::uint8_t{0});
+    ++rep.polish_sweeps;
+    rep.polish_nodes += n;
+    if (r.accepted() == before) break;
+  }
 }
 
 }  // namespace
@@ -394,29 +567,31 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
   r.classify_seconds = std::chrono::duration<double>(t1 - t0).count();
 
   const unsigned nt = resolve_threads(opt.threads);
-  std::vector<Scratch> scratch(nt);
-  std::vector<Counters> counters(nt);
-  std::vector<Patch> patches(nt);
-  std::vector<double> ref_len(opt.method == SmoothMethod::opt ||
-                                     opt.method == SmoothMethod::cond
-                                 ? m.num_node_slots() : 0, 0.0);
-  std::vector<float> step_memory(opt.method == SmoothMethod::opt ||
-                                         opt.method == SmoothMethod::cond
-                                     ? m.num_node_slots() : 0, 0.0f);
-  // every movable node's shortest edge before any node moves: the edge
-  // rule's reference (set at a node's first visit instead, it could start
-  // from an edge that a neighbour has already shortened)
-  for (std::size_t v = 0; v < ref_len.size(); ++v)
-    if (e.movable(NodeId(v))) ref_len[v] = shortest_edge_at(m, NodeId(v));
-  SjParams sp{opt.sj_sharpness, opt.sj_barrier, opt.sj_floor};
-  const auto sj_obj = [&sp](const Patch& pa, const Point& p, Point* g) {
-    const double f = -sj_objective(pa, p, g, sp);
-    if (g) *g = -*g;
-    return f;
-  };
-  for (int it = 0; it < opt.iterations; ++it) {
-    std::size_t before = 0;
-    for (const auto& c : counters) before += c.accepted;
+  const bool optimiser =
+      opt.method == SmoothMethod::opt || opt.method == SmoothMethod::cond;
+  OptRun o(e, opt, nt);
+  o.scratch.resize(nt);
+  o.counters.resize(nt);
+  o.patches.resize(nt);
+  o.sp = {opt.sj_sharpness, opt.sj_barrier, opt.sj_floor};
+  std::vector<Scratch>& scratch = o.scratch;
+  std::vector<Counters>& counters = o.counters;
+  if (optimiser) {
+    o.ref_len.assign(m.num_node_slots(), 0.0);
+    o.step_memory.assign(m.num_node_slots(), 0.0f);
+    o.moved.assign(m.num_node_slots(), 0);
+    o.on.assign(m.num_node_slots(), 0);
+    // every movable node's shortest edge before any node moves: the edge
+    // rule's reference (set at a node's first visit instead, it could
+    // start from an edge that a neighbour has already shortened)
+    for (std::size_t v = 0; v < o.ref_len.size(); ++v)
+      if (e.movable(NodeId(v))) o.ref_len[v] = shortest_edge_at(m, NodeId(v));
+    // hanging nodes move with their parents, outside any node's active
+    // hexes: graded meshes keep the full sweeps
+    opt_sweeps(o, colours, opt.active_set && r.hanging_nodes == 0, r);
+  }
+  for (int it = 0; !optimiser && it < opt.iterations; ++it) {
+    const std::size_t before = o.accepted();
     switch (opt.method) {
       case SmoothMethod::iso:
         iso_sweep(e, colours, opt.weight, scratch, counters);
@@ -432,75 +607,22 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
         ar_fix_sweep(e, scratch[0], counters[0]);
         iso_sweep(e, colours, opt.weight, scratch, counters);
         break;
-      case SmoothMethod::opt:
-      case SmoothMethod::cond: {
-        const bool sj = opt.method == SmoothMethod::opt;
-        // the worst corner of the mesh never gets worse: no step may take a
-        // corner below the sweep's starting minimum
-        sp.floor = sj && opt.sj_keep_worst ? min_corner_sj(m, nt) : -2.0;
-        e.set_dependent_floor(sp.floor);
-        // scratch index = thread block; patches follow the same index
-        for_colours(colours, nt, scratch, counters,
-                    [&](NodeId v, Scratch& s, Counters& k) {
-                      const std::size_t i =
-                          static_cast<std::size_t>(&s - scratch.data());
-                      if (sj)
-                        opt_node(e, v, opt.inner_steps, s, k, patches[i],
-                                 step_memory[v.idx()], ref_len[v.idx()], sp.beta,
-                                 sj_obj);
-                      else
-                        opt_node(e, v, opt.inner_steps, s, k, patches[i],
-                                 step_memory[v.idx()], ref_len[v.idx()], 0.0,
-                                 energy);
-                    });
-        break;
-      }
+      default: break;
     }
     ++r.sweeps;
-    std::size_t after = 0;
-    for (const auto& c : counters) after += c.accepted;
-    if (after == before) break;
+    if (o.accepted() == before) break;
   }
   const auto ti = std::chrono::steady_clock::now();
   r.iterate_seconds = std::chrono::duration<double>(ti - t1).count();
-  // opt's polish: the nodes of the hexes still under the barrier's floor,
-  // serially in id order (so the same for every thread count), a few steps
-  // each, until none improves
   if (opt.method == SmoothMethod::opt && opt.iterations > 0) {
-    std::vector<NodeId> nodes;
-    for (int it = 0; it < opt.polish_sweeps; ++it) {
-      // one pass: the mesh's worst corner (the keep-the-worst floor) and the
-      // nodes of the hexes under sj_floor
-      double worst = 1;
-      nodes.clear();
-      for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
-        if (!m.is_alive(CellId(c))) continue;
-        const double mn = cell_min_corner_sj(m, CellId(c));
-        worst = std::min(worst, mn);
-        if (mn < opt.sj_floor)
-          for (NodeId u : m.corners(CellId(c)))
-            if (e.movable(u)) nodes.push_back(u);
-      }
-      sp.floor = opt.sj_keep_worst ? worst : -2.0;
-      e.set_dependent_floor(sp.floor);
-      std::sort(nodes.begin(), nodes.end());
-      nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
-      if (nodes.empty()) break;
-      const std::size_t before = counters[0].accepted;
-      for (NodeId v : nodes)
-        opt_node(e, v, 4, scratch[0], counters[0], patches[0],
-                 step_memory[v.idx()], ref_len[v.idx()], sp.beta, sj_obj);
-      ++r.polish_sweeps;
-      r.polish_nodes += nodes.size();
-      if (counters[0].accepted == before) break;
-    }
+    polish_passes(o, colours, r);
     r.polish_seconds = std::chrono::duration<double>(
                            std::chrono::steady_clock::now() - ti).count();
     e.set_dependent_floor(-2.0);  // the joint polish moves no parent
     if (opt.joint_patches > 0) {
       const auto j0 = std::chrono::steady_clock::now();
       const JointStats js = joint_polish(e, opt.joint_target, opt.joint_patches,
-                                         ref_len, scratch[0], counters[0]);
+                                         o.ref_len, scratch[0], counters[0]);
       r.joint_patches = js.patches;
       r.joint_improved = js.improved;
       r.joint_locked = js.locked;

@@ -80,8 +80,21 @@ struct SmoothOptions {
   //! the node's hexes stays >= the mesh's smallest at the start of the
   //! sweep: the worst corner of the mesh never gets worse.
   bool sj_keep_worst = true;
+  //! opt/cond: after full_sweeps sweeps over every movable node, only the
+  //! active set is swept: the nodes of the hexes under active_below and of
+  //! the hexes around a node that moved by more than active_move times its
+  //! shortest edge in the last sweep; the sweeps stop when the set's worst
+  //! hex and its count under active_below stop improving. Off: every sweep
+  //! visits every node (a mesh with hanging nodes always does).
+  //! 7 / 0.4 / 0.2: on the joint, 0.65 of the node visits of 15 full
+  //! sweeps for the same min and a mean 0.004 lower (docs/smoothing.md).
+  bool active_set = true;
+  int full_sweeps = 7;
+  double active_below = 0.4;
+  double active_move = 0.2;
   //! opt: after the sweeps, up to this many polish passes over the nodes of
-  //! the hexes still under sj_floor (serial, 4 steps per node).
+  //! the hexes still under sj_floor (colour by colour, 4 steps per node);
+  //! they stop when a pass stops gaining (docs/smoothing.md).
   int polish_sweeps = 20;
   //! opt: then the joint polish: hexes whose smallest corner scaled
   //! Jacobian is under joint_target, worst first, move all their movable
@@ -110,6 +123,7 @@ struct SmoothReport {
   SmoothMethod method = SmoothMethod::opt;
   SmoothQuality before, after;
   int sweeps = 0;
+  std::size_t sweep_visits = 0;  //!< node visits in the sweeps
   std::size_t moves_tried = 0;
   std::size_t accepted = 0;
   std::size_t reverted = 0;  //!< rejected: an element would become inverted
