@@ -77,7 +77,8 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
         .add("smooth_polish_seconds", sr.polish_seconds)
         .add("smooth_joint_seconds", sr.joint_seconds)
         .add("smooth_polish_passes", sr.polish_sweeps)
-        .add("smooth_joint_patches", sr.joint_patches);
+        .add("smooth_joint_patches", sr.joint_patches)
+        .add("smooth_surface_cap", sr.surface_cap);
   }
   TopologyReport r;
   if (opt.check) {

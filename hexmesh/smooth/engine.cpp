@@ -116,6 +116,14 @@ const Constraint* Engine::constraint(NodeId v) const {
   return &cons_[cons_idx_[v.idx()]];
 }
 
+bool Engine::direction_fixed(NodeId v, NodeId u) const {
+  const Kind k = kind_[u.idx()];
+  if (k == Kind::fixed) return true;
+  if (k != Kind::line) return false;
+  const Constraint& c = cons_[cons_idx_[u.idx()]];
+  return collinear(c.p0, c.p1, m_.point(v));
+}
+
 std::size_t Engine::count(Kind k) const {
   return static_cast<std::size_t>(std::count(kind_.begin(), kind_.end(), k));
 }

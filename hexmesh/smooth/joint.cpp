@@ -3,6 +3,7 @@
 // that depends on them. Node-by-node ascent stops where the worst corner is
 // held by two hexes that only a joint move of several nodes can lift
 // together. docs/smoothing.md, "The joint polish".
+#include "core/progress.h"
 #include "core/reference_hex.h"
 #include "hexmesh/smooth/smooth_detail.h"
 
@@ -80,7 +81,8 @@ bool build(const HexMesh& m, const Engine& e, const std::vector<CellId>& seed,
 // the patch, and the centre (principal axes) of every patch hex, as in
 // Verdict's hex scaled Jacobian. Without the centre, raising the corners
 // can flatten a hex's middle.
-double evaluate(const HexMesh& m, const Joint& j) {
+double evaluate(const HexMesh& m, const Joint& j, Counters& k) {
+  k.work += j.cells.size();
   double mn = std::numeric_limits<double>::infinity();
   for (const JCell& jc : j.cells) {
     const HexPoints x = m.cell_points(jc.c);
@@ -95,8 +97,9 @@ double evaluate(const HexMesh& m, const Joint& j) {
 // The gradients (w.r.t. the patch nodes, projected onto their freedom;
 // 3 per node) of the dependent terms within eps of the smallest `mn`.
 void active_gradients(const HexMesh& m, const Engine& e, const Joint& j,
-                      double mn, double eps,
+                      double mn, double eps, Counters& wk,
                       std::vector<std::vector<double>>& out) {
+  wk.work += j.cells.size();
   const CornerTables& t = corner_tables();
   const std::size_t n = j.nodes.size();
   out.clear();
@@ -225,12 +228,12 @@ bool optimise(Engine& e, Joint& j, const std::vector<double>& ref_len, Scratch& 
     len = std::min(len, l);
   }
   if (!(len > 0) || !std::isfinite(len)) return false;
-  const double start = evaluate(m, j);
+  const double start = evaluate(m, j, k);
   double f = start, eps = kEps0, step = 0.05 * len;
   std::vector<Point> old(n), target(n);
   std::vector<std::vector<double>> grads;
   for (int it = 0; it < kSteps && eps >= kEpsMin;) {
-    active_gradients(m, e, j, f, eps, grads);
+    active_gradients(m, e, j, f, eps, k, grads);
     if (grads.empty()) break;
     length_gradients(m, e, j, floor_len, 1.0 / len, grads);
     const std::vector<double> d = min_norm_point(grads);
@@ -254,13 +257,13 @@ bool optimise(Engine& e, Joint& j, const std::vector<double>& ref_len, Scratch& 
       bool lengths_ok = true;
       for (std::size_t i = 0; i < n && lengths_ok; ++i)
         lengths_ok = shortest_edge_at(m, j.nodes[i]) >= floor_len[i];
-      const double ft = lengths_ok ? evaluate(m, j) : -2.0;
+      const double ft = lengths_ok ? evaluate(m, j, k) : -2.0;
       for (std::size_t i = 0; i < n; ++i) m.set_point(j.nodes[i], old[i]);
       if (!(ft > f)) continue;
       if (!e.try_move(j.nodes.data(), target.data(), static_cast<int>(n), s, k))
         continue;
       // the snap onto a plane / line moves a node by a few ulps
-      const double fa = evaluate(m, j);
+      const double fa = evaluate(m, j, k);
       if (fa > f) {
         f = fa;
         moved = true;
@@ -308,8 +311,31 @@ bool locked(const HexMesh& m, const Engine& e, CellId c) {
 
 }  // namespace
 
+double corner_cap(const Engine& e, CellId c) {
+  const HexMesh& m = e.mesh_view();
+  const HexPoints x = m.cell_points(c);
+  const auto& q = m.corners(c);
+  const CornerTables& t = corner_tables();
+  double cap = 1;
+  for (int a = 0; a < 8; ++a) {
+    if (e.kind(q[a]) != Kind::fixed) continue;
+    const Mat3 A = corner_matrix(x, a);
+    int fixed[3], nf = 0;
+    for (int k = 0; k < 3; ++k)
+      if (e.direction_fixed(q[a], q[t.nbr[a][k]])) fixed[nf++] = k;
+    if (nf == 3) {
+      cap = std::min(cap, sj_corner(A, nullptr));
+    } else if (nf == 2) {
+      const Point u = A.col(fixed[0]).normalized(), w = A.col(fixed[1]).normalized();
+      cap = std::min(cap, u.cross(w).norm());
+    }
+  }
+  return cap;
+}
+
 JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
-                        const std::vector<double>& ref_len, Scratch& s, Counters& k) {
+                        std::size_t max_work, const std::vector<double>& ref_len,
+                        Scratch& s, Counters& k) {
   HexMesh& m = e.mesh();
   JointStats st;
   using Item = std::pair<double, std::uint32_t>;
@@ -320,14 +346,31 @@ JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
     q[c] = cell_corner_min(m, CellId(c));
     if (q[c] < target) heap.emplace(q[c], static_cast<std::uint32_t>(c));
   }
+  st.bad = heap.size();
+  // the budget: a few patches per poor hex, and no more work than asked
+  max_patches = std::min(max_patches, kPatchesPerBad * st.bad);
+  const std::size_t work0 = k.work;
+  Progress progress("joint polish", max_work);
   Joint j;
   std::vector<CellId> seed;
-  while (!heap.empty() && st.patches < max_patches) {
+  std::vector<std::uint8_t> capped(m.num_cell_slots(), 0);
+  while (!heap.empty()) {
+    st.work = k.work - work0;
+    if (st.patches >= max_patches || st.work >= max_work) {
+      st.budget_hit = true;
+      break;
+    }
+    progress.tick(st.work & ~std::size_t{0xfff});
     const auto [qv, ci] = heap.top();
     heap.pop();
-    if (qv != q[ci]) continue;  // stale: re-queued with its new value
+    if (qv != q[ci] || capped[ci]) continue;  // stale, or known capped
     if (locked(m, e, CellId(ci))) {
       ++st.locked;
+      continue;
+    }
+    if (corner_cap(e, CellId(ci)) < target) {  // cannot reach the target
+      capped[ci] = 1;
+      ++st.capped;
       continue;
     }
     seed.assign(1, CellId(ci));
@@ -337,7 +380,7 @@ JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
     if (!up) {
       // held by the hexes around: let the nodes of the hexes whose
       // dependent corners are near the patch's worst move too
-      const double f = evaluate(m, j);
+      const double f = evaluate(m, j, k);
       for (const JCell& jc : j.cells) {
         const HexPoints x = m.cell_points(jc.c);
         for (int b = 0; b < 8; ++b)
@@ -358,6 +401,7 @@ JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
       if (q[c] < target) heap.emplace(q[c], static_cast<std::uint32_t>(c));
     }
   }
+  st.work = k.work - work0;
   return st;
 }
 

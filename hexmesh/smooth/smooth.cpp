@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "core/parallel.h"
+#include "core/progress.h"
 #include "core/reference_hex.h"
 #include "hexmesh/quality/metrics.h"
 #include "hexmesh/quality/report.h"
@@ -382,6 +383,19 @@ double min_of(const std::vector<double>& q) {
   return mn;
 }
 
+// The smallest corner_cap() of the mesh (1: nothing capped).
+double surface_cap(const Engine& e, unsigned nt) {
+  const HexMesh& m = e.mesh_view();
+  std::vector<double> part(nt, 1.0);
+  parallel_blocks(m.num_cell_slots(), nt, 4096,
+                  [&](std::size_t b, std::size_t lo, std::size_t hi) {
+    for (std::size_t c = lo; c < hi; ++c)
+      if (m.is_alive(CellId(c)))
+        part[b] = std::min(part[b], corner_cap(e, CellId(c)));
+  });
+  return *std::min_element(part.begin(), part.end());
+}
+
 struct OptRun {
   OptRun(Engine& en, const SmoothOptions& o, unsigned threads)
       : e(en), opt(o), nt(threads) {}
@@ -422,6 +436,7 @@ void opt_sweep(OptRun& r, const std::vector<std::vector<NodeId>>& lists,
     Patch& pa = r.patches[static_cast<std::size_t>(&s - r.scratch.data())];
     const std::size_t i = v.idx();
     const Point p0 = m.point(v);
+    k.work += m.cells_of(v).size();
     if (sj)
       opt_node(r.e, v, inner, s, k, pa, r.step_memory[i], r.ref_len[i],
                sp.beta, sj_obj);
@@ -481,7 +496,12 @@ void opt_sweeps(OptRun& r, const std::vector<std::vector<NodeId>>& colours,
   std::vector<std::vector<NodeId>> lists;
   double prev_worst = -2;
   std::size_t prev_under = std::numeric_limits<std::size_t>::max();
+  // Progress prints at multiples of 4096 ticks: one sweep is 4096
+  const std::size_t unit = 4096;
+  Progress progress("smoothing sweeps",
+                    static_cast<std::size_t>(opt.iterations) * unit);
   for (int it = 0; it < opt.iterations; ++it) {
+    progress.tick(static_cast<std::size_t>(it) * unit);
     const std::size_t before = r.accepted();
     cell_minima(m, r.nt, r.q);
     // the worst corner of the mesh never gets worse: no step may take a
@@ -563,6 +583,7 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
   r.fixed_nodes = m.num_nodes() - r.interior_nodes - r.plane_nodes -
                   r.line_nodes - r.hanging_nodes;
   r.colours = colours.size();
+  r.surface_cap = surface_cap(e, resolve_threads(opt.threads));
   const auto t1 = std::chrono::steady_clock::now();
   r.classify_seconds = std::chrono::duration<double>(t1 - t0).count();
 
@@ -621,11 +642,20 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
     e.set_dependent_floor(-2.0);  // the joint polish moves no parent
     if (opt.joint_patches > 0) {
       const auto j0 = std::chrono::steady_clock::now();
-      const JointStats js = joint_polish(e, opt.joint_target, opt.joint_patches,
-                                         o.ref_len, scratch[0], counters[0]);
+      // never more work than the sweeps and polish passes before it
+      std::size_t sweep_work = 0;
+      for (const Counters& c : counters) sweep_work += c.work;
+      const JointStats js =
+          joint_polish(e, opt.joint_target, opt.joint_patches, sweep_work,
+                       o.ref_len, scratch[0], counters[0]);
+      r.sweep_work = sweep_work;
       r.joint_patches = js.patches;
       r.joint_improved = js.improved;
       r.joint_locked = js.locked;
+      r.joint_capped = js.capped;
+      r.joint_bad = js.bad;
+      r.joint_work = js.work;
+      r.joint_budget_hit = js.budget_hit;
       r.joint_seconds = std::chrono::duration<double>(
                             std::chrono::steady_clock::now() - j0).count();
     }
@@ -661,7 +691,8 @@ std::string format_smooth_report(const SmoothReport& r) {
   };
   std::snprintf(b, sizeof b,
                 "smooth (%s): %d sweeps + %d polish passes (%zu node visits), "
-                "joint polish %zu hexes (%zu raised, %zu locked, %.2f s), "
+                "joint polish %zu hexes (%zu raised, %zu locked, %zu capped, "
+                "%.2f s), "
                 "%zu moves accepted, %zu reverted "
                 "(would invert), %zu not exactly on the boundary; %.3f s "
                 "(classify %.3f s, sweeps %.3f s)\n"
@@ -670,7 +701,7 @@ std::string format_smooth_report(const SmoothReport& r) {
                 "  volume change %.3g (relative %.3g)\n",
                 std::string(to_string(r.method)).c_str(), r.sweeps,
                 r.polish_sweeps, r.polish_nodes, r.joint_patches,
-                r.joint_improved, r.joint_locked, r.joint_seconds, r.accepted,
+                r.joint_improved, r.joint_locked, r.joint_capped, r.joint_seconds, r.accepted,
                 r.reverted, r.boundary_rejected, r.seconds, r.classify_seconds,
                 r.sweep_seconds, r.interior_nodes, r.plane_nodes, r.line_nodes,
                 r.fixed_nodes, r.hanging_nodes, r.colours, r.volume_change,

@@ -99,7 +99,8 @@ struct SmoothOptions {
   //! opt: then the joint polish: hexes whose smallest corner scaled
   //! Jacobian is under joint_target, worst first, move all their movable
   //! corners together to raise the smallest corner that depends on them
-  //! (at most joint_patches hexes; 0 = off).
+  //! (at most joint_patches hexes, at most 4 per hex under the target, and
+  //! no more work than the sweeps and polish passes; 0 = off).
   double joint_target = 0.25;
   std::size_t joint_patches = 20000;
 };
@@ -139,6 +140,19 @@ struct SmoothReport {
   //! joint polish: hexes skipped because their worst corner and its three
   //! edge neighbours are all fixed (nothing can lift them)
   std::size_t joint_locked = 0;
+  //! joint polish: hexes skipped because the fixed boundary caps them
+  //! under joint_target (surface_cap)
+  std::size_t joint_capped = 0;
+  std::size_t joint_bad = 0;    //!< hexes under joint_target at its start
+  //! work units (hexes evaluated) of the sweeps and polish passes, and of
+  //! the joint polish, which may not spend more than they did
+  std::size_t sweep_work = 0, joint_work = 0;
+  bool joint_budget_hit = false;  //!< the joint polish stopped on its budget
+  //! the fixed boundary's cap on the smallest scaled Jacobian: at a fixed
+  //! node with two edges that no move can turn, a corner is at most the
+  //! sine of their angle (1: nothing capped; bench/surface_bound.py's bound
+  //! on the hex mesh)
+  double surface_cap = 1;
   double joint_seconds = 0;  //!< the joint polish's share of sweep_seconds
   double iterate_seconds = 0;  //!< the sweeps' share of sweep_seconds
   double polish_seconds = 0;   //!< the polish passes' share of sweep_seconds

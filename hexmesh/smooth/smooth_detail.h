@@ -56,7 +56,11 @@ struct Constraint {
 
 struct Counters {
   std::size_t tried = 0, accepted = 0, reverted = 0, boundary_rejected = 0;
+  //! work units: hexes evaluated (a node visit counts its hexes; the joint
+  //! polish each hex of a patch it evaluates)
+  std::size_t work = 0;
   void add(const Counters& o) {
+    work += o.work;
     tried += o.tried;
     accepted += o.accepted;
     reverted += o.reverted;
@@ -79,12 +83,16 @@ class Engine {
   Engine(HexMesh& m, const SmoothOptions& opt);
 
   HexMesh& mesh() { return m_; }
+  [[nodiscard]] const HexMesh& mesh_view() const { return m_; }
   [[nodiscard]] Kind kind(NodeId v) const { return kind_[v.idx()]; }
   [[nodiscard]] bool movable(NodeId v) const {
     const Kind k = kind_[v.idx()];
     return k == Kind::interior || k == Kind::plane || k == Kind::line;
   }
   [[nodiscard]] const Constraint* constraint(NodeId v) const;
+  //! True when no move of u changes the direction of edge (v, u) seen from
+  //! the fixed node v: u is fixed, or slides on a line through v.
+  [[nodiscard]] bool direction_fixed(NodeId v, NodeId u) const;
   //! True when hanging nodes follow v (it is a corner of a transition
   //! element whose midedge/midface nodes are placed from it).
   [[nodiscard]] bool has_dependents(NodeId v) const {
@@ -164,17 +172,33 @@ void for_colours(const std::vector<std::vector<NodeId>>& colours,
   }
 }
 
+//! The fixed boundary's cap on hex c's smallest corner scaled Jacobian (1:
+//! no cap): at a fixed corner node v with two edges whose directions no move
+//! can change (direction_fixed), the corner is at most |u1 x u2| (u the unit
+//! edge directions) whatever the third edge does; with three, it is what it
+//! is. The library's form of bench/surface_bound.py's bound (joint.cpp).
+double corner_cap(const Engine& e, CellId c);
+
 //! Joint polish (joint.cpp): for the hexes whose smallest corner
 //! scaled Jacobian is under `target`, worst first, all movable corners of
 //! the hex move together to raise the smallest corner scaled Jacobian that
 //! depends on them (soft-min ascent, accepted only when the exact smallest
-//! rises). Serial; at most `max_patches` patches.
+//! rises). Serial. Bounded: at most `max_patches` patches, at most
+//! kPatchesPerBad patches per hex under the target at the start, and at
+//! most `max_work` work units (Counters::work); hexes whose corner_cap() is
+//! under the target are skipped at once.
 struct JointStats {
   std::size_t patches = 0, improved = 0;
   std::size_t locked = 0;  //!< skipped: the worst corner's nodes are all fixed
+  std::size_t capped = 0;  //!< skipped: corner_cap() under the target
+  std::size_t bad = 0;     //!< hexes under the target at the start
+  std::size_t work = 0;    //!< work units spent
+  bool budget_hit = false; //!< stopped by a bound, not an empty heap
 };
+inline constexpr std::size_t kPatchesPerBad = 4;
 JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
-                        const std::vector<double>& ref_len, Scratch& s, Counters& k);
+                        std::size_t max_work, const std::vector<double>& ref_len,
+                        Scratch& s, Counters& k);
 
 //! Thesis routines (thesis.cpp); each counts the moves it tried, kept and
 //! reverted in the Counters.
