@@ -217,7 +217,7 @@ std::vector<double> min_norm_point(const std::vector<std::vector<double>>& g) {
 // the corners within eps of the smallest; eps shrinks when no step along it
 // helps. True when the smallest rose.
 bool optimise(Engine& e, Joint& j, const std::vector<double>& ref_len, Scratch& s,
-              Counters& k) {
+              Counters& k, std::size_t work_end) {
   HexMesh& m = e.mesh();
   const std::size_t n = j.nodes.size();
   std::vector<double> floor_len(n);
@@ -232,7 +232,8 @@ bool optimise(Engine& e, Joint& j, const std::vector<double>& ref_len, Scratch& 
   double f = start, eps = kEps0, step = 0.05 * len;
   std::vector<Point> old(n), target(n);
   std::vector<std::vector<double>> grads;
-  for (int it = 0; it < kSteps && eps >= kEpsMin;) {
+  // work_end: the polish's budget ends inside a patch too
+  for (int it = 0; it < kSteps && eps >= kEpsMin && k.work < work_end;) {
     active_gradients(m, e, j, f, eps, k, grads);
     if (grads.empty()) break;
     length_gradients(m, e, j, floor_len, 1.0 / len, grads);
@@ -376,7 +377,7 @@ JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
     seed.assign(1, CellId(ci));
     if (!build(m, e, seed, j)) continue;
     ++st.patches;
-    bool up = optimise(e, j, ref_len, s, k);
+    bool up = optimise(e, j, ref_len, s, k, work0 + max_work);
     if (!up) {
       // held by the hexes around: let the nodes of the hexes whose
       // dependent corners are near the patch's worst move too
@@ -391,7 +392,7 @@ JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
           }
       }
       if (seed.size() > 1 && build(m, e, seed, j))
-        up = optimise(e, j, ref_len, s, k);
+        up = optimise(e, j, ref_len, s, k, work0 + max_work);
     }
     if (!up) continue;
     ++st.improved;

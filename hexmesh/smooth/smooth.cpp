@@ -450,7 +450,7 @@ void opt_sweep(OptRun& r, const std::vector<std::vector<NodeId>>& lists,
 
 // The active set (r.on) and its lists per colour, in the colours' order:
 // the movable corners of the hexes under `below` and of the hexes with a
-// corner that moved far. Returns the set's size; worst and under get the
+// corner that moved far, and their neighbours. Returns the set's size; worst and under get the
 // smallest quality of its hexes and their count under `below`.
 std::size_t active_lists(OptRun& r,
                          const std::vector<std::vector<NodeId>>& colours,
@@ -469,6 +469,17 @@ std::size_t active_lists(OptRun& r,
     if (!hot) continue;
     worst = std::min(worst, r.q[c]);
     for (NodeId u : cs) r.on[u.idx()] = 1;
+  }
+  // and their neighbours: the corners of every hex at a node of the set
+  // (what holds a poor hex is often a node one ring out)
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
+    if (!m.is_alive(CellId(c))) continue;
+    const auto& cs = m.corners(CellId(c));
+    bool near = false;
+    for (int a = 0; a < 8 && !near; ++a) near = r.on[cs[a].idx()] == 1;
+    if (near)
+      for (NodeId u : cs)
+        if (!r.on[u.idx()]) r.on[u.idx()] = 2;
   }
   std::size_t n = 0;
   lists.resize(colours.size());

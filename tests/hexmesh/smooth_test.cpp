@@ -585,3 +585,85 @@ TEST(Smooth, ValidReportedIsTheReportsVerdict) {
   EXPECT_GT(valid, 1000u);
   EXPECT_GT(folded_corner, 100u);  // the case the smoother used to miss
 }
+
+// ---- active set and bounded polish (issue 14) ---------------------------------
+
+// After the full sweeps only the nodes of the poor hexes (and around far
+// moves) are swept: fewer node visits than sweeping every node each time,
+// and after the polish passes a minimum at least as good on a bundled
+// sample. On jittered cubes it is not always as good: seed 8 ends at 0.3434
+// against 0.3504 (without the polish 0.3431 against 0.3432), seed 3 higher;
+// so there the test allows 0.01.
+TEST(Smooth, ActiveSetKeepsTheMinimumWithFewerVisits) {
+  const TriSurface s = read_surface(std::string(TTHEX_DATA_DIR) + "/cross.off");
+  const std::vector<std::pair<HexMesh, double>> meshes = {
+      {dice(tetrahedralize(s, {.max_volume = 0.002})), 0.0},
+      {diced_cube(5, 0.3, 3), 0.01},
+      {diced_cube(5, 0.3, 8), 0.01}};
+  for (const auto& [start, slack] : meshes) {
+    HexMesh a = start, b = start;
+    SmoothOptions full{.method = SmoothMethod::opt, .joint_patches = 0};
+    full.active_set = false;
+    SmoothOptions active = full;
+    active.active_set = true;
+    const SmoothReport rf = smooth(a, full);
+    const SmoothReport ra = smooth(b, active);
+    ASSERT_EQ(rf.sweeps, full.iterations);  // enough work for the set to bite
+    EXPECT_LT(ra.sweep_visits, rf.sweep_visits);
+    EXPECT_GE(ra.after.min_scaled_jacobian,
+              rf.after.min_scaled_jacobian - slack - 1e-12)
+        << start.num_cells() << " hexes";
+    EXPECT_EQ(ra.after.inverted, 0u);
+  }
+}
+
+// The active set, the polish passes and the joint polish run colour by colour
+// or serially: the result is the same for every thread count.
+TEST(Smooth, ActiveSweepsAndPolishMatchSerial) {
+  HexMesh a = diced_cube(6, 0.3, 9), b = a;
+  smooth(a, {.method = SmoothMethod::opt, .threads = 1, .joint_target = 0.4});
+  smooth(b, {.method = SmoothMethod::opt, .threads = 4, .joint_target = 0.4});
+  for (std::size_t v = 0; v < a.num_node_slots(); ++v)
+    ASSERT_EQ(a.point(NodeId(v)), b.point(NodeId(v)));
+}
+
+// The joint polish's budget is work, not time: with a target every hex is
+// under, it stops when it has spent the sweeps' work (one step over at
+// most) and tries at most kPatchesPerBad patches per poor hex.
+TEST(Smooth, JointPolishBudgetBoundsItsWork) {
+  HexMesh m = diced_cube(5, 0.3, 4);
+  const SmoothReport r = smooth(m, {.method = SmoothMethod::opt, .iterations = 1,
+                                    .polish_sweeps = 0, .joint_target = 0.99});
+  ASSERT_GT(r.joint_bad, m.num_cells() / 2);
+  EXPECT_TRUE(r.joint_budget_hit);
+  // one ascent step evaluates a patch (<= ~60 hexes) a dozen times
+  EXPECT_LE(r.joint_work, r.sweep_work + 5000);
+  EXPECT_GE(r.joint_work, r.sweep_work);
+  EXPECT_LE(r.joint_patches, 4 * r.joint_bad);
+  EXPECT_EQ(r.after.inverted, 0u);
+  // and a budget of a few patches per poor hex: one poor hex, few patches
+  HexMesh g = box_mesh(3, 3, 3, 3, 3, 3);
+  for (std::size_t v = 0; v < g.num_node_slots(); ++v)
+    if (g.point(NodeId(v)) == Point(1, 1, 1)) g.set_point(NodeId(v), Point(1.8, 1.8, 1.8));
+  const SmoothReport rg = smooth(g, {.method = SmoothMethod::opt, .iterations = 1,
+                                     .polish_sweeps = 0, .joint_target = 0.99});
+  EXPECT_LE(rg.joint_patches, 4 * rg.joint_bad);
+  EXPECT_LT(rg.joint_bad, g.num_cells());
+}
+
+// A box sheared so that two of its faces meet at atan(1/4): at its fixed
+// corners two edges lie on fixed directions, so no smoothing lifts those
+// hexes above sin(angle) = 1/sqrt(17); the report's surface_cap says so
+// and the joint polish skips them instead of spending patches.
+TEST(Smooth, SurfaceCapOfAShearedBox) {
+  HexMesh m = box_mesh(3, 3, 3, 3, 3, 3);
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
+    const Point p = m.point(NodeId(v));
+    m.set_point(NodeId(v), Point(p.x() + 4 * p.y(), p.y(), p.z()));
+  }
+  const SmoothReport r = smooth(m, {.method = SmoothMethod::opt, .joint_target = 0.3});
+  EXPECT_NEAR(r.surface_cap, 1 / std::sqrt(17.0), 1e-9);
+  EXPECT_GE(r.joint_capped, 1u);
+  EXPECT_LE(r.after.min_scaled_jacobian, r.surface_cap + 1e-9);
+  EXPECT_EQ(r.after.inverted, 0u);
+}
