@@ -450,11 +450,12 @@ void opt_sweep(OptRun& r, const std::vector<std::vector<NodeId>>& lists,
 
 // The active set (r.on) and its lists per colour, in the colours' order:
 // the movable corners of the hexes under `below` and of the hexes with a
-// corner that moved far, and their neighbours. Returns the set's size; worst and under get the
+// corner that moved far, and with `ring` their neighbours. Returns the set's size; worst and under get the
 // smallest quality of its hexes and their count under `below`.
 std::size_t active_lists(OptRun& r,
                          const std::vector<std::vector<NodeId>>& colours,
-                         double below, std::vector<std::vector<NodeId>>& lists,
+                         double below, bool ring,
+                         std::vector<std::vector<NodeId>>& lists,
                          double& worst, std::size_t& under) {
   const HexMesh& m = r.e.mesh();
   std::fill(r.on.begin(), r.on.end(), std::uint8_t{0});
@@ -472,7 +473,7 @@ std::size_t active_lists(OptRun& r,
   }
   // and their neighbours: the corners of every hex at a node of the set
   // (what holds a poor hex is often a node one ring out)
-  for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
+  for (std::size_t c = 0; ring && c < m.num_cell_slots(); ++c) {
     if (!m.is_alive(CellId(c))) continue;
     const auto& cs = m.corners(CellId(c));
     bool near = false;
@@ -526,7 +527,8 @@ void opt_sweeps(OptRun& r, const std::vector<std::vector<NodeId>>& colours,
     if (!full) {
       double worst = 1;
       std::size_t under = 0;
-      n = active_lists(r, colours, ab, lists, worst, under);
+      // the neighbours' ring made the set on the joint 99 % of the nodes
+      n = active_lists(r, colours, ab, false, lists, worst, under);
       if (n == 0) break;
       if (it > fs && !(worst > prev_worst) && under >= prev_under)
         break;  // the active set stopped improving
@@ -542,8 +544,8 @@ void opt_sweeps(OptRun& r, const std::vector<std::vector<NodeId>>& colours,
 
 // opt's polish: the nodes of the hexes still under the barrier's floor, 4
 // steps each, colour by colour as the sweeps (so the same for every thread
-// count); it stops when a pass stops gaining (neither the worst of those
-// hexes rose nor their count fell) or accepts nothing.
+// count); it stops when a pass stops gaining (the worst of those hexes
+// rose by under 1e-5 and their count fell by under 1 %) or accepts nothing.
 void polish_passes(OptRun& r, const std::vector<std::vector<NodeId>>& colours,
                    SmoothReport& rep) {
   const SmoothOptions& opt = r.opt;
@@ -558,9 +560,12 @@ void polish_passes(OptRun& r, const std::vector<std::vector<NodeId>>& colours,
     double worst = 1;
     std::size_t under = 0;
     const std::size_t n =
-        active_lists(r, colours, opt.sj_floor, lists, worst, under);
+        active_lists(r, colours, opt.sj_floor, false, lists, worst, under);
     if (n == 0) break;
-    if (it > 0 && !(worst > prev_worst) && under >= prev_under) break;
+    // gaining: the worst rose, or the count under the floor fell by 1 %
+    if (it > 0 && !(worst > prev_worst + 1e-5) &&
+        100 * (prev_under - std::min(prev_under, under)) < prev_under)
+      break;
     prev_worst = worst;
     prev_under = under;
     const std::size_t before = r.accepted();
