@@ -80,13 +80,27 @@ struct SmoothOptions {
   //! the node's hexes stays >= the mesh's smallest at the start of the
   //! sweep: the worst corner of the mesh never gets worse.
   bool sj_keep_worst = true;
+  //! opt/cond: after full_sweeps sweeps over every movable node, only the
+  //! active set is swept: the nodes of the hexes under active_below and of
+  //! the hexes around a node that moved by more than active_move times its
+  //! shortest edge in the last sweep; the sweeps stop when the set's worst
+  //! hex and its count under active_below stop improving. Off: every sweep
+  //! visits every node (a mesh with hanging nodes always does).
+  //! 7 / 0.4 / 0.2: on the joint, 0.65 of the node visits of 15 full
+  //! sweeps for the same min and a mean 0.004 lower (docs/smoothing.md).
+  bool active_set = true;
+  int full_sweeps = 7;
+  double active_below = 0.4;
+  double active_move = 0.2;
   //! opt: after the sweeps, up to this many polish passes over the nodes of
-  //! the hexes still under sj_floor (serial, 4 steps per node).
+  //! the hexes still under sj_floor (colour by colour, 4 steps per node);
+  //! they stop when a pass stops gaining (docs/smoothing.md).
   int polish_sweeps = 20;
   //! opt: then the joint polish: hexes whose smallest corner scaled
   //! Jacobian is under joint_target, worst first, move all their movable
   //! corners together to raise the smallest corner that depends on them
-  //! (at most joint_patches hexes; 0 = off).
+  //! (at most joint_patches hexes, at most 4 per hex under the target, and
+  //! no more work than the sweeps and polish passes; 0 = off).
   double joint_target = 0.25;
   std::size_t joint_patches = 20000;
 };
@@ -110,6 +124,7 @@ struct SmoothReport {
   SmoothMethod method = SmoothMethod::opt;
   SmoothQuality before, after;
   int sweeps = 0;
+  std::size_t sweep_visits = 0;  //!< node visits in the sweeps
   std::size_t moves_tried = 0;
   std::size_t accepted = 0;
   std::size_t reverted = 0;  //!< rejected: an element would become inverted
@@ -125,7 +140,22 @@ struct SmoothReport {
   //! joint polish: hexes skipped because their worst corner and its three
   //! edge neighbours are all fixed (nothing can lift them)
   std::size_t joint_locked = 0;
+  //! joint polish: hexes skipped because the fixed boundary caps them
+  //! under joint_target (surface_cap)
+  std::size_t joint_capped = 0;
+  std::size_t joint_bad = 0;    //!< hexes under joint_target at its start
+  //! work units (hexes evaluated) of the sweeps and polish passes, and of
+  //! the joint polish, which may not spend more than they did
+  std::size_t sweep_work = 0, joint_work = 0;
+  bool joint_budget_hit = false;  //!< the joint polish stopped on its budget
+  //! the fixed boundary's cap on the smallest scaled Jacobian: at a fixed
+  //! node with two edges that no move can turn, a corner is at most the
+  //! sine of their angle (1: nothing capped; bench/surface_bound.py's bound
+  //! on the hex mesh)
+  double surface_cap = 1;
   double joint_seconds = 0;  //!< the joint polish's share of sweep_seconds
+  double iterate_seconds = 0;  //!< the sweeps' share of sweep_seconds
+  double polish_seconds = 0;   //!< the polish passes' share of sweep_seconds
   double volume_change = 0;      //!< after.volume - before.volume
   double volume_change_rel = 0;  //!< relative to before.volume
   double seconds = 0;            //!< smoothing alone (no quality figures)
