@@ -44,6 +44,7 @@ CoarsenAttempt Coarsener::Impl::run(NodeId v) {
     at.rule.clear();
     at.a = p->a;
     at.b = p->b;
+    set_generation(p->a, generation(p->a) + 1);
     return at;
   }
   if (at.rule.empty()) at.rule = stage_name(why.stage);
@@ -104,6 +105,10 @@ std::size_t Coarsener::Impl::candidates(Refusal& why) {
     }
     if (m.material(e1) != m.material(e2)) {
       why.note(kMaterial, e1, e2);
+      continue;
+    }
+    if (generation(e1) != generation(e2)) {
+      why.note(kGeneration, e1, e2);
       continue;
     }
     const CellId a = std::min(e1, e2), b = std::max(e1, e2);

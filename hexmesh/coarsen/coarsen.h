@@ -41,7 +41,7 @@ struct CoarsenAttempt {
   NodeId node;
   bool merged = false;
   //! For a refusal: the check that refused ("edge-check: ...",
-  //! "element-edge", "material", "face-match", "binary-grading", "dimple",
+  //! "element-edge", "material", "generation", "face-match", "binary-grading", "dimple",
   //! "boundary-plane", "grading", "verification: inverted",
   //! "verification: wedge", "verification: distorted", "no-pair"), the
   //! furthest any pair got.

@@ -67,6 +67,7 @@ enum Stage {
   kNone = 0,
   kElementEdge,
   kMaterial,
+  kGeneration,
   kFaceMatch,
   kBinaryGrading,
   kBoundaryMismatch,
@@ -82,6 +83,7 @@ inline const char* stage_name(Stage s) {
   switch (s) {
     case kElementEdge: return "element-edge";
     case kMaterial: return "material";
+    case kGeneration: return "generation";
     case kFaceMatch: return "face-match";
     case kBinaryGrading: return "binary-grading";
     case kBoundaryMismatch: return "boundary-mismatch";
@@ -236,6 +238,18 @@ struct Coarsener::Impl {
   std::vector<CellId> rc_cells_;                     // recentre()
   std::vector<Point> star_pts_;                      // on_plane_of_star()
   IdList<NodeId> ring_;                              // prefetch_neighbourhood()
+  // C1's siblings: per cell slot, how many times its volume doubled by
+  // merges in this coarsener (0 for every input cell). Two cells merge only
+  // when equal: a parent of 4 cells and one of 2 would put the shift's
+  // midpoints in the middle of a 3-cell edge, off the neighbours' nodes.
+  std::vector<std::uint8_t> gen_;
+  [[nodiscard]] int generation(CellId c) const {
+    return c.idx() < gen_.size() ? gen_[c.idx()] : 0;
+  }
+  void set_generation(CellId c, int g) {
+    if (c.idx() >= gen_.size()) gen_.resize(m.num_cell_slots(), 0);
+    gen_[c.idx()] = static_cast<std::uint8_t>(std::min(g, 255));
+  }
 
   Impl(HexMesh& mesh, const CoarsenOptions& o)
       : m(mesh), opt(o), surf(mesh),

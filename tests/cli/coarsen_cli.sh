@@ -35,6 +35,48 @@ check "plate: a refusal with no pair has no elements (no [null, null])" /usr/bin
 import json
 d=json.loads(open('$WORK/rim.jsonl').readline()); assert 'elements' not in d and 'null' not in open('$WORK/rim.jsonl').read(), d"
 
+# C1, siblings of one generation: --all on the plate, in its own numbering
+# and in shuffled ones (nodes and hexes renumbered, corners rotated; shuffle
+# 4 merged a 4-cube parent with a 2-cube one before the rule, 1 -> 0.894),
+# and on a box, keeps scaled Jacobian 1 everywhere
+for s in 0 4 7; do
+  /usr/bin/python3 - "$WORK/plate.tth" "$WORK/plate_s$s.tth" $s <<'PY'
+import random, sys
+src, dst, seed = sys.argv[1], sys.argv[2], int(sys.argv[3])
+L = open(src).read().split('\n')
+i = next(k for k, l in enumerate(L) if l.startswith('NODES ')); n = int(L[i].split()[1])
+j = next(k for k, l in enumerate(L) if l.startswith('HEXES ')); h = int(L[j].split()[1])
+r = random.Random(seed)
+perm = list(range(1, n + 1))
+if seed: r.shuffle(perm)
+nodes = [None] * n
+for ln in L[i + 1:i + 1 + n]:
+    t = ln.split(); nodes[perm[int(t[0]) - 1] - 1] = ' '.join([str(perm[int(t[0]) - 1])] + t[1:])
+hexes = []
+for ln in L[j + 1:j + 1 + h]:
+    t = ln.split(); c = [str(perm[int(x) - 1]) for x in t[2:10]]
+    rot = r.randrange(4) if seed else 0
+    hexes.append([t[1]] + c[rot:4] + c[:rot] + c[4 + rot:8] + c[4:4 + rot] + t[10:])
+if seed: r.shuffle(hexes)
+out = L[:i + 1] + nodes + L[i + 1 + n:j + 1] + [' '.join([str(k + 1)] + x) for k, x in enumerate(hexes)] + L[j + 1 + h:]
+open(dst, 'w').write('\n'.join(out))
+PY
+  "$TTHEX" coarsen "$WORK/plate_s$s.tth" -o "$WORK/plate_s${s}_c.tth" --all --passes 3 \
+    --json "$WORK/plate_s$s.json" >/dev/null
+  "$TTHEX" quality "$WORK/plate_s${s}_c.tth" --json "$WORK/plate_s${s}_q.json" >/dev/null
+  check "plate shuffle $s --all: merged some, scaled Jacobian 1 everywhere" /usr/bin/python3 -c "
+import json
+j=json.load(open('$WORK/plate_s$s.json')); m=json.load(open('$WORK/plate_s${s}_q.json'))['metrics']['scaled_jacobian']
+assert j['merged'] >= 12 and abs(m['min']-1) < 1e-12, (j['merged'], m)"
+done
+"$TTHEX" generate box --n 6,6,4 -o "$WORK/box664.tth" >/dev/null
+"$TTHEX" coarsen "$WORK/box664.tth" -o "$WORK/box664_c.tth" --all --passes 3 --json "$WORK/box664.json" >/dev/null
+"$TTHEX" quality "$WORK/box664_c.tth" --json "$WORK/box664_q.json" >/dev/null
+check "box 6x6x4 --all: scaled Jacobian 1 everywhere" /usr/bin/python3 -c "
+import json
+j=json.load(open('$WORK/box664.json')); m=json.load(open('$WORK/box664_q.json'))['metrics']['scaled_jacobian']
+assert j['merged'] >= 20 and abs(m['min']-1) < 1e-12, (j['merged'], m)"
+
 # graded cylinder, --all, in .vtu and .msh
 "$TTHEX" generate cylinder -o "$WORK/cyl.tth" >/dev/null
 "$TTHEX" info "$WORK/cyl.tth" --json "$WORK/cyl0.json" >/dev/null

@@ -62,6 +62,45 @@ double mesh_volume(const HexMesh& m) {
   return v;
 }
 
+// A box grid with its nodes and hexes in a shuffled order, each hex's
+// corners rotated about its t axis: the same mesh as box_mesh() in another
+// numbering, which changes the order --all meets nodes and pairs in.
+HexMesh shuffled_box(int nx, int ny, int nz, unsigned seed) {
+  const HexMesh b = box_mesh(nx, ny, nz, nx, ny, nz);
+  std::mt19937 rng(seed);
+  std::vector<std::size_t> perm(b.num_node_slots());
+  for (std::size_t i = 0; i < perm.size(); ++i) perm[i] = i;
+  std::shuffle(perm.begin(), perm.end(), rng);
+  std::vector<std::size_t> inv(perm.size());
+  for (std::size_t i = 0; i < perm.size(); ++i) inv[perm[i]] = i;
+  HexMesh m;
+  for (std::size_t i = 0; i < perm.size(); ++i) m.add_node(b.point(NodeId(inv[i])));
+  std::vector<std::size_t> cells(b.num_cell_slots());
+  for (std::size_t i = 0; i < cells.size(); ++i) cells[i] = i;
+  std::shuffle(cells.begin(), cells.end(), rng);
+  for (std::size_t c : cells) {
+    const HexCorners& q = b.corners(CellId(c));
+    const int rot = std::uniform_int_distribution<int>(0, 3)(rng);
+    HexCorners r{};
+    for (int k = 0; k < 4; ++k) {
+      r[k] = NodeId(perm[q[(k + rot) % 4].idx()]);
+      r[4 + k] = NodeId(perm[q[4 + (k + rot) % 4].idx()]);
+    }
+    m.add_hex(r);
+  }
+  m.build_adjacency();
+  return m;
+}
+
+// Coarsens at every node, `passes` times; returns the merges.
+int coarsen_all(HexMesh& m, Coarsener& co, int passes) {
+  int merged = 0;
+  for (int pass = 0; pass < passes; ++pass)
+    for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+      if (m.is_alive(NodeId(v))) merged += co.coarsen_at(NodeId(v)).merged;
+  return merged;
+}
+
 }  // namespace
 
 // The thesis's plate (its 6.2): 6 x 10 x 1 hexes, 154 nodes; 24 steps take
@@ -277,4 +316,38 @@ TEST(Coarsen, DicedJitteredMesh) {
   EXPECT_GT(refused, 10);
   expect_invariants(m0, m, area0, co, true);
   EXPECT_NEAR(mesh_volume(m), vol0, 1e-9 * vol0);
+}
+
+// C1: only siblings of one generation merge. In some numberings of the
+// plate, --all met a parent of 4 cubes beside one of 2 sharing a full face;
+// merging them moved nodes to the middle of a 3-cube edge (scaled Jacobian
+// 1 -> 0.894 in shuffles 4 and 7 of bench-style plates). With the rule every
+// numbering keeps the plate's perfect shape, and the refusals name it.
+TEST(Coarsen, EqualGenerationSiblingsKeepStructuredMeshesPerfect) {
+  int generation_refusals = 0;
+  struct Case { int nx, ny, nz; };
+  for (const Case& cs : {Case{10, 6, 1}, Case{6, 6, 4}})
+    for (unsigned seed = 0; seed < 12; ++seed) {
+      HexMesh m = shuffled_box(cs.nx, cs.ny, cs.nz, seed);
+      const HexMesh m0 = m;
+      Coarsener co(m);
+      const double area0 = co.boundary_area();
+      int merged = 0;
+      for (int pass = 0; pass < 3; ++pass)
+        for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
+          if (!m.is_alive(NodeId(v))) continue;
+          const auto at = co.coarsen_at(NodeId(v));
+          merged += at.merged;
+          generation_refusals += at.rule == "generation";
+        }
+      EXPECT_GT(merged, 10) << "seed " << seed;
+      expect_invariants(m0, m, area0, co, true);
+      double worst = 1;
+      for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
+        if (m.is_alive(CellId(c)))
+          worst = std::min(worst, hex_scaled_jacobian(m.cell_points(CellId(c))));
+      EXPECT_NEAR(worst, 1.0, 1e-12) << cs.nx << "x" << cs.ny << "x" << cs.nz
+                                     << " seed " << seed;
+    }
+  EXPECT_GT(generation_refusals, 0);
 }
