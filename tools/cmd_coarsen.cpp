@@ -97,7 +97,7 @@ int run(const Args& a) {
   CoarsenRunOptions ro;
   ro.coarsen.shift = !a.has("no-shift");
   ro.coarsen.best_pair = !a.has("first-pair");
-  ro.coarsen.min_scaled_jacobian = a.real("min-quality");
+  if (a.has("min-quality")) ro.coarsen.min_scaled_jacobian = a.real("min-quality");
   ro.passes = passes;
   if (!m.has_adjacency()) m.build_adjacency();
   // faces matched on one side only would pass for boundary
@@ -137,7 +137,8 @@ int run(const Args& a) {
     mean += x;
   }
   if (!sj.empty()) mean /= static_cast<double>(sj.size());
-  std::printf("  scaled Jacobian min %.4g mean %.4g, inverted %zu\n", mn, mean, r.inverted);
+  std::printf("  scaled Jacobian min %.4g mean %.4g, inverted %zu (quality floor %.4g)\n", mn,
+              mean, r.inverted, run.quality_floor);
   const RegionQuality& rq = run.region;
   if (merged)
     std::printf("  coarsened region: %zu -> %zu hexes, scaled Jacobian min %.4g -> %.4g, mean %.4g -> %.4g\n",
@@ -156,6 +157,7 @@ int run(const Args& a) {
         .add("refused", refused).add_raw("refused_by", jr.str(2))
         .add("scaled_jacobian_min", mn).add("scaled_jacobian_mean", mean)
         .add("inverted", r.inverted).add("boundary_area", run.boundary_area)
+        .add("quality_floor", run.quality_floor)
         .add("output", out);
     sum.write_json(files, a.text("json"));
   }
@@ -187,8 +189,9 @@ const Register reg(Command{
           .def = "1", .min = 1, .max = 1000},
          {.name = "min-quality", .type = Type::Real, .meta = "SJ",
           .help = "the parent and every reshaped neighbour must keep a scaled "
-                  "Jacobian above SJ (0: only no negative corner)",
-          .def = "0.05", .min = 0, .max = 1, .max_open = true},
+                  "Jacobian above SJ (0: only no negative corner; default: the worse "
+                  "of 0.2 and the input's own minimum, so merges keep what the mesh had)",
+          .min = 0, .max = 1, .max_open = true},
          {.name = "no-shift",
           .help = "leave hanging nodes where they are (by default they move to "
                   "their parent edge's midpoint or face's centre)"},

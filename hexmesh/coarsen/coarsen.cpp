@@ -256,7 +256,21 @@ const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
 
 Coarsener::Coarsener(HexMesh& m, const CoarsenOptions& opt) : m_(m) {
   if (!m.has_adjacency()) m.build_adjacency();
-  impl_ = std::make_unique<Impl>(m, opt);
+  CoarsenOptions o = opt;
+  if (o.min_scaled_jacobian < 0) o.min_scaled_jacobian = default_quality_floor(m);
+  impl_ = std::make_unique<Impl>(m, o);
+}
+
+double Coarsener::min_scaled_jacobian() const {
+  return impl_->opt.min_scaled_jacobian;
+}
+
+double default_quality_floor(const HexMesh& m) {
+  double floor = CoarsenOptions::kDefaultFloor;
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
+    if (m.is_alive(CellId(c)))
+      floor = std::min(floor, hex_scaled_jacobian(m.cell_points(CellId(c))));
+  return std::max(floor, 0.0);
 }
 
 Coarsener::~Coarsener() = default;

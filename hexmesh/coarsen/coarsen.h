@@ -24,12 +24,17 @@ struct CoarsenOptions {
   double edge_angle_deg = 20.0;
   //! Wedge test: adjacent faces within this angle (thesis: 3 deg).
   double wedge_angle_deg = 3.0;
+  //! min_scaled_jacobian's default: the worse of kDefaultFloor and the
+  //! mesh's own minimum (resolved when the Coarsener is built).
+  static constexpr double kKeepMeshFloor = -1;
+  static constexpr double kDefaultFloor = 0.2;
   //! Rule C2/C3 beyond the thesis's checks: the parent and every element
   //! whose shape changed must keep a scaled Jacobian above this. 0 forbids
   //! only a negative corner Jacobian (DP <= 0, the thesis's "severely
-  //! distorted"); the default 0.05 also refuses near-flat parents, which
-  //! pass the thesis's checks with a scaled Jacobian of 1e-29.
-  double min_scaled_jacobian = 0.05;
+  //! distorted"); without a floor, near-flat parents pass the thesis's
+  //! checks with a scaled Jacobian of 1e-29. The default keeps what the
+  //! mesh had: coarsening a smoothed mesh must not undo the smoothing.
+  double min_scaled_jacobian = kKeepMeshFloor;
   //! When set, only pairs (a, b) for which it returns true may merge (the
   //! others are not candidates: they leave no refusal). For tools that
   //! restrict merging to chosen elements, and for tests.
@@ -66,6 +71,9 @@ class Coarsener {
   CoarsenAttempt coarsen_at(NodeId v);
 
   [[nodiscard]] const HexMesh& mesh() const { return m_; }
+  //! The quality floor in use (CoarsenOptions::min_scaled_jacobian, the
+  //! default resolved).
+  [[nodiscard]] double min_scaled_jacobian() const;
   //! Area of the boundary surface (for the C5 invariant).
   [[nodiscard]] double boundary_area() const;
 
@@ -74,6 +82,11 @@ class Coarsener {
   HexMesh& m_;
   std::unique_ptr<Impl> impl_;
 };
+
+//! The default quality floor of m: the worse of
+//! CoarsenOptions::kDefaultFloor and the lowest scaled Jacobian of m's
+//! cells (never below 0).
+double default_quality_floor(const HexMesh& m);
 
 //! JSON object (one line) describing an attempt; node and element ids are
 //! the file ids (id + 1).

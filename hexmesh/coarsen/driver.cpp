@@ -81,8 +81,16 @@ CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
   if (!m.has_adjacency()) m.build_adjacency();
   HexMesh input = m;  // for the region's neighbours before
   std::vector<CellId> merged_cells, parents;
-  Coarsener co(m, opt.coarsen);
+  CoarsenOptions copt = opt.coarsen;
+  if (copt.min_scaled_jacobian < 0) {  // the default: keep what m had
+    double floor = CoarsenOptions::kDefaultFloor;
+    for (std::size_t c = 0; c < sj0.size(); ++c)
+      if (m.is_alive(CellId(c))) floor = std::min(floor, sj0[c]);
+    copt.min_scaled_jacobian = std::max(floor, 0.0);
+  }
+  Coarsener co(m, copt);
   CoarsenRun run;
+  run.quality_floor = co.min_scaled_jacobian();
   Progress progress("coarsening",
                     nodes.size() * static_cast<std::size_t>(opt.passes));
   std::size_t done = 0;

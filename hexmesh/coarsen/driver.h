@@ -35,6 +35,7 @@ struct CoarsenRun {
   std::size_t merged = 0, refused = 0;
   std::map<std::string, std::size_t> refused_by;  //!< rule -> attempts
   double boundary_area = 0;  //!< after the run (the C5 invariant)
+  double quality_floor = 0;  //!< the min scaled Jacobian merges had to keep
   RegionQuality region;
 };
 

@@ -107,6 +107,21 @@ for opt in "" --no-shift; do
   check "joint $opt: topology ok" [ "$(json_get "$WORK/jci.json" topology_ok)" = True ]
 done
 
+# the default quality floor keeps what the mesh had (the worse of 0.2 and the
+# input's minimum); --min-quality overrides it
+"$TTHEX" quality "$WORK/joint.tth" --json "$WORK/jq0.json" >/dev/null
+"$TTHEX" coarsen "$WORK/joint.tth" -o "$WORK/joint_f.tth" --all --json "$WORK/jf.json" >/dev/null
+"$TTHEX" quality "$WORK/joint_f.tth" --json "$WORK/jq1.json" >/dev/null
+check "joint: default floor is the input's minimum, and kept" /usr/bin/python3 -c "
+import json
+q0=json.load(open('$WORK/jq0.json'))['metrics']['scaled_jacobian']['min']
+q1=json.load(open('$WORK/jq1.json'))['metrics']['scaled_jacobian']['min']
+j=json.load(open('$WORK/jf.json'))
+assert q0 < 0.2 and abs(j['quality_floor']-q0) < 1e-9 and q1 >= q0 - 1e-9 and j['merged'] > 100, (q0, q1, j['quality_floor'])"
+"$TTHEX" coarsen "$WORK/joint.tth" -o "$WORK/joint_f0.tth" --all --min-quality 0.01 --json "$WORK/jf0.json" >/dev/null
+check "joint: --min-quality overrides the floor" /usr/bin/python3 -c "
+import json; j=json.load(open('$WORK/jf0.json')); assert j['quality_floor'] == 0.01, j['quality_floor']"
+
 # the coarsened meshes are valid finite-element meshes: patch test
 "$TTHEX" generate box --n 40,4,4 -o "$WORK/box.tth" >/dev/null
 "$TTHEX" coarsen "$WORK/box.tth" -o "$WORK/box_c.tth" --all --passes 3 >/dev/null

@@ -351,3 +351,50 @@ TEST(Coarsen, EqualGenerationSiblingsKeepStructuredMeshesPerfect) {
     }
   EXPECT_GT(generation_refusals, 0);
 }
+
+// The default quality floor keeps what the mesh had: the worse of 0.2 and
+// the mesh's own minimum. With the old 0.05, merges on a jittered grid
+// (minimum ~0.5) took the mesh below 0.2.
+TEST(Coarsen, DefaultFloorKeepsWhatTheMeshHad) {
+  auto jittered = [] {
+    HexMesh m = box_mesh(8, 8, 8, 8, 8, 8);
+    std::mt19937 jit(5);
+    std::uniform_real_distribution<double> d(-0.15, 0.15);
+    for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
+      const Point x = m.point(NodeId(v));
+      if (x.minCoeff() > 0.5 && x.maxCoeff() < 7.5)
+        m.set_point(NodeId(v), x + Point(d(jit), d(jit), d(jit)));
+    }
+    return m;
+  };
+  auto mesh_min = [](const HexMesh& m) {
+    double mn = 1;
+    for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
+      if (m.is_alive(CellId(c)))
+        mn = std::min(mn, hex_scaled_jacobian(m.cell_points(CellId(c))));
+    return mn;
+  };
+  HexMesh m = jittered();
+  const double min0 = mesh_min(m);
+  ASSERT_GT(min0, 0.2);
+  Coarsener co(m);
+  EXPECT_EQ(co.min_scaled_jacobian(), 0.2);
+  EXPECT_EQ(default_quality_floor(m), 0.2);
+  EXPECT_GT(coarsen_all(m, co, 2), 20);
+  EXPECT_GT(mesh_min(m), 0.2);
+  // a diced mesh, worse than 0.2, keeps its own minimum; with no floor
+  // (0) its merges go below it
+  const HexMesh diced = dice(kuhn_tets(3, 0.2, 5));
+  const double diced0 = mesh_min(diced);
+  ASSERT_LT(diced0, 0.2);
+  HexMesh d1 = diced;
+  Coarsener cod(d1);
+  EXPECT_EQ(cod.min_scaled_jacobian(), diced0);
+  EXPECT_GT(coarsen_all(d1, cod, 2), 10);
+  EXPECT_GE(mesh_min(d1), diced0);
+  HexMesh d0 = diced;
+  Coarsener co0(d0, {.min_scaled_jacobian = 0});
+  EXPECT_EQ(co0.min_scaled_jacobian(), 0);
+  coarsen_all(d0, co0, 2);
+  EXPECT_LT(mesh_min(d0), diced0);
+}
