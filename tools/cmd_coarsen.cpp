@@ -82,7 +82,11 @@ std::vector<NodeId> select_nodes(const Args& a, const std::vector<Region>& regio
 
 int run(const Args& a) {
   const std::string in = a.positional[0], out = a.text("output");
-  const long passes = static_cast<long>(a.integer("passes"));
+  const bool goal = a.has("target-ratio") || a.has("target-hexes");
+  // with a goal, passes go on until it (or no progress) unless limited
+  const long passes = a.has("passes") ? static_cast<long>(a.integer("passes"))
+                      : goal          ? 1000
+                                      : 1;
   std::vector<Region> regions;
   for (const auto& r : a.all("region")) regions.push_back(parse_region(r));
   Outputs files;
@@ -99,6 +103,12 @@ int run(const Args& a) {
   ro.coarsen.best_pair = !a.has("first-pair");
   if (a.has("min-quality")) ro.coarsen.min_scaled_jacobian = a.real("min-quality");
   ro.passes = passes;
+  if (a.has("target-ratio")) {
+    ro.target_ratio = a.real("target-ratio");
+    ro.regions = regions;
+  }
+  if (a.has("target-hexes")) ro.target_hexes = static_cast<std::size_t>(a.integer("target-hexes"));
+  for (const auto& k : a.all("keep")) ro.keep.push_back(tthex::parse_region(k, "--keep"));
   if (!m.has_adjacency()) m.build_adjacency();
   // faces matched on one side only would pass for boundary
   if (const NonConformity nc = find_nonconforming_faces(m); nc.faces)
@@ -123,6 +133,12 @@ int run(const Args& a) {
   if (log) log->commit();
   std::printf("  hexes %zu -> %zu, nodes %zu -> %zu, merged %zu, refused %zu\n", cells0,
               m.num_cells(), nodes0, m.num_nodes(), merged, refused);
+  std::printf("  %ld pass%s, stopped by %s", run.passes, run.passes == 1 ? "" : "es",
+              run.stopped.c_str());
+  if (goal)
+    std::printf(" (%s hexes %zu -> %zu)", ro.regions.empty() ? "mesh" : "region",
+                run.goal_hexes_before, run.goal_hexes_after);
+  std::printf("\n");
   Json jr;
   int width = 0;  // the longest rule name sets the column
   for (const auto& [rule, n] : rules) width = std::max(width, static_cast<int>(rule.size()));
@@ -152,12 +168,20 @@ int run(const Args& a) {
         .add("scaled_jacobian_mean_before", rq.mean_before)
         .add("scaled_jacobian_mean_after", rq.mean_after);
     sum.json().add_raw("region", jreg.str(2));
+    if (goal) {
+      Json jg;
+      jg.add("hexes_before", run.goal_hexes_before).add("hexes_after", run.goal_hexes_after);
+      if (a.has("target-ratio")) jg.add("target_ratio", ro.target_ratio);
+      if (a.has("target-hexes")) jg.add("target_hexes", ro.target_hexes);
+      sum.json().add_raw("goal", jg.str(2));
+    }
     sum.json().add("input", in).add("hexes_before", cells0).add("hexes", m.num_cells())
         .add("nodes_before", nodes0).add("nodes", m.num_nodes()).add("merged", merged)
         .add("refused", refused).add_raw("refused_by", jr.str(2))
         .add("scaled_jacobian_min", mn).add("scaled_jacobian_mean", mean)
         .add("inverted", r.inverted).add("boundary_area", run.boundary_area)
-        .add("quality_floor", run.quality_floor)
+        .add("quality_floor", run.quality_floor).add("passes", static_cast<long long>(run.passes))
+        .add("stopped", run.stopped)
         .add("output", out);
     sum.write_json(files, a.text("json"));
   }
@@ -184,9 +208,22 @@ const Register reg(Command{
           .repeat = true},
          {.name = "all", .help = "try every node"},
          {.name = "passes", .type = Type::Int, .meta = "N",
-          .help = "passes over the selected nodes (stops early when a pass merges "
-                  "nothing)",
-          .def = "1", .min = 1, .max = 1000},
+          .help = "passes over the selected nodes at most (stops early when a pass "
+                  "merges nothing; default 1, or 1000 with a --target-*)",
+          .min = 1, .max = 1000},
+         {.name = "target-ratio", .type = Type::Real, .meta = "R",
+          .help = "coarsen until the hexes whose centre is in the --region(s) (the "
+                  "whole mesh without one) are at most R times as many as before "
+                  "(0.5 leaves half), the quality floor or no progress stops it",
+          .min = 0, .max = 1, .min_open = true},
+         {.name = "target-hexes", .type = Type::Int, .meta = "N",
+          .help = "coarsen until the whole mesh has at most N hexes (or the floor or "
+                  "no progress stops it)",
+          .min = 1},
+         {.name = "keep", .type = Type::Text, .meta = "SPEC",
+          .help = "a region that stays fine (box:... or sphere:..., as --region): no "
+                  "hex with a corner inside is merged",
+          .repeat = true},
          {.name = "min-quality", .type = Type::Real, .meta = "SJ",
           .help = "the parent and every reshaped neighbour must keep a scaled "
                   "Jacobian above SJ (0: only no negative corner; default: the worse "
@@ -203,7 +240,8 @@ const Register reg(Command{
          kDropTransitionsOption,
          {.name = "json", .type = Type::Output, .meta = "FILE",
           .help = "also write the summary as JSON (keys in docs/cli.md)"}},
-    .exclusive = {{"all", "node"}, {"all", "nodes"}, {"all", "region"}},
+    .exclusive = {{"all", "node"}, {"all", "nodes"}, {"all", "region"},
+                  {"target-ratio", "target-hexes"}},
     .one_of = {"node", "nodes", "region", "all"},
     .run = run});
 

@@ -75,6 +75,61 @@ std::vector<NodeId> nodes_in(const HexMesh& m, const Region& r) {
   return nodes;
 }
 
+namespace {
+
+// Which cells count toward the goal (corner average inside a region; every
+// cell when there is none), kept up to date merge by merge: the parent is
+// tested again, the removed sibling leaves. (A neighbour reshaped by a
+// shift keeps its membership.)
+class GoalCount {
+ public:
+  GoalCount(const HexMesh& m, const std::vector<Region>& regions)
+      : m_(m), regions_(regions), in_(m.num_cell_slots(), 0) {
+    for (std::size_t c = 0; c < in_.size(); ++c)
+      if (m.is_alive(CellId(c))) count_ += in_[c] = inside(CellId(c));
+  }
+  void merged(CellId a, CellId b) {
+    count_ -= in_[a.idx()] + in_[b.idx()];
+    in_[b.idx()] = 0;
+    count_ += in_[a.idx()] = inside(a);
+  }
+  [[nodiscard]] std::size_t count() const { return count_; }
+
+ private:
+  bool inside(CellId c) const {
+    if (regions_.empty()) return true;
+    Point x = Point::Zero();
+    for (NodeId v : m_.corners(c)) x += m_.point(v);
+    x /= 8;
+    for (const Region& r : regions_)
+      if (r.contains(x)) return true;
+    return false;
+  }
+  const HexMesh& m_;
+  const std::vector<Region>& regions_;
+  std::vector<char> in_;
+  std::size_t count_ = 0;
+};
+
+bool in_any(const std::vector<Region>& rs, const Point& x) {
+  for (const Region& r : rs)
+    if (r.contains(x)) return true;
+  return false;
+}
+
+// The quality floor of the run: opt's, or the default resolved from the
+// input's scaled Jacobians sj0.
+double run_floor(const HexMesh& m, const std::vector<double>& sj0,
+                 const CoarsenOptions& opt) {
+  if (opt.min_scaled_jacobian >= 0) return opt.min_scaled_jacobian;
+  double floor = CoarsenOptions::kDefaultFloor;
+  for (std::size_t c = 0; c < sj0.size(); ++c)
+    if (m.is_alive(CellId(c))) floor = std::min(floor, sj0[c]);
+  return std::max(floor, 0.0);
+}
+
+}  // namespace
+
 CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
                          const CoarsenRunOptions& opt) {
   const std::vector<double> sj0 = slot_scaled_jacobians(m);
@@ -82,21 +137,45 @@ CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
   HexMesh input = m;  // for the region's neighbours before
   std::vector<CellId> merged_cells, parents;
   CoarsenOptions copt = opt.coarsen;
-  if (copt.min_scaled_jacobian < 0) {  // the default: keep what m had
-    double floor = CoarsenOptions::kDefaultFloor;
-    for (std::size_t c = 0; c < sj0.size(); ++c)
-      if (m.is_alive(CellId(c))) floor = std::min(floor, sj0[c]);
-    copt.min_scaled_jacobian = std::max(floor, 0.0);
+  copt.min_scaled_jacobian = run_floor(m, sj0, copt);
+  if (!opt.keep.empty()) {  // a cell touching a kept region is not merged
+    auto fine = [&m, &opt](CellId c) {
+      for (NodeId v : m.corners(c))
+        if (in_any(opt.keep, m.point(v))) return true;
+      return false;
+    };
+    auto user = copt.pair_filter;
+    copt.pair_filter = [fine, user](CellId a, CellId b) {
+      return !fine(a) && !fine(b) && (!user || user(a, b));
+    };
   }
+  std::vector<NodeId> tried;
+  for (NodeId v : nodes)
+    if (opt.keep.empty() || !in_any(opt.keep, m.point(v))) tried.push_back(v);
   Coarsener co(m, copt);
   CoarsenRun run;
   run.quality_floor = co.min_scaled_jacobian();
-  Progress progress("coarsening",
-                    nodes.size() * static_cast<std::size_t>(opt.passes));
-  std::size_t done = 0;
-  for (long pass = 0; pass < opt.passes; ++pass) {
-    std::size_t merged_this_pass = 0;
-    for (NodeId v : nodes) {
+  GoalCount goal(m, opt.regions);
+  run.goal_hexes_before = goal.count();
+  const bool has_goal = opt.target_ratio > 0 || opt.target_hexes > 0;
+  auto reached = [&] {
+    if (opt.target_hexes > 0 && m.num_cells() <= opt.target_hexes) return true;
+    return opt.target_ratio > 0 &&
+           static_cast<double>(goal.count()) <=
+               opt.target_ratio * static_cast<double>(run.goal_hexes_before);
+  };
+  run.stopped = "passes";
+  for (long pass = 0; pass < opt.passes && run.stopped == "passes"; ++pass) {
+    if (has_goal && reached()) {
+      run.stopped = "goal";
+      break;
+    }
+    ++run.passes;
+    Progress progress(opt.passes > 1 ? "coarsening, pass " + std::to_string(pass + 1)
+                                     : std::string("coarsening"),
+                      tried.size());
+    std::size_t merged_this_pass = 0, floor_refusals = 0, done = 0;
+    for (NodeId v : tried) {
       progress.tick(done++);
       if (!m.is_alive(v)) continue;  // removed as redundant by a merge
       const CoarsenAttempt at = co.coarsen_at(v);
@@ -106,15 +185,24 @@ CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
         for (CellId c : {at.a, at.b})
           if (c.idx() < input.num_cell_slots()) merged_cells.push_back(c);
         parents.push_back(at.a);
+        goal.merged(at.a, at.b);
       } else {
         ++run.refused;
         ++run.refused_by[at.rule];
+        floor_refusals += at.rule == "verification: distorted";
       }
       if (opt.on_attempt) opt.on_attempt(at);
+      if (at.merged && has_goal && reached()) {
+        run.stopped = "goal";
+        break;
+      }
     }
-    if (merged_this_pass == 0) break;
+    progress.finish();
+    if (run.stopped == "goal") break;
+    if (merged_this_pass == 0)
+      run.stopped = floor_refusals > 0 ? "quality-floor" : "no-progress";
   }
-  progress.finish();
+  run.goal_hexes_after = goal.count();
   run.boundary_area = co.boundary_area();
   run.region = region_quality(input, sj0, merged_cells, m, parents);
   return run;

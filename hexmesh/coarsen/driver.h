@@ -17,8 +17,20 @@ namespace tthex {
 
 struct CoarsenRunOptions {
   CoarsenOptions coarsen;
-  //! Passes over the nodes; a pass that merges nothing ends the run.
+  //! Passes over the nodes at most; a pass that merges nothing ends the
+  //! run, and so does a goal reached (below).
   long passes = 1;
+  //! Goal, the region's way: stop once the hexes in `regions` (the cells
+  //! whose corner average lies inside one; the whole mesh when empty) are
+  //! at most this fraction of what they were. 0: no such goal.
+  double target_ratio = 0;
+  std::vector<Region> regions;
+  //! Goal, the whole mesh's way: stop once it has at most this many hexes.
+  //! 0: no such goal.
+  std::size_t target_hexes = 0;
+  //! Regions that stay fine: a hex with a corner inside one is never merged
+  //! (and nodes inside are not tried).
+  std::vector<Region> keep;
   //! Called after every attempt (e.g. to log it); may be empty.
   std::function<void(const CoarsenAttempt&)> on_attempt;
 };
@@ -33,6 +45,13 @@ struct RegionQuality {
 
 struct CoarsenRun {
   std::size_t merged = 0, refused = 0;
+  long passes = 0;  //!< passes made
+  //! What ended the run: "goal" (reached), "quality-floor" (a pass merged
+  //! nothing and the floor refused some of its attempts), "no-progress" (a
+  //! pass merged nothing, the floor refused none), "passes" (the limit).
+  std::string stopped;
+  //! The goal's hexes (in `regions`, or the whole mesh) before and after.
+  std::size_t goal_hexes_before = 0, goal_hexes_after = 0;
   std::map<std::string, std::size_t> refused_by;  //!< rule -> attempts
   double boundary_area = 0;  //!< after the run (the C5 invariant)
   double quality_floor = 0;  //!< the min scaled Jacobian merges had to keep
@@ -43,7 +62,8 @@ struct CoarsenRun {
 std::vector<NodeId> nodes_in(const HexMesh& m, const Region& r);
 
 //! Coarsens m at each node in turn (nodes removed by an earlier merge are
-//! skipped), for opt.passes passes, reporting progress. Builds the
+//! skipped, and so are nodes inside opt.keep), pass after pass until the
+//! goal, no progress or opt.passes, reporting progress. Builds the
 //! adjacency when m has none.
 //! \throw TopologyError as Coarsener's constructor
 CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,

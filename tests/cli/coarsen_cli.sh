@@ -122,6 +122,21 @@ assert q0 < 0.2 and abs(j['quality_floor']-q0) < 1e-9 and q1 >= q0 - 1e-9 and j[
 check "joint: --min-quality overrides the floor" /usr/bin/python3 -c "
 import json; j=json.load(open('$WORK/jf0.json')); assert j['quality_floor'] == 0.01, j['quality_floor']"
 
+# coarsening to a goal: passes until it, and the JSON says what stopped the run
+"$TTHEX" coarsen "$WORK/joint.tth" -o "$WORK/joint_g.tth" --region box:-1,0,-1,1,1,1 \
+  --target-ratio 0.97 --json "$WORK/jg.json" >/dev/null
+check "joint: --target-ratio reached in the region" /usr/bin/python3 -c "
+import json; j=json.load(open('$WORK/jg.json')); g=j['goal']
+assert j['stopped']=='goal' and g['hexes_after'] <= 0.97*g['hexes_before'] and g['hexes_after'] > 0.9*g['hexes_before'], j"
+"$TTHEX" coarsen "$WORK/joint.tth" -o "$WORK/joint_g2.tth" --all --target-hexes 1 \
+  --keep box:-1,-1,-1,1,0,1 --json "$WORK/jg2.json" >/dev/null
+"$TTHEX" info "$WORK/joint_g2.tth" --json "$WORK/jg2i.json" >/dev/null
+check "joint: an unreachable --target-hexes ends at the floor, topology ok" /usr/bin/python3 -c "
+import json; j=json.load(open('$WORK/jg2.json')); i=json.load(open('$WORK/jg2i.json'))
+assert j['stopped']=='quality-floor' and j['passes'] > 1 and j['merged'] > 100 and i['topology_ok'], j"
+expect_exit 2 "two goals" "$WORK/bad.tth" "target" -- "$TTHEX" coarsen "$WORK/plate.tth" -o "$WORK/bad.tth" --all --target-ratio 0.5 --target-hexes 10
+expect_refusal "bad keep region" "$WORK/bad.tth" "keep" -- "$TTHEX" coarsen "$WORK/plate.tth" -o "$WORK/bad.tth" --all --keep sphere:1,2
+
 # the coarsened meshes are valid finite-element meshes: patch test
 "$TTHEX" generate box --n 40,4,4 -o "$WORK/box.tth" >/dev/null
 "$TTHEX" coarsen "$WORK/box.tth" -o "$WORK/box_c.tth" --all --passes 3 >/dev/null

@@ -1,6 +1,8 @@
 #include "core/error.h"
 #include "fixtures.h"
 #include "hexmesh/coarsen/coarsen.h"
+#include "hexmesh/coarsen/driver.h"
+#include "core/region.h"
 #include "hexmesh/dice.h"
 #include "hexmesh/generate.h"
 #include "hexmesh/quality/metrics.h"
@@ -397,4 +399,70 @@ TEST(Coarsen, DefaultFloorKeepsWhatTheMeshHad) {
   EXPECT_EQ(co0.min_scaled_jacobian(), 0);
   coarsen_all(d0, co0, 2);
   EXPECT_LT(mesh_min(d0), diced0);
+}
+
+// Coarsening to a goal (driver.h): passes until the goal, the quality floor
+// or no progress, and the run says which; kept regions stay fine.
+TEST(CoarsenDriver, GoalsAndKeptRegions) {
+  auto all_nodes = [](const HexMesh& m) {
+    std::vector<NodeId> v;
+    for (std::size_t i = 0; i < m.num_node_slots(); ++i)
+      if (m.is_alive(NodeId(i))) v.emplace_back(i);
+    return v;
+  };
+  {  // the whole mesh to at most 450 hexes, x < 3 kept fine
+    HexMesh m = box_mesh(8, 8, 8, 8, 8, 8);
+    CoarsenRunOptions o;
+    o.passes = 100;
+    o.target_hexes = 450;
+    o.keep.push_back(parse_region("box:-1,-1,-1,3,9,9"));
+    const CoarsenRun r = coarsen_nodes(m, all_nodes(m), o);
+    EXPECT_EQ(r.stopped, "goal");
+    EXPECT_EQ(m.num_cells(), 450u);  // stops at the merge that reaches it
+    EXPECT_EQ(r.goal_hexes_after, 450u);
+    std::size_t fine = 0;
+    for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
+      if (!m.is_alive(CellId(c))) continue;
+      const HexPoints x = m.cell_points(CellId(c));
+      bool in = true;
+      for (const Point& p : x) in &= p.x() <= 3;
+      if (!in) continue;
+      ++fine;
+      EXPECT_NEAR(trilinear_volume(x), 1.0, 1e-12) << "kept hex " << c;
+    }
+    EXPECT_EQ(fine, 3u * 64u);  // every hex of the kept slab
+  }
+  {  // a region to 70 % of its hexes
+    HexMesh m = box_mesh(8, 8, 8, 8, 8, 8);
+    CoarsenRunOptions o;
+    o.passes = 100;
+    o.target_ratio = 0.7;
+    o.regions.push_back(parse_region("box:4,-1,-1,9,9,9"));
+    const CoarsenRun r = coarsen_nodes(m, nodes_in(m, o.regions[0]), o);
+    EXPECT_EQ(r.stopped, "goal");
+    EXPECT_EQ(r.goal_hexes_before, 256u);
+    EXPECT_LE(r.goal_hexes_after, 179u);
+    EXPECT_GT(r.goal_hexes_after, 170u);
+    EXPECT_GE(r.passes, 1);
+  }
+  {  // an unreachable goal on a diced mesh: the floor stops it
+    HexMesh m = dice(kuhn_tets(3, 0.2, 5));
+    CoarsenRunOptions o;
+    o.passes = 100;
+    o.target_ratio = 0.1;
+    const CoarsenRun r = coarsen_nodes(m, all_nodes(m), o);
+    EXPECT_EQ(r.stopped, "quality-floor");
+    EXPECT_GT(r.merged, 10u);
+    EXPECT_LT(r.passes, 100);
+    EXPECT_GT(r.refused_by.at("verification: distorted"), 0u);
+  }
+  {  // nothing can merge on a 1-hex-thick column: no progress
+    HexMesh m = box_mesh(1, 1, 6, 1, 1, 6);
+    CoarsenRunOptions o;
+    o.passes = 5;
+    o.target_hexes = 1;
+    const CoarsenRun r = coarsen_nodes(m, all_nodes(m), o);
+    EXPECT_EQ(r.stopped, "no-progress");
+    EXPECT_EQ(r.merged, 0u);
+  }
 }
