@@ -142,6 +142,8 @@ def json_runs(tmp):
     add("quality", [j("t.vtu"), "--json", j("q2.json")], j("q2.json"))
     run("generate", "box", "--n", "6,4,4", "-o", j("b.tth"))
     add("coarsen", [j("b.tth"), "-o", j("c.tth"), "--all", "--json", j("c.json")], j("c.json"))
+    add("coarsen", [j("b.tth"), "-o", j("c2.tth"), "--all", "--target-hexes", "60",
+                    "--json", j("c2.json")], j("c2.json"))
     add("export", [j("c.tth"), "-o", j("c.inp"), "--json", j("e.json")], j("e.json"))
     add("verify", [j("c.tth"), "--json", j("v.json")], j("v.json"))
     add("info", [cube, "--json", j("i1.json")], j("i1.json"))
