@@ -101,6 +101,7 @@ int run(const Args& a) {
   CoarsenRunOptions ro;
   ro.coarsen.shift = !a.has("no-shift");
   ro.coarsen.best_pair = !a.has("first-pair");
+  ro.coarsen.max_cells = std::stoi(a.text("n"));
   if (a.has("min-quality")) ro.coarsen.min_scaled_jacobian = a.real("min-quality");
   ro.passes = passes;
   if (a.has("target-ratio")) {
@@ -229,6 +230,11 @@ const Register reg(Command{
                   "Jacobian above SJ (0: only no negative corner; default: the worse "
                   "of 0.2 and the input's own minimum, so merges keep what the mesh had)",
           .min = 0, .max = 1, .max_open = true},
+         {.name = "n", .type = Type::Choice, .meta = "CELLS",
+          .help = "the most hexes one merge takes: 8 tries the 2x2x2 block around the "
+                  "node, then its 2x2 blocks, then pairs; 4 starts at the 2x2 blocks; 2 "
+                  "merges pairs only (the thesis)",
+          .def = "8", .values = "2|4|8"},
          {.name = "no-shift",
           .help = "leave hanging nodes where they are (by default they move to "
                   "their parent edge's midpoint or face's centre)"},

@@ -36,15 +36,23 @@ CoarsenAttempt Coarsener::Impl::run(NodeId v) {
   at.rule = edge_check(v);
   if (!at.rule.empty()) return at;
   Refusal why;
-  const std::size_t n = candidates(why);
-  rank_candidates(n);
-  const Plan* p = search(n, at, why);
+  on_edge_.clear();
+  const Plan* p = nullptr;
+  for (int size : {8, 4, 2}) {  // the largest block first
+    if (size > opt.max_cells || size < opt.min_cells) continue;
+    p = search_size(v, size, at, why);
+    if (p || !at.rule.empty()) break;
+  }
   if (p) {
     at.merged = true;
     at.rule.clear();
     at.a = p->a;
     at.b = p->b;
-    set_generation(p->a, generation(p->a) + 1);
+    at.n_cells = p->n_members;
+    std::copy(p->members.begin(), p->members.begin() + p->n_members, at.cells.begin());
+    // a pair doubles the volume once, a 2x2 block twice, a 2x2x2 one thrice
+    const int doublings = p->n_members == 8 ? 3 : p->n_members == 4 ? 2 : 1;
+    set_generation(p->a, generation(p->a) + doublings);
     return at;
   }
   if (at.rule.empty()) at.rule = stage_name(why.stage);
@@ -74,9 +82,16 @@ Stage Coarsener::Impl::judge_parent(Plan& p) {
   return kNone;
 }
 
+// The candidates of one size (8, 4 or 2 cells), ranked and searched.
+const Plan* Coarsener::Impl::search_size(NodeId v, int size, CoarsenAttempt& at,
+                                         Refusal& why) {
+  const std::size_t n = size == 2 ? candidates(why) : block_candidates(v, size, why);
+  rank_candidates(n);
+  return search(n, at, why);
+}
+
 std::size_t Coarsener::Impl::candidates(Refusal& why) {
   const std::vector<CellId>& cells = cells_;
-  on_edge_.clear();
   // Pairs of the node's elements that share a full face, in the thesis's
   // nested-loop order (i < j in the element list), found through the
   // adjacency rather than by testing every pair.
@@ -277,6 +292,11 @@ Coarsener::~Coarsener() = default;
 
 CoarsenAttempt Coarsener::coarsen_at(NodeId v) { return impl_->run(v); }
 
+void Coarsener::set_cell_range(int min_cells, int max_cells) {
+  impl_->opt.min_cells = min_cells;
+  impl_->opt.max_cells = max_cells;
+}
+
 double Coarsener::boundary_area() const { return impl_->surf.area(m_); }
 
 std::string to_json(const CoarsenAttempt& a) {
@@ -290,8 +310,13 @@ std::string to_json(const CoarsenAttempt& a) {
                   (a.merged ? "merged" : "refused") + "\"";
   if (!a.merged) s += ", \"rule\": \"" + a.rule + "\"";
   // the pair tried; absent when the node had none (refused before pairing)
-  if (a.a.is_valid() && a.b.is_valid())
+  if (a.merged && a.n_cells > 0) {
+    s += ", \"elements\": [";
+    for (int i = 0; i < a.n_cells; ++i) s += (i ? ", " : "") + id(a.cells[i]);
+    s += "]";
+  } else if (a.a.is_valid() && a.b.is_valid()) {
     s += ", \"elements\": [" + id(a.a) + ", " + id(a.b) + "]";
+  }
   s += ", \"pairs_tried\": " + std::to_string(a.pairs_tried);
   if (a.merged) s += std::string(", \"parent_scaled_jacobian\": ") + q;
   return s + "}";

@@ -4,6 +4,7 @@
 
 #include "core/hex_mesh.h"
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -35,13 +36,22 @@ struct CoarsenOptions {
   //! checks with a scaled Jacobian of 1e-29. The default keeps what the
   //! mesh had: coarsening a smoothed mesh must not undo the smoothing.
   double min_scaled_jacobian = kKeepMeshFloor;
+  //! The most cells one merge may take: 8 tries the 2x2x2 block around the
+  //! node first, then its 2x2 blocks (4), then pairs (2); 4 starts at the
+  //! 2x2 blocks; 2 merges pairs only (the thesis).
+  int max_cells = 8;
+  //! The fewest: 8 or 4 leave pairs (and 2x2 blocks) out, e.g. for a sweep
+  //! of 2x2x2 blocks alone (coarsen_nodes() does, block size by size).
+  int min_cells = 2;
   //! When set, only pairs (a, b) for which it returns true may merge (the
   //! others are not candidates: they leave no refusal). For tools that
   //! restrict merging to chosen elements, and for tests.
   std::function<bool(CellId, CellId)> pair_filter = nullptr;
 };
 
-//! The outcome of one attempt at a node.
+//! The outcome of one attempt at a node: a merge of 2 cells (a pair
+//! sharing a face), 4 (a 2x2 block around an edge) or 8 (the 2x2x2 block
+//! around the node), or a refusal.
 struct CoarsenAttempt {
   NodeId node;
   bool merged = false;
@@ -52,6 +62,9 @@ struct CoarsenAttempt {
   //! furthest any pair got.
   std::string rule;
   CellId a, b;  //!< the merged (or last refused) pair; a is the parent
+  //! A merge's cells, the parent first (2, 4 or 8 of them).
+  std::array<CellId, 8> cells{};
+  int n_cells = 0;
   double parent_scaled_jacobian = 0;
   double min_scaled_jacobian = 0;  //!< over the parent and its neighbours
   int pairs_tried = 0;
@@ -67,8 +80,12 @@ class Coarsener {
   Coarsener(HexMesh& m, const CoarsenOptions& opt = {});
   ~Coarsener();
 
-  //! Tries to merge two of the hexes around node v.
+  //! Tries to merge hexes around node v: its 2x2x2 block, a 2x2 block
+  //! around one of its edges, or a pair sharing a face (largest first,
+  //! within CoarsenOptions::min_cells..max_cells).
   CoarsenAttempt coarsen_at(NodeId v);
+  //! Changes CoarsenOptions::min_cells and max_cells.
+  void set_cell_range(int min_cells, int max_cells);
 
   [[nodiscard]] const HexMesh& mesh() const { return m_; }
   //! The quality floor in use (CoarsenOptions::min_scaled_jacobian, the

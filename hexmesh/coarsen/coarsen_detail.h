@@ -64,6 +64,7 @@ inline int local_index(const HexCorners& c, NodeId v) {
 
 // How far a pair got; the furthest refusal is reported.
 enum Stage {
+  kFiltered = -1,  // left out by CoarsenOptions::pair_filter: no refusal
   kNone = 0,
   kElementEdge,
   kMaterial,
@@ -156,6 +157,16 @@ struct Plan {
   double parent_sj = 0;  // scaled Jacobian of the parent's corner hex
   double estimate = 0;   // worst scaled Jacobian of parent and reshaped cells
   CellId a, b;
+  // the merged cells, a first (a and b for a pair; 4 or 8 for a block) and
+  // for an 8-block its centre node (no slot of the parent: removed)
+  std::array<CellId, 8> members{};
+  int n_members = 2;
+  NodeId centre;
+  [[nodiscard]] bool member(CellId d) const {
+    for (int i = 0; i < n_members; ++i)
+      if (members[i] == d) return true;
+    return false;
+  }
   int fa = -1, fb = -1;
   HexCorners corners{};
   std::array<NodeId, 18> extra{};  // slots 8..25
@@ -232,6 +243,7 @@ struct Coarsener::Impl {
   std::vector<std::size_t> miss_at_;                 // apply()
   std::vector<double> miss_sj_;                      // apply()
   std::vector<HalfFaceId> partners_;                 // apply()
+  std::vector<std::pair<NodeId, CellId>> bcells_;    // merge_block()
   std::vector<NodeId> bnodes_, moved_;               // apply()
   std::vector<CellId> users_;                        // apply()
   CellList check_;                                   // apply()
@@ -322,9 +334,10 @@ struct Coarsener::Impl {
   // grading checks after relinking (partners still linked, legal graded
   // patterns, conforming faces alike, midedge nodes on the parent's edges);
   // 4.7.7's verification of the changed cells.
-  void collect_partners(CellId a, CellId b);
+  void collect_partners(const Plan& p);
   void merge_pair(const Plan& p);
-  void remove_orphan_nodes(CellId a, CellId b, std::vector<CellId>& touched);
+  void merge_block(const Plan& p);
+  void remove_orphan_nodes(const Plan& p, std::vector<CellId>& touched);
   bool grading_kept(const Plan& p, const std::vector<CellId>& touched);
   bool conforming_faces_match(const std::vector<CellId>& touched);
   bool parent_edges_carry_midedges(const Plan& p);
@@ -341,9 +354,8 @@ struct Coarsener::Impl {
   // its edge's midpoint / face's centre.
   bool hanging_in_place(NodeId v);
 
-  // The same with v at x, the elements skip1 and skip2 left out.
-  bool hanging_in_place(NodeId v, const Point& x, CellId skip1,
-                        CellId skip2);
+  // The same with v at x, the plan's cells left out.
+  bool hanging_in_place(NodeId v, const Point& x, const Plan& skip);
 
   // det J <= 0 at a corner whose two adjacent faces are nearly coplanar.
   bool is_wedge(const HexPoints& x);
@@ -353,6 +365,19 @@ struct Coarsener::Impl {
   // other. Requesting them level by level lets the misses overlap. (Hints
   // only: nothing here changes a result.)
   void prefetch_neighbourhood(const std::vector<CellId>& cells);
+
+  // 4- and 8-element blocks (block.cpp): the block of n cells around v
+  // (n = 8: all of v's cells; n = 4: those around v's edge to w) as a
+  // parent plan, its checks; the candidates of one size into plans_[0, k).
+  Stage plan_block(NodeId v, NodeId w, int n, Plan& p);
+  Stage place_block(NodeId v, NodeId w, int n, Plan& p,
+                    std::array<NodeId, 27>& lat, std::array<int, 3>& lo,
+                    std::array<int, 3>& hi);
+  Stage block_faces(const Plan& p, const std::array<NodeId, 27>& lat,
+                    const std::array<int, 3>& lo, const std::array<int, 3>& hi);
+  Stage block_staggered_edges(const Plan& p);
+  Stage block_dimple(const Plan& p);
+  std::size_t block_candidates(NodeId v, int n, Refusal& why);
 
   //! One attempt at node v (Coarsener::coarsen_at).
   CoarsenAttempt run(NodeId v);
@@ -366,6 +391,7 @@ struct Coarsener::Impl {
   void rank_candidates(std::size_t n);
   Plan* next_candidate(std::size_t n);
   const Plan* search(std::size_t n, CoarsenAttempt& at, Refusal& why);
+  const Plan* search_size(NodeId v, int size, CoarsenAttempt& at, Refusal& why);
   Stage trial(const Plan& p, double& psj, double& msj, bool& surf_changed);
   void undo_trial();
 };

@@ -88,10 +88,12 @@ class GoalCount {
     for (std::size_t c = 0; c < in_.size(); ++c)
       if (m.is_alive(CellId(c))) count_ += in_[c] = inside(CellId(c));
   }
-  void merged(CellId a, CellId b) {
-    count_ -= in_[a.idx()] + in_[b.idx()];
-    in_[b.idx()] = 0;
-    count_ += in_[a.idx()] = inside(a);
+  void merged(const CoarsenAttempt& at) {
+    for (int i = 0; i < at.n_cells; ++i) {
+      count_ -= in_[at.cells[i].idx()];
+      in_[at.cells[i].idx()] = 0;
+    }
+    count_ += in_[at.a.idx()] = inside(at.a);
   }
   [[nodiscard]] std::size_t count() const { return count_; }
 
@@ -165,39 +167,53 @@ CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
                opt.target_ratio * static_cast<double>(run.goal_hexes_before);
   };
   run.stopped = "passes";
+  // Each pass sweeps the nodes once per block size, the largest first: a
+  // 2x2x2 sweep before any 2x2 or pair takes cells a block would need (on a
+  // structured box, node order would otherwise start with the boundary's
+  // 2x2 blocks and misalign every block inside).
+  std::vector<int> sizes;
+  for (int size : {8, 4, 2})
+    if (size <= opt.coarsen.max_cells && size >= opt.coarsen.min_cells) sizes.push_back(size);
   for (long pass = 0; pass < opt.passes && run.stopped == "passes"; ++pass) {
     if (has_goal && reached()) {
       run.stopped = "goal";
       break;
     }
     ++run.passes;
-    Progress progress(opt.passes > 1 ? "coarsening, pass " + std::to_string(pass + 1)
-                                     : std::string("coarsening"),
-                      tried.size());
-    std::size_t merged_this_pass = 0, floor_refusals = 0, done = 0;
-    for (NodeId v : tried) {
-      progress.tick(done++);
-      if (!m.is_alive(v)) continue;  // removed as redundant by a merge
-      const CoarsenAttempt at = co.coarsen_at(v);
-      if (at.merged) {
-        ++run.merged;
-        ++merged_this_pass;
-        for (CellId c : {at.a, at.b})
-          if (c.idx() < input.num_cell_slots()) merged_cells.push_back(c);
-        parents.push_back(at.a);
-        goal.merged(at.a, at.b);
-      } else {
-        ++run.refused;
-        ++run.refused_by[at.rule];
-        floor_refusals += at.rule == "verification: distorted";
+    std::size_t merged_this_pass = 0, floor_refusals = 0;
+    for (int size : sizes) {
+      co.set_cell_range(size, size);
+      std::string stage = "coarsening";
+      if (opt.passes > 1) stage += ", pass " + std::to_string(pass + 1);
+      if (sizes.size() > 1) stage += ", " + std::to_string(size) + "-cell merges";
+      Progress progress(stage, tried.size());
+      std::size_t done = 0;
+      for (NodeId v : tried) {
+        progress.tick(done++);
+        if (!m.is_alive(v)) continue;  // removed as redundant by a merge
+        const CoarsenAttempt at = co.coarsen_at(v);
+        if (at.merged) {
+          ++run.merged;
+          ++merged_this_pass;
+          for (int i = 0; i < at.n_cells; ++i)
+            if (at.cells[i].idx() < input.num_cell_slots())
+              merged_cells.push_back(at.cells[i]);
+          parents.push_back(at.a);
+          goal.merged(at);
+        } else {
+          ++run.refused;
+          ++run.refused_by[at.rule];
+          floor_refusals += at.rule == "verification: distorted";
+        }
+        if (opt.on_attempt) opt.on_attempt(at);
+        if (at.merged && has_goal && reached()) {
+          run.stopped = "goal";
+          break;
+        }
       }
-      if (opt.on_attempt) opt.on_attempt(at);
-      if (at.merged && has_goal && reached()) {
-        run.stopped = "goal";
-        break;
-      }
+      progress.finish();
+      if (run.stopped == "goal") break;
     }
-    progress.finish();
     if (run.stopped == "goal") break;
     if (merged_this_pass == 0)
       run.stopped = floor_refusals > 0 ? "quality-floor" : "no-progress";

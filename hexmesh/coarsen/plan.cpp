@@ -11,6 +11,10 @@ Stage Coarsener::Impl::plan(CellId a, int fa, Plan& p) {
   p.moves.clear();
   p.a = a;
   p.b = cell_of(hb);
+  p.members[0] = a;
+  p.members[1] = p.b;
+  p.n_members = 2;
+  p.centre = NodeId();
   p.fa = fa;
   p.fb = local_face(hb);
   const CellId b = p.b;
@@ -196,14 +200,15 @@ bool Coarsener::Impl::recentre(std::vector<NodeId>& moved) {
 // Every element that has v as a hanging (optional) node still has it at
 // its edge's midpoint / face's centre.
 bool Coarsener::Impl::hanging_in_place(NodeId v) {
-  return hanging_in_place(v, m.point(v), CellId(), CellId());
+  Plan none;
+  none.n_members = 0;
+  return hanging_in_place(v, m.point(v), none);
 }
 
-// The same with v at x, the elements skip1 and skip2 left out.
-bool Coarsener::Impl::hanging_in_place(NodeId v, const Point& x, CellId skip1,
-                                       CellId skip2) {
+// The same with v at x, the plan's cells left out.
+bool Coarsener::Impl::hanging_in_place(NodeId v, const Point& x, const Plan& skip) {
   for (CellId d : m.cells_of(v)) {
-    if (d == skip1 || d == skip2) continue;
+    if (skip.member(d)) continue;
     const HexCorners& q = m.corners(d);
     for (int s = 8; s < 26; ++s) {
       if (m.slot(d, s) != v) continue;

@@ -22,7 +22,7 @@ void Coarsener::Impl::preverify_begin(Plan& p) {
   for (const auto& [v, x] : p.moves) {
     (void)x;
     for (CellId d : m.cells_of(v))
-      if (d != p.a && d != p.b && seen_.insert(d))
+      if (!p.member(d) && seen_.insert(d))
         __builtin_prefetch(m.corners(d).data());
   }
   const std::vector<CellId>& seen = seen_.items();
@@ -37,7 +37,7 @@ void Coarsener::Impl::preverify_begin(Plan& p) {
   for (std::size_t j = 0; j < p.moves.size(); ++j) {
     const NodeId v = p.moves[j].first;
     for (CellId d : m.cells_of(v)) {
-      if (d == p.a || d == p.b) continue;
+      if (p.member(d)) continue;
       const int k = local_index(m.corners(d), v);
       if (k < 0) continue;
       p.pv_sub[seen_.index_of(d)][k] = static_cast<std::int8_t>(j);
@@ -85,11 +85,11 @@ bool Coarsener::Impl::moves_keep_hanging_nodes(const Plan& p) {
   for (const auto& [v, x] : p.moves) {
     bool corner = false;  // of an element other than a and b: it stays
     for (CellId d : m.cells_of(v))
-      if (d != p.a && d != p.b && local_index(m.corners(d), v) >= 0) {
+      if (!p.member(d) && local_index(m.corners(d), v) >= 0) {
         corner = true;
         break;
       }
-    if (corner && !hanging_in_place(v, x, p.a, p.b)) return false;
+    if (corner && !hanging_in_place(v, x, p)) return false;
   }
   return true;
 }
@@ -126,9 +126,12 @@ bool Coarsener::Impl::surf_update(const std::vector<CellId>& cells, bool& change
 Stage Coarsener::Impl::apply(const Plan& p, std::vector<CellId>& touched, double& parent_sj,
                              double& min_sj, bool& surf_changed) {
   surf_changed = false;
-  collect_partners(p.a, p.b);
-  merge_pair(p);
-  remove_orphan_nodes(p.a, p.b, touched);
+  collect_partners(p);
+  if (p.n_members == 2)
+    merge_pair(p);
+  else
+    merge_block(p);
+  remove_orphan_nodes(p, touched);
   m.relink_cells(touched);
   if (!grading_kept(p, touched)) return kGrading;
   if (!surf_update(touched, surf_changed)) return kBoundarySurface;
@@ -145,19 +148,42 @@ Stage Coarsener::Impl::apply(const Plan& p, std::vector<CellId>& touched, double
 
 // The faces linked to a or b (other than each other), which must stay
 // linked: into partners_.
-void Coarsener::Impl::collect_partners(CellId a, CellId b) {
+void Coarsener::Impl::collect_partners(const Plan& p) {
   std::vector<HalfFaceId>& partners = partners_;
   partners.clear();
-  for (CellId c : {a, b})
+  for (int i = 0; i < p.n_members; ++i)
     for (int lf = 0; lf < 6; ++lf) {
-      const HalfFaceId h = half_face(c, lf);
+      const HalfFaceId h = half_face(p.members[i], lf);
       if (const NcFace* nc = m.nc_face(h)) {
-        for (int i = 0; i < nc->count; ++i) partners.push_back(nc->slaves[i]);
-      } else if (m.opposite(h).is_valid() && cell_of(m.opposite(h)) != a &&
-                 cell_of(m.opposite(h)) != b) {
+        for (int j = 0; j < nc->count; ++j) partners.push_back(nc->slaves[j]);
+      } else if (m.opposite(h).is_valid() && !p.member(cell_of(m.opposite(h)))) {
         partners.push_back(m.opposite(h));
       }
     }
+}
+
+// A block's merge: a becomes the parent, the other members are removed
+// (their nodes pass to a), an 8-block's centre node goes, the plan's moves
+// are made; the moved nodes into moved_.
+void Coarsener::Impl::merge_block(const Plan& p) {
+  const CellId a = p.a;
+  bcells_.clear();
+  for (int i = 1; i < p.n_members; ++i)
+    for (NodeId v : m.corners(p.members[i])) bcells_.emplace_back(v, p.members[i]);
+  m.set_corners(a, p.corners);
+  for (int s = 8; s < 26; ++s) m.set_slot(a, s, p.extra[s - 8]);
+  for (int i = 1; i < p.n_members; ++i) m.remove_cell(p.members[i]);
+  for (const auto& [v, d] : bcells_) m.replace_incident(v, d, a);
+  if (p.centre.is_valid()) {
+    m.remove_incident(p.centre, a);
+    m.remove_node(p.centre);
+  }
+  std::vector<NodeId>& moved = moved_;
+  moved.clear();
+  for (const auto& [v, x] : p.moves) {
+    m.set_point(v, x);
+    moved.push_back(v);
+  }
 }
 
 // a becomes the parent, b is removed (its nodes pass to a), the plan's
@@ -181,9 +207,10 @@ void Coarsener::Impl::merge_pair(const Plan& p) {
 }
 
 // C6: nodes that are no element's corner any more are removed; touched
-// becomes a, b and every cell that lost such a node.
-void Coarsener::Impl::remove_orphan_nodes(CellId a, CellId b, std::vector<CellId>& touched) {
-  touched = {a, b};
+// becomes the plan's cells and every cell that lost such a node.
+void Coarsener::Impl::remove_orphan_nodes(const Plan& p, std::vector<CellId>& touched) {
+  const CellId a = p.a;
+  touched.assign(p.members.begin(), p.members.begin() + p.n_members);
   for (int s = 8; s < 26; ++s) {
     const NodeId v = m.slot(a, s);
     if (!v.is_valid()) continue;

@@ -7,7 +7,7 @@ source "$(dirname "$0")/lib.sh"
 : > "$WORK/plate.nodes"
 for x in 2 4; do for y in 1 2 3 4 5 6 7 8; do echo $(( (11 + y + 1) * 7 + x + 1 )) >> "$WORK/plate.nodes"; done; done
 for x in 1 5; do for y in 2 4 6 8; do echo $(( (11 + y) * 7 + x + 1 )) >> "$WORK/plate.nodes"; done; done
-"$TTHEX" coarsen "$WORK/plate.tth" -o "$WORK/plate_c.tth" --nodes "$WORK/plate.nodes" \
+"$TTHEX" coarsen "$WORK/plate.tth" -o "$WORK/plate_c.tth" --nodes "$WORK/plate.nodes" --n 2 \
   --log "$WORK/plate.jsonl" --json "$WORK/plate.json" >/dev/null
 check "plate: 24 merges" [ "$(json_get "$WORK/plate.json" merged)" -eq 24 ]
 check "plate: 60 -> 36 hexes" [ "$(json_get "$WORK/plate.json" hexes)" -eq 36 ]
@@ -61,7 +61,7 @@ if seed: r.shuffle(hexes)
 out = L[:i + 1] + nodes + L[i + 1 + n:j + 1] + [' '.join([str(k + 1)] + x) for k, x in enumerate(hexes)] + L[j + 1 + h:]
 open(dst, 'w').write('\n'.join(out))
 PY
-  "$TTHEX" coarsen "$WORK/plate_s$s.tth" -o "$WORK/plate_s${s}_c.tth" --all --passes 3 \
+  "$TTHEX" coarsen "$WORK/plate_s$s.tth" -o "$WORK/plate_s${s}_c.tth" --all --passes 3 --n 2 \
     --json "$WORK/plate_s$s.json" >/dev/null
   "$TTHEX" quality "$WORK/plate_s${s}_c.tth" --json "$WORK/plate_s${s}_q.json" >/dev/null
   check "plate shuffle $s --all: merged some, scaled Jacobian 1 everywhere" /usr/bin/python3 -c "
@@ -70,17 +70,38 @@ j=json.load(open('$WORK/plate_s$s.json')); m=json.load(open('$WORK/plate_s${s}_q
 assert j['merged'] >= 12 and abs(m['min']-1) < 1e-12, (j['merged'], m)"
 done
 "$TTHEX" generate box --n 6,6,4 -o "$WORK/box664.tth" >/dev/null
-"$TTHEX" coarsen "$WORK/box664.tth" -o "$WORK/box664_c.tth" --all --passes 3 --json "$WORK/box664.json" >/dev/null
+"$TTHEX" coarsen "$WORK/box664.tth" -o "$WORK/box664_c.tth" --all --passes 3 --n 2 --json "$WORK/box664.json" >/dev/null
 "$TTHEX" quality "$WORK/box664_c.tth" --json "$WORK/box664_q.json" >/dev/null
 check "box 6x6x4 --all: scaled Jacobian 1 everywhere" /usr/bin/python3 -c "
 import json
 j=json.load(open('$WORK/box664.json')); m=json.load(open('$WORK/box664_q.json'))['metrics']['scaled_jacobian']
 assert j['merged'] >= 20 and abs(m['min']-1) < 1e-12, (j['merged'], m)"
 
+# 4- and 8-element coarsening: a box with --n 8 (the default) merges 2x2x2
+# blocks first, the log lists their 8 elements, scaled Jacobian stays 1
+"$TTHEX" generate box --n 8,8,8 -o "$WORK/box8.tth" >/dev/null
+"$TTHEX" coarsen "$WORK/box8.tth" -o "$WORK/box8_c.tth" --all --passes 3 --log "$WORK/box8.jsonl" \
+  --json "$WORK/box8.json" >/dev/null
+"$TTHEX" quality "$WORK/box8_c.tth" --json "$WORK/box8_q.json" >/dev/null
+"$TTHEX" info "$WORK/box8_c.tth" --json "$WORK/box8_i.json" >/dev/null
+check "box 8x8x8 --n 8: 2x2x2 blocks merged, SJ 1, volume and topology kept" /usr/bin/python3 -c "
+import json, collections
+n=collections.Counter(len(json.loads(l)['elements']) for l in open('$WORK/box8.jsonl') if '\"merged\"' in l)
+j=json.load(open('$WORK/box8.json')); q=json.load(open('$WORK/box8_q.json'))['metrics']['scaled_jacobian']
+i=json.load(open('$WORK/box8_i.json'))
+assert n[8] >= 27 and j['hexes'] == 512 - sum((k-1)*c for k, c in n.items()), (n, j['hexes'])
+assert abs(q['min']-1) < 1e-12 and i['topology_ok'] and abs(i['volume']-512) < 1e-9, (q, i)"
+check "patch test on the block-coarsened box" "$TTHEX" verify "$WORK/box8_c.tth" --tol 1e-9 --solver cg
+"$TTHEX" coarsen "$WORK/box8.tth" -o "$WORK/box8_2.tth" --all --passes 3 --n 2 --log "$WORK/box8_2.jsonl" >/dev/null
+check "box --n 2: pairs only" /usr/bin/python3 -c "
+import json
+assert all(len(json.loads(l)['elements']) == 2 for l in open('$WORK/box8_2.jsonl') if '\"merged\"' in l)"
+expect_exit 2 "bad --n" "$WORK/bad.tth" "n" -- "$TTHEX" coarsen "$WORK/box8.tth" -o "$WORK/bad.tth" --all --n 3
+
 # graded cylinder, --all, in .vtu and .msh
 "$TTHEX" generate cylinder -o "$WORK/cyl.tth" >/dev/null
 "$TTHEX" info "$WORK/cyl.tth" --json "$WORK/cyl0.json" >/dev/null
-"$TTHEX" coarsen "$WORK/cyl.tth" -o "$WORK/cyl_c.tth" --all --passes 2 --json "$WORK/cyl.json" >"$WORK/cyl.txt"
+"$TTHEX" coarsen "$WORK/cyl.tth" -o "$WORK/cyl_c.tth" --all --passes 2 --n 2 --json "$WORK/cyl.json" >"$WORK/cyl.txt"
 check "cylinder: the refusal table is aligned and sums to the refusals" /usr/bin/python3 -c "
 import json,re
 rows=[l for l in open('$WORK/cyl.txt') if l.startswith('    refused by ')]

@@ -94,6 +94,31 @@ HexMesh shuffled_box(int nx, int ny, int nz, unsigned seed) {
   return m;
 }
 
+// Every field of two meshes alike (positions, cells, slots, links,
+// incidence): a refusal must leave the mesh exactly as it was.
+bool same_mesh(const HexMesh& x, const HexMesh& y) {
+  if (x.points() != y.points() || x.num_cells() != y.num_cells() ||
+      x.num_nodes() != y.num_nodes())
+    return false;
+  for (std::size_t c = 0; c < x.num_cell_slots(); ++c) {
+    const CellId id(c);
+    if (x.is_alive(id) != y.is_alive(id)) return false;
+    for (int s = 0; s < 26; ++s)
+      if (x.slot(id, s) != y.slot(id, s)) return false;
+    for (int lf = 0; lf < 6; ++lf)
+      if (x.opposite(half_face(id, lf)) != y.opposite(half_face(id, lf)) ||
+          x.is_master(half_face(id, lf)) != y.is_master(half_face(id, lf)))
+        return false;
+  }
+  for (std::size_t v = 0; v < x.num_node_slots(); ++v) {
+    if (x.is_alive(NodeId(v)) != y.is_alive(NodeId(v))) return false;
+    auto a = x.cells_of(NodeId(v));
+    auto b = y.cells_of(NodeId(v));
+    if (!std::equal(a.begin(), a.end(), b.begin(), b.end())) return false;
+  }
+  return true;
+}
+
 // Coarsens at every node, `passes` times; returns the merges.
 int coarsen_all(HexMesh& m, Coarsener& co, int passes) {
   int merged = 0;
@@ -112,7 +137,7 @@ TEST(Coarsen, ThesisPlate) {
   HexMesh m = box_mesh(nx, ny, 1, nx, ny, 1);
   ASSERT_EQ(m.num_nodes(), 154u);
   const HexMesh m0 = m;
-  Coarsener co(m, {.best_pair = false});
+  Coarsener co(m, {.best_pair = false, .max_cells = 2});
   const double area0 = co.boundary_area();
   int merged = 0;
   // round 1: pairs along x in columns 1-2 and 3-4 (node on the top face)
@@ -163,7 +188,7 @@ TEST(Coarsen, InteriorBlockAllNodes) {
   for (bool shift : {true, false}) {
     HexMesh m = box_mesh(4, 4, 4, 4, 4, 4);
     const HexMesh m0 = m;
-    Coarsener co(m, {.shift = shift});
+    Coarsener co(m, {.shift = shift, .max_cells = 2});
     const double area0 = co.boundary_area();
     int merged = 0;
     for (int pass = 0; pass < 3; ++pass)
@@ -182,7 +207,7 @@ TEST(Coarsen, InteriorBlockAllNodes) {
 TEST(Coarsen, LongBoxGradedFacesStayLegal) {
   HexMesh m = box_mesh(40, 4, 4, 40, 4, 4);
   const HexMesh m0 = m;
-  Coarsener co(m);
+  Coarsener co(m, {.max_cells = 2});
   const double area0 = co.boundary_area();
   int merged = 0;
   for (int pass = 0; pass < 3; ++pass)
@@ -214,7 +239,7 @@ TEST(Coarsen, BestPairIsTheBestLegalPair) {
       if (x.minCoeff() > 0.5 && x.maxCoeff() < 8.5)
         m.set_point(NodeId(v), x + Point(d(jit), d(jit), d(jit)));
     }
-    Coarsener co(m);
+    Coarsener co(m, {.max_cells = 2});
     for (std::size_t v = 0; v < m.num_node_slots(); v += 13)
       if (m.is_alive(NodeId(v))) co.coarsen_at(NodeId(v));
   }
@@ -226,7 +251,7 @@ TEST(Coarsen, BestPairIsTheBestLegalPair) {
     if (!m.is_alive(v)) continue;
     ++nodes;
     HexMesh c = m;
-    Coarsener co(c);
+    Coarsener co(c, {.max_cells = 2});
     const auto r = co.coarsen_at(v);
     // every merge is checked, every other refusal (no pair is legal)
     if (!r.merged && nodes % 2 != 0) continue;
@@ -245,6 +270,7 @@ TEST(Coarsen, BestPairIsTheBestLegalPair) {
     for (const auto& [a, b] : pairs) {
       HexMesh c1 = m;
       CoarsenOptions o;
+      o.max_cells = 2;
       o.pair_filter = [a, b](CellId x, CellId y) {
         return (x == a && y == b) || (x == b && y == a);
       };
@@ -329,10 +355,11 @@ TEST(Coarsen, EqualGenerationSiblingsKeepStructuredMeshesPerfect) {
   int generation_refusals = 0;
   struct Case { int nx, ny, nz; };
   for (const Case& cs : {Case{10, 6, 1}, Case{6, 6, 4}})
-    for (unsigned seed = 0; seed < 12; ++seed) {
-      HexMesh m = shuffled_box(cs.nx, cs.ny, cs.nz, seed);
+    for (unsigned seed = 0; seed < 24; ++seed) {
+      HexMesh m = shuffled_box(cs.nx, cs.ny, cs.nz, seed / 2);
       const HexMesh m0 = m;
-      Coarsener co(m);
+      // pairs alone, and blocks first (8, 4, then pairs, node by node)
+      Coarsener co(m, {.max_cells = seed % 2 ? 8 : 2});
       const double area0 = co.boundary_area();
       int merged = 0;
       for (int pass = 0; pass < 3; ++pass)
@@ -342,7 +369,8 @@ TEST(Coarsen, EqualGenerationSiblingsKeepStructuredMeshesPerfect) {
           merged += at.merged;
           generation_refusals += at.rule == "generation";
         }
-      EXPECT_GT(merged, 10) << "seed " << seed;
+      EXPECT_GT(merged, 5) << "seed " << seed;
+      EXPECT_GT(m0.num_cells() - m.num_cells(), 10u) << "seed " << seed;
       expect_invariants(m0, m, area0, co, true);
       double worst = 1;
       for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
@@ -418,8 +446,10 @@ TEST(CoarsenDriver, GoalsAndKeptRegions) {
     o.keep.push_back(parse_region("box:-1,-1,-1,3,9,9"));
     const CoarsenRun r = coarsen_nodes(m, all_nodes(m), o);
     EXPECT_EQ(r.stopped, "goal");
-    EXPECT_EQ(m.num_cells(), 450u);  // stops at the merge that reaches it
-    EXPECT_EQ(r.goal_hexes_after, 450u);
+    // stops at the merge that reaches it (a 2x2x2 block takes 7 hexes)
+    EXPECT_LE(m.num_cells(), 450u);
+    EXPECT_GT(m.num_cells(), 442u);
+    EXPECT_EQ(r.goal_hexes_after, m.num_cells());
     std::size_t fine = 0;
     for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
       if (!m.is_alive(CellId(c))) continue;
@@ -465,4 +495,135 @@ TEST(CoarsenDriver, GoalsAndKeptRegions) {
     EXPECT_EQ(r.stopped, "no-progress");
     EXPECT_EQ(r.merged, 0u);
   }
+}
+
+// 8-element coarsening: the 2x2x2 block around an interior node of a box
+// becomes one 26-node parent (7 hexes fewer, the centre node gone), exact
+// in shape and volume; a block refused by its verification leaves the mesh
+// exactly as it was.
+TEST(CoarsenBlock, EightCellsAroundANode) {
+  HexMesh m = box_mesh(6, 6, 6, 6, 6, 6);
+  const HexMesh m0 = m;
+  Coarsener co(m);
+  const double area0 = co.boundary_area();
+  const NodeId v = grid_node(2, 2, 2, 6, 6);
+  const auto at = co.coarsen_at(v);
+  ASSERT_TRUE(at.merged) << at.rule;
+  EXPECT_EQ(at.n_cells, 8);
+  EXPECT_EQ(m.num_cells(), 216u - 7u);
+  EXPECT_FALSE(m.is_alive(v));
+  EXPECT_EQ(m.num_nodes(), 343u - 1u);
+  EXPECT_NEAR(at.parent_scaled_jacobian, 1.0, 1e-12);
+  int slots = 0;
+  for (int s = 8; s < 26; ++s) slots += m.slot(at.a, s).is_valid();
+  EXPECT_EQ(slots, 18);  // a 26-node parent: every neighbour is fine
+  EXPECT_NEAR(trilinear_volume(m.cell_points(at.a)), 8.0, 1e-12);
+  expect_invariants(m0, m, area0, co, true);
+  EXPECT_NEAR(mesh_volume(m), 216.0, 1e-9);
+  // beside it, the next block shares the parent's face: the 4-way graded
+  // face becomes conforming, and its centre (no one's corner now) goes; its
+  // midedge nodes stay, corners of the fine hexes around the face's edges
+  const auto at2 = co.coarsen_at(grid_node(4, 2, 2, 6, 6));
+  ASSERT_TRUE(at2.merged) << at2.rule;
+  EXPECT_EQ(at2.n_cells, 8);
+  slots = 0;
+  for (int s = 8; s < 26; ++s) slots += m.slot(at.a, s).is_valid();
+  EXPECT_EQ(slots, 17);
+  EXPECT_FALSE(m.is_alive(grid_node(3, 2, 2, 6, 6)));
+  EXPECT_TRUE(m.is_alive(grid_node(3, 1, 2, 6, 6)));
+  int graded = 0;
+  for (int lf = 0; lf < 6; ++lf) graded += m.is_master(half_face(at.a, lf));
+  EXPECT_EQ(graded, 5);
+  expect_invariants(m0, m, area0, co, true);
+  // refused by the floor (a jittered block, SJ floor 0.999): exact rollback
+  HexMesh j = box_mesh(6, 6, 6, 6, 6, 6);
+  j.set_point(grid_node(3, 3, 3, 6, 6), Point(3.2, 2.9, 3.1));
+  Coarsener coj(j, {.min_scaled_jacobian = 0.999, .max_cells = 8, .min_cells = 8});
+  const HexMesh j0 = j;
+  const auto r = coj.coarsen_at(grid_node(2, 2, 2, 6, 6));
+  EXPECT_FALSE(r.merged);
+  EXPECT_EQ(r.rule, "verification: distorted");
+  EXPECT_TRUE(same_mesh(j0, j));
+}
+
+// 4-element coarsening on the thesis's plate: the 2x2 block of hexes
+// around an edge through the plate becomes one parent (3 fewer hexes).
+TEST(CoarsenBlock, FourCellsAroundAnEdge) {
+  HexMesh m = box_mesh(6, 10, 1, 6, 10, 1);
+  const HexMesh m0 = m;
+  Coarsener co(m, {.max_cells = 4});
+  const double area0 = co.boundary_area();
+  const auto at = co.coarsen_at(grid_node(2, 2, 1, 6, 10));
+  ASSERT_TRUE(at.merged) << at.rule;
+  EXPECT_EQ(at.n_cells, 4);
+  EXPECT_EQ(m.num_cells(), 57u);
+  EXPECT_NEAR(trilinear_volume(m.cell_points(at.a)), 4.0, 1e-12);
+  expect_invariants(m0, m, area0, co, true);
+  // the plate with blocks of 4, node by node, keeps scaled Jacobian 1
+  for (int pass = 0; pass < 3; ++pass)
+    for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+      if (m.is_alive(NodeId(v))) co.coarsen_at(NodeId(v));
+  EXPECT_LT(m.num_cells(), 36u);
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
+    if (m.is_alive(CellId(c)))
+      EXPECT_NEAR(hex_scaled_jacobian(m.cell_points(CellId(c))), 1.0, 1e-12);
+  expect_invariants(m0, m, area0, co, true);
+  EXPECT_NEAR(mesh_volume(m), 60.0, 1e-9);
+}
+
+// A structured box under the driver with blocks of 8 first coarsens by 8
+// per merge inside, keeps scaled Jacobian 1, volume and boundary.
+TEST(CoarsenBlock, StructuredBoxCoarsensByEight) {
+  HexMesh m = box_mesh(8, 8, 8, 8, 8, 8);
+  std::vector<NodeId> nodes;
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v) nodes.emplace_back(v);
+  std::map<int, int> by_size;
+  CoarsenRunOptions o;
+  o.passes = 5;
+  o.on_attempt = [&by_size](const CoarsenAttempt& at) {
+    if (at.merged) ++by_size[at.n_cells];
+  };
+  const CoarsenRun r = coarsen_nodes(m, nodes, o);
+  EXPECT_GE(by_size[8], 27);  // the 3 x 3 x 3 blocks inside the boundary layer
+  std::size_t removed = 0;
+  for (const auto& [n, k] : by_size) removed += static_cast<std::size_t>((n - 1) * k);
+  EXPECT_EQ(m.num_cells(), 512u - removed);
+  EXPECT_EQ(r.merged, static_cast<std::size_t>(by_size[2] + by_size[4] + by_size[8]));
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
+    if (m.is_alive(CellId(c)))
+      EXPECT_NEAR(hex_scaled_jacobian(m.cell_points(CellId(c))), 1.0, 1e-12);
+  const auto t = check_topology(m);
+  EXPECT_TRUE(t.ok()) << (t.problems.empty() ? "" : t.problems[0]);
+  EXPECT_NEAR(mesh_volume(m), 512.0, 1e-9);
+}
+
+// Blocks on a diced mesh (a TTH edge node with 4 tets around its edge has
+// 8 hexes around it): every refusal restores the mesh exactly, the merged
+// mesh keeps the invariants.
+TEST(CoarsenBlock, DicedMeshBlocks) {
+  HexMesh m = dice(kuhn_tets(4, 0.1, 7));
+  const double vol0 = mesh_volume(m);
+  const HexMesh m0 = m;
+  Coarsener co(m, {.min_scaled_jacobian = 0});
+  const double area0 = co.boundary_area();
+  std::map<int, int> by_size;
+  int refusals_checked = 0;
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
+    if (!m.is_alive(NodeId(v))) continue;
+    const bool check = v % 3 == 0;  // a copy per attempt is slow
+    HexMesh before;
+    if (check) before = m;
+    const auto at = co.coarsen_at(NodeId(v));
+    if (at.merged) ++by_size[at.n_cells];
+    if (!at.merged && check) {
+      ++refusals_checked;
+      EXPECT_TRUE(same_mesh(before, m)) << "refusal changed the mesh: " << at.rule;
+    }
+  }
+  for (const auto& [n, k] : by_size) std::printf("  %d-cell merges: %d\n", n, k);
+  EXPECT_GT(by_size[2], 10);
+  EXPECT_GT(by_size[4] + by_size[8], 0);
+  EXPECT_GT(refusals_checked, 50);
+  expect_invariants(m0, m, area0, co, true);
+  EXPECT_NEAR(mesh_volume(m), vol0, 1e-9 * vol0);
 }
