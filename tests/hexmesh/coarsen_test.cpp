@@ -627,3 +627,198 @@ TEST(CoarsenBlock, DicedMeshBlocks) {
   expect_invariants(m0, m, area0, co, true);
   EXPECT_NEAR(mesh_volume(m), vol0, 1e-9 * vol0);
 }
+
+// ---- one test per refusal rule ----------------------------------------------
+
+namespace {
+
+// The unit cell of a box grid with min corner (i, j, k), found by its centre.
+CellId cell_at(const HexMesh& m, int i, int j, int k) {
+  const Point want(i + 0.5, j + 0.5, k + 0.5);
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
+    if (!m.is_alive(CellId(c))) continue;
+    Point x = Point::Zero();
+    for (NodeId v : m.corners(CellId(c))) x += m.point(v) / 8;
+    if ((x - want).norm() < 0.3) return CellId(c);
+  }
+  return CellId();
+}
+
+// A box grid of unit cubes without the cells at the given min corners.
+HexMesh box_without(int n, const std::vector<std::array<int, 3>>& holes) {
+  const HexMesh b = box_mesh(n, n, n, n, n, n);
+  HexMesh m;
+  for (std::size_t v = 0; v < b.num_node_slots(); ++v) m.add_node(b.point(NodeId(v)));
+  for (std::size_t c = 0; c < b.num_cell_slots(); ++c) {
+    const Point x = b.point(b.corners(CellId(c))[0]);
+    bool hole = false;
+    for (const auto& h : holes)
+      hole |= x == Point(h[0], h[1], h[2]);
+    if (!hole) m.add_hex(b.corners(CellId(c)));
+  }
+  m.build_adjacency();
+  return m;
+}
+
+// Only the pair {x, y} may merge.
+std::function<bool(CellId, CellId)> only(CellId x, CellId y) {
+  return [x, y](CellId a, CellId b) { return (a == x && b == y) || (a == y && b == x); };
+}
+
+// One attempt at grid node (i, j, k) of an n^3 box; the refusal must name
+// `rule` and leave the mesh exactly as it was.
+void expect_refused(HexMesh& m, CoarsenOptions o, int n, std::array<int, 3> node,
+                    const std::string& rule) {
+  Coarsener co(m, o);
+  const HexMesh before = m;
+  const auto at = co.coarsen_at(grid_node(node[0], node[1], node[2], n, n));
+  EXPECT_FALSE(at.merged) << rule;
+  EXPECT_EQ(at.rule.substr(0, rule.size()), rule);
+  EXPECT_TRUE(same_mesh(before, m)) << rule;
+}
+
+}  // namespace
+
+TEST(CoarsenRule, EdgeCheckTwoOrFewerElements) {
+  HexMesh m = box_mesh(4, 4, 4, 4, 4, 4);
+  expect_refused(m, {}, 4, {0, 0, 0}, "edge-check: 2 or fewer elements");
+  expect_refused(m, {}, 4, {2, 0, 0}, "edge-check: 2 or fewer elements");
+}
+
+TEST(CoarsenRule, EdgeCheckFreeFaceNormals) {
+  HexMesh m = box_mesh(4, 4, 4, 4, 4, 4);
+  // a bump on the top face: its faces tilt ~35 deg
+  m.set_point(grid_node(2, 2, 4, 4, 4), Point(2, 2, 4.7));
+  expect_refused(m, {}, 4, {2, 2, 4}, "edge-check: free-face normals differ");
+}
+
+TEST(CoarsenRule, ElementEdge) {
+  // next to the plate's rim every pair has a hex with two free faces
+  HexMesh m = box_mesh(6, 10, 1, 6, 10, 1);
+  Coarsener co(m, {.max_cells = 2});
+  const auto at = co.coarsen_at(grid_node(1, 1, 1, 6, 10));
+  EXPECT_FALSE(at.merged);
+  EXPECT_EQ(at.rule, "element-edge");
+}
+
+TEST(CoarsenRule, Material) {
+  HexMesh m = box_mesh(4, 4, 4, 4, 4, 4);
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      for (int k = 0; k < 4; ++k) m.set_material(cell_at(m, i, j, k), (i + j + k) % 2);
+  expect_refused(m, {}, 4, {2, 2, 2}, "material");
+}
+
+TEST(CoarsenRule, Generation) {
+  // p + q merged first (2 cubes); p and r (1 cube) then share r's full x-
+  // face, but are of different generations
+  HexMesh m = box_mesh(4, 4, 4, 4, 4, 4);
+  const CellId p = cell_at(m, 1, 1, 1), q = cell_at(m, 2, 1, 1), r = cell_at(m, 3, 1, 1);
+  Coarsener co(m, {.max_cells = 2, .pair_filter = [&](CellId a, CellId b) {
+                     return (a == p && (b == q || b == r)) || (b == p && (a == q || a == r));
+                   }});
+  ASSERT_TRUE(co.coarsen_at(grid_node(2, 1, 1, 4, 4)).merged);
+  const HexMesh before = m;
+  const auto at = co.coarsen_at(grid_node(3, 2, 2, 4, 4));
+  EXPECT_FALSE(at.merged);
+  EXPECT_EQ(at.rule, "generation");
+  EXPECT_TRUE(same_mesh(before, m));
+}
+
+TEST(CoarsenRule, FaceMatch) {
+  // no pair of the node's hexes may merge (every pair filtered out)
+  HexMesh m = box_mesh(4, 4, 4, 4, 4, 4);
+  expect_refused(m, {.pair_filter = [](CellId, CellId) { return false; }}, 4, {2, 2, 2},
+                 "face-match");
+}
+
+TEST(CoarsenRule, BinaryGrading) {
+  // two x-pairs end to end: the shared face's perpendicular edges carry
+  // midedge nodes (they would end up inside the parent)
+  HexMesh m = box_mesh(6, 6, 6, 6, 6, 6);
+  const CellId a1 = cell_at(m, 1, 2, 2), a2 = cell_at(m, 2, 2, 2);
+  const CellId b1 = cell_at(m, 3, 2, 2), b2 = cell_at(m, 4, 2, 2);
+  Coarsener co(m, {.max_cells = 2, .pair_filter = [&](CellId x, CellId y) {
+                     auto is = [&](CellId u, CellId v) {
+                       return (x == u && y == v) || (x == v && y == u);
+                     };
+                     return is(a1, a2) || is(b1, b2) || is(a1, b1);
+                   }});
+  ASSERT_TRUE(co.coarsen_at(grid_node(2, 2, 2, 6, 6)).merged);
+  ASSERT_TRUE(co.coarsen_at(grid_node(4, 2, 2, 6, 6)).merged);
+  const HexMesh before = m;
+  const auto at = co.coarsen_at(grid_node(3, 3, 3, 6, 6));
+  EXPECT_FALSE(at.merged);
+  EXPECT_EQ(at.rule, "binary-grading");
+  EXPECT_TRUE(same_mesh(before, m));
+}
+
+TEST(CoarsenRule, BoundaryMismatch) {
+  // a step in the top face: one hex of the pair has the boundary above it,
+  // the other a hex (the edge check's angle opened, or element-edge wins)
+  HexMesh m = box_without(4, {{2, 2, 3}});
+  expect_refused(m, {.edge_angle_deg = 179, .max_cells = 2,
+                     .pair_filter = only(cell_at(m, 1, 2, 2), cell_at(m, 2, 2, 2))},
+                 4, {2, 2, 2}, "boundary-mismatch");
+}
+
+TEST(CoarsenRule, Dimple) {
+  // two interior hexes sharing a face whose corner is on the surface (the
+  // rim of a hole in the top face)
+  HexMesh m = box_without(4, {{2, 2, 3}});
+  expect_refused(m, {.edge_angle_deg = 179, .max_cells = 2,
+                     .pair_filter = only(cell_at(m, 1, 1, 2), cell_at(m, 2, 1, 2))},
+                 4, {2, 1, 2}, "dimple");
+}
+
+TEST(CoarsenRule, BoundaryPlane) {
+  // a slight bump on the top face: the shift would move a boundary node
+  // whose faces are not exactly coplanar
+  HexMesh m = box_mesh(4, 4, 4, 4, 4, 4);
+  m.set_point(grid_node(2, 2, 4, 4, 4), Point(2, 2, 4.05));
+  expect_refused(m, {.max_cells = 2,
+                     .pair_filter = only(cell_at(m, 1, 1, 3), cell_at(m, 2, 1, 3))},
+                 4, {2, 1, 4}, "boundary-plane");
+}
+
+TEST(CoarsenRule, VerificationDistorted) {
+  // every interior node jittered: no parent around (2, 2, 2) keeps 0.999
+  HexMesh m = box_mesh(4, 4, 4, 4, 4, 4);
+  std::mt19937 jit(1);
+  std::uniform_real_distribution<double> d(-0.1, 0.1);
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
+    const Point x = m.point(NodeId(v));
+    if (x.minCoeff() > 0.5 && x.maxCoeff() < 3.5)
+      m.set_point(NodeId(v), x + Point(d(jit), d(jit), d(jit)));
+  }
+  expect_refused(m, {.min_scaled_jacobian = 0.999}, 4, {2, 2, 2}, "verification: distorted");
+}
+
+// The rules that need a graded or diced mesh to arise (grading, the wedge
+// test, inverted octants): met on --all sweeps of a coarsened long box and
+// diced jittered grids; each such refusal leaves the mesh exactly as it was.
+TEST(CoarsenRule, GradingWedgeInvertedOnSweeps) {
+  std::map<std::string, int> seen;
+  auto sweep = [&seen](HexMesh m, CoarsenOptions o) {
+    Coarsener co(m, o);
+    for (int pass = 0; pass < 2; ++pass)
+      for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
+        if (!m.is_alive(NodeId(v))) continue;
+        const bool check = v % 7 == 0;
+        HexMesh before;
+        if (check) before = m;
+        const auto at = co.coarsen_at(NodeId(v));
+        if (at.merged) continue;
+        ++seen[at.rule];
+        if (check) EXPECT_TRUE(same_mesh(before, m)) << at.rule;
+      }
+  };
+  sweep(box_mesh(40, 4, 4, 40, 4, 4), {.max_cells = 2});
+  sweep(dice(kuhn_tets(3, 0.2, 5)), {.min_scaled_jacobian = 0});
+  sweep(dice(kuhn_tets(4, 0.25, 9)), {.min_scaled_jacobian = 0, .max_cells = 2});
+  for (const auto& [r, n] : seen) std::printf("  refused %-40s %d\n", r.c_str(), n);
+  EXPECT_GT(seen["grading"], 0);
+  EXPECT_GT(seen["verification: wedge"], 0);
+  EXPECT_GT(seen["edge-check: on an element edge between two free faces"], 0);
+  EXPECT_GT(seen["verification: inverted"] + seen["verification: distorted"], 0);
+}
