@@ -1,6 +1,7 @@
 // Coarsening cost per attempt on diced meshes of about 30k, 1M and 4M hexes:
 // 10,000 attempts at random nodes each. The cost must not grow with the mesh.
 //   build/bench/coarsen_bench --benchmark_counters_tabular=true
+// (--benchmark_filter=/cells:8 for the default, /cells:2 for pairs alone)
 #include "core/hex_mesh.h"
 #include "core/tet_mesh.h"
 #include "hexmesh/coarsen/coarsen.h"
@@ -29,7 +30,7 @@ void BM_CoarsenAttempts(benchmark::State& st) {
     st.PauseTiming();
     auto m = std::make_unique<tthex::HexMesh>(diced_grid(n));
     hexes = m->num_cells();
-    tthex::Coarsener co(*m);
+    tthex::Coarsener co(*m, {.max_cells = static_cast<int>(st.range(2))});
     std::vector<tthex::NodeId> nodes(attempts);
     if (st.range(1) == 1) {  // random nodes anywhere
       std::mt19937 rng(11);
@@ -63,10 +64,12 @@ void BM_CoarsenAttempts(benchmark::State& st) {
 }
 // 24 n^3 hexes: n=11 -> 32k, n=35 -> 1.03M, n=56 -> 4.2M; second argument:
 // 0 = a region of 10,000 nodes around the centre (selective coarsening, the
-// thesis's use), 1 = 10,000 random nodes (every attempt in cold memory).
+// thesis's use), 1 = 10,000 random nodes (every attempt in cold memory);
+// third: the most cells a merge takes (2 = pairs, the thesis; 8 = 2x2x2
+// blocks, then 2x2 blocks, then pairs, the default).
 BENCHMARK(BM_CoarsenAttempts)
-    ->ArgsProduct({{11, 35, 56}, {0, 1}})
-    ->ArgNames({"n", "random"})
+    ->ArgsProduct({{11, 35, 56}, {0, 1}, {2, 8}})
+    ->ArgNames({"n", "random", "cells"})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace

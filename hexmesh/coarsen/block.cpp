@@ -242,7 +242,9 @@ Stage Coarsener::Impl::plan_block(NodeId v, NodeId w, int n, Plan& p) {
 // or the 2x2 blocks around each of v's edges (n = 4).
 std::size_t Coarsener::Impl::block_candidates(NodeId v, int n, Refusal& why) {
   std::size_t k = 0;
+  bool any = false;
   auto consider = [&](NodeId w) {
+    any = true;
     if (k == plans_.size()) plans_.emplace_back();
     Plan& p = plans_[k];
     p.parent_sj = p.estimate = 0;
@@ -259,19 +261,24 @@ std::size_t Coarsener::Impl::block_candidates(NodeId v, int n, Refusal& why) {
   const auto cells = m.cells_of(v);
   if (n == 8) {
     if (cells.size() == 8) consider(NodeId());
+    if (!any) why.note(kNoBlock, CellId(), CellId());
     return k;
   }
-  // v's edge neighbours w with exactly 4 cells around the edge (v, w)
+  // v's edge neighbours w with exactly 4 cells around the edge (v, w):
+  // each cell counts its 3 edges at v
   ring_.clear();
+  edge_count_.clear();
   for (CellId d : cells) {
     const int kv = local_index(m.corners(d), v);
-    for (int ax = 0; ax < 3; ++ax) ring_.insert(m.corners(d)[partner(kv, ax)]);
+    for (int ax = 0; ax < 3; ++ax) {
+      const NodeId w = m.corners(d)[partner(kv, ax)];
+      if (ring_.insert(w)) edge_count_.push_back(0);
+      ++edge_count_[ring_.index_of(w)];
+    }
   }
-  for (NodeId w : ring_.items()) {
-    int around = 0;
-    for (CellId d : cells) around += local_index(m.corners(d), w) >= 0;
-    if (around == 4) consider(w);
-  }
+  for (std::size_t i = 0; i < ring_.size(); ++i)
+    if (edge_count_[i] == 4) consider(ring_.items()[i]);
+  if (!any) why.note(kNoBlock, CellId(), CellId());
   return k;
 }
 

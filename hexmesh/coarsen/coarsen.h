@@ -58,8 +58,9 @@ struct CoarsenAttempt {
   //! For a refusal: the check that refused ("edge-check: ...",
   //! "element-edge", "material", "generation", "face-match", "binary-grading", "dimple",
   //! "boundary-plane", "grading", "verification: inverted",
-  //! "verification: wedge", "verification: distorted", "no-pair"), the
-  //! furthest any pair got.
+  //! "verification: wedge", "verification: distorted", "no-pair"; in a
+  //! sweep of blocks alone, "no-block": the node has no 2x2x2 or 2x2 block
+  //! of hexes), the furthest any pair or block got.
   std::string rule;
   CellId a, b;  //!< the merged (or last refused) pair; a is the parent
   //! A merge's cells, the parent first (2, 4 or 8 of them).

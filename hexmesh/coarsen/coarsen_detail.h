@@ -66,6 +66,7 @@ inline int local_index(const HexCorners& c, NodeId v) {
 enum Stage {
   kFiltered = -1,  // left out by CoarsenOptions::pair_filter: no refusal
   kNone = 0,
+  kNoBlock,  // no 2x2x2 (or 2x2) block around the node at all
   kElementEdge,
   kMaterial,
   kGeneration,
@@ -82,6 +83,7 @@ enum Stage {
 };
 inline const char* stage_name(Stage s) {
   switch (s) {
+    case kNoBlock: return "no-block";
     case kElementEdge: return "element-edge";
     case kMaterial: return "material";
     case kGeneration: return "generation";
@@ -244,6 +246,7 @@ struct Coarsener::Impl {
   std::vector<double> miss_sj_;                      // apply()
   std::vector<HalfFaceId> partners_;                 // apply()
   std::vector<std::pair<NodeId, CellId>> bcells_;    // merge_block()
+  std::vector<int> edge_count_;                      // block_candidates()
   std::vector<NodeId> bnodes_, moved_;               // apply()
   std::vector<CellId> users_;                        // apply()
   CellList check_;                                   // apply()

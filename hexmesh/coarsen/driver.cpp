@@ -119,6 +119,21 @@ bool in_any(const std::vector<Region>& rs, const Point& x) {
   return false;
 }
 
+// A cell with a corner in a kept region is not merged: opt's pair filter
+// (and any it had) says so.
+void keep_fine(const HexMesh& m, const std::vector<Region>& keep, CoarsenOptions& opt) {
+  if (keep.empty()) return;
+  auto fine = [&m, &keep](CellId c) {
+    for (NodeId v : m.corners(c))
+      if (in_any(keep, m.point(v))) return true;
+    return false;
+  };
+  auto user = opt.pair_filter;
+  opt.pair_filter = [fine, user](CellId a, CellId b) {
+    return !fine(a) && !fine(b) && (!user || user(a, b));
+  };
+}
+
 // The quality floor of the run: opt's, or the default resolved from the
 // input's scaled Jacobians sj0.
 double run_floor(const HexMesh& m, const std::vector<double>& sj0,
@@ -140,20 +155,10 @@ CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
   std::vector<CellId> merged_cells, parents;
   CoarsenOptions copt = opt.coarsen;
   copt.min_scaled_jacobian = run_floor(m, sj0, copt);
-  if (!opt.keep.empty()) {  // a cell touching a kept region is not merged
-    auto fine = [&m, &opt](CellId c) {
-      for (NodeId v : m.corners(c))
-        if (in_any(opt.keep, m.point(v))) return true;
-      return false;
-    };
-    auto user = copt.pair_filter;
-    copt.pair_filter = [fine, user](CellId a, CellId b) {
-      return !fine(a) && !fine(b) && (!user || user(a, b));
-    };
-  }
+  keep_fine(m, opt.keep, copt);
   std::vector<NodeId> tried;
   for (NodeId v : nodes)
-    if (opt.keep.empty() || !in_any(opt.keep, m.point(v))) tried.push_back(v);
+    if (!in_any(opt.keep, m.point(v))) tried.push_back(v);
   Coarsener co(m, copt);
   CoarsenRun run;
   run.quality_floor = co.min_scaled_jacobian();
