@@ -9,7 +9,7 @@
 namespace tthex::view {
 
 std::string explain_rule(const std::string& rule) {
-  static const std::array<std::pair<const char*, const char*>, 16> kWords = {{
+  static const std::array<std::pair<const char*, const char*>, 18> kWords = {{
       {"edge-check: 2 or fewer elements",
        "Edge check (thesis 4.6): the node has 2 or fewer elements, so there is no pair to merge."},
       {"edge-check: on an element edge between two free faces",
@@ -22,6 +22,10 @@ std::string explain_rule(const std::string& rule) {
        "Element-edge check (thesis 4.7.1): every pair has an element with two boundary faces on "
        "one edge, or a boundary face that bends away from its neighbour; merging would lose the edge."},
       {"material", "Material check (thesis 4.7.2): the two elements have different materials."},
+      {"generation",
+       "Siblings (rule C1): the two elements were merged a different number of times; the "
+       "shift would put nodes in the middle of an uneven edge and distort the neighbours."},
+      {"no-block", "The node has no 2x2x2 (or 2x2) block of elements around it."},
       {"face-match",
        "Face match (thesis 4.7.3): no two elements at the node share a full face (all 4 corners)."},
       {"binary-grading",
@@ -43,7 +47,7 @@ std::string explain_rule(const std::string& rule) {
        "longer match the mesh's)."},
       {"verification: distorted",
        "Verification (thesis 4.7.7): the parent or a reshaped neighbour would have a scaled "
-       "Jacobian under the floor (0.05): too distorted."},
+       "Jacobian under the floor (the worse of 0.2 and the mesh's own minimum): too distorted."},
       {"verification: inverted",
        "Verification (thesis 4.7.7): the parent or a reshaped neighbour would be inverted "
        "(det J <= 0 at its centroid or a Gauss point)."},

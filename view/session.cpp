@@ -168,8 +168,9 @@ json Session::coarsen(const json& req) {
   if (n != 2 && n != 4 && n != 8)
     throw RequestError(400, "n must be 2, 4 or 8, got " + std::to_string(n));
   if (n != 2)
-    throw RequestError(501, std::to_string(n) + "-element coarsening is not built yet: "
-                                "only 2-element coarsening (two hexes into one) exists");
+    throw RequestError(501, std::to_string(n) + "-element coarsening is not built yet in the "
+                                "view (tthex coarsen --n " + std::to_string(n) + " has it): only "
+                                "2-element coarsening (two hexes into one) here");
   std::vector<NodeId> nodes;
   if (req.contains("nodes")) {
     if (!req["nodes"].is_array()) throw RequestError(400, "nodes: expected an array of node ids");
@@ -191,6 +192,7 @@ json Session::coarsen(const json& req) {
     throw RequestError(400, "coarsen: give \"nodes\": [ids] or \"region\": \"box:...\"");
   if (nodes.empty()) throw RequestError(400, "coarsen: no node to coarsen (empty list or region)");
   CoarsenRunOptions ro;
+  ro.coarsen.max_cells = static_cast<int>(n);  // the library's default tries blocks first
   json attempts = json::array();
   ro.on_attempt = [&attempts](const CoarsenAttempt& a) {
     if (attempts.size() >= 500) return;  // enough to show; counts are complete
