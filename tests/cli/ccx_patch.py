@@ -154,7 +154,7 @@ def main():
                 for y in (2, 4, 6, 8):
                     f.write(f"{(11 + y) * 7 + x + 1}\n")
         run(TTHEX, "coarsen", plate, "-o", os.path.join(work, "plate_c.tth"),
-            "--nodes", os.path.join(work, "plate.nodes"))
+            "--nodes", os.path.join(work, "plate.nodes"), "--n", "2")
         samples.append(("plate", os.path.join(work, "plate_c.tth"), True))
         run(TTHEX, "coarsen", plate, "-o", os.path.join(work, "plate_all.tth"), "--all")
         samples.append(("plate --all", os.path.join(work, "plate_all.tth"), True))
