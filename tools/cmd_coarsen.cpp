@@ -82,7 +82,11 @@ std::vector<NodeId> select_nodes(const Args& a, const std::vector<Region>& regio
 
 int run(const Args& a) {
   const std::string in = a.positional[0], out = a.text("output");
-  const long passes = static_cast<long>(a.integer("passes"));
+  const bool goal = a.has("target-ratio") || a.has("target-hexes");
+  // with a goal, passes go on until it (or no progress) unless limited
+  const long passes = a.has("passes") ? static_cast<long>(a.integer("passes"))
+                      : goal          ? 1000
+                                      : 1;
   std::vector<Region> regions;
   for (const auto& r : a.all("region")) regions.push_back(parse_region(r));
   Outputs files;
@@ -97,8 +101,15 @@ int run(const Args& a) {
   CoarsenRunOptions ro;
   ro.coarsen.shift = !a.has("no-shift");
   ro.coarsen.best_pair = !a.has("first-pair");
-  ro.coarsen.min_scaled_jacobian = a.real("min-quality");
+  ro.coarsen.max_cells = std::stoi(a.text("n"));
+  if (a.has("min-quality")) ro.coarsen.min_scaled_jacobian = a.real("min-quality");
   ro.passes = passes;
+  if (a.has("target-ratio")) {
+    ro.target_ratio = a.real("target-ratio");
+    ro.regions = regions;
+  }
+  if (a.has("target-hexes")) ro.target_hexes = static_cast<std::size_t>(a.integer("target-hexes"));
+  for (const auto& k : a.all("keep")) ro.keep.push_back(tthex::parse_region(k, "--keep"));
   if (!m.has_adjacency()) m.build_adjacency();
   // faces matched on one side only would pass for boundary
   if (const NonConformity nc = find_nonconforming_faces(m); nc.faces)
@@ -122,6 +133,12 @@ int run(const Args& a) {
   if (log) log->commit();
   std::printf("  hexes %zu -> %zu, nodes %zu -> %zu, merged %zu, refused %zu\n", cells0,
               m.num_cells(), nodes0, m.num_nodes(), merged, refused);
+  std::printf("  %ld pass%s, stopped by %s", run.passes, run.passes == 1 ? "" : "es",
+              run.stopped.c_str());
+  if (goal)
+    std::printf(" (%s hexes %zu -> %zu)", ro.regions.empty() ? "mesh" : "region",
+                run.goal_hexes_before, run.goal_hexes_after);
+  std::printf("\n");
   Json jr;
   int width = 0;  // the longest rule name sets the column
   for (const auto& [rule, n] : rules) width = std::max(width, static_cast<int>(rule.size()));
@@ -136,7 +153,8 @@ int run(const Args& a) {
     mean += x;
   }
   if (!sj.empty()) mean /= static_cast<double>(sj.size());
-  std::printf("  scaled Jacobian min %.4g mean %.4g, inverted %zu\n", mn, mean, r.inverted);
+  std::printf("  scaled Jacobian min %.4g mean %.4g, inverted %zu (quality floor %.4g)\n", mn,
+              mean, r.inverted, run.quality_floor);
   const RegionQuality& rq = run.region;
   if (merged)
     std::printf("  coarsened region: %zu -> %zu hexes, scaled Jacobian min %.4g -> %.4g, mean %.4g -> %.4g\n",
@@ -150,11 +168,20 @@ int run(const Args& a) {
         .add("scaled_jacobian_mean_before", rq.mean_before)
         .add("scaled_jacobian_mean_after", rq.mean_after);
     sum.json().add_raw("region", jreg.str(2));
+    if (goal) {
+      Json jg;
+      jg.add("hexes_before", run.goal_hexes_before).add("hexes_after", run.goal_hexes_after);
+      if (a.has("target-ratio")) jg.add("target_ratio", ro.target_ratio);
+      if (a.has("target-hexes")) jg.add("target_hexes", ro.target_hexes);
+      sum.json().add_raw("goal", jg.str(2));
+    }
     sum.json().add("input", in).add("hexes_before", cells0).add("hexes", m.num_cells())
         .add("nodes_before", nodes0).add("nodes", m.num_nodes()).add("merged", merged)
         .add("refused", refused).add_raw("refused_by", jr.str(2))
         .add("scaled_jacobian_min", mn).add("scaled_jacobian_mean", mean)
         .add("inverted", r.inverted).add("boundary_area", run.boundary_area)
+        .add("quality_floor", run.quality_floor).add("passes", static_cast<long long>(run.passes))
+        .add("stopped", run.stopped)
         .add("output", out);
     sum.write_json(files, a.text("json"));
   }
@@ -181,13 +208,32 @@ const Register reg(Command{
           .repeat = true},
          {.name = "all", .help = "try every node"},
          {.name = "passes", .type = Type::Int, .meta = "N",
-          .help = "passes over the selected nodes (stops early when a pass merges "
-                  "nothing)",
-          .def = "1", .min = 1, .max = 1000},
+          .help = "passes over the selected nodes at most (stops early when a pass "
+                  "merges nothing; default 1, or 1000 with a --target-*)",
+          .min = 1, .max = 1000},
+         {.name = "target-ratio", .type = Type::Real, .meta = "R",
+          .help = "coarsen until the hexes whose centre is in the --region(s) (the "
+                  "whole mesh without one) are at most R times as many as before "
+                  "(0.5 leaves half), the quality floor or no progress stops it",
+          .min = 0, .max = 1, .min_open = true},
+         {.name = "target-hexes", .type = Type::Int, .meta = "N",
+          .help = "coarsen until the whole mesh has at most N hexes (or the floor or "
+                  "no progress stops it)",
+          .min = 1},
+         {.name = "keep", .type = Type::Text, .meta = "SPEC",
+          .help = "a region that stays fine (box:... or sphere:..., as --region): no "
+                  "hex with a corner inside is merged",
+          .repeat = true},
          {.name = "min-quality", .type = Type::Real, .meta = "SJ",
           .help = "the parent and every reshaped neighbour must keep a scaled "
-                  "Jacobian above SJ (0: only no negative corner)",
-          .def = "0.05", .min = 0, .max = 1, .max_open = true},
+                  "Jacobian above SJ (0: only no negative corner; default: the worse "
+                  "of 0.2 and the input's own minimum, so merges keep what the mesh had)",
+          .min = 0, .max = 1, .max_open = true},
+         {.name = "n", .type = Type::Choice, .meta = "CELLS",
+          .help = "the most hexes one merge takes: 8 tries the 2x2x2 block around the "
+                  "node, then its 2x2 blocks, then pairs; 4 starts at the 2x2 blocks; 2 "
+                  "merges pairs only (the thesis)",
+          .def = "8", .values = "2|4|8"},
          {.name = "no-shift",
           .help = "leave hanging nodes where they are (by default they move to "
                   "their parent edge's midpoint or face's centre)"},
@@ -199,7 +245,8 @@ const Register reg(Command{
          kDropTransitionsOption, kAsciiOption,
          {.name = "json", .type = Type::Output, .meta = "FILE",
           .help = "also write the summary as JSON (keys in docs/cli.md)"}},
-    .exclusive = {{"all", "node"}, {"all", "nodes"}, {"all", "region"}},
+    .exclusive = {{"all", "node"}, {"all", "nodes"}, {"all", "region"},
+                  {"target-ratio", "target-hexes"}},
     .one_of = {"node", "nodes", "region", "all"},
     .run = run});
 

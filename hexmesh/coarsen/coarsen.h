@@ -4,6 +4,7 @@
 
 #include "core/hex_mesh.h"
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -24,29 +25,47 @@ struct CoarsenOptions {
   double edge_angle_deg = 20.0;
   //! Wedge test: adjacent faces within this angle (thesis: 3 deg).
   double wedge_angle_deg = 3.0;
+  //! min_scaled_jacobian's default: the worse of kDefaultFloor and the
+  //! mesh's own minimum (resolved when the Coarsener is built).
+  static constexpr double kKeepMeshFloor = -1;
+  static constexpr double kDefaultFloor = 0.2;
   //! Rule C2/C3 beyond the thesis's checks: the parent and every element
   //! whose shape changed must keep a scaled Jacobian above this. 0 forbids
   //! only a negative corner Jacobian (DP <= 0, the thesis's "severely
-  //! distorted"); the default 0.05 also refuses near-flat parents, which
-  //! pass the thesis's checks with a scaled Jacobian of 1e-29.
-  double min_scaled_jacobian = 0.05;
+  //! distorted"); without a floor, near-flat parents pass the thesis's
+  //! checks with a scaled Jacobian of 1e-29. The default keeps what the
+  //! mesh had: coarsening a smoothed mesh must not undo the smoothing.
+  double min_scaled_jacobian = kKeepMeshFloor;
+  //! The most cells one merge may take: 8 tries the 2x2x2 block around the
+  //! node first, then its 2x2 blocks (4), then pairs (2); 4 starts at the
+  //! 2x2 blocks; 2 merges pairs only (the thesis).
+  int max_cells = 8;
+  //! The fewest: 8 or 4 leave pairs (and 2x2 blocks) out, e.g. for a sweep
+  //! of 2x2x2 blocks alone (coarsen_nodes() does, block size by size).
+  int min_cells = 2;
   //! When set, only pairs (a, b) for which it returns true may merge (the
   //! others are not candidates: they leave no refusal). For tools that
   //! restrict merging to chosen elements, and for tests.
   std::function<bool(CellId, CellId)> pair_filter = nullptr;
 };
 
-//! The outcome of one attempt at a node.
+//! The outcome of one attempt at a node: a merge of 2 cells (a pair
+//! sharing a face), 4 (a 2x2 block around an edge) or 8 (the 2x2x2 block
+//! around the node), or a refusal.
 struct CoarsenAttempt {
   NodeId node;
   bool merged = false;
   //! For a refusal: the check that refused ("edge-check: ...",
-  //! "element-edge", "material", "face-match", "binary-grading", "dimple",
+  //! "element-edge", "material", "generation", "face-match", "binary-grading", "dimple",
   //! "boundary-plane", "grading", "verification: inverted",
-  //! "verification: wedge", "verification: distorted", "no-pair"), the
-  //! furthest any pair got.
+  //! "verification: wedge", "verification: distorted", "no-pair"; in a
+  //! sweep of blocks alone, "no-block": the node has no 2x2x2 or 2x2 block
+  //! of hexes), the furthest any pair or block got.
   std::string rule;
   CellId a, b;  //!< the merged (or last refused) pair; a is the parent
+  //! A merge's cells, the parent first (2, 4 or 8 of them).
+  std::array<CellId, 8> cells{};
+  int n_cells = 0;
   double parent_scaled_jacobian = 0;
   double min_scaled_jacobian = 0;  //!< over the parent and its neighbours
   int pairs_tried = 0;
@@ -62,10 +81,17 @@ class Coarsener {
   Coarsener(HexMesh& m, const CoarsenOptions& opt = {});
   ~Coarsener();
 
-  //! Tries to merge two of the hexes around node v.
+  //! Tries to merge hexes around node v: its 2x2x2 block, a 2x2 block
+  //! around one of its edges, or a pair sharing a face (largest first,
+  //! within CoarsenOptions::min_cells..max_cells).
   CoarsenAttempt coarsen_at(NodeId v);
+  //! Changes CoarsenOptions::min_cells and max_cells.
+  void set_cell_range(int min_cells, int max_cells);
 
   [[nodiscard]] const HexMesh& mesh() const { return m_; }
+  //! The quality floor in use (CoarsenOptions::min_scaled_jacobian, the
+  //! default resolved).
+  [[nodiscard]] double min_scaled_jacobian() const;
   //! Area of the boundary surface (for the C5 invariant).
   [[nodiscard]] double boundary_area() const;
 
@@ -74,6 +100,11 @@ class Coarsener {
   HexMesh& m_;
   std::unique_ptr<Impl> impl_;
 };
+
+//! The default quality floor of m: the worse of
+//! CoarsenOptions::kDefaultFloor and the lowest scaled Jacobian of m's
+//! cells (never below 0).
+double default_quality_floor(const HexMesh& m);
 
 //! JSON object (one line) describing an attempt; node and element ids are
 //! the file ids (id + 1).

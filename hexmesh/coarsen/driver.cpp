@@ -75,38 +75,155 @@ std::vector<NodeId> nodes_in(const HexMesh& m, const Region& r) {
   return nodes;
 }
 
+namespace {
+
+// Which cells count toward the goal (corner average inside a region; every
+// cell when there is none), kept up to date merge by merge: the parent is
+// tested again, the removed sibling leaves. (A neighbour reshaped by a
+// shift keeps its membership.)
+class GoalCount {
+ public:
+  GoalCount(const HexMesh& m, const std::vector<Region>& regions)
+      : m_(m), regions_(regions), in_(m.num_cell_slots(), 0) {
+    for (std::size_t c = 0; c < in_.size(); ++c)
+      if (m.is_alive(CellId(c))) count_ += in_[c] = inside(CellId(c));
+  }
+  void merged(const CoarsenAttempt& at) {
+    for (int i = 0; i < at.n_cells; ++i) {
+      count_ -= in_[at.cells[i].idx()];
+      in_[at.cells[i].idx()] = 0;
+    }
+    count_ += in_[at.a.idx()] = inside(at.a);
+  }
+  [[nodiscard]] std::size_t count() const { return count_; }
+
+ private:
+  bool inside(CellId c) const {
+    if (regions_.empty()) return true;
+    Point x = Point::Zero();
+    for (NodeId v : m_.corners(c)) x += m_.point(v);
+    x /= 8;
+    for (const Region& r : regions_)
+      if (r.contains(x)) return true;
+    return false;
+  }
+  const HexMesh& m_;
+  const std::vector<Region>& regions_;
+  std::vector<char> in_;
+  std::size_t count_ = 0;
+};
+
+bool in_any(const std::vector<Region>& rs, const Point& x) {
+  for (const Region& r : rs)
+    if (r.contains(x)) return true;
+  return false;
+}
+
+// A cell with a corner in a kept region is not merged: opt's pair filter
+// (and any it had) says so.
+void keep_fine(const HexMesh& m, const std::vector<Region>& keep, CoarsenOptions& opt) {
+  if (keep.empty()) return;
+  auto fine = [&m, &keep](CellId c) {
+    for (NodeId v : m.corners(c))
+      if (in_any(keep, m.point(v))) return true;
+    return false;
+  };
+  auto user = opt.pair_filter;
+  opt.pair_filter = [fine, user](CellId a, CellId b) {
+    return !fine(a) && !fine(b) && (!user || user(a, b));
+  };
+}
+
+// The quality floor of the run: opt's, or the default resolved from the
+// input's scaled Jacobians sj0.
+double run_floor(const HexMesh& m, const std::vector<double>& sj0,
+                 const CoarsenOptions& opt) {
+  if (opt.min_scaled_jacobian >= 0) return opt.min_scaled_jacobian;
+  double floor = CoarsenOptions::kDefaultFloor;
+  for (std::size_t c = 0; c < sj0.size(); ++c)
+    if (m.is_alive(CellId(c))) floor = std::min(floor, sj0[c]);
+  return std::max(floor, 0.0);
+}
+
+}  // namespace
+
 CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
                          const CoarsenRunOptions& opt) {
   const std::vector<double> sj0 = slot_scaled_jacobians(m);
   if (!m.has_adjacency()) m.build_adjacency();
   HexMesh input = m;  // for the region's neighbours before
   std::vector<CellId> merged_cells, parents;
-  Coarsener co(m, opt.coarsen);
+  CoarsenOptions copt = opt.coarsen;
+  copt.min_scaled_jacobian = run_floor(m, sj0, copt);
+  keep_fine(m, opt.keep, copt);
+  std::vector<NodeId> tried;
+  for (NodeId v : nodes)
+    if (!in_any(opt.keep, m.point(v))) tried.push_back(v);
+  Coarsener co(m, copt);
   CoarsenRun run;
-  Progress progress("coarsening",
-                    nodes.size() * static_cast<std::size_t>(opt.passes));
-  std::size_t done = 0;
-  for (long pass = 0; pass < opt.passes; ++pass) {
-    std::size_t merged_this_pass = 0;
-    for (NodeId v : nodes) {
-      progress.tick(done++);
-      if (!m.is_alive(v)) continue;  // removed as redundant by a merge
-      const CoarsenAttempt at = co.coarsen_at(v);
-      if (at.merged) {
-        ++run.merged;
-        ++merged_this_pass;
-        for (CellId c : {at.a, at.b})
-          if (c.idx() < input.num_cell_slots()) merged_cells.push_back(c);
-        parents.push_back(at.a);
-      } else {
-        ++run.refused;
-        ++run.refused_by[at.rule];
-      }
-      if (opt.on_attempt) opt.on_attempt(at);
+  run.quality_floor = co.min_scaled_jacobian();
+  GoalCount goal(m, opt.regions);
+  run.goal_hexes_before = goal.count();
+  const bool has_goal = opt.target_ratio > 0 || opt.target_hexes > 0;
+  auto reached = [&] {
+    if (opt.target_hexes > 0 && m.num_cells() <= opt.target_hexes) return true;
+    return opt.target_ratio > 0 &&
+           static_cast<double>(goal.count()) <=
+               opt.target_ratio * static_cast<double>(run.goal_hexes_before);
+  };
+  run.stopped = "passes";
+  // Each pass sweeps the nodes once per block size, the largest first: a
+  // 2x2x2 sweep before any 2x2 or pair takes cells a block would need (on a
+  // structured box, node order would otherwise start with the boundary's
+  // 2x2 blocks and misalign every block inside).
+  std::vector<int> sizes;
+  for (int size : {8, 4, 2})
+    if (size <= opt.coarsen.max_cells && size >= opt.coarsen.min_cells) sizes.push_back(size);
+  for (long pass = 0; pass < opt.passes && run.stopped == "passes"; ++pass) {
+    if (has_goal && reached()) {
+      run.stopped = "goal";
+      break;
     }
-    if (merged_this_pass == 0) break;
+    ++run.passes;
+    std::size_t merged_this_pass = 0, floor_refusals = 0;
+    for (int size : sizes) {
+      co.set_cell_range(size, size);
+      std::string stage = "coarsening";
+      if (opt.passes > 1) stage += ", pass " + std::to_string(pass + 1);
+      if (sizes.size() > 1) stage += ", " + std::to_string(size) + "-cell merges";
+      Progress progress(stage, tried.size());
+      std::size_t done = 0;
+      for (NodeId v : tried) {
+        progress.tick(done++);
+        if (!m.is_alive(v)) continue;  // removed as redundant by a merge
+        const CoarsenAttempt at = co.coarsen_at(v);
+        if (at.merged) {
+          ++run.merged;
+          ++merged_this_pass;
+          for (int i = 0; i < at.n_cells; ++i)
+            if (at.cells[i].idx() < input.num_cell_slots())
+              merged_cells.push_back(at.cells[i]);
+          parents.push_back(at.a);
+          goal.merged(at);
+        } else {
+          ++run.refused;
+          ++run.refused_by[at.rule];
+          floor_refusals += at.rule == "verification: distorted";
+        }
+        if (opt.on_attempt) opt.on_attempt(at);
+        if (at.merged && has_goal && reached()) {
+          run.stopped = "goal";
+          break;
+        }
+      }
+      progress.finish();
+      if (run.stopped == "goal") break;
+    }
+    if (run.stopped == "goal") break;
+    if (merged_this_pass == 0)
+      run.stopped = floor_refusals > 0 ? "quality-floor" : "no-progress";
   }
-  progress.finish();
+  run.goal_hexes_after = goal.count();
   run.boundary_area = co.boundary_area();
   run.region = region_quality(input, sj0, merged_cells, m, parents);
   return run;
