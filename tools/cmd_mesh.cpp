@@ -6,12 +6,15 @@
 #include "hexmesh/io/mesh_io.h"
 #include "hexmesh/quality/report.h"
 #include "hexmesh/smooth/smooth.h"
+#include "surface/remesh.h"
 #include "surface/surface.h"
 #include "tetmesh/tetrahedralize.h"
 #include "tetmesh/validate.h"
 #include "tools/cli.h"
 #include "tools/summary.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <future>
@@ -35,6 +38,9 @@ struct Output {
   //! Called before anything is written, and before a dicing error is
   //! reported: `dice` validates the tets concurrently and throws from here.
   std::function<void()> gate = [] {};
+  //! Called with the checked hexes before quality and output (`mesh`
+  //! measures the boundary's fidelity here and may refuse).
+  std::function<void(const HexMesh&)> inspect = [](const HexMesh&) {};
 };
 
 void dice_and_write(const TetMesh& tets, const std::string& out,
@@ -83,6 +89,7 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
                   count(r.boundary_faces, "boundary faces") + ", " +
                   count(r.inverted, "inverted"));
   }
+  opt.inspect(hexes);
   // Every metric when they go into the file (.vtu cell data) or when asked;
   // otherwise the scaled Jacobian alone (the fast path) and the check's
   // inverted count.
@@ -139,9 +146,104 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
         .add("checked", true);
 }
 
-int run_mesh(const Args& a) {
-  const std::string in = a.positional[0];
-  const std::string out = a.text("output");
+std::string format(const char* fmt, auto... v) {
+  char buf[320];
+  std::snprintf(buf, sizeof buf, fmt, v...);
+  return buf;
+}
+
+//! Remeshes the input (unless --keep-surface) and reports it.
+TriSurface prepare_surface(const TriSurface& input, const std::string& in,
+                           const Args& a, const TetOptions& topt, Summary& sum) {
+  sum.json().add("remeshed", !a.has("keep-surface"));
+  if (a.has("keep-surface")) return input;
+  RemeshOptions ro;
+  ro.feature_angle_deg = a.real("feature-angle");
+  // the cap is --edge-size, or the edge of a regular tet of --max-volume
+  ro.max_edge = topt.edge_size > 0    ? topt.edge_size
+                : topt.max_volume > 0 ? std::cbrt(6 * std::sqrt(2.0) * topt.max_volume)
+                                      : 0;
+  RemeshReport rr;
+  TriSurface out;
+  try {
+    out = remesh_surface(input, ro, &rr);
+  } catch (const TopologyError& e) {
+    throw TopologyError(in + ": " + e.what() +
+                        "; --keep-surface meshes the input triangles as they are");
+  }
+  sum.stage("remesh", rr.seconds,
+            format("%zu -> %zu triangles, %zu patches, %zu feature edges, %zu corners, "
+                   "target edge %.3g-%.3g, volume %+.3f%%",
+                   rr.triangles_in, rr.triangles_out, rr.patches, rr.feature_edges,
+                   rr.corners, rr.min_length, rr.max_length, 100 * rr.volume_change_rel));
+  sum.json()
+      .add("remesh_triangles", rr.triangles_out)
+      .add("remesh_patches", rr.patches)
+      .add("remesh_corners", rr.corners)
+      .add("remesh_edge_min", rr.min_length)
+      .add("remesh_edge_max", rr.max_length)
+      .add("remesh_edge_mean", rr.mean_edge);
+  return out;
+}
+
+// The hex-count estimate, 4 hexes per tet, with the tets from two rules
+// measured on the samples (docs/meshing.md): with a volume bound, about
+// 3.5 tets per volume of a regular tet of the bound's edge (TetGen's
+// refinement leaves most tets well below the bound); from the surface
+// alone, about 0.05 n^1.5 tets for n triangles (cube and joint, remeshed:
+// 0.044 and 0.038). The larger one counts. A kept surface with poor
+// triangles can refine far beyond it.
+constexpr double kTetsPerBound = 3.5;
+constexpr double kTetsPerTriangle15 = 0.05;
+
+//! Refuses a request whose estimated hex count exceeds --max-hexes, before
+//! TetGen runs.
+void check_hex_estimate(const TriSurface& s, const TetOptions& topt,
+                        const Args& a, Summary& sum) {
+  const double volume = std::abs(signed_volume(s));
+  const double bound = topt.max_volume > 0 ? topt.max_volume
+                       : topt.edge_size > 0
+                           ? std::pow(topt.edge_size, 3) / (6 * std::sqrt(2.0))
+                           : 0;
+  const double by_volume = bound > 0 ? kTetsPerBound * volume / bound : 0;
+  const double by_surface =
+      kTetsPerTriangle15 * std::pow(static_cast<double>(s.triangles.size()), 1.5);
+  const double est = 4 * std::max(by_volume, by_surface);
+  sum.json().add("hexes_estimate", est);
+  const long long limit = a.integer("max-hexes");
+  if (est > static_cast<double>(limit))
+    throw InvalidInput(format(
+        "about %.3g hexes estimated (4 per tet; tets: %.3g from the volume %.4g "
+        "over the bound's regular tet, %.3g from %zu surface triangles), more "
+        "than --max-hexes %lld: give a larger --edge-size",
+        est, by_volume, volume, by_surface, s.triangles.size(), limit));
+}
+
+//! The fidelity of the hexes' boundary to the input surface; refuses above
+//! --max-deviation.
+void measure_fidelity(const HexMesh& hexes, const TriSurface& input,
+                      const std::string& in, const Args& a, Summary& sum) {
+  Timer t;
+  const SurfaceFidelity f =
+      compare_surfaces(input, boundary_triangles(hexes), a.real("feature-angle"));
+  sum.stage("fidelity", t.seconds(),
+            format("Hausdorff %.3g (%.2e of the diagonal), volume %+.3f%%, "
+                   "feature edges kept %zu/%zu",
+                   f.hausdorff, f.hausdorff_rel, 100 * f.volume_change_rel,
+                   f.feature_edges_kept, f.feature_edges));
+  sum.json()
+      .add("hausdorff", f.hausdorff)
+      .add("hausdorff_rel", f.hausdorff_rel)
+      .add("volume_change_pct", 100 * f.volume_change_rel)
+      .add("feature_edges", f.feature_edges)
+      .add("feature_edges_kept", f.feature_edges_kept);
+  if (a.has("max-deviation") && f.hausdorff > a.real("max-deviation"))
+    throw InvalidInput(in + format(": the hex mesh's boundary lies up to %.4g from the "
+                                   "surface, more than --max-deviation %.4g",
+                                   f.hausdorff, a.real("max-deviation")));
+}
+
+TetOptions tet_options(const Args& a) {
   TetOptions opt;
   opt.max_volume = a.has("max-volume") ? a.real("max-volume") : 0;
   opt.edge_size = a.has("edge-size") ? a.real("edge-size") : 0;
@@ -152,19 +254,28 @@ int run_mesh(const Args& a) {
   if (opt.radius_edge == 0 && opt.min_dihedral > 0)
     throw UsageError("--min-dihedral is part of the quality bound, which "
                      "--radius-edge 0 turns off");
+  return opt;
+}
+
+int run_mesh(const Args& a) {
+  const std::string in = a.positional[0];
+  const std::string out = a.text("output");
+  const TetOptions opt = tet_options(a);
   const CentroidPlacement centroid = parse_centroid_placement(a.text("centroid"));
 
   Outputs files;
   Summary sum;
   std::printf("tthex mesh %s -> %s\n", in.c_str(), out.c_str());
   Timer t;
-  TriSurface s = read_surface(in);
+  TriSurface input = read_surface(in);
   sum.stage("read", t.seconds(),
-            count(s.triangles.size(), "triangles") + ", " +
-                count(s.points.size(), "vertices"));
+            count(input.triangles.size(), "triangles") + ", " +
+                count(input.points.size(), "vertices"));
   Timer tc;
-  require_solid(s, in);
+  require_solid(input, in);
   sum.stage("surface check", tc.seconds(), "closed, manifold, no self-intersections");
+  const TriSurface s = prepare_surface(input, in, a, opt, sum);
+  check_hex_estimate(s, opt, a, sum);
   Timer tt;
   std::string switches;
   TetMesh tets = tetrahedralize(s, opt, &switches);
@@ -179,7 +290,8 @@ int run_mesh(const Args& a) {
   }
   sum.json()
       .add("input", in)
-      .add("surface_triangles", s.triangles.size())
+      .add("surface_triangles", input.triangles.size())
+      .add("feature_angle", a.real("feature-angle"))
       .add("tetgen_switches", switches)
       .add("tets", tets.num_tets())
       .add("tet_volume", tets.total_volume());
@@ -187,7 +299,10 @@ int run_mesh(const Args& a) {
                  {.full_quality = a.has("quality"), .check = true,
                   .smooth = a.has("no-smooth") ? "" : a.text("smooth"),
                   .iterations = static_cast<int>(a.integer("iterations")),
-                  .centroid = centroid});
+                  .centroid = centroid,
+                  .inspect = [&](const HexMesh& h) {
+                    measure_fidelity(h, input, in, a, sum);
+                  }});
   if (a.has("json")) sum.write_json(files, a.text("json"));
   files.commit();
   return kExitOk;
@@ -274,7 +389,7 @@ const Option kHexOut{.name = "output", .type = Type::Output, .meta = "OUT",
 
 const Register reg_mesh(Command{
     .name = "mesh",
-    .summary = "a closed surface -> TetGen tets -> 4 hexes per tet, smoothed",
+    .summary = "a closed surface -> remeshed -> TetGen tets -> 4 hexes per tet, smoothed",
     .args = {{"INPUT", Type::Input,
               "the surface; it must bound a solid (closed, manifold, no "
               "self-intersections)",
@@ -312,13 +427,33 @@ const Register reg_mesh(Command{
           .help = "smoothing sweeps", .def = "15", .min = 0, .max = 100000},
          {.name = "no-smooth",
           .help = "keep the raw dicing (every hex convex with planar faces)"},
+         {.name = "keep-surface",
+          .help = "mesh the input triangles exactly as they are (no remeshing: the "
+                  "boundary matches the input node for node)"},
+         {.name = "feature-angle", .type = Type::Real, .meta = "DEG",
+          .help = "an edge whose triangles' normals differ by more than DEG is a "
+                  "feature the remeshing keeps (and the fidelity counts)",
+          .def = "35", .min = 0, .max = 180, .min_open = true, .max_open = true},
+         {.name = "max-deviation", .type = Type::Real, .meta = "D",
+          .help = "refuse (no output) when the hexes' boundary lies farther than D "
+                  "from the input surface (two-sided Hausdorff distance)",
+          .min = 0},
+         {.name = "max-hexes", .type = Type::Int, .meta = "N",
+          .help = "refuse before TetGen runs when the estimated hex count exceeds N",
+          .def = "20000000", .min = 1},
          kJson,
          kQuality,
          {.name = "verbose", .help = "show TetGen's own output"}},
     .exclusive = {{"max-volume", "edge-size"},
                   {"no-smooth", "smooth"},
                   {"no-smooth", "iterations"}},
-    .notes = "TetGen's switches: -pz[q<Q>[/<MIN>]][a<V>]O2[o/<MAX>]Q with Q = "
+    .notes = "The surface is remeshed first (docs/meshing.md): features kept as "
+             "polylines, each patch between features with its own edge length from "
+             "its curvature, at most --edge-size (or --max-volume's regular edge, or "
+             "the diagonal / 30); --keep-surface skips it. The hex count is estimated "
+             "before TetGen as 4 hexes per tet, the tets the larger of 3.5 per volume "
+             "of a regular tet of the volume bound and 0.05 n^1.5 for n surface "
+             "triangles. TetGen's switches: -pz[q<Q>[/<MIN>]][a<V>]O2[o/<MAX>]Q with Q = "
              "--radius-edge (no q when 0), MIN = --min-dihedral (when > 0), V = the "
              "volume bound (--max-volume, or --edge-size's), MAX = --max-dihedral (when "
              "> 0); V instead of the last Q with --verbose. When TetGen's optimisation "
