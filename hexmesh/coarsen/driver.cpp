@@ -147,12 +147,68 @@ double run_floor(const HexMesh& m, const std::vector<double>& sj0,
 
 }  // namespace
 
+namespace {
+
+// One run's state: the Coarsener, the goal's count, what the region's
+// quality needs; sweep() is one sweep of the nodes with one block size.
+struct RunState {
+  HexMesh& m;
+  const CoarsenRunOptions& opt;
+  Coarsener& co;
+  GoalCount& goal;
+  CoarsenRun& run;
+  std::size_t input_slots;
+  std::vector<CellId> merged_cells, parents;
+  std::size_t merged_this_pass = 0, floor_refusals = 0;
+
+  [[nodiscard]] bool has_goal() const { return opt.target_ratio > 0 || opt.target_hexes > 0; }
+  [[nodiscard]] bool reached() const {
+    if (opt.target_hexes > 0 && m.num_cells() <= opt.target_hexes) return true;
+    return opt.target_ratio > 0 &&
+           static_cast<double>(goal.count()) <=
+               opt.target_ratio * static_cast<double>(run.goal_hexes_before);
+  }
+  void record(const CoarsenAttempt& at) {
+    if (at.merged) {
+      ++run.merged;
+      ++merged_this_pass;
+      for (int i = 0; i < at.n_cells; ++i)
+        if (at.cells[i].idx() < input_slots) merged_cells.push_back(at.cells[i]);
+      parents.push_back(at.a);
+      goal.merged(at);
+    } else {
+      ++run.refused;
+      ++run.refused_by[at.rule];
+      floor_refusals += at.rule == "verification: distorted";
+    }
+    if (opt.on_attempt) opt.on_attempt(at);
+  }
+  // Returns false when the goal was reached.
+  bool sweep(const std::vector<NodeId>& tried, const std::string& stage) {
+    Progress progress(stage, tried.size());
+    std::size_t done = 0;
+    for (NodeId v : tried) {
+      progress.tick(done++);
+      if (!m.is_alive(v)) continue;  // removed as redundant by a merge
+      const CoarsenAttempt at = co.coarsen_at(v);
+      record(at);
+      if (at.merged && has_goal() && reached()) {
+        progress.finish();
+        return false;
+      }
+    }
+    progress.finish();
+    return true;
+  }
+};
+
+}  // namespace
+
 CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
                          const CoarsenRunOptions& opt) {
   const std::vector<double> sj0 = slot_scaled_jacobians(m);
   if (!m.has_adjacency()) m.build_adjacency();
   HexMesh input = m;  // for the region's neighbours before
-  std::vector<CellId> merged_cells, parents;
   CoarsenOptions copt = opt.coarsen;
   copt.min_scaled_jacobian = run_floor(m, sj0, copt);
   keep_fine(m, opt.keep, copt);
@@ -164,14 +220,7 @@ CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
   run.quality_floor = co.min_scaled_jacobian();
   GoalCount goal(m, opt.regions);
   run.goal_hexes_before = goal.count();
-  const bool has_goal = opt.target_ratio > 0 || opt.target_hexes > 0;
-  auto reached = [&] {
-    if (opt.target_hexes > 0 && m.num_cells() <= opt.target_hexes) return true;
-    return opt.target_ratio > 0 &&
-           static_cast<double>(goal.count()) <=
-               opt.target_ratio * static_cast<double>(run.goal_hexes_before);
-  };
-  run.stopped = "passes";
+  RunState st{m, opt, co, goal, run, input.num_cell_slots(), {}, {}};
   // Each pass sweeps the nodes once per block size, the largest first: a
   // 2x2x2 sweep before any 2x2 or pair takes cells a block would need (on a
   // structured box, node order would otherwise start with the boundary's
@@ -179,53 +228,30 @@ CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
   std::vector<int> sizes;
   for (int size : {8, 4, 2})
     if (size <= opt.coarsen.max_cells && size >= opt.coarsen.min_cells) sizes.push_back(size);
+  run.stopped = "passes";
   for (long pass = 0; pass < opt.passes && run.stopped == "passes"; ++pass) {
-    if (has_goal && reached()) {
+    if (st.has_goal() && st.reached()) {
       run.stopped = "goal";
       break;
     }
     ++run.passes;
-    std::size_t merged_this_pass = 0, floor_refusals = 0;
+    st.merged_this_pass = st.floor_refusals = 0;
     for (int size : sizes) {
       co.set_cell_range(size, size);
       std::string stage = "coarsening";
       if (opt.passes > 1) stage += ", pass " + std::to_string(pass + 1);
       if (sizes.size() > 1) stage += ", " + std::to_string(size) + "-cell merges";
-      Progress progress(stage, tried.size());
-      std::size_t done = 0;
-      for (NodeId v : tried) {
-        progress.tick(done++);
-        if (!m.is_alive(v)) continue;  // removed as redundant by a merge
-        const CoarsenAttempt at = co.coarsen_at(v);
-        if (at.merged) {
-          ++run.merged;
-          ++merged_this_pass;
-          for (int i = 0; i < at.n_cells; ++i)
-            if (at.cells[i].idx() < input.num_cell_slots())
-              merged_cells.push_back(at.cells[i]);
-          parents.push_back(at.a);
-          goal.merged(at);
-        } else {
-          ++run.refused;
-          ++run.refused_by[at.rule];
-          floor_refusals += at.rule == "verification: distorted";
-        }
-        if (opt.on_attempt) opt.on_attempt(at);
-        if (at.merged && has_goal && reached()) {
-          run.stopped = "goal";
-          break;
-        }
+      if (!st.sweep(tried, stage)) {
+        run.stopped = "goal";
+        break;
       }
-      progress.finish();
-      if (run.stopped == "goal") break;
     }
-    if (run.stopped == "goal") break;
-    if (merged_this_pass == 0)
-      run.stopped = floor_refusals > 0 ? "quality-floor" : "no-progress";
+    if (run.stopped == "passes" && st.merged_this_pass == 0)
+      run.stopped = st.floor_refusals > 0 ? "quality-floor" : "no-progress";
   }
   run.goal_hexes_after = goal.count();
   run.boundary_area = co.boundary_area();
-  run.region = region_quality(input, sj0, merged_cells, m, parents);
+  run.region = region_quality(input, sj0, st.merged_cells, m, st.parents);
   return run;
 }
 
