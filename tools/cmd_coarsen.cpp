@@ -147,6 +147,8 @@ int run(const Args& a) {
     std::printf("    refused by %-*s %8zu\n", width, rule.c_str(), n);
     jr.add(rule, n);
   }
+  Json jb;
+  for (const auto& [rule, n] : run.block_refused_by) jb.add(rule, n);
   const auto sj = compute_scaled_jacobian(m, {.threads = 0});
   double mn = 1, mean = 0;
   for (double x : sj) {
@@ -179,6 +181,7 @@ int run(const Args& a) {
     sum.json().add("input", in).add("hexes_before", cells0).add("hexes", m.num_cells())
         .add("nodes_before", nodes0).add("nodes", m.num_nodes()).add("merged", merged)
         .add("refused", refused).add_raw("refused_by", jr.str(2))
+        .add_raw("block_refused_by", jb.str(2))
         .add("scaled_jacobian_min", mn).add("scaled_jacobian_mean", mean)
         .add("inverted", r.inverted).add("boundary_area", run.boundary_area)
         .add("quality_floor", run.quality_floor).add("passes", static_cast<long long>(run.passes))

@@ -168,7 +168,13 @@ struct RunState {
            static_cast<double>(goal.count()) <=
                opt.target_ratio * static_cast<double>(run.goal_hexes_before);
   }
-  void record(const CoarsenAttempt& at) {
+  // A block sweep's refusal is no attempt of the node's yet (the pair
+  // sweep tries it next): counted apart, not logged.
+  void record(const CoarsenAttempt& at, bool last_size) {
+    if (!at.merged && !last_size) {
+      ++run.block_refused_by[at.rule];
+      return;
+    }
     if (at.merged) {
       ++run.merged;
       ++merged_this_pass;
@@ -184,14 +190,14 @@ struct RunState {
     if (opt.on_attempt) opt.on_attempt(at);
   }
   // Returns false when the goal was reached.
-  bool sweep(const std::vector<NodeId>& tried, const std::string& stage) {
+  bool sweep(const std::vector<NodeId>& tried, const std::string& stage, bool last_size) {
     Progress progress(stage, tried.size());
     std::size_t done = 0;
     for (NodeId v : tried) {
       progress.tick(done++);
       if (!m.is_alive(v)) continue;  // removed as redundant by a merge
       const CoarsenAttempt at = co.coarsen_at(v);
-      record(at);
+      record(at, last_size);
       if (at.merged && has_goal() && reached()) {
         progress.finish();
         return false;
@@ -241,7 +247,7 @@ CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
       std::string stage = "coarsening";
       if (opt.passes > 1) stage += ", pass " + std::to_string(pass + 1);
       if (sizes.size() > 1) stage += ", " + std::to_string(size) + "-cell merges";
-      if (!st.sweep(tried, stage)) {
+      if (!st.sweep(tried, stage, size == sizes.back())) {
         run.stopped = "goal";
         break;
       }

@@ -52,7 +52,11 @@ struct CoarsenRun {
   std::string stopped;
   //! The goal's hexes (in `regions`, or the whole mesh) before and after.
   std::size_t goal_hexes_before = 0, goal_hexes_after = 0;
-  std::map<std::string, std::size_t> refused_by;  //!< rule -> attempts
+  //! rule -> attempts. With blocks, a node's attempt in a pass is its
+  //! merge in any sweep, or the refusal of the last sweep (pairs).
+  std::map<std::string, std::size_t> refused_by;
+  //! rule -> refusals of the sweeps of blocks (8 or 4 cells) before it.
+  std::map<std::string, std::size_t> block_refused_by;
   double boundary_area = 0;  //!< after the run (the C5 invariant)
   double quality_floor = 0;  //!< the min scaled Jacobian merges had to keep
   RegionQuality region;

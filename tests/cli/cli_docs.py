@@ -29,7 +29,7 @@ SRC = os.environ.get("TTHEX_SRC", os.path.join(os.path.dirname(__file__), "..", 
 DOC = os.path.join(SRC, "docs", "cli.md")
 DATA = os.path.join(SRC, "data")
 # objects whose keys are names (stages, metrics, rules, material ids)
-NAMED = {"seconds", "metrics", "refused_by", "materials"}
+NAMED = {"seconds", "metrics", "refused_by", "block_refused_by", "materials"}
 passed = 0
 failed = 0
 
