@@ -41,7 +41,7 @@ struct TetOptions {
   //! grow by the factor `grading` per layer of elements away from a zone.
   //! Needs quality meshing (radius_edge > 0): TetGen asks for sizes only
   //! while it refines.
-  std::vector<SizeZone> zones;
+  std::vector<SizeZone> zones = {};
   double grading = 1.3;  //!< > 1
 };
 

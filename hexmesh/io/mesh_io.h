@@ -20,7 +20,7 @@
 namespace tthex {
 
 struct WriteOptions {
-  std::vector<CellField> cell_fields;
+  std::vector<CellField> cell_fields = {};
   //! Write the corners of transition elements only (the file then holds a
   //! non-conforming mesh: tthex info says so when it reads it back).
   bool drop_transitions = false;

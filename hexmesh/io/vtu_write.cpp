@@ -221,7 +221,7 @@ void write_slot_table(ArrayWriter& out, const VtuSource<Mesh>& a) {
   }));
   out.write(array("UInt8", "transition", 1, [&](auto& sink) {
     for (std::size_t c = 0; c < a.cell_slots(); ++c)
-      if (a.cell_alive(c)) sink.put(std::uint8_t{a.is_transition(c) ? 1 : 0});
+      if (a.cell_alive(c)) sink.put(static_cast<std::uint8_t>(a.is_transition(c) ? 1 : 0));
   }));
 }
 
