@@ -158,7 +158,9 @@ P3 centroid(const Mesh& m, FI f) {
 }
 
 // The length each patch needs to stay within tol of the input: over its
-// non-feature edges, the smaller of the chord rule sqrt(8 tol / kappa) for
+// non-feature edges, the smaller of the chord rule sqrt(27 tol / (8 kappa))
+// (an equilateral triangle of side a = 4/3 L, the longest CGAL keeps, lies
+// a^2 kappa / 6 inside a surface of curvature kappa at its centroid) for
 // the curvature kappa = theta / d (theta the angle between the two
 // triangles' normals, d the distance of their centroids, taken as at least
 // `floor`, which the sizing cannot resolve anyway and which keeps needle
@@ -178,7 +180,7 @@ std::vector<double> patch_need(const Mesh& m, const Features& f, double tol,
     if (!(theta > 0)) continue;
     const double d = std::max(floor, std::sqrt(CGAL::squared_distance(
                                          centroid(m, a), centroid(m, b))));
-    const double l = std::min(std::sqrt(8.0 * tol * d / theta), 3.0 * tol / sine);
+    const double l = std::min(std::sqrt(27.0 / 8.0 * tol * d / theta), 3.0 * tol / sine);
     double& n = need[f.patch[a]];
     n = std::min(n, l);
   }
@@ -418,8 +420,12 @@ TriSurface remesh_surface(const TriSurface& s, const RemeshOptions& opt,
     r.min_length = *std::min_element(sz.length.begin(), sz.length.end());
     r.max_length = *std::max_element(sz.length.begin(), sz.length.end());
     const double est = estimated_triangles(m, f, sz);
+    if (est > static_cast<double>(opt.max_triangles))
+      throw InvalidInput("remesh: the sizing would make about " +
+                         std::to_string(static_cast<long long>(est)) +
+                         " triangles (more than " + std::to_string(opt.max_triangles) +
+                         "); give a larger edge size");
     run_remeshing(m, f, corner, sz, opt.iterations);
-
     m.collect_garbage();
     out = from_mesh(m);
   } catch (const CGAL::Failure_exception& e) {

@@ -19,8 +19,9 @@ struct RemeshOptions {
   //! The longest target edge length (--edge-size); 0 = the bounding-box
   //! diagonal / 30.
   double max_edge = 0;
-  //! The largest chord error (sagitta L^2 kappa / 8) a patch's target
-  //! length may make on its most curved part; 0 = 7e-4 of the diagonal.
+  //! The largest distance a patch's triangles may leave the input by, on
+  //! its most curved part or across its sharpest non-feature crease
+  //! (docs/meshing.md); 0 = 7e-4 of the diagonal.
   double chord_tolerance = 0;
   //! The shortest target edge length; 0 = max_edge / 64.
   double min_edge = 0;
@@ -51,8 +52,9 @@ struct RemeshReport {
 //! slide, split and collapse; vertices where 3+ features meet, or where a
 //! feature polyline turns by more than the feature angle, stay fixed. Each
 //! patch between features gets its own target length (docs/meshing.md):
-//! L = sqrt(8 tol / kappa) for its largest curvature kappa, clamped to
-//! [min_edge, max_edge], then limited to `grading` times its neighbours'.
+//! the smallest over its edges of sqrt(27 tol / (8 kappa)) and
+//! 3 tol / sin(crease angle), clamped to [min_edge, max_edge], then limited
+//! to `grading` times its neighbours' and rounded down to a step of sqrt 2.
 //! \pre s passed require_solid() (closed, manifold, oriented outward)
 //! \throw TopologyError when the result is not a solid (closed, manifold,
 //! no self-intersection), InvalidInput for bad options or a triangle

@@ -9,7 +9,7 @@ CUBE="$DATA/cube.off" OPEN="$DATA/cylinder.off"
 "$TTHEX" generate plate -o "$WORK/plate.tth" >/dev/null
 "$TTHEX" generate box --n 4,2,2 -o "$WORK/box.tth" >/dev/null
 "$TTHEX" generate box --n 1,1,1 -o "$WORK/one.tth" >/dev/null
-"$TTHEX" mesh "$CUBE" -o "$WORK/cube.tth" --no-smooth --tets "$WORK/tets.vtu" >/dev/null
+"$TTHEX" mesh "$CUBE" -o "$WORK/cube.tth" --keep-surface --no-smooth --tets "$WORK/tets.vtu" >/dev/null
 PLATE="$WORK/plate.tth" BOX="$WORK/box.tth" HEX="$WORK/cube.tth" TETS="$WORK/tets.vtu"
 # files that exist but that no reader takes: a check that passes on them
 # before the error about them shows that it ran before the read
@@ -34,7 +34,9 @@ done
 check "tthex help mesh = tthex mesh --help" bash -c "diff <('$TTHEX' help mesh) <('$TTHEX' mesh --help)"
 
 echo "# mesh"
-M=("$TTHEX" mesh "$CUBE")
+# the cube's own 12 triangles (--keep-surface): these checks are about the
+# options and the outputs, and stay fast
+M=("$TTHEX" mesh "$CUBE" --keep-surface)
 new; refuse 2 "--edge-size 0" "edge-size: must be > 0, got '0'" "${M[@]}" -o "$O/x.vtu" --edge-size 0
 new; refuse 2 "--max-volume 0" "max-volume: must be > 0" "${M[@]}" -o "$O/x.vtu" --max-volume 0
 new; refuse 2 "--edge-size nan" "edge-size: not a finite number: 'nan'" "${M[@]}" -o "$O/x.vtu" --edge-size nan

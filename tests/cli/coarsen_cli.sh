@@ -57,7 +57,7 @@ assert abs(a-b)<=1e-12*abs(a), (a,b)"
 check "cylinder: .tth round trip identical" cmp -s "$WORK/cyl_c.tth" "$WORK/cyl_c2.tth"
 
 # a diced solid, with the no-shift option too
-"$TTHEX" mesh "$DATA/joint.off" -o "$WORK/joint.tth" --no-smooth >/dev/null
+"$TTHEX" mesh "$DATA/joint.off" -o "$WORK/joint.tth" --keep-surface --no-smooth >/dev/null
 for opt in "" --no-shift; do
   "$TTHEX" coarsen "$WORK/joint.tth" -o "$WORK/joint_c.tth" --region sphere:0,0,0,10 $opt --json "$WORK/jc.json" >/dev/null
   "$TTHEX" info "$WORK/joint_c.tth" --json "$WORK/jci.json" >/dev/null

@@ -6,7 +6,7 @@ source "$(dirname "$0")/lib.sh"
 jq_after() { /usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]][sys.argv[3]])" "$@"; }
 for f in "$DATA"/cube.off "$DATA"/cross.off "$DATA"/joint.off "$DATA"/part1.stl; do
   n=$(basename "$f"); n=${n%.*}
-  if ! "$TTHEX" mesh "$f" -o "$WORK/$n.tth" --no-smooth >"$WORK/$n.log" 2>&1; then
+  if ! "$TTHEX" mesh "$f" -o "$WORK/$n.tth" --keep-surface --no-smooth >"$WORK/$n.log" 2>&1; then
     bad "mesh $n: $(tail -1 "$WORK/$n.log")"; continue
   fi
   for m in iso skew ar thesis opt cond; do
@@ -26,8 +26,9 @@ sys.exit(0 if j['after']['scaled_jacobian_mean'] > j['before']['scaled_jacobian_
   "$TTHEX" info "$WORK/${n}_opt.vtu" --json "$WORK/$n.info.json" >/dev/null
   check "info ${n}_opt.vtu: topology ok" [ "$(json_get "$WORK/$n.info.json" topology_ok)" = True ]
 done
-# `tthex mesh` smooths with opt by default: the issue-5 floor on the joint
-"$TTHEX" mesh "$DATA/joint.off" -o "$WORK/jd.tth" --json "$WORK/jd.json" >"$WORK/jd.log" 2>&1 || bad "mesh joint (default smoothing): $(tail -1 "$WORK/jd.log")"
+# `tthex mesh` smooths with opt by default: the issue-5 floor on the joint's
+# own triangles (--keep-surface; the samples above are kept too, for speed)
+"$TTHEX" mesh "$DATA/joint.off" -o "$WORK/jd.tth" --keep-surface --json "$WORK/jd.json" >"$WORK/jd.log" 2>&1 || bad "mesh joint (default smoothing): $(tail -1 "$WORK/jd.log")"
 check "mesh joint: smoothed by default with opt" [ "$(json_get "$WORK/jd.json" smooth_method)" = opt ]
 check "mesh joint: smoothed min scaled Jacobian >= 0.2, raw < 0.2, none inverted" /usr/bin/python3 -c "
 import json,sys; j=json.load(open('$WORK/jd.json'))
