@@ -88,11 +88,11 @@ new; "${M[@]}" -o "$O/big.vtu" --tets "$O/t.vtu" >/dev/null
 tets_kb=$(( $(stat -c %s "$O/t.vtu") / 1024 + 1 )) hex_kb=$(( $(stat -c %s "$O/big.vtu") / 1024 ))
 check "mesh: the hexes' file is larger than the tets' ($tets_kb KiB < $hex_kb KiB)" [ "$tets_kb" -lt "$hex_kb" ]
 new; expect_exit 1 "mesh: the main output fails after --tets was written" "" "x\.vtu: write failed" -- \
-  bash -c "trap '' XFSZ; ulimit -f $tets_kb; exec '$TTHEX' mesh '$CUBE' -o '$O/x.vtu' --tets '$O/t.vtu' --json '$O/s.json'"
+  bash -c "trap '' XFSZ; ulimit -f $tets_kb; exec '$TTHEX' mesh '$CUBE' --keep-surface -o '$O/x.vtu' --tets '$O/t.vtu' --json '$O/s.json'"
 check "mesh: --tets and --json not left behind either" empty "$O"
 new; echo keep > "$O/x.vtu"
 expect_exit 1 "mesh: a failed run over an existing output" "" "write failed" -- \
-  bash -c "trap '' XFSZ; ulimit -f $tets_kb; exec '$TTHEX' mesh '$CUBE' -o '$O/x.vtu' --tets '$O/t.vtu'"
+  bash -c "trap '' XFSZ; ulimit -f $tets_kb; exec '$TTHEX' mesh '$CUBE' --keep-surface -o '$O/x.vtu' --tets '$O/t.vtu'"
 check "mesh: the existing output is kept as it was, nothing else left" [ "$(cat "$O/x.vtu")" = keep -a "$(ls "$O")" = x.vtu ]
 
 echo "# dice"
