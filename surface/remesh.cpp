@@ -328,7 +328,20 @@ void project_polylines(Mesh& m, const Features& f, Mesh::Property_map<VI, bool> 
     int n = 0;
     for (HI h : CGAL::halfedges_around_target(m.halfedge(v), m))
       if (f.edge[m.edge(h)]) along = h, ++n;
-    if (n == 2) m.point(v) = ref.on_polyline(sides(m, f, along), m.point(v));
+    if (n != 2) continue;
+    // a move that turns a face over (a vertex near a kink may find the
+    // other arm's segment closest) is not made
+    const P3 old = m.point(v);
+    std::vector<V3> before;
+    for (FI t : CGAL::faces_around_target(m.halfedge(v), m))
+      if (t != Mesh::null_face()) before.push_back(PMP::compute_face_normal(t, m));
+    m.point(v) = ref.on_polyline(sides(m, f, along), old);
+    std::size_t k = 0;
+    for (FI t : CGAL::faces_around_target(m.halfedge(v), m))
+      if (t != Mesh::null_face() && !(PMP::compute_face_normal(t, m) * before[k++] > 0.5)) {
+        m.point(v) = old;
+        break;
+      }
   }
 }
 
