@@ -158,7 +158,9 @@ P3 centroid(const Mesh& m, FI f) {
 }
 
 // The length each patch needs to stay within tol of the input: over its
-// non-feature edges, the smaller of the chord rule sqrt(8 tol / kappa) for
+// non-feature edges, the smaller of the chord rule sqrt(27 tol / (8 kappa))
+// (an equilateral triangle of side a = 4/3 L, the longest CGAL keeps, lies
+// a^2 kappa / 6 inside a surface of curvature kappa at its centroid) for
 // the curvature kappa = theta / d (theta the angle between the two
 // triangles' normals, d the distance of their centroids, taken as at least
 // `floor`, which the sizing cannot resolve anyway and which keeps needle
@@ -178,7 +180,7 @@ std::vector<double> patch_need(const Mesh& m, const Features& f, double tol,
     if (!(theta > 0)) continue;
     const double d = std::max(floor, std::sqrt(CGAL::squared_distance(
                                          centroid(m, a), centroid(m, b))));
-    const double l = std::min(std::sqrt(8.0 * tol * d / theta), 3.0 * tol / sine);
+    const double l = std::min(std::sqrt(27.0 / 8.0 * tol * d / theta), 3.0 * tol / sine);
     double& n = need[f.patch[a]];
     n = std::min(n, l);
   }
@@ -326,7 +328,20 @@ void project_polylines(Mesh& m, const Features& f, Mesh::Property_map<VI, bool> 
     int n = 0;
     for (HI h : CGAL::halfedges_around_target(m.halfedge(v), m))
       if (f.edge[m.edge(h)]) along = h, ++n;
-    if (n == 2) m.point(v) = ref.on_polyline(sides(m, f, along), m.point(v));
+    if (n != 2) continue;
+    // a move that turns a face over (a vertex near a kink may find the
+    // other arm's segment closest) is not made
+    const P3 old = m.point(v);
+    std::vector<V3> before;
+    for (FI t : CGAL::faces_around_target(m.halfedge(v), m))
+      if (t != Mesh::null_face()) before.push_back(PMP::compute_face_normal(t, m));
+    m.point(v) = ref.on_polyline(sides(m, f, along), old);
+    std::size_t k = 0;
+    for (FI t : CGAL::faces_around_target(m.halfedge(v), m))
+      if (t != Mesh::null_face() && !(PMP::compute_face_normal(t, m) * before[k++] > 0.5)) {
+        m.point(v) = old;
+        break;
+      }
   }
 }
 
@@ -418,8 +433,12 @@ TriSurface remesh_surface(const TriSurface& s, const RemeshOptions& opt,
     r.min_length = *std::min_element(sz.length.begin(), sz.length.end());
     r.max_length = *std::max_element(sz.length.begin(), sz.length.end());
     const double est = estimated_triangles(m, f, sz);
+    if (est > static_cast<double>(opt.max_triangles))
+      throw InvalidInput("remesh: the sizing would make about " +
+                         std::to_string(static_cast<long long>(est)) +
+                         " triangles (more than " + std::to_string(opt.max_triangles) +
+                         "); give a larger edge size");
     run_remeshing(m, f, corner, sz, opt.iterations);
-
     m.collect_garbage();
     out = from_mesh(m);
   } catch (const CGAL::Failure_exception& e) {

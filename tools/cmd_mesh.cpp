@@ -161,11 +161,11 @@ std::string format(const char* fmt, auto... v) {
   return buf;
 }
 
-//! Remeshes the input (unless --keep-surface) and reports it.
+//! Remeshes the input (with --remesh) and reports it.
 TriSurface prepare_surface(const TriSurface& input, const std::string& in,
                            const Args& a, const TetOptions& topt, Summary& sum) {
-  sum.json().add("remeshed", !a.has("keep-surface"));
-  if (a.has("keep-surface")) return input;
+  sum.json().add("remeshed", a.has("remesh"));
+  if (!a.has("remesh")) return input;
   RemeshOptions ro;
   ro.feature_angle_deg = a.real("feature-angle");
   // the cap is --edge-size, or the edge of a regular tet of --max-volume
@@ -178,7 +178,7 @@ TriSurface prepare_surface(const TriSurface& input, const std::string& in,
     out = remesh_surface(input, ro, &rr);
   } catch (const TopologyError& e) {
     throw TopologyError(in + ": " + e.what() +
-                        "; --keep-surface meshes the input triangles as they are");
+                        "; without --remesh the input triangles are meshed as they are");
   }
   sum.stage("remesh", rr.seconds,
             format("%zu -> %zu triangles, %zu patches, %zu feature edges, %zu corners, "
@@ -268,6 +268,9 @@ TetOptions tet_options(const Args& a) {
   opt.grading = a.real("grading");
   if (!opt.zones.empty() && opt.radius_edge == 0)
     throw UsageError("--size needs quality meshing, which --radius-edge 0 turns off");
+  for (const char* o : {"feature-angle", "max-deviation"})
+    if (a.has(o) && !a.has("remesh"))
+      throw UsageError(std::string("--") + o + " is a step of --remesh");
   if (opt.radius_edge == 0 && opt.min_dihedral > 0)
     throw UsageError("--min-dihedral is part of the quality bound, which "
                      "--radius-edge 0 turns off");
@@ -319,7 +322,8 @@ int run_mesh(const Args& a) {
                   .centroid = centroid,
                   .write = write_options(a),
                   .inspect = [&](const HexMesh& h) {
-                    measure_fidelity(h, input, in, a, sum);
+                    // the kept surface is the boundary by construction
+                    if (a.has("remesh")) measure_fidelity(h, input, in, a, sum);
                   }});
   if (a.has("json")) sum.write_json(files, a.text("json"));
   files.commit();
@@ -457,8 +461,12 @@ const Register reg_mesh(Command{
           .help = "smoothing sweeps", .def = "15", .min = 0, .max = 100000},
          {.name = "no-smooth",
           .help = "keep the raw dicing (every hex convex with planar faces)"},
+         {.name = "remesh",
+          .help = "remesh the surface first (docs/meshing.md; not the default yet: "
+                  "some remeshed samples self-intersect and are refused, and the "
+                  "element count grows several times on coarsely faceted inputs)"},
          {.name = "keep-surface",
-          .help = "mesh the input triangles exactly as they are (no remeshing: the "
+          .help = "mesh the input triangles exactly as they are (the default: the "
                   "boundary matches the input node for node)"},
          {.name = "feature-angle", .type = Type::Real, .meta = "DEG",
           .help = "an edge whose triangles' normals differ by more than DEG is a "
@@ -477,11 +485,12 @@ const Register reg_mesh(Command{
          {.name = "verbose", .help = "show TetGen's own output"}},
     .exclusive = {{"max-volume", "edge-size"},
                   {"no-smooth", "smooth"},
-                  {"no-smooth", "iterations"}},
-    .notes = "The surface is remeshed first (docs/meshing.md): features kept as "
+                  {"no-smooth", "iterations"},
+                  {"remesh", "keep-surface"}},
+    .notes = "With --remesh the surface is remeshed first (docs/meshing.md): features kept as "
              "polylines, each patch between features with its own edge length from "
              "its curvature, at most --edge-size (or --max-volume's regular edge, or "
-             "the diagonal / 30); --keep-surface skips it. The hex count is estimated "
+             "the diagonal / 30), and the fidelity to the input is measured. The hex count is estimated "
              "before TetGen as 4 hexes per tet, the tets the larger of 3.5 per volume "
              "of a regular tet of the volume bound and 0.05 n^1.5 for n surface "
              "triangles. TetGen's switches: -pz[q<Q>[/<MIN>]][a<V>]O2[o/<MAX>]Q with Q = "
