@@ -564,9 +564,11 @@ TEST(CoarsenBlock, FourCellsAroundAnEdge) {
     for (std::size_t v = 0; v < m.num_node_slots(); ++v)
       if (m.is_alive(NodeId(v))) co.coarsen_at(NodeId(v));
   EXPECT_LT(m.num_cells(), 36u);
-  for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
-    if (m.is_alive(CellId(c)))
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
+    if (m.is_alive(CellId(c))) {
       EXPECT_NEAR(hex_scaled_jacobian(m.cell_points(CellId(c))), 1.0, 1e-12);
+    }
+  }
   expect_invariants(m0, m, area0, co, true);
   EXPECT_NEAR(mesh_volume(m), 60.0, 1e-9);
 }
@@ -589,9 +591,11 @@ TEST(CoarsenBlock, StructuredBoxCoarsensByEight) {
   for (const auto& [n, k] : by_size) removed += static_cast<std::size_t>((n - 1) * k);
   EXPECT_EQ(m.num_cells(), 512u - removed);
   EXPECT_EQ(r.merged, static_cast<std::size_t>(by_size[2] + by_size[4] + by_size[8]));
-  for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
-    if (m.is_alive(CellId(c)))
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
+    if (m.is_alive(CellId(c))) {
       EXPECT_NEAR(hex_scaled_jacobian(m.cell_points(CellId(c))), 1.0, 1e-12);
+    }
+  }
   const auto t = check_topology(m);
   EXPECT_TRUE(t.ok()) << (t.problems.empty() ? "" : t.problems[0]);
   EXPECT_NEAR(mesh_volume(m), 512.0, 1e-9);
@@ -810,7 +814,9 @@ TEST(CoarsenRule, GradingWedgeInvertedOnSweeps) {
         const auto at = co.coarsen_at(NodeId(v));
         if (at.merged) continue;
         ++seen[at.rule];
-        if (check) EXPECT_TRUE(same_mesh(before, m)) << at.rule;
+        if (check) {
+          EXPECT_TRUE(same_mesh(before, m)) << at.rule;
+        }
       }
   };
   sweep(box_mesh(40, 4, 4, 40, 4, 4), {.max_cells = 2});
