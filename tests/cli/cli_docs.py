@@ -127,7 +127,7 @@ def json_runs(tmp):
         out.setdefault(cmd, []).append(json.loads(s) if path is None else json.load(open(path)))
 
     cube = os.path.join(DATA, "cube.off")
-    add("mesh", [cube, "-o", j("m.vtu"), "--tets", j("t.vtu"), "--quality", "--json", j("m1.json")], j("m1.json"))
+    add("mesh", [cube, "-o", j("m.vtu"), "--tets", j("t.vtu"), "--quality", "--remesh", "--json", j("m1.json")], j("m1.json"))
     add("mesh", [cube, "-o", j("m.tth"), "--no-smooth", "--json", j("m2.json")], j("m2.json"))
     add("dice", [j("t.vtu"), "-o", j("d.tth"), "--check", "--json", j("d1.json")], j("d1.json"))
     # one tet and a node no tet uses: repairable
