@@ -5,9 +5,7 @@
 # smoothed), printing the summary.
 source "$(dirname "${BASH_SOURCE[0]}")/scripts_common.sh"
 tthex_install_deps "${TTHEX_RUN_PACKAGES[@]}"
-tthex_install_web_deps
 tthex_build tthex >/dev/null
-tthex_build_web >/dev/null
 mkdir -p "$TTHEX_ROOT/out"
 "$TTHEX_ROOT/build/tthex" mesh "$TTHEX_ROOT/data/joint.off" -o "$TTHEX_ROOT/out/joint.vtu" \
   --tets "$TTHEX_ROOT/out/joint_tets.vtu" --json "$TTHEX_ROOT/out/joint.json" "$@"

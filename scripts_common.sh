@@ -52,7 +52,7 @@ tthex_build() {
   fi
 }
 
-# tthex view's page and its browser tests (test.sh; run.sh needs node only):
+# tthex view's page and its browser tests (test.sh; run.sh builds no page):
 # node and npm (the machine's own Node 20 when present: Debian's npm package
 # conflicts with it, so Debian's nodejs and npm only when node is missing),
 # Debian's chromium for the tests (no browser download), view/web's npm ci.
