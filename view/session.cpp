@@ -128,7 +128,7 @@ json Session::build_summary() {
           {"quality", {{"elements", qs.elements}, {"inverted", qs.inverted},
                        {"dp_nonpositive", qs.dp_nonpositive}, {"metrics", metrics}}},
           {"metrics", metric_names()},
-          {"coarsen_built", {{"2", true}, {"4", false}, {"8", false}}}};
+          {"coarsen_built", {{"2", true}, {"4", true}, {"8", true}}}};
 }
 
 NodeId Session::parse_node(const json& v) const {
@@ -167,10 +167,6 @@ json Session::coarsen(const json& req) {
   const long long n = req.contains("n") ? parse_integer(req["n"], "n") : 2;
   if (n != 2 && n != 4 && n != 8)
     throw RequestError(400, "n must be 2, 4 or 8, got " + std::to_string(n));
-  if (n != 2)
-    throw RequestError(501, std::to_string(n) + "-element coarsening is not built yet in the "
-                                "view (tthex coarsen --n " + std::to_string(n) + " has it): only "
-                                "2-element coarsening (two hexes into one) here");
   std::vector<NodeId> nodes;
   if (req.contains("nodes")) {
     if (!req["nodes"].is_array()) throw RequestError(400, "nodes: expected an array of node ids");
@@ -192,7 +188,9 @@ json Session::coarsen(const json& req) {
     throw RequestError(400, "coarsen: give \"nodes\": [ids] or \"region\": \"box:...\"");
   if (nodes.empty()) throw RequestError(400, "coarsen: no node to coarsen (empty list or region)");
   CoarsenRunOptions ro;
-  ro.coarsen.max_cells = static_cast<int>(n);  // the library's default tries blocks first
+  // exactly n cells per merge, as GITTH's codes 2, 4 and 8 (the library's
+  // default would try blocks first, then pairs)
+  ro.coarsen.min_cells = ro.coarsen.max_cells = static_cast<int>(n);
   json attempts = json::array();
   ro.on_attempt = [&attempts](const CoarsenAttempt& a) {
     if (attempts.size() >= 500) return;  // enough to show; counts are complete

@@ -19,7 +19,7 @@ check "cube remeshed: the estimate was made" py "$O/c.json" "j['hexes_estimate']
 "$TTHEX" mesh "$DATA/cube.off" -o "$O/k.tth" --no-smooth --keep-surface --json "$O/k.json" >"$WORK/k.log" 2>&1 \
   || bad "mesh cube --keep-surface: $(tail -1 "$WORK/k.log")"
 check "cube --keep-surface: no remesh stage" bash -c "! grep -q 'remesh ' '$WORK/k.log'"
-check "cube --keep-surface: TetGen's 6 tets of the 12 triangles, 24 hexes, exact" py "$O/k.json" "not j['remeshed'] and j['tets'] == 6 and j['hexes'] == 24 and j['hausdorff'] == 0"
+check "cube --keep-surface: TetGen's 6 tets of the 12 triangles, 24 hexes, no fidelity stage (the kept surface is the boundary)" py "$O/k.json" "not j['remeshed'] and j['tets'] == 6 and j['hexes'] == 24 and 'hausdorff' not in j"
 
 # a finely faceted sphere (icosahedron split 4 times, 5120 triangles): the
 # remeshed chords leave the input facets a little, within the bound but
@@ -74,7 +74,7 @@ expect_exit 2 "--max-hexes 0" "$N/x.tth" "max-hexes" -- "$TTHEX" mesh "$DATA/cub
 expect_exit 2 "--max-deviation -1" "$N/x.tth" "max-deviation" -- "$TTHEX" mesh "$DATA/cube.off" -o "$N/x.tth" --remesh --max-deviation -1
 expect_exit 2 "--feature-angle without --remesh" "$N/x.tth" "step of --remesh" -- \
   "$TTHEX" mesh "$DATA/cube.off" -o "$N/x.tth" --feature-angle 30
-expect_exit 2 "--remesh with --keep-surface" "$N/x.tth" "exclude" -- \
+expect_exit 2 "--remesh with --keep-surface" "$N/x.tth" "cannot be combined" -- \
   "$TTHEX" mesh "$DATA/cube.off" -o "$N/x.tth" --remesh --keep-surface
 check "refusals: nothing written" empty "$N"
 finish

@@ -146,7 +146,7 @@ def _():
     q = s0["quality"]["metrics"]["scaled_jacobian"]
     assert 0 < q["min"] <= q["mean"] <= q["max"] <= 1, q
     assert s0["undo"] == 0 and s0["redo"] == 0
-    assert s0["coarsen_built"] == {"2": True, "4": False, "8": False}
+    assert s0["coarsen_built"] == {"2": True, "4": True, "8": True}
 
 
 @case("node: id, position, elements, boundary flag; unknown and malformed ids refused")
@@ -189,16 +189,35 @@ BAD = [
 ]
 
 
+@case("coarsen 8 and 4 at a structured box's centre: one 2x2x2 block, or one 2x2 block; undo restores")
+def _():
+    box = os.path.join(work, "box.tth")
+    subprocess.run([TTHEX, "generate", "box", "--n", "4,4,4", "-o", box], check=True, stdout=subprocess.DEVNULL)
+    b = View(box, work)
+    try:
+        h0 = b.json("/api/summary")[1]["hexes"]
+        centre = 2 + 2 * 5 + 2 * 25 + 1  # node (2, 2, 2) of the 5 x 5 x 5 lattice, 1-based
+        s, r = b.json("/api/coarsen", {"nodes": [centre], "n": 8})
+        assert s == 200 and r["merged"] == 1, (s, r)
+        assert b.json("/api/summary")[1]["hexes"] == h0 - 7
+        q = b.json("/api/summary")[1]["quality"]["metrics"]["scaled_jacobian"]
+        assert abs(q["min"] - 1) < 1e-12, q  # the parent is a cube too
+        assert b.json("/api/undo", {})[1]["summary"]["hexes"] == h0
+        # the same node with n = 4: one of the 2x2 blocks around its edges
+        s, r = b.json("/api/coarsen", {"nodes": [centre], "n": 4})
+        assert s == 200 and r["merged"] == 1, (s, r)
+        assert b.json("/api/summary")[1]["hexes"] == h0 - 3
+        assert b.json("/api/undo", {})[1]["summary"]["hexes"] == h0
+    finally:
+        b.stop()
+
+
 @case("bad requests: 4xx with a message, the server up, the mesh unchanged")
 def _():
     for path, raw, code in BAD:
         s, b = v.req(path, raw=raw) if raw is not None else v.req(path)
         e = json.loads(b)
         assert s == code and e.get("error"), (path, raw, s, b)
-    s, e = v.json("/api/coarsen", {"nodes": [1], "n": 4})
-    assert s == 501 and "not built yet" in e["error"], (s, e)
-    s, e = v.json("/api/coarsen", {"nodes": [1], "n": 8})
-    assert s == 501 and "not built yet" in e["error"], (s, e)
     s, b = v.req("/api/coarsen", raw=b'{"nodes": [' + b"1," * (1 << 20) + b'1]}')
     assert s == 413, s
     s1 = v.json("/api/summary")[1]

@@ -127,8 +127,8 @@ try {
     await waitText('node-info', `t.startsWith('node ${merge}\\n')`);
     const info = await text('node-info');
     check(/elements/.test(info) && /interior/.test(info), `node info: ${info}`);
-    check(await page.getByTestId('coarsen-4').isDisabled(), 'coarsen 4 is not greyed');
-    check(await page.getByTestId('coarsen-8').isDisabled(), 'coarsen 8 is not greyed');
+    check(await page.getByTestId('coarsen-4').isEnabled(), 'coarsen 4 is greyed');
+    check(await page.getByTestId('coarsen-8').isEnabled(), 'coarsen 8 is greyed');
     await page.getByTestId('coarsen-2').click();
     await waitText('hex-count', `t === '${hexes0 - 1}'`);
     await waitText('message', '/merged 1 pair/.test(t)');

@@ -182,7 +182,7 @@ async function selectNode(id, announce = true) {
     $('node-info').classList.add('dim');
     if (announce) message(e.message, 'error');
   }
-  $('coarsen-2').disabled = !state.node;
+  $('coarsen-2').disabled = !state.node;  // 4 and 8: showSummary, as built
   if (state.summary) showSummary(state.summary);
 }
 
@@ -274,7 +274,8 @@ function wire() {
   };
   $('node-go').addEventListener('click', go);
   $('node-input').addEventListener('keydown', (e) => { if (e.key === 'Enter') go(); });
-  $('coarsen-2').addEventListener('click', () => state.node && coarsen({ nodes: [state.node.id], n: 2 }, `coarsen 2 at node ${state.node.id}`));
+  for (const n of [2, 4, 8])
+    $(`coarsen-${n}`).addEventListener('click', () => state.node && coarsen({ nodes: [state.node.id], n }, `coarsen ${n} at node ${state.node.id}`));
   $('coarsen-region').addEventListener('click', () => {
     const spec = $('region-spec').value.trim();
     if (spec) coarsen({ region: spec, n: 2 }, `coarsen 2 in ${spec}`);
