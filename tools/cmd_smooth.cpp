@@ -35,12 +35,16 @@ int run(const Args& a) {
   opt.threads = static_cast<unsigned>(a.integer("threads"));
   opt.boundary_slide = !a.has("no-slide");
   opt.polish_sweeps = static_cast<int>(a.integer("polish"));
+  opt.full_sweeps = static_cast<int>(a.integer("full-sweeps"));
   opt.joint_patches = static_cast<std::size_t>(a.integer("joint"));
   opt.joint_target = a.real("joint-target");
   if (opt.method != SmoothMethod::opt)
     for (const char* o : {"polish", "joint", "joint-target"})
       if (a.has(o))
         throw UsageError(std::string("--") + o + " is a step of --method opt only");
+  if (a.has("full-sweeps") && opt.method != SmoothMethod::opt &&
+      opt.method != SmoothMethod::cond)
+    throw UsageError("--full-sweeps is a step of --method opt or cond only");
   if (a.has("weight") && opt.method != SmoothMethod::iso &&
       opt.method != SmoothMethod::thesis)
     throw UsageError("--weight is eq 3.1's weight: --method iso or thesis only");
@@ -107,6 +111,11 @@ const Register reg(Command{
          {.name = "iterations", .type = Type::Int, .meta = "N",
           .help = "sweeps over the nodes (a sweep that moves nothing ends early)",
           .def = "15", .min = 0, .max = 100000},
+         {.name = "full-sweeps", .type = Type::Int, .meta = "N",
+          .help = "opt, cond: sweeps over every node; the later ones visit only the "
+                  "nodes of the hexes under 0.4 and around far moves (N >= --iterations: "
+                  "every sweep visits every node)",
+          .def = "7", .min = 0, .max = 100000},
          {.name = "polish", .type = Type::Int, .meta = "N",
           .help = "opt: node-by-node polish passes over the hexes under 0.35",
           .def = "20", .min = 0, .max = 100000},

@@ -577,6 +577,58 @@ void polish_passes(OptRun& r, const std::vector<std::vector<NodeId>>& colours,
   }
 }
 
+// The thesis's smoothers and iso: every sweep over every node.
+void thesis_sweeps(OptRun& o, const std::vector<std::vector<NodeId>>& colours,
+                   SmoothReport& r) {
+  const SmoothOptions& opt = o.opt;
+  Engine& e = o.e;
+  std::vector<Scratch>& scratch = o.scratch;
+  std::vector<Counters>& counters = o.counters;
+  for (int it = 0; it < opt.iterations; ++it) {
+    const std::size_t before = o.accepted();
+    switch (opt.method) {
+      case SmoothMethod::iso:
+        iso_sweep(e, colours, opt.weight, scratch, counters);
+        break;
+      case SmoothMethod::skew:
+        skew_rotate_sweep(e, scratch[0], counters[0]);
+        break;
+      case SmoothMethod::ar:
+        ar_fix_sweep(e, scratch[0], counters[0]);
+        break;
+      case SmoothMethod::thesis:
+        skew_rotate_sweep(e, scratch[0], counters[0]);
+        ar_fix_sweep(e, scratch[0], counters[0]);
+        iso_sweep(e, colours, opt.weight, scratch, counters);
+        break;
+      default: return;
+    }
+    ++r.sweeps;
+    if (o.accepted() == before) break;
+  }
+}
+
+// The joint polish, its budget the work of the sweeps and polish passes.
+void run_joint_polish(OptRun& o, SmoothReport& r) {
+  const auto j0 = std::chrono::steady_clock::now();
+  // never more work than the sweeps and polish passes before it
+  std::size_t sweep_work = 0;
+  for (const Counters& c : o.counters) sweep_work += c.work;
+  const JointStats js =
+      joint_polish(o.e, o.opt.joint_target, o.opt.joint_patches, sweep_work,
+                   o.ref_len, o.scratch[0], o.counters[0]);
+  r.sweep_work = sweep_work;
+  r.joint_patches = js.patches;
+  r.joint_improved = js.improved;
+  r.joint_locked = js.locked;
+  r.joint_capped = js.capped;
+  r.joint_bad = js.bad;
+  r.joint_work = js.work;
+  r.joint_budget_hit = js.budget_hit;
+  r.joint_seconds = std::chrono::duration<double>(
+                        std::chrono::steady_clock::now() - j0).count();
+}
+
 }  // namespace
 
 SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
@@ -611,8 +663,6 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
   o.counters.resize(nt);
   o.patches.resize(nt);
   o.sp = {opt.sj_sharpness, opt.sj_barrier, opt.sj_floor};
-  std::vector<Scratch>& scratch = o.scratch;
-  std::vector<Counters>& counters = o.counters;
   if (optimiser) {
     o.ref_len.assign(m.num_node_slots(), 0.0);
     o.step_memory.assign(m.num_node_slots(), 0.0f);
@@ -627,28 +677,8 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
     // hexes: graded meshes keep the full sweeps
     opt_sweeps(o, colours, opt.active_set && r.hanging_nodes == 0, r);
   }
-  for (int it = 0; !optimiser && it < opt.iterations; ++it) {
-    const std::size_t before = o.accepted();
-    switch (opt.method) {
-      case SmoothMethod::iso:
-        iso_sweep(e, colours, opt.weight, scratch, counters);
-        break;
-      case SmoothMethod::skew:
-        skew_rotate_sweep(e, scratch[0], counters[0]);
-        break;
-      case SmoothMethod::ar:
-        ar_fix_sweep(e, scratch[0], counters[0]);
-        break;
-      case SmoothMethod::thesis:
-        skew_rotate_sweep(e, scratch[0], counters[0]);
-        ar_fix_sweep(e, scratch[0], counters[0]);
-        iso_sweep(e, colours, opt.weight, scratch, counters);
-        break;
-      default: break;
-    }
-    ++r.sweeps;
-    if (o.accepted() == before) break;
-  }
+  else
+    thesis_sweeps(o, colours, r);
   const auto ti = std::chrono::steady_clock::now();
   r.iterate_seconds = std::chrono::duration<double>(ti - t1).count();
   if (opt.method == SmoothMethod::opt && opt.iterations > 0) {
@@ -656,28 +686,10 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
     r.polish_seconds = std::chrono::duration<double>(
                            std::chrono::steady_clock::now() - ti).count();
     e.set_dependent_floor(-2.0);  // the joint polish moves no parent
-    if (opt.joint_patches > 0) {
-      const auto j0 = std::chrono::steady_clock::now();
-      // never more work than the sweeps and polish passes before it
-      std::size_t sweep_work = 0;
-      for (const Counters& c : counters) sweep_work += c.work;
-      const JointStats js =
-          joint_polish(e, opt.joint_target, opt.joint_patches, sweep_work,
-                       o.ref_len, scratch[0], counters[0]);
-      r.sweep_work = sweep_work;
-      r.joint_patches = js.patches;
-      r.joint_improved = js.improved;
-      r.joint_locked = js.locked;
-      r.joint_capped = js.capped;
-      r.joint_bad = js.bad;
-      r.joint_work = js.work;
-      r.joint_budget_hit = js.budget_hit;
-      r.joint_seconds = std::chrono::duration<double>(
-                            std::chrono::steady_clock::now() - j0).count();
-    }
+    if (opt.joint_patches > 0) run_joint_polish(o, r);
   }
   Counters total;
-  for (const auto& c : counters) total.add(c);
+  for (const auto& c : o.counters) total.add(c);
   r.moves_tried = total.tried;
   r.accepted = total.accepted;
   r.reverted = total.reverted;
