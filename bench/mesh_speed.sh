@@ -2,9 +2,12 @@
 # Wall time of the default `tthex mesh` per stage against TetGen's own time,
 # and the smoothed quality. One line per sample: TetGen, dice, the
 # smoothing's stages (classify + colour, the sweeps, the polish passes, the
-# joint polish), the whole run (wall time of the process), total/TetGen, and the final min / mean
-# scaled Jacobian. The target is total/TetGen <= 3 on samples of
-# >= 100k tets with the quality no worse than before.
+# joint polish), the whole run (wall time of the process), total/TetGen,
+# the final min / mean scaled Jacobian, and `visits`: the node visits of the
+# sweeps and polish passes per movable node (15 full sweeps: 15 plus the
+# polish's share), the machine-independent figure of the smoothing's work.
+# The target is total/TetGen <= 3 on samples of >= 100k tets with
+# the quality no worse than before.
 # usage: bench/mesh_speed.sh [TTHEX] [SAMPLE:MAXVOL ...]
 #   SAMPLE is a file in data/; MAXVOL is --max-volume (0: TetGen's default
 #   sizing). Default samples: joint, hinge, part1 refined to >= 100k tets,
@@ -16,8 +19,8 @@ W=$(mktemp -d); trap 'rm -rf "$W"' EXIT
 SAMPLES=("$@")
 [ ${#SAMPLES[@]} -eq 0 ] && SAMPLES=(joint.off:1e-5 hinge.stl:0.2 \
   part1.stl:0.0025 fandisk.off:0)
-printf "%-18s %8s %8s %7s %7s %7s %7s %7s %8s %7s %7s %8s %8s\n" sample tets hexes \
-  tetgen dice classif sweeps polish joint total ratio sj_min sj_mean
+printf "%-18s %8s %8s %7s %7s %7s %7s %7s %8s %7s %7s %8s %8s %7s\n" sample tets hexes \
+  tetgen dice classif sweeps polish joint total ratio sj_min sj_mean visits
 for s in "${SAMPLES[@]}"; do
   f=${s%%:*}; v=${s#*:}; [ "$v" = "$s" ] && v=0
   n=${f%.*}
@@ -36,10 +39,12 @@ import json, sys
 j = json.load(open(sys.argv[1])); s = j["seconds"]; q = j["quality"]
 tg = s["tetrahedralize"]; tot = float(sys.argv[3])
 g = lambda k: j.get(k, float("nan"))
-print("%-18s %8d %8d %7.2f %7.2f %7.2f %7.2f %7.2f %8.2f %7.2f %8.2f %8.4f %8.4f" % (
+mov = j.get("smooth_movable_nodes", 0)
+visits = j.get("smooth_node_visits", 0) / mov if mov else float("nan")
+print("%-18s %8d %8d %7.2f %7.2f %7.2f %7.2f %7.2f %8.2f %7.2f %8.2f %8.4f %8.4f %7.2f" % (
     sys.argv[2], j["tets"], j["hexes"], tg, s["dice"],
     g("smooth_classify_seconds"), g("smooth_sweeps_seconds"),
     g("smooth_polish_seconds"), g("smooth_joint_seconds"), tot, tot / tg,
-    q["scaled_jacobian_min"], q["scaled_jacobian_mean"]))
+    q["scaled_jacobian_min"], q["scaled_jacobian_mean"], visits))
 PY
 done

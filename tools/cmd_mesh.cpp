@@ -78,7 +78,10 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
         .add("smooth_joint_seconds", sr.joint_seconds)
         .add("smooth_polish_passes", sr.polish_sweeps)
         .add("smooth_joint_patches", sr.joint_patches)
-        .add("smooth_surface_cap", sr.surface_cap);
+        .add("smooth_surface_cap", sr.surface_cap)
+        .add("smooth_node_visits", sr.sweep_visits + sr.polish_nodes)
+        .add("smooth_movable_nodes",
+             sr.interior_nodes + sr.plane_nodes + sr.line_nodes);
   }
   TopologyReport r;
   if (opt.check) {

@@ -20,6 +20,7 @@ constexpr double kEps0 = 0.02, kEpsMin = 1e-4;  // the active set's width
 constexpr int kSteps = 40;  // ascent steps per patch
 constexpr double kNear = 0.05;  // "near the worst" for the wider patch
 constexpr double kLengthMargin = 1.2;  // an edge this close to its floor
+constexpr double kAtCap = 1e-3;  // a hex this close to its surface cap
 
 // A hex and which of its 8 corners depend on the patch's nodes.
 struct JCell {
@@ -369,7 +370,10 @@ JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
       ++st.locked;
       continue;
     }
-    if (corner_cap(e, CellId(ci)) < target) {  // cannot reach the target
+    // the fixed boundary holds it at its cap, under the target: no patch
+    // can lift it (one under its cap still may, up to the cap)
+    if (const double cap = corner_cap(e, CellId(ci));
+        cap < target && qv >= cap - kAtCap) {
       capped[ci] = 1;
       ++st.capped;
       continue;

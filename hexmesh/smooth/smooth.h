@@ -99,7 +99,7 @@ struct SmoothOptions {
   //! opt: then the joint polish: hexes whose smallest corner scaled
   //! Jacobian is under joint_target, worst first, move all their movable
   //! corners together to raise the smallest corner that depends on them
-  //! (at most joint_patches hexes, at most 4 per hex under the target, and
+  //! (at most joint_patches hexes, at most 64 per hex under the target, and
   //! no more work than the sweeps and polish passes; 0 = off).
   double joint_target = 0.25;
   std::size_t joint_patches = 20000;
@@ -140,8 +140,8 @@ struct SmoothReport {
   //! joint polish: hexes skipped because their worst corner and its three
   //! edge neighbours are all fixed (nothing can lift them)
   std::size_t joint_locked = 0;
-  //! joint polish: hexes skipped because the fixed boundary caps them
-  //! under joint_target (surface_cap)
+  //! joint polish: hexes skipped because the fixed boundary holds them at
+  //! their cap (within 1e-3), under joint_target (surface_cap)
   std::size_t joint_capped = 0;
   std::size_t joint_bad = 0;    //!< hexes under joint_target at its start
   //! work units (hexes evaluated) of the sweeps and polish passes, and of

@@ -185,17 +185,20 @@ double corner_cap(const Engine& e, CellId c);
 //! depends on them (soft-min ascent, accepted only when the exact smallest
 //! rises). Serial. Bounded: at most `max_patches` patches, at most
 //! kPatchesPerBad patches per hex under the target at the start, and at
-//! most `max_work` work units (Counters::work); hexes whose corner_cap() is
-//! under the target are skipped at once.
+//! most `max_work` work units (Counters::work); a hex whose corner_cap() is
+//! under the target and that is already within 1e-3 of it is skipped at
+//! once.
 struct JointStats {
   std::size_t patches = 0, improved = 0;
   std::size_t locked = 0;  //!< skipped: the worst corner's nodes are all fixed
-  std::size_t capped = 0;  //!< skipped: corner_cap() under the target
+  std::size_t capped = 0;  //!< skipped: at its corner_cap(), under the target
   std::size_t bad = 0;     //!< hexes under the target at the start
   std::size_t work = 0;    //!< work units spent
   bool budget_hit = false; //!< stopped by a bound, not an empty heap
 };
-inline constexpr std::size_t kPatchesPerBad = 4;
+//! 64: the refined hinge (14 hexes under 0.25) needs 659 patches to reach
+//! its surface cap; 4 per hex stopped it at 0.2343 instead of 0.2418.
+inline constexpr std::size_t kPatchesPerBad = 64;
 JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
                         std::size_t max_work, const std::vector<double>& ref_len,
                         Scratch& s, Counters& k);

@@ -631,7 +631,7 @@ TEST(Smooth, ActiveSweepsAndPolishMatchSerial) {
 
 // The joint polish's budget is work, not time: with a target every hex is
 // under, it stops when it has spent the sweeps' work (one step over at
-// most) and tries at most kPatchesPerBad patches per poor hex.
+// most) and tries at most kPatchesPerBad (64) patches per poor hex.
 TEST(Smooth, JointPolishBudgetBoundsItsWork) {
   HexMesh m = diced_cube(5, 0.3, 4);
   const SmoothReport r = smooth(m, {.method = SmoothMethod::opt, .iterations = 1,
@@ -641,7 +641,7 @@ TEST(Smooth, JointPolishBudgetBoundsItsWork) {
   // one ascent step evaluates a patch (<= ~60 hexes) a dozen times
   EXPECT_LE(r.joint_work, r.sweep_work + 5000);
   EXPECT_GE(r.joint_work, r.sweep_work);
-  EXPECT_LE(r.joint_patches, 4 * r.joint_bad);
+  EXPECT_LE(r.joint_patches, 64 * r.joint_bad);
   EXPECT_EQ(r.after.inverted, 0u);
   // and a budget of a few patches per poor hex: one poor hex, few patches
   HexMesh g = box_mesh(3, 3, 3, 3, 3, 3);
@@ -649,7 +649,7 @@ TEST(Smooth, JointPolishBudgetBoundsItsWork) {
     if (g.point(NodeId(v)) == Point(1, 1, 1)) g.set_point(NodeId(v), Point(1.8, 1.8, 1.8));
   const SmoothReport rg = smooth(g, {.method = SmoothMethod::opt, .iterations = 1,
                                      .polish_sweeps = 0, .joint_target = 0.99});
-  EXPECT_LE(rg.joint_patches, 4 * rg.joint_bad);
+  EXPECT_LE(rg.joint_patches, 64 * rg.joint_bad);
   EXPECT_LT(rg.joint_bad, g.num_cells());
 }
 
