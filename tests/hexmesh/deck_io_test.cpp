@@ -11,6 +11,8 @@
 #include "hexmesh/fem/verify.h"
 
 #include <gtest/gtest.h>
+
+#include "mesh_test_support.h"
 #include <unistd.h>
 
 #include <filesystem>
@@ -22,23 +24,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class DeckIo : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("tthex_deck_io_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string put(const std::string& name, const std::string& text) const {
-    const std::string p = path(name);
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-  fs::path dir_;
-};
+class DeckIo : public test::TempDirTest {};
 
 // A 6 x 6 x 3 block coarsened everywhere (three passes: chains of hanging
 // nodes), two materials, one named; a dead node and a dead cell first, so
@@ -56,32 +42,8 @@ HexMesh coarsened_block() {
   return m;
 }
 
-std::size_t transitions(const HexMesh& m) {
-  std::size_t n = 0;
-  for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
-    n += m.is_alive(CellId(c)) && m.is_transition(CellId(c));
-  return n;
-}
+using test::transitions;
 
-// b is a re-read a: same live nodes (ids, positions), cells in order with
-// the same materials and 26 slots.
-void expect_same(const HexMesh& a, const HexMesh& b) {
-  ASSERT_EQ(a.num_nodes(), b.num_nodes());
-  ASSERT_EQ(a.num_cells(), b.num_cells());
-  for (std::size_t v = 0; v < a.num_node_slots(); ++v) {
-    if (!a.is_alive(NodeId(v))) continue;
-    ASSERT_LT(v, b.num_node_slots());
-    ASSERT_TRUE(b.is_alive(NodeId(v))) << v;
-    EXPECT_LT((a.point(NodeId(v)) - b.point(NodeId(v))).norm(), 1e-12) << v;  // %.14g / %16.8e
-  }
-  std::size_t j = 0;
-  for (std::size_t i = 0; i < a.num_cell_slots(); ++i) {
-    if (!a.is_alive(CellId(i))) continue;
-    const CellId c(i), d(j++);
-    EXPECT_EQ(a.material(c), b.material(d)) << i;
-    for (int s = 0; s < 26; ++s) EXPECT_EQ(a.slot(c, s), b.slot(d, s)) << i << " slot " << s;
-  }
-}
 
 void expect_refused(const std::string& file, const std::string& pattern) {
   try {
@@ -117,7 +79,7 @@ TEST_F(DeckIo, ExportsReadBackAsTheGradedMesh) {
       const std::string text = read_file(p);
       EXPECT_EQ(text.find("TTHEX PARENTS") != std::string::npos, exact);
       HexMesh r = read_hex_mesh(p);
-      expect_same(m, r);
+      test::expect_same_mesh(m, r, 1e-12);  // as decks print positions
       EXPECT_EQ(transitions(r), transitions(m));
       EXPECT_EQ(r.material_names().at(4), "STEEL");
       r.build_adjacency();

@@ -10,6 +10,8 @@
 #include "hexmesh/fem/verify.h"
 
 #include <gtest/gtest.h>
+
+#include "mesh_test_support.h"
 #include <unistd.h>
 
 #include <filesystem>
@@ -22,23 +24,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class GradedIo : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("tthex_graded_io_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string put(const std::string& name, const std::string& text) const {
-    const std::string p = path(name);
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-  fs::path dir_;
-};
+class GradedIo : public test::TempDirTest {};
 
 // A plate coarsened everywhere (the thesis's 6 x 10 x 1 plate and a 6 x 6 x 2
 // block), two materials on the block.
@@ -56,32 +42,8 @@ HexMesh coarsened(bool block) {
   return m;
 }
 
-std::size_t transitions(const HexMesh& m) {
-  std::size_t n = 0;
-  for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
-    n += m.is_alive(CellId(c)) && m.is_transition(CellId(c));
-  return n;
-}
+using test::transitions;
 
-// b is a re-read a: same live nodes (ids, positions), cells in order with the
-// same corners, materials and all 26 slots.
-void expect_same(const HexMesh& a, const HexMesh& b) {
-  ASSERT_EQ(a.num_nodes(), b.num_nodes());
-  ASSERT_EQ(a.num_cells(), b.num_cells());
-  for (std::size_t v = 0; v < a.num_node_slots(); ++v) {
-    if (!a.is_alive(NodeId(v))) continue;
-    ASSERT_LT(v, b.num_node_slots());
-    ASSERT_TRUE(b.is_alive(NodeId(v))) << v;
-    EXPECT_EQ(a.point(NodeId(v)), b.point(NodeId(v))) << v;
-  }
-  std::size_t j = 0;
-  for (std::size_t i = 0; i < a.num_cell_slots(); ++i) {
-    if (!a.is_alive(CellId(i))) continue;
-    const CellId c(i), d(j++);
-    EXPECT_EQ(a.material(c), b.material(d)) << i;
-    for (int s = 0; s < 26; ++s) EXPECT_EQ(a.slot(c, s), b.slot(d, s)) << i << " slot " << s;
-  }
-}
 
 TEST_F(GradedIo, CoarsenedMeshesRoundTripExactly) {
   for (bool block : {false, true}) {
@@ -99,7 +61,7 @@ TEST_F(GradedIo, CoarsenedMeshesRoundTripExactly) {
       const std::string p = path(std::string("c") + ext);
       write_hex_mesh(m, p);
       HexMesh r = read_hex_mesh(p);
-      expect_same(m, r);
+      test::expect_same_mesh(m, r);
       r.build_adjacency();
       const TopologyReport r1 = check_topology(r);
       EXPECT_TRUE(r1.ok()) << (r1.problems.empty() ? "" : r1.problems[0]);

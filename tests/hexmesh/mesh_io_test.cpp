@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "fixtures.h"
+#include "mesh_test_support.h"
 #include "hexmesh/generate.h"
 
 #include <gtest/gtest.h>
@@ -20,23 +21,7 @@ namespace {
 
 const std::string kFormats = TTHEX_DATA_DIR "/formats/";
 
-class MeshIo : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("tthex_mesh_io_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::string put(const std::string& name, const std::string& text) const {
-    const std::string p = path(name);
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-  fs::path dir_;
-};
+class MeshIo : public test::TempDirTest {};
 
 bool same_bits(const Point& a, const Point& b) {
   return std::memcmp(a.data(), b.data(), sizeof(double) * 3) == 0;
