@@ -45,6 +45,8 @@ class Neighbours {
  public:
   explicit Neighbours(const HexMesh& m)
       : m_(m), begin_(m.num_node_slots(), kNone), len_(m.num_node_slots(), 0) {}
+  //! v's list; valid until the next of() of a node not gathered yet (the
+  //! pool may then move).
   std::span<const NodeId> of(NodeId v) {
     if (begin_[v.idx()] == kNone) {
       begin_[v.idx()] = static_cast<std::uint32_t>(pool_.size());
@@ -114,6 +116,9 @@ NodeId fourth_corner(const HexMesh& m, CellId c, NodeId a, NodeId b, NodeId d) {
 std::vector<HalfFaceId> covering_faces(const HexMesh& m, CellId c, int lf, Neighbours& nb) {
   const auto q = m.face_corners(c, lf);
   const auto& cc = m.corners(c);
+  // gather all four first: gathering one may move the pool the others'
+  // spans point into; once every list is gathered, of() only reads
+  for (int k = 0; k < 4; ++k) (void)nb.of(q[k]);
   std::array<std::span<const NodeId>, 4> nbr;
   for (int k = 0; k < 4; ++k) nbr[k] = nb.of(q[k]);
   std::array<NodeId, 4> mid;
