@@ -199,7 +199,8 @@ Stage Coarsener::Impl::plan_block(NodeId v, NodeId w, int n, Plan& p) {
   p.n_members = n;
   int k = 0;
   for (CellId d : m.cells_of(v))
-    if (n == 8 || local_index(m.corners(d), w) >= 0) {
+    // the cells v is a corner of (not those it hangs in)
+    if (local_index(m.corners(d), v) >= 0 && (n == 8 || local_index(m.corners(d), w) >= 0)) {
       if (k == n) return kFaceMatch;
       p.members[k++] = d;
     }
@@ -270,6 +271,7 @@ std::size_t Coarsener::Impl::block_candidates(NodeId v, int n, Refusal& why) {
   edge_count_.clear();
   for (CellId d : cells) {
     const int kv = local_index(m.corners(d), v);
+    if (kv < 0) continue;  // v hangs in d (a slot node, no corner)
     for (int ax = 0; ax < 3; ++ax) {
       const NodeId w = m.corners(d)[partner(kv, ax)];
       if (ring_.insert(w)) edge_count_.push_back(0);
