@@ -6,7 +6,7 @@ source "$(dirname "$0")/lib.sh"
 CUBE="$DATA/cube.off"  # [-1, 1]^3
 "$TTHEX" mesh "$CUBE" -o "$WORK/u.tth" --edge-size 0.25 --no-smooth --tets "$WORK/u.vtu" >/dev/null 2>&1 \
   || bad "uniform mesh"
-"$TTHEX" mesh "$CUBE" -o "$WORK/g.tth" --edge-size 0.25 --size sphere:0,0,0,0.2:0.04 \
+"$TTHEX" mesh "$CUBE" -o "$WORK/g.tth" --edge-size 0.25 --size sphere:0,0,0,0.2:0.04 --no-smooth \
   --tets "$WORK/g.vtu" --json "$WORK/g.json" >"$WORK/g.log" 2>&1 || bad "graded mesh: $(tail -1 "$WORK/g.log")"
 # mean tet edge by distance from the zone: inside about H, growing outwards,
 # and the far part as coarse as the uniform mesh's
