@@ -306,26 +306,6 @@ TEST(Coarsen, DicedJitteredMesh) {
   Coarsener co(m);
   const double area0 = co.boundary_area();
   int merged = 0, refused = 0;
-  auto same = [](const HexMesh& x, const HexMesh& y) {
-    if (x.points() != y.points() || x.num_cells() != y.num_cells())
-      return false;
-    for (std::size_t c = 0; c < x.num_cell_slots(); ++c) {
-      const CellId id(c);
-      if (x.is_alive(id) != y.is_alive(id)) return false;
-      for (int s = 0; s < 26; ++s)
-        if (x.slot(id, s) != y.slot(id, s)) return false;
-      for (int lf = 0; lf < 6; ++lf)
-        if (x.opposite(half_face(id, lf)) != y.opposite(half_face(id, lf)) ||
-            x.is_master(half_face(id, lf)) != y.is_master(half_face(id, lf)))
-          return false;
-    }
-    for (std::size_t v = 0; v < x.num_node_slots(); ++v) {
-      auto a = x.cells_of(NodeId(v));
-      auto b = y.cells_of(NodeId(v));
-      if (!std::equal(a.begin(), a.end(), b.begin(), b.end())) return false;
-    }
-    return true;
-  };
   std::map<std::string, int> rules;
   for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
     if (!m.is_alive(NodeId(v))) continue;
@@ -335,7 +315,7 @@ TEST(Coarsen, DicedJitteredMesh) {
     refused += !at.merged;
     if (!at.merged) {
       ++rules[at.rule];
-      EXPECT_TRUE(same(before, m)) << "refusal changed the mesh: " << at.rule;
+      EXPECT_TRUE(same_mesh(before, m)) << "refusal changed the mesh: " << at.rule;
     }
   }
   EXPECT_GE(rules.size(), 3u);
