@@ -15,6 +15,9 @@ const state = {
   threshold: -Infinity,
   clipAxis: '', clipOffset: 0,
   node: null,   // {id, local, info}
+  // counts the user's selections: an answer or a refresh that started
+  // before a newer selection must not overwrite it
+  selections: 0,
   refusal: null,
   regionTool: false,
   busy: 0,
@@ -134,6 +137,7 @@ async function reload(summary) {
   // all three at once: the server answers them one after the other, the
   // page decodes one while the next arrives
   const first = window.__tthex.loads === 0;
+  const selection = state.selections;
   const [s, boundary, metric] = await Promise.all([
     first ? firstFetch.summary : summary ? Promise.resolve(summary) : getJson('/api/summary'),
     first ? firstFetch.boundary : getBlob('/api/boundary'),
@@ -146,7 +150,9 @@ async function reload(summary) {
   await loadMetric(metric);
   await loadCut();
   if (!window.__tthex.loads) view.fit();
-  if (state.node) await selectNode(state.node.id, false);
+  // the selected node's counts changed; unless the user picked another
+  // node meanwhile (that selection is newer than this refresh)
+  if (state.node && state.selections === selection) await selectNode(state.node.id, false);
   const t3 = performance.now();
   view.renderNow();
   const t4 = performance.now();
@@ -164,8 +170,10 @@ function nodeLocal(pos) {
 
 async function selectNode(id, announce = true) {
   hideRefusal();
+  const selection = ++state.selections;
   try {
     const info = await getJson(`/api/node/${encodeURIComponent(id)}`);
+    if (selection !== state.selections) return;  // a newer selection won
     state.node = { id: info.id, local: nodeLocal(info.position), info };
     const p = info.position.map((x) => formatValue(x)).join(', ');
     $('node-info').textContent = `node ${info.id}\nposition (${p})\n${info.elements} elements` +
@@ -176,6 +184,7 @@ async function selectNode(id, announce = true) {
     view.showMarker(state.node.local);
     if (announce) message('');
   } catch (e) {
+    if (selection !== state.selections) return;
     state.node = null;
     view.showMarker(null);
     $('node-info').textContent = e.message;
