@@ -14,7 +14,8 @@ TTHEX_RUN_PACKAGES=(cmake ninja-build g++ pkg-config libcgal-dev libgmp-dev libm
 # checked against (TetGen's program, gmsh, VTK, CalculiX) with Python to
 # drive it, GNU time for the memory figures, clang for the fuzzers.
 TTHEX_TEST_PACKAGES=(libgtest-dev libgmock-dev libbenchmark-dev tetgen python3 python3-numpy
-  python3-vtk9 gmsh python3-gmsh time calculix-ccx clang libclang-rt-14-dev)
+  python3-vtk9 gmsh python3-gmsh time calculix-ccx clang libclang-rt-14-dev
+  clang-format-14)
 
 # tthex_install_deps PACKAGE...: installs those of them that are missing.
 tthex_install_deps() {

@@ -34,7 +34,8 @@ void BM_CoarsenAttempts(benchmark::State& st) {
     std::vector<tthex::NodeId> nodes(attempts);
     if (st.range(1) == 1) {  // random nodes anywhere
       std::mt19937 rng(11);
-      std::uniform_int_distribution<std::size_t> pick(0, m->num_node_slots() - 1);
+      std::uniform_int_distribution<std::size_t> pick(0,
+                                                      m->num_node_slots() - 1);
       for (auto& v : nodes) v = tthex::NodeId(pick(rng));
     } else {  // a region: the 10,000 nodes nearest the centre, in id order
       const tthex::Point c = tthex::Point::Constant(n / 2.0);
@@ -57,10 +58,10 @@ void BM_CoarsenAttempts(benchmark::State& st) {
   }
   st.counters["hexes"] = static_cast<double>(hexes);
   st.counters["merged"] = static_cast<double>(merged);
-  st.counters["us/attempt"] = benchmark::Counter(
-      static_cast<double>(attempts) * 1e-6,
-      benchmark::Counter::kIsIterationInvariantRate |
-          benchmark::Counter::kInvert);
+  st.counters["us/attempt"] =
+      benchmark::Counter(static_cast<double>(attempts) * 1e-6,
+                         benchmark::Counter::kIsIterationInvariantRate |
+                             benchmark::Counter::kInvert);
 }
 // 24 n^3 hexes: n=11 -> 32k, n=35 -> 1.03M, n=56 -> 4.2M; second argument:
 // 0 = a region of 10,000 nodes around the centre (selective coarsening, the
@@ -70,7 +71,9 @@ void BM_CoarsenAttempts(benchmark::State& st) {
 BENCHMARK(BM_CoarsenAttempts)
     ->ArgsProduct({{11, 35, 56}, {0, 1}, {2, 8}})
     ->ArgNames({"n", "random", "cells"})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 }  // namespace
 

@@ -28,26 +28,27 @@ void BM_Dice(benchmark::State& st) {
     benchmark::DoNotOptimize(h);
   }
   st.counters["tets"] = static_cast<double>(t.num_tets());
-  st.counters["hexes/s"] = benchmark::Counter(
-      static_cast<double>(hexes), benchmark::Counter::kIsIterationInvariantRate);
+  st.counters["hexes/s"] =
+      benchmark::Counter(static_cast<double>(hexes),
+                         benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_Dice)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_BuildAdjacency(benchmark::State& st) {
   tthex::HexMesh h = tthex::dice(tets(), {.build_adjacency = false});
   for (auto _ : st) h.build_adjacency();
-  st.counters["hexes/s"] = benchmark::Counter(
-      static_cast<double>(h.num_cells()),
-      benchmark::Counter::kIsIterationInvariantRate);
+  st.counters["hexes/s"] =
+      benchmark::Counter(static_cast<double>(h.num_cells()),
+                         benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_BuildAdjacency)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_CheckTopology(benchmark::State& st) {
   tthex::HexMesh h = tthex::dice(tets());
   for (auto _ : st) benchmark::DoNotOptimize(tthex::check_topology(h));
-  st.counters["hexes/s"] = benchmark::Counter(
-      static_cast<double>(h.num_cells()),
-      benchmark::Counter::kIsIterationInvariantRate);
+  st.counters["hexes/s"] =
+      benchmark::Counter(static_cast<double>(h.num_cells()),
+                         benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_CheckTopology)->Unit(benchmark::kMillisecond)->UseRealTime();
 

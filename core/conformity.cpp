@@ -52,8 +52,10 @@ class Neighbours {
       begin_[v.idx()] = static_cast<std::uint32_t>(pool_.size());
       edge_neighbours(m_, v, pool_);
       std::sort(pool_.begin() + begin_[v.idx()], pool_.end());
-      pool_.erase(std::unique(pool_.begin() + begin_[v.idx()], pool_.end()), pool_.end());
-      len_[v.idx()] = static_cast<std::uint32_t>(pool_.size() - begin_[v.idx()]);
+      pool_.erase(std::unique(pool_.begin() + begin_[v.idx()], pool_.end()),
+                  pool_.end());
+      len_[v.idx()] =
+          static_cast<std::uint32_t>(pool_.size() - begin_[v.idx()]);
     }
     return {pool_.data() + begin_[v.idx()], len_[v.idx()]};
   }
@@ -88,7 +90,8 @@ NodeId hanging_on(const HexCorners& cc, NodeId b, std::span<const NodeId> na,
 }
 
 // A boundary half-face of another cell than c with exactly the corners q.
-HalfFaceId free_face(const HexMesh& m, const std::array<NodeId, 4>& q, CellId c) {
+HalfFaceId free_face(const HexMesh& m, const std::array<NodeId, 4>& q,
+                     CellId c) {
   const HalfFaceId g = m.find_face(q, c);
   return g.is_valid() && m.is_boundary(g) ? g : HalfFaceId();
 }
@@ -113,7 +116,8 @@ NodeId fourth_corner(const HexMesh& m, CellId c, NodeId a, NodeId b, NodeId d) {
 }
 
 // The finer boundary faces that cover boundary face lf of c, or none.
-std::vector<HalfFaceId> covering_faces(const HexMesh& m, CellId c, int lf, Neighbours& nb) {
+std::vector<HalfFaceId> covering_faces(const HexMesh& m, CellId c, int lf,
+                                       Neighbours& nb) {
   const auto q = m.face_corners(c, lf);
   const auto& cc = m.corners(c);
   // gather all four first: gathering one may move the pool the others'
@@ -143,7 +147,8 @@ std::vector<HalfFaceId> covering_faces(const HexMesh& m, CellId c, int lf, Neigh
     }
     return r;
   };
-  if (mid[0].is_valid() && mid[1].is_valid() && mid[2].is_valid() && mid[3].is_valid()) {
+  if (mid[0].is_valid() && mid[1].is_valid() && mid[2].is_valid() &&
+      mid[3].is_valid()) {
     const NodeId f = fourth_corner(m, c, q[0], mid[0], mid[3]);
     if (f.is_valid()) {
       auto r = all({{q[0], mid[0], f, mid[3]},
@@ -181,9 +186,11 @@ NonConformity find_nonconforming_faces(const HexMesh& m) {
       for (HalfFaceId g : fine) seen.insert(g.idx());
       ++r.coarse_faces;
       if (r.first.empty())
-        r.first = "face " + std::to_string(lf) + " of hex " + std::to_string(ci + 1) +
-                  " is covered by " + std::to_string(fine.size()) +
-                  " finer faces it is not linked to (their hanging nodes are no slots of it)";
+        r.first = "face " + std::to_string(lf) + " of hex " +
+                  std::to_string(ci + 1) + " is covered by " +
+                  std::to_string(fine.size()) +
+                  " finer faces it is not linked to (their hanging nodes are "
+                  "no slots of it)";
     }
   }
   r.faces = seen.size();

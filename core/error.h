@@ -40,7 +40,7 @@ class BackendError : public Error {
 }  // namespace tthex
 
 //! Always-on check (MFEM_VERIFY): throws tthex::Error with the message.
-#define TTHEX_CHECK(cond, msg)                                  \
-  do {                                                          \
-    if (!(cond)) throw ::tthex::Error(std::string(msg));        \
+#define TTHEX_CHECK(cond, msg)                           \
+  do {                                                   \
+    if (!(cond)) throw ::tthex::Error(std::string(msg)); \
   } while (false)

@@ -14,8 +14,7 @@ namespace tthex {
 AtomicWriter::AtomicWriter(std::string path) : path_(std::move(path)) {
   tmp_ = path_ + ".tmp-" + std::to_string(::getpid());
   f_ = std::fopen(tmp_.c_str(), "wb");
-  if (!f_)
-    throw IoError(path_ + ": cannot write: " + std::strerror(errno));
+  if (!f_) throw IoError(path_ + ": cannot write: " + std::strerror(errno));
   buf_ = new char[kBuf];
 }
 

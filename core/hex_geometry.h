@@ -31,8 +31,7 @@ inline Mat3 trilinear_jacobian(const HexPoints& x, Scalar r, Scalar s,
 }
 
 //! Position of the trilinear map at (r,s,t).
-inline Point trilinear_point(const HexPoints& x, Scalar r, Scalar s,
-                             Scalar t) {
+inline Point trilinear_point(const HexPoints& x, Scalar r, Scalar s, Scalar t) {
   Point p = Point::Zero();
   for (int a = 0; a < 8; ++a) {
     const auto& c = ref::kCornerRst[a];

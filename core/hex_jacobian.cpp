@@ -15,10 +15,12 @@ using namespace detail;
 
 // One Jacobian term of sj_kernel: a, b, c are the three edge vectors.
 template <int L, bool First>
-[[gnu::always_inline]] inline void sj_term(
-    const double* ax, const double* ay, const double* az, const double* bx,
-    const double* by, const double* bz, const double* cx, const double* cy,
-    const double* cz, double* s2, double* dg) {
+[[gnu::always_inline]] inline void sj_term(const double* ax, const double* ay,
+                                           const double* az, const double* bx,
+                                           const double* by, const double* bz,
+                                           const double* cx, const double* cy,
+                                           const double* cz, double* s2,
+                                           double* dg) {
   for (int l = 0; l < L; ++l) {
     const double la = (ax[l] * ax[l] + ay[l] * ay[l]) + az[l] * az[l];
     const double lb = (bx[l] * bx[l] + by[l] * by[l]) + bz[l] * bz[l];
@@ -43,7 +45,8 @@ template <int L, bool First>
 // same operations in the same order for any L, so results do not depend on
 // the batch size (L = 1 is the scalar path).
 template <int L>
-[[gnu::always_inline]] inline void sj_kernel(const double (&x)[8][3][L], double (&out)[L]) {
+[[gnu::always_inline]] inline void sj_kernel(const double (&x)[8][3][L],
+                                             double (&out)[L]) {
   double sj2[L], deg[L];
   double e[3][3][L];  // principal axes e1..e3, per coordinate
   for (int d = 0; d < 3; ++d)
@@ -78,7 +81,6 @@ inline double sj_one(const HexPoints& p) {
   return out[0];
 }
 
-
 // min_detj_centroid_gauss() (core/hex_geometry.h) for L hexes at once, in
 // the same structure of arrays: the same operations in the same order as
 // HexJacobian::det() (Eigen evaluates the columns coefficient-wise, the cross
@@ -102,7 +104,7 @@ template <int L>
       e[5][d][l] = (((x0 - x3) + (x1 - x2)) + (x7 - x4)) + (x6 - x5);
       e[6][d][l] = (((x1 - x0) + (x3 - x2)) + (x4 - x5)) + (x6 - x7);
     }
-  auto det = [&e](double r, double s, double t, double (&dt)[L]) {
+  auto det = [&e](double r, double s, double t, double(&dt)[L]) {
     const double st = s * t, rt = r * t, rs = r * s;
     for (int l = 0; l < L; ++l) {
       double j[3][3];
@@ -144,7 +146,8 @@ void for_batches(const HexPoints* x, std::size_t n, double* out, Kernel k) {
   for (std::size_t i = 0; i < n; i += kSjLanes) {
     const std::size_t m = std::min<std::size_t>(kSjLanes, n - i);
     for (int l = 0; l < kSjLanes; ++l) {
-      const HexPoints& h = x[i + std::min<std::size_t>(static_cast<std::size_t>(l), m - 1)];
+      const HexPoints& h =
+          x[i + std::min<std::size_t>(static_cast<std::size_t>(l), m - 1)];
       for (int a = 0; a < 8; ++a)
         for (int d = 0; d < 3; ++d) b[a][d][l] = h[a][d];
     }
@@ -179,7 +182,7 @@ double hex_min_detj_reported(const HexPoints& x) {
 void hex_scaled_jacobians(std::span<const HexPoints> x, std::span<double> out) {
   assert(out.size() >= x.size());
   for_batches(x.data(), x.size(), out.data(),
-              [](const double (&b)[8][3][kSjLanes], double (&r)[kSjLanes]) {
+              [](const double(&b)[8][3][kSjLanes], double(&r)[kSjLanes]) {
                 sj_batch(b, r);
               });
 }
@@ -188,7 +191,7 @@ void hex_min_detj_centroid_gauss(std::span<const HexPoints> x,
                                  std::span<double> out) {
   assert(out.size() >= x.size());
   for_batches(x.data(), x.size(), out.data(),
-              [](const double (&b)[8][3][kSjLanes], double (&r)[kSjLanes]) {
+              [](const double(&b)[8][3][kSjLanes], double(&r)[kSjLanes]) {
                 detj_batch(b, r);
               });
 }

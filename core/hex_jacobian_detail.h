@@ -1,7 +1,8 @@
-// tthex -- numeric primitives of the hex Jacobian kernels (core/hex_jacobian.cpp)
-// and the quality metrics (hexmesh/quality/metrics.cpp). Private: not
-// installed. Both use the same inline formulas, so the scaled Jacobian of
-// hex_quality() equals the batch kernel's to the bit.
+// tthex -- numeric primitives of the hex Jacobian kernels
+// (core/hex_jacobian.cpp) and the quality metrics
+// (hexmesh/quality/metrics.cpp). Private: not installed. Both use the same
+// inline formulas, so the scaled Jacobian of hex_quality() equals the batch
+// kernel's to the bit.
 #pragma once
 
 #include "core/hex_geometry.h"

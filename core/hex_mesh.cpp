@@ -55,8 +55,8 @@ struct HexMesh::Journal {
     ncs.clear();
     incidence.clear();
     inc_cells.clear();
-    for (Seen* s : {&seen_point, &seen_node, &seen_cell, &seen_hf, &seen_nc,
-                    &seen_inc})
+    for (Seen* s :
+         {&seen_point, &seen_node, &seen_cell, &seen_hf, &seen_nc, &seen_inc})
       s->ids.clear();
   }
 };
@@ -66,15 +66,24 @@ HexMesh::~HexMesh() = default;
 HexMesh::HexMesh(HexMesh&&) noexcept = default;
 HexMesh& HexMesh::operator=(HexMesh&&) noexcept = default;
 HexMesh::HexMesh(const HexMesh& o)
-    : points_(o.points_), node_alive_(o.node_alive_),
-      live_nodes_(o.live_nodes_), corners_(o.corners_),
-      material_(o.material_), cell_alive_(o.cell_alive_),
-      transition_(o.transition_), extra_(o.extra_),
-      free_extra_(o.free_extra_), live_cells_(o.live_cells_),
-      material_names_(o.material_names_), inc_offset_(o.inc_offset_),
-      inc_count_(o.inc_count_), inc_cells_(o.inc_cells_),
-      inc_overflow_(o.inc_overflow_), hf_opposite_(o.hf_opposite_),
-      hf_orient_(o.hf_orient_), nc_faces_(o.nc_faces_) {}
+    : points_(o.points_),
+      node_alive_(o.node_alive_),
+      live_nodes_(o.live_nodes_),
+      corners_(o.corners_),
+      material_(o.material_),
+      cell_alive_(o.cell_alive_),
+      transition_(o.transition_),
+      extra_(o.extra_),
+      free_extra_(o.free_extra_),
+      live_cells_(o.live_cells_),
+      material_names_(o.material_names_),
+      inc_offset_(o.inc_offset_),
+      inc_count_(o.inc_count_),
+      inc_cells_(o.inc_cells_),
+      inc_overflow_(o.inc_overflow_),
+      hf_opposite_(o.hf_opposite_),
+      hf_orient_(o.hf_orient_),
+      nc_faces_(o.nc_faces_) {}
 HexMesh& HexMesh::operator=(const HexMesh& o) {
   if (this != &o) {
     HexMesh tmp(o);
@@ -109,8 +118,8 @@ void HexMesh::log_node_alive(NodeId v) {
 }
 void HexMesh::log_cell(CellId c) {
   if (!journal_->seen_cell.insert(c.idx())) return;
-  Journal::CellSave s{c, corners_[c.idx()], material_[c.idx()],
-                      cell_alive_[c.idx()], {}};
+  Journal::CellSave s{
+      c, corners_[c.idx()], material_[c.idx()], cell_alive_[c.idx()], {}};
   for (int k = 8; k < 26; ++k) s.extra[k - 8] = slot(c, k);
   journal_->cells.push_back(s);
 }
@@ -121,9 +130,9 @@ void HexMesh::log_hf(HalfFaceId h) {
 void HexMesh::log_nc(HalfFaceId m) {
   if (!journal_->seen_nc.insert(m.idx())) return;
   auto it = nc_faces_.find(m.idx());
-  journal_->ncs.emplace_back(
-      m.idx(), it == nc_faces_.end() ? std::nullopt
-                                     : std::optional<NcFace>(it->second));
+  journal_->ncs.emplace_back(m.idx(), it == nc_faces_.end()
+                                          ? std::nullopt
+                                          : std::optional<NcFace>(it->second));
 }
 void HexMesh::log_incidence(NodeId v) {
   if (!journal_->seen_inc.insert(v.idx())) return;
@@ -152,8 +161,8 @@ void HexMesh::rollback_edit() {
   std::unique_ptr<Journal> j = std::move(journal_);  // stop journaling
   assert(points_.size() == j->n_nodes && corners_.size() == j->n_cells);
   for (auto it = j->incidence.rbegin(); it != j->incidence.rend(); ++it)
-    set_incident_list(it->v, std::span<const CellId>(
-                                 j->inc_cells.data() + it->off, it->len));
+    set_incident_list(
+        it->v, std::span<const CellId>(j->inc_cells.data() + it->off, it->len));
   for (auto it = j->ncs.rbegin(); it != j->ncs.rend(); ++it) {
     if (it->second)
       nc_faces_[it->first] = *it->second;
@@ -234,7 +243,6 @@ HexPoints HexMesh::cell_points(CellId c) const {
   return x;
 }
 
-
 void HexMesh::set_slot(CellId c, int s, NodeId v) {
   assert(s >= 8 && s < 26);
   if (journal_) log_cell(c);
@@ -265,9 +273,9 @@ void HexMesh::set_slot(CellId c, int s, NodeId v) {
 int HexMesh::num_slots_used(CellId c) const {
   const std::uint32_t t = transition_[c.idx()];
   if (t == kNone) return 8;
-  return 8 + static_cast<int>(std::count_if(
-                 extra_[t].begin(), extra_[t].end(),
-                 [](NodeId n) { return n.is_valid(); }));
+  return 8 +
+         static_cast<int>(std::count_if(extra_[t].begin(), extra_[t].end(),
+                                        [](NodeId n) { return n.is_valid(); }));
 }
 
 std::array<NodeId, 4> HexMesh::face_corners(CellId c, int lf) const {
@@ -671,7 +679,8 @@ void HexMesh::relink_cells(const std::vector<CellId>& cells) {
       if (nc.count != split.count) continue;
       set_nc(h, nc);
       matched_ids.push_back(h.idx());
-      for (int i = 0; i < nc.count; ++i) matched_ids.push_back(nc.slaves[i].idx());
+      for (int i = 0; i < nc.count; ++i)
+        matched_ids.push_back(nc.slaves[i].idx());
       break;
     }
   }
@@ -747,21 +756,22 @@ void check_cells(const HexMesh& m, std::size_t begin, std::size_t end,
       }
       if (!m.is_alive(cell_of(o))) {
         ++r.nonreciprocal;
-        problem("hex " + std::to_string(ci + 1) + " face " + std::to_string(lf) +
-                " links to removed hex " + std::to_string(cell_of(o).idx() + 1));
+        problem("hex " + std::to_string(ci + 1) + " face " +
+                std::to_string(lf) + " links to removed hex " +
+                std::to_string(cell_of(o).idx() + 1));
         continue;
       }
       if (m.is_master(o)) continue;  // slave side of a graded face
       if (m.opposite(o) != h) {
         ++r.nonreciprocal;
-        problem("hex " + std::to_string(ci + 1) + " face " + std::to_string(lf) +
-                " adjacency is not reciprocal");
+        problem("hex " + std::to_string(ci + 1) + " face " +
+                std::to_string(lf) + " adjacency is not reciprocal");
         continue;
       }
       if (sorted(m.face_corners(h)) != sorted(m.face_corners(o))) {
         ++r.nonreciprocal;
-        problem("hex " + std::to_string(ci + 1) + " face " + std::to_string(lf) +
-                " is linked to a face with other corners");
+        problem("hex " + std::to_string(ci + 1) + " face " +
+                std::to_string(lf) + " is linked to a face with other corners");
         continue;
       }
       if (h < o) ++r.interior_faces;
@@ -773,8 +783,9 @@ void check_cells(const HexMesh& m, std::size_t begin, std::size_t end,
 
 void require_adjacency(const HexMesh& m, std::string_view who) {
   if (!m.has_adjacency())
-    throw InvalidInput(std::string(who) +
-                       ": the mesh has no adjacency (call HexMesh::build_adjacency() first)");
+    throw InvalidInput(
+        std::string(who) +
+        ": the mesh has no adjacency (call HexMesh::build_adjacency() first)");
 }
 
 TopologyReport check_topology(const HexMesh& m) {
@@ -813,8 +824,8 @@ TopologyReport check_topology(const HexMesh& m) {
   const NonConformity open = find_nonconforming_faces(m);
   r.nonconforming_faces = open.faces;
   if (open.faces)
-    r.problems.push_back("non-conforming (" + std::to_string(open.faces) + " faces): " +
-                         open.first);
+    r.problems.push_back("non-conforming (" + std::to_string(open.faces) +
+                         " faces): " + open.first);
   for (std::size_t v = 0; v < nv; ++v)
     if (m.is_alive(NodeId(v)) && !used[v]) ++r.unused_nodes;
   if (r.unused_nodes)

@@ -259,7 +259,7 @@ struct TopologyReport {
   std::size_t nonreciprocal = 0, inverted = 0, bad_nodes = 0;
   std::size_t unused_nodes = 0;
   std::size_t nonconforming_faces = 0;  //!< NonConformity::faces
-  std::vector<std::string> problems;  //!< at most 20 messages
+  std::vector<std::string> problems;    //!< at most 20 messages
   [[nodiscard]] bool ok() const { return problems.empty(); }
 };
 

@@ -22,9 +22,9 @@ void Progress::report(std::size_t done) {
   const auto now = std::chrono::steady_clock::now();
   if (now - last_ < std::chrono::milliseconds(250)) return;
   last_ = now;
-  const double pct = total_ ? 100.0 * static_cast<double>(done) /
-                                  static_cast<double>(total_)
-                            : 0.0;
+  const double pct =
+      total_ ? 100.0 * static_cast<double>(done) / static_cast<double>(total_)
+             : 0.0;
   std::fprintf(stderr, "\r%s: %5.1f%%", stage_.c_str(), pct);
   std::fflush(stderr);
   printed_ = true;

@@ -31,8 +31,7 @@ class Timer {
  public:
   Timer() : t0_(std::chrono::steady_clock::now()) {}
   [[nodiscard]] double seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                         t0_)
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_)
         .count();
   }
 

@@ -31,26 +31,46 @@ inline constexpr int kFirstMidEdge = 8;
 inline constexpr int kFirstMidFace = 20;
 
 //! Parametric corner coordinates on [-1,1]^3 (r,s,t).
-inline constexpr std::array<std::array<int, 3>, 8> kCornerRst = {{
-    {-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1},
-    {-1, -1, 1},  {1, -1, 1},  {1, 1, 1},  {-1, 1, 1}}};
+inline constexpr std::array<std::array<int, 3>, 8> kCornerRst = {{{-1, -1, -1},
+                                                                  {1, -1, -1},
+                                                                  {1, 1, -1},
+                                                                  {-1, 1, -1},
+                                                                  {-1, -1, 1},
+                                                                  {1, -1, 1},
+                                                                  {1, 1, 1},
+                                                                  {-1, 1, 1}}};
 
 //! Edge e joins corners kEdge[e][0], kEdge[e][1]; its midedge slot is 8+e.
-inline constexpr std::array<std::array<int, 2>, 12> kEdge = {{
-    {0, 1}, {1, 2}, {2, 3}, {3, 0}, {4, 5}, {5, 6},
-    {6, 7}, {7, 4}, {0, 4}, {1, 5}, {2, 6}, {3, 7}}};
+inline constexpr std::array<std::array<int, 2>, 12> kEdge = {{{0, 1},
+                                                              {1, 2},
+                                                              {2, 3},
+                                                              {3, 0},
+                                                              {4, 5},
+                                                              {5, 6},
+                                                              {6, 7},
+                                                              {7, 4},
+                                                              {0, 4},
+                                                              {1, 5},
+                                                              {2, 6},
+                                                              {3, 7}}};
 
 //! Face f in the midface slots' order above (x-, x+, y-, y+, z-, z+); its
 //! midface slot is 20+f. Corners are listed so that the right-hand normal
 //! points OUT of the element (the x- and z- faces of the list above reversed).
-inline constexpr std::array<std::array<int, 4>, 6> kFace = {{
-    {0, 4, 7, 3}, {1, 2, 6, 5}, {0, 1, 5, 4},
-    {2, 3, 7, 6}, {0, 3, 2, 1}, {4, 5, 6, 7}}};
+inline constexpr std::array<std::array<int, 4>, 6> kFace = {{{0, 4, 7, 3},
+                                                             {1, 2, 6, 5},
+                                                             {0, 1, 5, 4},
+                                                             {2, 3, 7, 6},
+                                                             {0, 3, 2, 1},
+                                                             {4, 5, 6, 7}}};
 
 //! Edges of face f, kFaceEdge[f][i] joins kFace[f][i] and kFace[f][(i+1)%4].
-inline constexpr std::array<std::array<int, 4>, 6> kFaceEdge = {{
-    {8, 7, 11, 3}, {1, 10, 5, 9}, {0, 9, 4, 8},
-    {2, 11, 6, 10}, {3, 2, 1, 0}, {4, 5, 6, 7}}};
+inline constexpr std::array<std::array<int, 4>, 6> kFaceEdge = {{{8, 7, 11, 3},
+                                                                 {1, 10, 5, 9},
+                                                                 {0, 9, 4, 8},
+                                                                 {2, 11, 6, 10},
+                                                                 {3, 2, 1, 0},
+                                                                 {4, 5, 6, 7}}};
 
 //! Face opposite to face f.
 inline constexpr std::array<int, 6> kOppositeFace = {1, 0, 3, 2, 5, 4};

@@ -28,10 +28,10 @@ Region parse_region(const std::string& spec, const std::string& option) {
   Region r;
   if (kind == "box") {
     const auto v = parse_reals(rest, option + " box", 6);
-    r.lo = Point(std::min(v[0], v[3]), std::min(v[1], v[4]),
-                 std::min(v[2], v[5]));
-    r.hi = Point(std::max(v[0], v[3]), std::max(v[1], v[4]),
-                 std::max(v[2], v[5]));
+    r.lo =
+        Point(std::min(v[0], v[3]), std::min(v[1], v[4]), std::min(v[2], v[5]));
+    r.hi =
+        Point(std::max(v[0], v[3]), std::max(v[1], v[4]), std::max(v[2], v[5]));
   } else if (kind == "sphere") {
     const auto v = parse_reals(rest, option + " sphere", 4);
     if (!(v[3] > 0))
@@ -42,7 +42,8 @@ Region parse_region(const std::string& spec, const std::string& option) {
   } else {
     throw InvalidInput(option +
                        ": expected box:x0,y0,z0,x1,y1,z1 or sphere:x,y,z,r, "
-                       "got '" + spec + "'");
+                       "got '" +
+                       spec + "'");
   }
   return r;
 }

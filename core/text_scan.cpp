@@ -74,8 +74,8 @@ void split(std::string_view s, std::vector<std::string_view>& out,
 }
 
 std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' ||
-                        s.front() == '\r'))
+  while (!s.empty() &&
+         (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
     s.remove_prefix(1);
   while (!s.empty() &&
          (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
@@ -130,8 +130,8 @@ std::int64_t to_int(std::string_view tok, const char* what,
   const Scan s = scan_int(tok, v, {.plus = true});
   if (s == Scan::kOk) return v;
   if (s == Scan::kOutOfRange)
-    fail_line(file, line, std::string(what) + " '" + printable(tok) +
-                              "' is out of range");
+    fail_line(file, line,
+              std::string(what) + " '" + printable(tok) + "' is out of range");
   // integers written as reals ("10.0", "1.0e+01"), as TetGen attributes
   // and some exporters do, are accepted when integral
   double d = 0;
@@ -139,8 +139,9 @@ std::int64_t to_int(std::string_view tok, const char* what,
       d == std::floor(d) && std::fabs(d) < 9.0e15 &&
       tok.find_first_of(".eEdD") != std::string_view::npos)
     return static_cast<std::int64_t>(d);
-  fail_line(file, line, std::string("expected ") + what + ", found '" +
-                            printable(tok) + "'");
+  fail_line(
+      file, line,
+      std::string("expected ") + what + ", found '" + printable(tok) + "'");
 }
 
 double to_real(std::string_view tok, const char* what, const std::string& file,
@@ -150,16 +151,18 @@ double to_real(std::string_view tok, const char* what, const std::string& file,
     case Scan::kOk:
       return v;
     case Scan::kOutOfRange:
-      fail_line(file, line, std::string(what) + " '" + printable(tok) +
-                                "' is out of range");
+      fail_line(
+          file, line,
+          std::string(what) + " '" + printable(tok) + "' is out of range");
     case Scan::kNotFinite:
       fail_line(file, line,
                 std::string(what) + " '" + printable(tok) + "' is not finite");
     case Scan::kMalformed:
       break;
   }
-  fail_line(file, line, std::string("expected ") + what + ", found '" +
-                            printable(tok) + "'");
+  fail_line(
+      file, line,
+      std::string("expected ") + what + ", found '" + printable(tok) + "'");
 }
 
 void Tokens::skip_space_and_comments() {
@@ -194,8 +197,7 @@ std::string_view Tokens::next() {
 
 std::string_view Tokens::require(const char* what) {
   const std::string_view t = next();
-  if (t.empty())
-    fail(std::string("unexpected end of file, expected ") + what);
+  if (t.empty()) fail(std::string("unexpected end of file, expected ") + what);
   return t;
 }
 
@@ -230,9 +232,9 @@ void check_count(std::int64_t count, std::size_t min_bytes,
                  std::size_t bytes_left, const char* what,
                  const std::string& file, std::size_t line) {
   if (count < 0)
-    fail_line(file, line,
-              std::string("negative ") + what + " count " +
-                  std::to_string(count));
+    fail_line(
+        file, line,
+        std::string("negative ") + what + " count " + std::to_string(count));
   if (static_cast<std::uint64_t>(count) >
       bytes_left / std::max<std::size_t>(min_bytes, 1) + 1)
     fail_line(file, line,
@@ -245,11 +247,11 @@ void Tokens::check_count(std::int64_t count, std::size_t min_bytes,
   text::check_count(count, min_bytes, bytes_left(), what, file_, tok_line_);
 }
 
-
 std::size_t TextCursor::line_of(std::size_t pos) const {
   pos = std::min(pos, text_.size());
-  return 1 + static_cast<std::size_t>(
-                 std::count(text_.begin(), text_.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+  return 1 + static_cast<std::size_t>(std::count(
+                 text_.begin(),
+                 text_.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
 }
 
 void TextCursor::fail_at(std::size_t pos, const std::string& what) const {
@@ -279,8 +281,8 @@ void TextCursor::expect(std::string_view tok) {
     fail("unexpected end of file, expected '" + std::string(tok) + "'");
   const std::string_view t = token("");
   if (t != tok)
-    fail_at(at, "expected '" + std::string(tok) + "', found '" +
-                    printable(t) + "'");
+    fail_at(at, "expected '" + std::string(tok) + "', found '" + printable(t) +
+                    "'");
 }
 
 void TextCursor::bad_number(const char* what) {
@@ -288,8 +290,8 @@ void TextCursor::bad_number(const char* what) {
     fail(std::string("unexpected end of file, expected ") + what);
   const std::size_t at = pos_;
   const std::string_view t = token(what);
-  fail_at(at, std::string("expected ") + what + ", found '" + printable(t) +
-                  "'");
+  fail_at(at,
+          std::string("expected ") + what + ", found '" + printable(t) + "'");
 }
 
 std::int64_t TextCursor::integer(const char* what, std::int64_t lo,
@@ -310,7 +312,8 @@ std::string_view TextCursor::rest_of_line() {
   if (e == std::string_view::npos) e = text_.size();
   pos_ = std::min(e + 1, text_.size());
   std::string_view r = text_.substr(b, e - b);
-  while (!r.empty() && (r.back() == '\r' || r.back() == ' ' || r.back() == '\t'))
+  while (!r.empty() &&
+         (r.back() == '\r' || r.back() == ' ' || r.back() == '\t'))
     r.remove_suffix(1);
   while (!r.empty() && (r.front() == ' ' || r.front() == '\t'))
     r.remove_prefix(1);
@@ -327,7 +330,8 @@ void TextCursor::check_count(std::int64_t count, std::size_t min_bytes,
   const std::size_t left = text_.size() - std::min(pos_, text_.size());
   if (count < 0)
     fail(std::string("negative ") + what + " count " + std::to_string(count));
-  if (static_cast<std::uint64_t>(count) > left / std::max<std::size_t>(min_bytes, 1) + 1)
+  if (static_cast<std::uint64_t>(count) >
+      left / std::max<std::size_t>(min_bytes, 1) + 1)
     fail(std::string(what) + " count " + std::to_string(count) +
          " exceeds what the file can hold");
 }

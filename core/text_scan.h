@@ -17,7 +17,8 @@
 
 namespace tthex::text {
 
-// ---- the number rule ---------------------------------------------------------
+// ---- the number rule
+// ---------------------------------------------------------
 
 //! What scan_int() / scan_real() found.
 enum class Scan { kOk, kMalformed, kOutOfRange, kNotFinite };
@@ -79,8 +80,7 @@ class Lines {
 
 //! Splits s at any character of seps (runs of blanks count as one separator;
 //! with commas, an empty field between two commas is kept as "").
-void split(std::string_view s, std::vector<std::string_view>& out,
-           bool commas);
+void split(std::string_view s, std::vector<std::string_view>& out, bool commas);
 
 //! Trims blanks and CR.
 std::string_view trim(std::string_view s);
@@ -141,7 +141,6 @@ class Tokens {
 void check_count(std::int64_t count, std::size_t min_bytes,
                  std::size_t bytes_left, const char* what,
                  const std::string& file, std::size_t line);
-
 
 //! Reads whitespace-separated tokens from a whole-file buffer. Every failure
 //! throws InvalidInput "<file>: line N: <problem>"; the line is counted only
@@ -224,7 +223,8 @@ class TextCursor {
   std::string_view next_token() {
     skip_space();
     token_end_ = pos_;
-    while (token_end_ < text_.size() && !is_space(text_[token_end_])) ++token_end_;
+    while (token_end_ < text_.size() && !is_space(text_[token_end_]))
+      ++token_end_;
     return text_.substr(pos_, token_end_ - pos_);
   }
   std::string_view text_;

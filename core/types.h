@@ -21,8 +21,7 @@ template <class Tag>
 class Id {
  public:
   using value_type = std::uint32_t;
-  static constexpr value_type kInvalid =
-      std::numeric_limits<value_type>::max();
+  static constexpr value_type kInvalid = std::numeric_limits<value_type>::max();
 
   constexpr Id() = default;
   constexpr explicit Id(value_type v) : idx_(v) {}
@@ -42,17 +41,19 @@ struct CellTag {};
 struct HalfFaceTag {};
 struct TetTag {};
 
-using NodeId = Id<NodeTag>;      //!< a node (vertex) of a tet or hex mesh
-using CellId = Id<CellTag>;      //!< a hexahedral element
+using NodeId = Id<NodeTag>;          //!< a node (vertex) of a tet or hex mesh
+using CellId = Id<CellTag>;          //!< a hexahedral element
 using HalfFaceId = Id<HalfFaceTag>;  //!< 6*cell + local face
-using TetId = Id<TetTag>;        //!< a tetrahedron
+using TetId = Id<TetTag>;            //!< a tetrahedron
 
 //! Half-face of a hex: computed, never stored (OVM's half(s)).
 constexpr HalfFaceId half_face(CellId c, int lf) {
   return HalfFaceId(c.idx() * 6u + static_cast<std::uint32_t>(lf));
 }
 constexpr CellId cell_of(HalfFaceId h) { return CellId(h.idx() / 6u); }
-constexpr int local_face(HalfFaceId h) { return static_cast<int>(h.idx() % 6u); }
+constexpr int local_face(HalfFaceId h) {
+  return static_cast<int>(h.idx() % 6u);
+}
 
 }  // namespace tthex
 

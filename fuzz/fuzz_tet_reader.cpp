@@ -7,11 +7,11 @@
 #include "tetmesh/tet_io.h"
 #include "tetmesh/validate.h"
 
+#include <unistd.h>
 #include <cstdint>
 #include <cstdio>
 #include <string>
 #include <string_view>
-#include <unistd.h>
 
 #define TTHEX_STR2(x) #x
 #define TTHEX_STR(x) TTHEX_STR2(x)

@@ -1,9 +1,9 @@
 #include "hexmesh/dice.h"
 
 #include "core/error.h"
+#include "core/hex_jacobian.h"
 #include "core/predicates.h"
 #include "core/progress.h"
-#include "core/hex_jacobian.h"
 
 #include <algorithm>
 #include <array>
@@ -30,8 +30,8 @@ constexpr int tet_edge(int i, int j) {
 }
 // Local face k is the face opposite to vertex k.
 // Even permutations starting at each vertex.
-constexpr int kEven[4][4] = {{0, 1, 2, 3}, {1, 0, 3, 2}, {2, 3, 0, 1},
-                             {3, 2, 1, 0}};
+constexpr int kEven[4][4] = {
+    {0, 1, 2, 3}, {1, 0, 3, 2}, {2, 3, 0, 1}, {3, 2, 1, 0}};
 
 //! Assigns ids to the distinct keys of a list of sorted vertex tuples,
 //! bucketed by their first vertex (counting sort): linear time, no hashing.
@@ -59,9 +59,8 @@ std::uint32_t number_unique(std::size_t n_items, std::size_t n_vertices,
   for (std::size_t v = 0; v < n_vertices; ++v) {
     Entry* b = bucket.data() + offset[v];
     Entry* e = bucket.data() + offset[v + 1];
-    std::sort(b, e, [](const Entry& x, const Entry& y) {
-      return x.rest < y.rest;
-    });
+    std::sort(b, e,
+              [](const Entry& x, const Entry& y) { return x.rest < y.rest; });
     for (Entry* p = b; p != e; ++p) {
       if (p == b || p->rest != (p - 1)->rest) ++next;
       id_out[p->item] = next - 1;
@@ -70,16 +69,15 @@ std::uint32_t number_unique(std::size_t n_items, std::size_t n_vertices,
   return next;
 }
 
-
 // ---- centroid placement by shape (thesis footnote 5) ----------------------
 //
 // In each of a tet's 4 hexes the centroid T is corner 6. Of the 9 terms of
 // Verdict's scaled Jacobian (core/hex_jacobian_detail.h: the principal axes
 // and the frames at the 8 corners, frame i = edges to kNbr[i]) T enters 5:
 // the principal axes (each has +x6), the frame at 6 (edges to 5, 7, 2) and
-// one edge of the frames at 2, 5 and 7. The frames at 0, 1, 3, 4 do not depend on T. Each
-// term is det(u,v,w) / sqrt(|u|^2 |v|^2 |w|^2) with every vector an affine
-// function p + s T, s in {-1, 0, 1}.
+// one edge of the frames at 2, 5 and 7. The frames at 0, 1, 3, 4 do not depend
+// on T. Each term is det(u,v,w) / sqrt(|u|^2 |v|^2 |w|^2) with every vector an
+// affine function p + s T, s in {-1, 0, 1}.
 struct SjTerm {
   Point p[3];
   double s[3];
@@ -97,7 +95,7 @@ class CentroidObjective {
                       (h[2] + h[3] + h[7]) - (h[0] + h[1] + h[4] + h[5]),
                       (h[4] + h[5] + h[7]) - (h[0] + h[1] + h[2] + h[3])},
                      {1, 1, 1}};
-      terms_[k++] = {{h[5], h[7], h[2]}, {-1, -1, -1}};       // corner 6
+      terms_[k++] = {{h[5], h[7], h[2]}, {-1, -1, -1}};              // corner 6
       terms_[k++] = {{h[3] - h[2], h[1] - h[2], -h[2]}, {0, 0, 1}};  // 2
       terms_[k++] = {{h[4] - h[5], -h[5], h[1] - h[5]}, {0, 1, 0}};  // 5
       terms_[k++] = {{-h[7], h[4] - h[7], h[3] - h[7]}, {1, 0, 0}};  // 7
@@ -106,9 +104,9 @@ class CentroidObjective {
       double m = std::numeric_limits<double>::infinity();
       for (int a : {0, 1, 3, 4}) {
         const HexPoints& h = x[static_cast<std::size_t>(i)];
-        const SjTerm q = {{h[kNbr[a][0]] - h[a], h[kNbr[a][1]] - h[a],
-                           h[kNbr[a][2]] - h[a]},
-                          {0, 0, 0}};
+        const SjTerm q = {
+            {h[kNbr[a][0]] - h[a], h[kNbr[a][1]] - h[a], h[kNbr[a][2]] - h[a]},
+            {0, 0, 0}};
         m = std::min(m, term(q, Point::Zero(), nullptr));
       }
       cap_[i] = m;
@@ -368,7 +366,8 @@ Numbering number_edges_and_faces(const TetMesh& tm) {
       [&](std::size_t i) {
         const auto& c = tets[i / 6];
         const int le = static_cast<int>(i % 6);
-        std::uint32_t a = c[kTetEdge[le][0]].idx(), b = c[kTetEdge[le][1]].idx();
+        std::uint32_t a = c[kTetEdge[le][0]].idx(),
+                      b = c[kTetEdge[le][1]].idx();
         if (a > b) std::swap(a, b);
         return std::pair<std::uint32_t, std::uint64_t>(a, b);
       },
@@ -409,8 +408,8 @@ void add_mid_nodes(const TetMesh& tm, const Numbering& n, HexMesh& hm) {
       const std::uint32_t e = n.edge_id[t * 6 + le];
       if (done[e]) continue;
       done[e] = 1;
-      mid[e] = 0.5 * (pts[c[kTetEdge[le][0]].idx()] +
-                      pts[c[kTetEdge[le][1]].idx()]);
+      mid[e] =
+          0.5 * (pts[c[kTetEdge[le][0]].idx()] + pts[c[kTetEdge[le][1]].idx()]);
     }
     for (int lf = 0; lf < 4; ++lf) {
       const std::uint32_t f = ne + n.face_id[t * 4 + lf];
@@ -434,7 +433,8 @@ void add_mid_nodes(const TetMesh& tm, const Numbering& n, HexMesh& hm) {
 }
 
 // The centroid nodes, at the centres of volume or placed by shape.
-void add_centroids(const TetMesh& tm, const Numbering& n, bool by_shape, HexMesh& hm) {
+void add_centroids(const TetMesh& tm, const Numbering& n, bool by_shape,
+                   HexMesh& hm) {
   const std::size_t nt = tm.num_tets();
   const auto& tets = tm.tets();
   const auto& pts = tm.points();
@@ -453,14 +453,15 @@ void add_centroids(const TetMesh& tm, const Numbering& n, bool by_shape, HexMesh
       return hm.point(NodeId(n.first_edge + n.edge_id[t * 6 + tet_edge(i, j)]));
     };
     auto F = [&](int i, int j, int k) {
-      return hm.point(NodeId(n.first_face + n.face_id[t * 4 + (6 - i - j - k)]));
+      return hm.point(
+          NodeId(n.first_face + n.face_id[t * 4 + (6 - i - j - k)]));
     };
     std::array<HexPoints, 4> x;
     for (int k = 0; k < 4; ++k) {
       const int a = kEven[k][0], b = kEven[k][1], cc = kEven[k][2],
                 d = kEven[k][3];
-      x[k] = {v[a], E(a, b), F(a, b, cc), E(a, cc), E(a, d), F(a, b, d),
-              centre, F(a, cc, d)};
+      x[k] = {v[a],    E(a, b),    F(a, b, cc), E(a, cc),
+              E(a, d), F(a, b, d), centre,      F(a, cc, d)};
     }
     hm.add_node(shape_centroid(v, x, centre));
   }
@@ -501,7 +502,8 @@ const char* to_string(CentroidPlacement p) {
 }
 
 CentroidPlacement parse_centroid_placement(std::string_view name) {
-  for (CentroidPlacement p : {CentroidPlacement::volume, CentroidPlacement::shape})
+  for (CentroidPlacement p :
+       {CentroidPlacement::volume, CentroidPlacement::shape})
     if (name == to_string(p)) return p;
   throw InvalidInput("unknown centroid placement '" + std::string(name) +
                      "' (use volume or shape)");

@@ -53,8 +53,8 @@ HexMesh cylinder_mesh(double r, double h, int n, int nr, int nz,
   };
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i)
-      quads.push_back({core(i, j), core(i + 1, j), core(i + 1, j + 1),
-                       core(i, j + 1)});
+      quads.push_back(
+          {core(i, j), core(i + 1, j), core(i + 1, j + 1), core(i, j + 1)});
   // square boundary, counter-clockwise, 4n points starting at (-a,-a)
   std::vector<std::pair<int, int>> loop;
   for (int i = 0; i < n; ++i) loop.emplace_back(i, 0);
@@ -70,7 +70,8 @@ HexMesh cylinder_mesh(double r, double h, int n, int nr, int nz,
   auto ring = [&](int k, int s) {
     s = (s % L + L) % L;
     if (k == 0) return core(loop[s].first, loop[s].second);
-    const Point sq(-a + 2 * a * loop[s].first / n, -a + 2 * a * loop[s].second / n, 0);
+    const Point sq(-a + 2 * a * loop[s].first / n,
+                   -a + 2 * a * loop[s].second / n, 0);
     const double ang = std::atan2(sq.y(), sq.x());
     const Point c(r * std::cos(ang), r * std::sin(ang), 0);
     const Point p = (1 - t[k]) * sq + t[k] * c;
@@ -78,7 +79,8 @@ HexMesh cylinder_mesh(double r, double h, int n, int nr, int nz,
   };
   for (int k = 0; k < nr; ++k)
     for (int s = 0; s < L; ++s)
-      quads.push_back({ring(k, s), ring(k + 1, s), ring(k + 1, s + 1), ring(k, s + 1)});
+      quads.push_back(
+          {ring(k, s), ring(k + 1, s), ring(k + 1, s + 1), ring(k, s + 1)});
   HexMesh m;
   const int np = static_cast<int>(pts2.size());
   for (int z = 0; z <= nz; ++z)

@@ -66,7 +66,8 @@ struct BoundarySurface::Impl {
     if (!fh.is_valid()) return false;
     om.property(f_hf, fh) = h.idx();
     if (h.idx() >= face_of.size())
-      face_of.resize(std::max<std::size_t>(h.idx() + 1, m.num_cell_slots() * 6));
+      face_of.resize(
+          std::max<std::size_t>(h.idx() + 1, m.num_cell_slots() * 6));
     face_of[h.idx()] = fh;
     ++n_faces;
     return true;

@@ -16,8 +16,8 @@
 
 #include <CGAL/AABB_segment_primitive.h>
 #include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/compute_normal.h>
 #include <CGAL/Polygon_mesh_processing/detect_features.h>
@@ -85,8 +85,9 @@ Mesh soup_mesh(const TriSurface& s) {
 
 TriSurface from_mesh(const Mesh& m) {
   TriSurface s;
-  std::vector<std::uint32_t> id(m.number_of_vertices() + m.number_of_removed_vertices(),
-                                std::numeric_limits<std::uint32_t>::max());
+  std::vector<std::uint32_t> id(
+      m.number_of_vertices() + m.number_of_removed_vertices(),
+      std::numeric_limits<std::uint32_t>::max());
   for (FI f : m.faces()) {
     std::array<std::uint32_t, 3> t{};
     int k = 0;
@@ -138,10 +139,12 @@ std::size_t mark_corners(const Mesh& m, const Features& f, double angle_deg,
     if (d == 2) {
       std::vector<V3> arms;
       for (HI h : CGAL::halfedges_around_target(m.halfedge(v), m))
-        if (f.edge[m.edge(h)]) arms.push_back(m.point(m.source(h)) - m.point(v));
+        if (f.edge[m.edge(h)])
+          arms.push_back(m.point(m.source(h)) - m.point(v));
       if (arms.size() == 2) {
-        const double c = arms[0] * arms[1] /
-                         std::sqrt(arms[0].squared_length() * arms[1].squared_length());
+        const double c =
+            arms[0] * arms[1] /
+            std::sqrt(arms[0].squared_length() * arms[1].squared_length());
         fixed = c > cos_limit;
       }
     }
@@ -174,13 +177,15 @@ std::vector<double> patch_need(const Mesh& m, const Features& f, double tol,
     if (f.edge[e] || m.is_border(e)) continue;
     const HI h = m.halfedge(e);
     const FI a = m.face(h), b = m.face(m.opposite(h));
-    const V3 na = PMP::compute_face_normal(a, m), nb = PMP::compute_face_normal(b, m);
+    const V3 na = PMP::compute_face_normal(a, m),
+             nb = PMP::compute_face_normal(b, m);
     const double sine = std::sqrt(CGAL::cross_product(na, nb).squared_length());
     const double theta = std::atan2(sine, na * nb);
     if (!(theta > 0)) continue;
     const double d = std::max(floor, std::sqrt(CGAL::squared_distance(
                                          centroid(m, a), centroid(m, b))));
-    const double l = std::min(std::sqrt(27.0 / 8.0 * tol * d / theta), 3.0 * tol / sine);
+    const double l =
+        std::min(std::sqrt(27.0 / 8.0 * tol * d / theta), 3.0 * tol / sine);
     double& n = need[f.patch[a]];
     n = std::min(n, l);
   }
@@ -194,7 +199,8 @@ std::set<std::pair<std::size_t, std::size_t>> patch_pairs(const Mesh& m,
   for (EI e : m.edges()) {
     if (!f.edge[e] || m.is_border(e)) continue;
     const HI h = m.halfedge(e);
-    const std::size_t p = f.patch[m.face(h)], q = f.patch[m.face(m.opposite(h))];
+    const std::size_t p = f.patch[m.face(h)],
+                      q = f.patch[m.face(m.opposite(h))];
     if (p != q) pairs.emplace(std::min(p, q), std::max(p, q));
   }
   return pairs;
@@ -211,7 +217,8 @@ Sizing patch_sizing(const Mesh& m, const Features& f, const RemeshOptions& opt,
   Sizing s;
   s.lmax = opt.max_edge > 0 ? opt.max_edge : diag / 30.0;
   s.lmin = std::min(s.lmax, opt.min_edge > 0 ? opt.min_edge : s.lmax / 64.0);
-  const double tol = opt.chord_tolerance > 0 ? opt.chord_tolerance : 7e-4 * diag;
+  const double tol =
+      opt.chord_tolerance > 0 ? opt.chord_tolerance : 7e-4 * diag;
   s.length = patch_need(m, f, tol, s.lmin);
   for (double& l : s.length) l = std::clamp(l, s.lmin, s.lmax);
   // grading: no patch more than `grading` times coarser than a neighbour
@@ -220,13 +227,16 @@ Sizing patch_sizing(const Mesh& m, const Features& f, const RemeshOptions& opt,
     changed = false;
     for (const auto& [p, q] : s.pairs) {
       double &lp = s.length[p], &lq = s.length[q];
-      if (lp > opt.grading * lq * (1 + 1e-12)) lp = opt.grading * lq, changed = true;
-      if (lq > opt.grading * lp * (1 + 1e-12)) lq = opt.grading * lp, changed = true;
+      if (lp > opt.grading * lq * (1 + 1e-12))
+        lp = opt.grading * lq, changed = true;
+      if (lq > opt.grading * lp * (1 + 1e-12))
+        lq = opt.grading * lp, changed = true;
     }
   }
   // down to the next step lmax / sqrt(2)^k, so that patches share calls
   for (double& l : s.length)
-    l = s.lmax * std::pow(std::sqrt(0.5), std::ceil(2 * std::log2(s.lmax / l) - 1e-9));
+    l = s.lmax *
+        std::pow(std::sqrt(0.5), std::ceil(2 * std::log2(s.lmax / l) - 1e-9));
   return s;
 }
 
@@ -241,19 +251,23 @@ double estimated_triangles(const Mesh& m, const Features& f, const Sizing& s) {
 
 void check_options(const RemeshOptions& o) {
   if (!(o.feature_angle_deg > 0 && o.feature_angle_deg < 180))
-    throw InvalidInput("remesh: feature angle must lie in (0, 180) degrees, not " +
-                       std::to_string(o.feature_angle_deg));
+    throw InvalidInput(
+        "remesh: feature angle must lie in (0, 180) degrees, not " +
+        std::to_string(o.feature_angle_deg));
   if (!(o.max_edge >= 0) || !(o.min_edge >= 0) || !(o.chord_tolerance >= 0) ||
       !(o.grading >= 1) || o.iterations < 1)
-    throw InvalidInput("remesh: lengths must be >= 0, grading >= 1, iterations >= 1");
+    throw InvalidInput(
+        "remesh: lengths must be >= 0, grading >= 1, iterations >= 1");
 }
 
 using Segment = K::Segment_3;
 using SegIt = std::vector<Segment>::const_iterator;
-using SegTree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_segment_primitive<K, SegIt>>>;
+using SegTree = CGAL::AABB_tree<
+    CGAL::AABB_traits<K, CGAL::AABB_segment_primitive<K, SegIt>>>;
 using Tri = K::Triangle_3;
 using TriIt = std::vector<Tri>::const_iterator;
-using TriTree = CGAL::AABB_tree<CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, TriIt>>>;
+using TriTree = CGAL::AABB_tree<
+    CGAL::AABB_traits<K, CGAL::AABB_triangle_primitive<K, TriIt>>>;
 using PatchPair = std::pair<std::size_t, std::size_t>;
 
 // The two patches on either side of halfedge h's edge, in order.
@@ -280,7 +294,8 @@ class Reference {
     for (EI e : m.edges())
       if (f.edge[e]) {
         const HI h = m.halfedge(e);
-        segs_[sides(m, f, h)].emplace_back(m.point(m.source(h)), m.point(m.target(h)));
+        segs_[sides(m, f, h)].emplace_back(m.point(m.source(h)),
+                                           m.point(m.target(h)));
       }
     for (const auto& [key, v] : segs_) {
       auto& t = seg_trees_[key] = std::make_unique<SegTree>(v.begin(), v.end());
@@ -320,7 +335,8 @@ struct ToInputPatch {
 // curved feature a little every iteration; so after each iteration every
 // polyline vertex (not a corner) goes back onto the input's feature
 // segments between the same two patches.
-void project_polylines(Mesh& m, const Features& f, Mesh::Property_map<VI, bool> corner,
+void project_polylines(Mesh& m, const Features& f,
+                       Mesh::Property_map<VI, bool> corner,
                        const Reference& ref) {
   for (VI v : m.vertices()) {
     if (corner[v] || m.is_isolated(v)) continue;
@@ -334,11 +350,13 @@ void project_polylines(Mesh& m, const Features& f, Mesh::Property_map<VI, bool> 
     const P3 old = m.point(v);
     std::vector<V3> before;
     for (FI t : CGAL::faces_around_target(m.halfedge(v), m))
-      if (t != Mesh::null_face()) before.push_back(PMP::compute_face_normal(t, m));
+      if (t != Mesh::null_face())
+        before.push_back(PMP::compute_face_normal(t, m));
     m.point(v) = ref.on_polyline(sides(m, f, along), old);
     std::size_t k = 0;
     for (FI t : CGAL::faces_around_target(m.halfedge(v), m))
-      if (t != Mesh::null_face() && !(PMP::compute_face_normal(t, m) * before[k++] > 0.5)) {
+      if (t != Mesh::null_face() &&
+          !(PMP::compute_face_normal(t, m) * before[k++] > 0.5)) {
         m.point(v) = old;
         break;
       }
@@ -347,23 +365,25 @@ void project_polylines(Mesh& m, const Features& f, Mesh::Property_map<VI, bool> 
 
 // One isotropic_remeshing call on the live faces of the given patches.
 // (one iteration per call, so that the polylines are projected in between)
-void remesh_patches(Mesh& m, const Features& f, Mesh::Property_map<VI, bool> corner,
-                    const Reference& ref, const std::vector<char>& selected,
-                    double length, int iterations, bool protect) {
+void remesh_patches(Mesh& m, const Features& f,
+                    Mesh::Property_map<VI, bool> corner, const Reference& ref,
+                    const std::vector<char>& selected, double length,
+                    int iterations, bool protect) {
   for (int it = 0; it < iterations; ++it) {
     std::vector<FI> faces;
     for (FI t : m.faces())
       if (selected[f.patch[t]]) faces.push_back(t);
     if (faces.empty()) return;
-    PMP::isotropic_remeshing(faces, length, m,
-                             CGAL::parameters::number_of_iterations(1)
-                                 .edge_is_constrained_map(f.edge)
-                                 .vertex_is_constrained_map(corner)
-                                 .face_patch_map(f.patch)
-                                 .protect_constraints(protect)
-                                 .relax_constraints(true)
-                                 .do_project(true)
-                                 .projection_functor(ToInputPatch{&m, &f, &ref}));
+    PMP::isotropic_remeshing(
+        faces, length, m,
+        CGAL::parameters::number_of_iterations(1)
+            .edge_is_constrained_map(f.edge)
+            .vertex_is_constrained_map(corner)
+            .face_patch_map(f.patch)
+            .protect_constraints(protect)
+            .relax_constraints(true)
+            .do_project(true)
+            .projection_functor(ToInputPatch{&m, &f, &ref}));
     project_polylines(m, f, corner, ref);
   }
 }
@@ -373,13 +393,16 @@ double mean_edge_length(const TriSurface& s) {
   for (const auto& t : s.triangles)
     for (int k = 0; k < 3; ++k)
       sum += (s.points[t[k]] - s.points[t[(k + 1) % 3]]).norm();
-  return s.triangles.empty() ? 0 : sum / (3.0 * static_cast<double>(s.triangles.size()));
+  return s.triangles.empty()
+             ? 0
+             : sum / (3.0 * static_cast<double>(s.triangles.size()));
 }
 
 // The patches by target length, coarsest first: one CGAL call per length
 // (the lengths are quantized to steps of sqrt 2, so there are few).
-void run_remeshing(Mesh& m, const Features& f, Mesh::Property_map<VI, bool> corner,
-                   const Sizing& sz, int iterations) {
+void run_remeshing(Mesh& m, const Features& f,
+                   Mesh::Property_map<VI, bool> corner, const Sizing& sz,
+                   int iterations) {
   const Reference ref(m, f);
   std::vector<double> levels = sz.length;
   std::sort(levels.begin(), levels.end(), std::greater<>());
@@ -397,7 +420,8 @@ void run_remeshing(Mesh& m, const Features& f, Mesh::Property_map<VI, bool> corn
       std::vector<char> sel(f.patches, 0);
       bool any = false;
       for (std::size_t p = 0; p < f.patches; ++p)
-        if (sz.length[p] == l && (pass == 0 || coarser[p])) sel[p] = 1, any = true;
+        if (sz.length[p] == l && (pass == 0 || coarser[p]))
+          sel[p] = 1, any = true;
       if (any) remesh_patches(m, f, corner, ref, sel, l, iterations, pass == 1);
       progress.tick(++done);
     }
@@ -436,7 +460,8 @@ TriSurface remesh_surface(const TriSurface& s, const RemeshOptions& opt,
     if (est > static_cast<double>(opt.max_triangles))
       throw InvalidInput("remesh: the sizing would make about " +
                          std::to_string(static_cast<long long>(est)) +
-                         " triangles (more than " + std::to_string(opt.max_triangles) +
+                         " triangles (more than " +
+                         std::to_string(opt.max_triangles) +
                          "); give a larger edge size");
     run_remeshing(m, f, corner, sz, opt.iterations);
     m.collect_garbage();
@@ -480,7 +505,8 @@ double one_sided(const TriSurface& a, const TriSurface& b) {
   tris.reserve(b.triangles.size());
   auto p3 = [](const Point& p) { return P3(p.x(), p.y(), p.z()); };
   for (const auto& t : b.triangles)
-    tris.emplace_back(p3(b.points[t[0]]), p3(b.points[t[1]]), p3(b.points[t[2]]));
+    tris.emplace_back(p3(b.points[t[0]]), p3(b.points[t[1]]),
+                      p3(b.points[t[2]]));
   TriTree tree(tris.begin(), tris.end());
   tree.accelerate_distance_queries();
   const double h = std::max(mean_edge_length(b), 1e-300);
@@ -494,8 +520,10 @@ double one_sided(const TriSurface& a, const TriSurface& b) {
   for (const Point& q : a.points) sample(q);
   for (const auto& t : a.triangles) {
     const Point &x = a.points[t[0]], &y = a.points[t[1]], &z = a.points[t[2]];
-    const double longest = std::max({(x - y).norm(), (y - z).norm(), (z - x).norm()});
-    const int n = static_cast<int>(std::clamp(std::ceil(longest / h), 2.0, 32.0));
+    const double longest =
+        std::max({(x - y).norm(), (y - z).norm(), (z - x).norm()});
+    const int n =
+        static_cast<int>(std::clamp(std::ceil(longest / h), 2.0, 32.0));
     if (n == 2) {
       // the edge midpoints, each edge once (as its lower-to-higher side)
       for (int k = 0; k < 3; ++k)
@@ -511,13 +539,15 @@ double one_sided(const TriSurface& a, const TriSurface& b) {
   return std::sqrt(worst);
 }
 
-SurfaceFidelity compare_surfaces(const TriSurface& reference, const TriSurface& other,
+SurfaceFidelity compare_surfaces(const TriSurface& reference,
+                                 const TriSurface& other,
                                  double feature_angle_deg) {
   if (reference.triangles.empty() || other.triangles.empty())
     throw InvalidInput("compare_surfaces: empty surface");
   SurfaceFidelity fid;
   fid.diagonal = bbox_diagonal(reference);
-  fid.hausdorff = std::max(one_sided(reference, other), one_sided(other, reference));
+  fid.hausdorff =
+      std::max(one_sided(reference, other), one_sided(other, reference));
   const Mesh a = soup_mesh(reference), b = soup_mesh(other);
   fid.hausdorff_rel = fid.diagonal > 0 ? fid.hausdorff / fid.diagonal : 0;
   fid.volume_change_rel =
@@ -533,7 +563,8 @@ SurfaceFidelity compare_surfaces(const TriSurface& reference, const TriSurface& 
   for (const Segment& s : fa) {
     bool kept = true;
     for (double t : {0.25, 0.5, 0.75})
-      kept = kept && tree.squared_distance(s.source() + t * (s.target() - s.source())) <= tol2;
+      kept = kept && tree.squared_distance(
+                         s.source() + t * (s.target() - s.source())) <= tol2;
     fid.feature_edges_kept += kept;
   }
   return fid;
@@ -541,7 +572,8 @@ SurfaceFidelity compare_surfaces(const TriSurface& reference, const TriSurface& 
 
 TriSurface boundary_triangles(const HexMesh& m) {
   TriSurface s;
-  std::vector<std::uint32_t> id(m.num_node_slots(), std::numeric_limits<std::uint32_t>::max());
+  std::vector<std::uint32_t> id(m.num_node_slots(),
+                                std::numeric_limits<std::uint32_t>::max());
   auto index = [&](NodeId v) {
     std::uint32_t& i = id[v.idx()];
     if (i == std::numeric_limits<std::uint32_t>::max()) {

@@ -41,9 +41,9 @@ struct RemeshReport {
   std::size_t feature_edges = 0;  //!< input feature edges
   std::size_t corners = 0;        //!< fixed vertices (3+ features, or a kink)
   double min_length = 0, max_length = 0;  //!< of the patches' targets
-  double mean_edge = 0;           //!< mean edge length of the result
-  double diagonal = 0;            //!< of the input's bounding box
-  double volume_change_rel = 0;   //!< (V_out - V_in) / V_in
+  double mean_edge = 0;                   //!< mean edge length of the result
+  double diagonal = 0;                    //!< of the input's bounding box
+  double volume_change_rel = 0;           //!< (V_out - V_in) / V_in
   double seconds = 0;
 };
 
@@ -64,11 +64,11 @@ TriSurface remesh_surface(const TriSurface& s, const RemeshOptions& opt = {},
 
 //! How close a surface (a mesh's boundary) stays to a reference surface.
 struct SurfaceFidelity {
-  double hausdorff = 0;      //!< two-sided Hausdorff distance
-  double diagonal = 0;       //!< the reference's bounding-box diagonal
-  double hausdorff_rel = 0;  //!< hausdorff / diagonal
-  double volume_change_rel = 0;        //!< (V_other - V_ref) / V_ref
-  std::size_t feature_edges = 0;       //!< the reference's feature edges
+  double hausdorff = 0;           //!< two-sided Hausdorff distance
+  double diagonal = 0;            //!< the reference's bounding-box diagonal
+  double hausdorff_rel = 0;       //!< hausdorff / diagonal
+  double volume_change_rel = 0;   //!< (V_other - V_ref) / V_ref
+  std::size_t feature_edges = 0;  //!< the reference's feature edges
   //! Of those, the ones whose midpoint and quarter points lie within
   //! 1e-3 diagonal of a feature edge of the other surface.
   std::size_t feature_edges_kept = 0;

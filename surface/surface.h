@@ -36,13 +36,12 @@ struct SurfaceReport {
   //! (inconsistent orientation; require_solid() repairs it).
   std::size_t misoriented_edges = 0;
   std::size_t components = 0;
-  double volume = 0;                     //!< enclosed volume (when closed)
+  double volume = 0;  //!< enclosed volume (when closed)
   double area = 0;
   [[nodiscard]] bool ok() const {
     return border_edges == 0 && nonmanifold_edges == 0 &&
            nonmanifold_vertices == 0 && degenerate_triangles == 0 &&
-           self_intersections == 0 && misoriented_edges == 0 &&
-           triangles > 0;
+           self_intersections == 0 && misoriented_edges == 0 && triangles > 0;
   }
   //! One line naming every problem and its count, e.g.
   //! "open surface: 136 border edges".

@@ -355,8 +355,7 @@ void read_off_header(const std::string& path, OffLines& in) {
   // [ST][C][N][4][n]OFF: texture, colour, normal prefixes are fine.
   const bool ok_prefix =
       h.size() >= 3 && h.ends_with("OFF") &&
-      h.substr(0, h.size() - 3).find_first_not_of("STCN") ==
-          std::string::npos;
+      h.substr(0, h.size() - 3).find_first_not_of("STCN") == std::string::npos;
   if (!ok_prefix) {
     if (h.ends_with("OFF"))
       fail_line(path, in.line_no,
@@ -446,18 +445,17 @@ void read_off_face(const std::string& path, OffLines& in, std::uint64_t f,
   const std::vector<std::string_view>& toks = in.toks;
   std::uint64_t k = 0;
   if (!parse_count(toks[0], k))
-    fail_line(path, in.line_no,
-              "face " + std::to_string(f) + ": bad vertex count " +
-                  quoted(toks[0]));
+    fail_line(
+        path, in.line_no,
+        "face " + std::to_string(f) + ": bad vertex count " + quoted(toks[0]));
   if (k < 3)
     fail_line(path, in.line_no,
               "face " + std::to_string(f) + " has " + std::to_string(k) +
                   " vertices (at least 3 needed)");
   if (toks.size() < k + 1)
     fail_line(path, in.line_no,
-              "face " + std::to_string(f) + ": expected " +
-                  std::to_string(k) + " vertex indices, found " +
-                  std::to_string(toks.size() - 1));
+              "face " + std::to_string(f) + ": expected " + std::to_string(k) +
+                  " vertex indices, found " + std::to_string(toks.size() - 1));
   poly.clear();
   for (std::uint64_t i = 1; i <= k; ++i) {
     std::uint64_t idx = 0;
@@ -530,7 +528,8 @@ TriSurface read_off(const std::string& path) {
   TriSurface s;
   s.points.reserve(nv);
   s.triangles.reserve(nf);
-  for (std::uint64_t v = 0; v < nv; ++v) s.points.push_back(read_off_vertex(path, in, v, nv));
+  for (std::uint64_t v = 0; v < nv; ++v)
+    s.points.push_back(read_off_vertex(path, in, v, nv));
   std::vector<std::uint32_t> poly;
   for (std::uint64_t f = 0; f < nf; ++f) {
     read_off_face(path, in, f, nf, nv, poly);

@@ -26,8 +26,8 @@ inline TetMesh cube_tets(double h = 1.0) {
       x[p[s]] = 1;
       t[s + 1] = v(x[0], x[1], x[2]);
     }
-    if (tet_volume(m.point(t[0]), m.point(t[1]), m.point(t[2]),
-                   m.point(t[3])) < 0)
+    if (tet_volume(m.point(t[0]), m.point(t[1]), m.point(t[2]), m.point(t[3])) <
+        0)
       std::swap(t[2], t[3]);
     m.add_tet(t);
   }

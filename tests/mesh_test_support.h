@@ -20,12 +20,14 @@ class TempDirTest : public ::testing::Test {
   void SetUp() override {
     const auto* t = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = std::filesystem::temp_directory_path() /
-           ("tthex_" + std::string(t->test_suite_name()) + "_" + std::to_string(::getpid()) +
-            "_" + t->name());
+           ("tthex_" + std::string(t->test_suite_name()) + "_" +
+            std::to_string(::getpid()) + "_" + t->name());
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
-  [[nodiscard]] std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  [[nodiscard]] std::string path(const std::string& name) const {
+    return (dir_ / name).string();
+  }
   std::string put(const std::string& name, const std::string& text) const {
     const std::string p = path(name);
     std::ofstream(p, std::ios::binary) << text;
@@ -44,7 +46,8 @@ inline std::size_t transitions(const HexMesh& m) {
 
 //! b is a re-read a: the same live nodes (ids; positions within tol, 0 =
 //! exactly), cells in order with the same materials and all 26 slots.
-inline void expect_same_mesh(const HexMesh& a, const HexMesh& b, double tol = 0) {
+inline void expect_same_mesh(const HexMesh& a, const HexMesh& b,
+                             double tol = 0) {
   ASSERT_EQ(a.num_nodes(), b.num_nodes());
   ASSERT_EQ(a.num_cells(), b.num_cells());
   for (std::size_t v = 0; v < a.num_node_slots(); ++v) {
@@ -61,7 +64,8 @@ inline void expect_same_mesh(const HexMesh& a, const HexMesh& b, double tol = 0)
     if (!a.is_alive(CellId(i))) continue;
     const CellId c(i), d(j++);
     EXPECT_EQ(a.material(c), b.material(d)) << i;
-    for (int s = 0; s < 26; ++s) EXPECT_EQ(a.slot(c, s), b.slot(d, s)) << i << " slot " << s;
+    for (int s = 0; s < 26; ++s)
+      EXPECT_EQ(a.slot(c, s), b.slot(d, s)) << i << " slot " << s;
   }
 }
 

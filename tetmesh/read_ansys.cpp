@@ -140,8 +140,8 @@ class AnsysReader {
       Point p = Point::Zero();  // ANSYS leaves out trailing zero coordinates
       for (std::size_t k = 0; k < 3 && ni + k < f.size(); ++k)
         if (!f[ni + k].empty())
-          p[static_cast<int>(k)] = tetio::to_real(f[ni + k], "coordinate",
-                                                  path_, lines_.number());
+          p[static_cast<int>(k)] =
+              tetio::to_real(f[ni + k], "coordinate", path_, lines_.number());
       for (std::size_t k = ni + 3; k < f.size(); ++k)
         if (!f[k].empty())
           tetio::to_real(f[k], "rotation", path_, lines_.number());
@@ -180,8 +180,8 @@ class AnsysReader {
       std::vector<std::int64_t> nodes(v.begin() + 11, v.end());
       while (nodes.size() < static_cast<std::size_t>(nn)) {
         if (!lines_.next())
-          tetio::fail_line(path_, ln, "element " + std::to_string(v[10]) +
-                                          " is truncated");
+          tetio::fail_line(
+              path_, ln, "element " + std::to_string(v[10]) + " is truncated");
         const std::string_view cl = tetio::trim(lines_.line());
         if (cl.empty() || cl == "-1")
           lines_.fail("element " + std::to_string(v[10]) + " is truncated");
@@ -273,7 +273,8 @@ class AnsysReader {
           if (!f_[k].empty()) n.push_back(to_int(f_[k], "node id"));
         if (n.size() > 20) lines_.fail("too many EMORE nodes");
       }
-      if (n.size() > 20) tetio::fail_line(path_, ln, "element has too many nodes");
+      if (n.size() > 20)
+        tetio::fail_line(path_, ln, "element has too many nodes");
       element(id, n, mat_, ln);
     } else if (cmd == "MAT") {
       if (f_.size() < 2 || f_[1].empty()) lines_.fail("MAT without a number");

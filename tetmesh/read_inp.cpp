@@ -49,7 +49,9 @@ struct Section {
 class InpReader {
  public:
   InpReader(const std::string& path, std::string_view text)
-      : path_(path), lines_(text, path), b_(path),
+      : path_(path),
+        lines_(text, path),
+        b_(path),
         set_budget_(std::max<std::size_t>(text.size() * 16, 1u << 24)) {}
 
   TetFile read() {
@@ -117,17 +119,17 @@ class InpReader {
       if (f.empty()) continue;
       const std::size_t eq = f.find('=');
       std::string key = tetio::upper(tetio::trim(f.substr(0, eq)));
-      std::string val =
-          eq == std::string_view::npos
-              ? std::string()
-              : std::string(tetio::trim(f.substr(eq + 1)));
+      std::string val = eq == std::string_view::npos
+                            ? std::string()
+                            : std::string(tetio::trim(f.substr(eq + 1)));
       k.params[key] = val;
     }
     return k;
   }
 
   static bool parents_header(std::string_view l) {
-    return tetio::upper(l.substr(0, std::min<std::size_t>(l.size(), 16))) == "** TTHEX PARENTS";
+    return tetio::upper(l.substr(0, std::min<std::size_t>(l.size(), 16))) ==
+           "** TTHEX PARENTS";
   }
 
   // Skips data lines up to the next keyword (or TTHEX PARENTS table);
@@ -135,7 +137,9 @@ class InpReader {
   bool skip_data() {
     while (true) {
       const std::string_view l = tetio::trim(lines_.line());
-      if (!l.empty() && l[0] == '*' && (l.rfind("**", 0) != 0 || parents_header(l))) return true;
+      if (!l.empty() && l[0] == '*' &&
+          (l.rfind("**", 0) != 0 || parents_header(l)))
+        return true;
       if (!lines_.next()) return false;
     }
   }
@@ -156,8 +160,9 @@ class InpReader {
 
   bool nodes(const Keyword& k) {
     if (k.params.count("SYSTEM") && tetio::upper(k.params.at("SYSTEM")) != "R")
-      tetio::fail_line(path_, k.line, "*NODE, SYSTEM=" + k.params.at("SYSTEM") +
-                                          " is not supported");
+      tetio::fail_line(
+          path_, k.line,
+          "*NODE, SYSTEM=" + k.params.at("SYSTEM") + " is not supported");
     if (k.params.count("INPUT"))
       tetio::fail_line(path_, k.line, "*NODE, INPUT= is not supported");
     return each_data_line([&](std::string_view) {
@@ -258,7 +263,8 @@ class InpReader {
     const std::string name = tetio::upper(it->second);
     const bool generate = k.params.count("GENERATE") != 0;
     sets_[name];
-    if (std::find(elset_blocks_.begin(), elset_blocks_.end(), name) == elset_blocks_.end()) {
+    if (std::find(elset_blocks_.begin(), elset_blocks_.end(), name) ==
+        elset_blocks_.end()) {
       elset_blocks_.push_back(name);
       set_names_[name] = it->second;
     }
@@ -318,26 +324,31 @@ class InpReader {
       for (std::string_view x : fields_)
         if (!tetio::trim(x).empty()) f.push_back(tetio::trim(x));
       if (want < 0) {
-        if (f.size() != 1) lines_.fail("*EQUATION: expected the number of terms");
+        if (f.size() != 1)
+          lines_.fail("*EQUATION: expected the number of terms");
         want = tetio::to_int(f[0], "number of terms", path_, ln);
         if (want < 1 || want > 100000)
-          lines_.fail("*EQUATION: number of terms " + std::to_string(want) + " out of range");
+          lines_.fail("*EQUATION: number of terms " + std::to_string(want) +
+                      " out of range");
         eq = {{}, -1, ln};
         return;
       }
       if (f.size() % 3 != 0)
-        lines_.fail("*EQUATION: terms are node, dof, coefficient (" + std::to_string(f.size()) +
-                    " fields)");
+        lines_.fail("*EQUATION: terms are node, dof, coefficient (" +
+                    std::to_string(f.size()) + " fields)");
       for (std::size_t i = 0; i < f.size(); i += 3) {
         const std::int64_t node = tetio::to_int(f[i], "node id", path_, ln);
         const std::int64_t dof = tetio::to_int(f[i + 1], "dof", path_, ln);
         const double c = tetio::to_real(f[i + 2], "coefficient", path_, ln);
-        if (dof < 1 || dof > 6) lines_.fail("*EQUATION: dof " + std::to_string(dof) + " out of range");
+        if (dof < 1 || dof > 6)
+          lines_.fail("*EQUATION: dof " + std::to_string(dof) +
+                      " out of range");
         eq.dof = eq.dof == -1 || eq.dof == dof ? static_cast<int>(dof) : 0;
         eq.terms.emplace_back(node, c);
       }
       if (static_cast<std::int64_t>(eq.terms.size()) > want)
-        lines_.fail("*EQUATION: more than the " + std::to_string(want) + " terms announced");
+        lines_.fail("*EQUATION: more than the " + std::to_string(want) +
+                    " terms announced");
       if (static_cast<std::int64_t>(eq.terms.size()) == want) {
         equations_.push_back(std::move(eq));
         want = -1;
@@ -345,7 +356,8 @@ class InpReader {
     });
     if (want >= 0)
       tetio::fail_line(path_, eq.line ? eq.line : kline,
-                       "*EQUATION: " + std::to_string(want) + " terms announced, " +
+                       "*EQUATION: " + std::to_string(want) +
+                           " terms announced, " +
                            std::to_string(eq.terms.size()) + " given");
     return have;
   }
@@ -357,15 +369,18 @@ class InpReader {
       lines_.fail("a second TTHEX PARENTS table");
     std::vector<std::string_view> f;
     tetio::split(head.substr(16), f, false);
-    if (f.size() != 1) lines_.fail("TTHEX PARENTS: expected the number of elements");
+    if (f.size() != 1)
+      lines_.fail("TTHEX PARENTS: expected the number of elements");
     const std::int64_t n = tetio::to_int(f[0], "number of elements", path_, ln);
     tetio::check_count(n, 3, lines_.bytes_left(), "parent", path_, ln);
     parents_line_ = ln;
     auto& out = b_.out().hex_parents;
     while (static_cast<std::int64_t>(out.size()) < n) {
       if (!lines_.next())
-        tetio::fail_line(path_, ln, "TTHEX PARENTS: " + std::to_string(n) + " ids announced, " +
-                                        std::to_string(out.size()) + " given");
+        tetio::fail_line(path_, ln,
+                         "TTHEX PARENTS: " + std::to_string(n) +
+                             " ids announced, " + std::to_string(out.size()) +
+                             " given");
       const std::string_view l = tetio::trim(lines_.line());
       if (l.rfind("**", 0) != 0)
         lines_.fail("TTHEX PARENTS: " + std::to_string(n) + " ids announced, " +
@@ -374,8 +389,10 @@ class InpReader {
       for (std::string_view x : fields_) {
         if (tetio::trim(x).empty()) continue;
         if (static_cast<std::int64_t>(out.size()) == n)
-          lines_.fail("TTHEX PARENTS: more than the " + std::to_string(n) + " ids announced");
-        out.push_back(tetio::to_int(tetio::trim(x), "parent id", path_, lines_.number()));
+          lines_.fail("TTHEX PARENTS: more than the " + std::to_string(n) +
+                      " ids announced");
+        out.push_back(
+            tetio::to_int(tetio::trim(x), "parent id", path_, lines_.number()));
       }
     }
     b_.out().parents_line = static_cast<std::uint32_t>(ln);
@@ -383,20 +400,24 @@ class InpReader {
   }
 
   // Materials: per element index into pending_.
-  std::vector<int> materials(const std::unordered_map<std::int64_t, std::uint32_t>& index,
-                             std::map<int, std::string>& names) {
+  std::vector<int> materials(
+      const std::unordered_map<std::int64_t, std::uint32_t>& index,
+      std::map<int, std::string>& names) {
     std::vector<int> mat(pending_.size(), 0);
     // the element sets that make the materials, and a material id for each
     std::vector<std::pair<std::string, std::string>> groups;  // set, name
     if (!sections_.empty()) {
-      for (const Section& s : sections_) groups.emplace_back(s.elset, s.material);
+      for (const Section& s : sections_)
+        groups.emplace_back(s.elset, s.material);
     } else if (auto p = partition(index); !p.empty()) {
-      for (const std::string& set : p) groups.emplace_back(set, set_names_[set]);
+      for (const std::string& set : p)
+        groups.emplace_back(set, set_names_[set]);
     } else {
       std::vector<std::pair<int, std::string>> byorder;
       for (const auto& [n, m] : elset_order_) byorder.emplace_back(m, n);
       std::sort(byorder.begin(), byorder.end());
-      for (const auto& [m, n] : byorder) groups.emplace_back(n, elset_names_[m]);
+      for (const auto& [m, n] : byorder)
+        groups.emplace_back(n, elset_names_[m]);
     }
     std::vector<int> ids;
     std::vector<std::string> gnames;
@@ -405,17 +426,20 @@ class InpReader {
     for (const auto& [set, name] : groups) {
       int id = 0;
       std::string n;
-      named = named && tetio::named_material(name, id, n) && seen.insert(id).second;
+      named =
+          named && tetio::named_material(name, id, n) && seen.insert(id).second;
       ids.push_back(id);
       gnames.push_back(n);
     }
     for (std::size_t g = 0; g < groups.size(); ++g) {
       const int m = named ? ids[g] : static_cast<int>(g) + 1;
-      if (!named || !gnames[g].empty()) names[m] = named ? gnames[g] : groups[g].second;
+      if (!named || !gnames[g].empty())
+        names[m] = named ? gnames[g] : groups[g].second;
       auto it = sets_.find(groups[g].first);
       if (it == sets_.end())
         tetio::fail_line(path_, sections_.empty() ? 0 : sections_[g].line,
-                         "*SOLID SECTION names undefined element set '" + groups[g].first + "'");
+                         "*SOLID SECTION names undefined element set '" +
+                             groups[g].first + "'");
       for (std::int64_t id : it->second) {
         auto t = index.find(id);
         if (t == index.end() || mat[t->second]) continue;
@@ -430,7 +454,8 @@ class InpReader {
   // partition them (every volume element in exactly one); empty otherwise.
   // Sets that hold every volume element (an "all" set) are left out first
   // when there are others.
-  std::vector<std::string> partition(const std::unordered_map<std::int64_t, std::uint32_t>& index) {
+  std::vector<std::string> partition(
+      const std::unordered_map<std::int64_t, std::uint32_t>& index) {
     std::vector<std::string> cand;
     std::vector<std::size_t> count;
     for (const std::string& set : elset_blocks_) {
@@ -456,11 +481,13 @@ class InpReader {
     std::vector<std::string> some;
     for (std::size_t i = 0; i < cand.size(); ++i)
       if (count[i] < pending_.size()) some.push_back(cand[i]);
-    return !some.empty() && is_partition(some) ? some : std::vector<std::string>();
+    return !some.empty() && is_partition(some) ? some
+                                               : std::vector<std::string>();
   }
 
   TetFile finish() {
-    std::unordered_map<std::int64_t, std::uint32_t> index;  // element id -> pending
+    std::unordered_map<std::int64_t, std::uint32_t>
+        index;  // element id -> pending
     index.reserve(pending_.size());
     for (std::size_t i = 0; i < pending_.size(); ++i)
       index.emplace(pending_[i].id, static_cast<std::uint32_t>(i));
@@ -470,11 +497,13 @@ class InpReader {
       const PendingElement& p = pending_[i];
       if (p.hex) {
         std::array<std::uint32_t, 8> q{};
-        for (std::size_t a = 0; a < 8; ++a) q[a] = b_.node(p.nodes[a], p.id, p.line);
+        for (std::size_t a = 0; a < 8; ++a)
+          q[a] = b_.node(p.nodes[a], p.id, p.line);
         b_.add_hex(p.id, q, mat[i], p.line);
       } else {
         std::array<std::uint32_t, 4> q{};
-        for (std::size_t a = 0; a < 4; ++a) q[a] = b_.node(p.nodes[a], p.id, p.line);
+        for (std::size_t a = 0; a < 4; ++a)
+          q[a] = b_.node(p.nodes[a], p.id, p.line);
         b_.add_tet(p.id, q, mat[i], p.line);
       }
     }
@@ -484,7 +513,9 @@ class InpReader {
       q.line = static_cast<std::uint32_t>(e.line);
       for (const auto& [id, c] : e.terms) {
         if (!b_.has_node(id))
-          tetio::fail_line(path_, e.line, "*EQUATION names missing node " + std::to_string(id));
+          tetio::fail_line(
+              path_, e.line,
+              "*EQUATION names missing node " + std::to_string(id));
         q.terms.emplace_back(b_.node(id, 0, e.line), c);
       }
     }
@@ -497,8 +528,8 @@ class InpReader {
   std::vector<std::string_view> fields_;
   std::vector<PendingElement> pending_;
   std::vector<PendingEquation> equations_;
-  std::vector<std::string> elset_blocks_;            // *ELSET names, in order
-  std::map<std::string, std::string> set_names_;     // upper -> as written
+  std::vector<std::string> elset_blocks_;         // *ELSET names, in order
+  std::map<std::string, std::string> set_names_;  // upper -> as written
   std::size_t parents_line_ = 0;
   std::unordered_map<std::string, std::vector<std::int64_t>> sets_;
   std::map<std::string, int> elset_order_;

@@ -33,7 +33,9 @@ class KReader {
         have = lines_.next();
         continue;
       }
-      if (l[0] != '*') lines_.fail("data line outside any keyword: '" + tetio::printable(l) + "'");
+      if (l[0] != '*')
+        lines_.fail("data line outside any keyword: '" + tetio::printable(l) +
+                    "'");
       std::string k = tetio::upper(tetio::trim(l.substr(1)));
       const std::size_t kline = lines_.number();
       have = lines_.next();
@@ -47,8 +49,11 @@ class KReader {
       } else if (k == "CONSTRAINED_LINEAR_GLOBAL") {
         have = constraint(kline);
       } else if (k.rfind("NODE", 0) == 0 || k.rfind("ELEMENT_SOLID", 0) == 0) {
-        tetio::fail_line(path_, kline, "*" + k + " is not supported (*NODE and *ELEMENT_SOLID are)");
-      } else if (k.rfind("ELEMENT", 0) == 0) {  // shells, beams, ...: one card each
+        tetio::fail_line(
+            path_, kline,
+            "*" + k + " is not supported (*NODE and *ELEMENT_SOLID are)");
+      } else if (k.rfind("ELEMENT", 0) ==
+                 0) {  // shells, beams, ...: one card each
         have = cards([&](std::size_t) { ++b_.out().skipped_elements; });
       } else {
         have = cards([](std::size_t) {});
@@ -74,7 +79,8 @@ class KReader {
 
   // The fields of the current card: comma-separated, or fixed columns of
   // the given widths (the last width repeats).
-  void split_card(std::initializer_list<std::size_t> widths, std::size_t count) {
+  void split_card(std::initializer_list<std::size_t> widths,
+                  std::size_t count) {
     const std::string_view l = lines_.line();
     fields_.clear();
     if (l.find(',') != std::string_view::npos) {
@@ -105,20 +111,26 @@ class KReader {
     const std::int64_t id = tetio::to_int(fields_[0], "node id", path_, ln);
     Point p;
     for (int a = 0; a < 3; ++a)
-      p[a] = fields_[1 + a].empty() ? 0.0 : tetio::to_real(fields_[1 + a], "coordinate", path_, ln);
+      p[a] = fields_[1 + a].empty()
+                 ? 0.0
+                 : tetio::to_real(fields_[1 + a], "coordinate", path_, ln);
     b_.add_node(id, p, ln);
   }
 
   void element(std::size_t ln) {
     split_card({8}, 10);
     if (fields_.size() < 6)
-      lines_.fail("*ELEMENT_SOLID card needs eid, pid and 4 or 8 nodes (the one-card form)");
+      lines_.fail(
+          "*ELEMENT_SOLID card needs eid, pid and 4 or 8 nodes (the one-card "
+          "form)");
     std::array<std::int64_t, 10> v{};
-    for (std::size_t i = 0; i < 10; ++i) v[i] = int_field(i, i < 2 ? "element id" : "node id", 0);
+    for (std::size_t i = 0; i < 10; ++i)
+      v[i] = int_field(i, i < 2 ? "element id" : "node id", 0);
     b_.check_elem_id(v[0], ln);
     // nodes 5-8 absent or all equal to node 4: a tet
-    const bool tet = (v[6] == 0 && v[7] == 0 && v[8] == 0 && v[9] == 0) ||
-                     (v[6] == v[5] && v[7] == v[5] && v[8] == v[5] && v[9] == v[5]);
+    const bool tet =
+        (v[6] == 0 && v[7] == 0 && v[8] == 0 && v[9] == 0) ||
+        (v[6] == v[5] && v[7] == v[5] && v[8] == v[5] && v[9] == v[5]);
     std::array<std::int64_t, 8> n;
     std::copy(v.begin() + 2, v.end(), n.begin());
     std::array<std::int64_t, 8> s = n;
@@ -159,24 +171,31 @@ class KReader {
         first = false;
         return;
       }
-      if (fields_.size() < 3) lines_.fail("*CONSTRAINED_LINEAR_GLOBAL card needs NID, DOF, COEF");
+      if (fields_.size() < 3)
+        lines_.fail("*CONSTRAINED_LINEAR_GLOBAL card needs NID, DOF, COEF");
       const std::int64_t nid = int_field(0, "node id", -1);
       const std::int64_t dof = int_field(1, "dof", -1);
       const double c = tetio::to_real(fields_[2], "coefficient", path_, ln);
-      if (dof < 1 || dof > 6) lines_.fail("dof " + std::to_string(dof) + " out of range");
+      if (dof < 1 || dof > 6)
+        lines_.fail("dof " + std::to_string(dof) + " out of range");
       eq.dof = eq.terms.empty() || eq.dof == dof ? static_cast<int>(dof) : 0;
       terms_.emplace_back(nid, ln);
       eq.terms.emplace_back(0, c);
     });
-    if (first) tetio::fail_line(path_, kline, "*CONSTRAINED_LINEAR_GLOBAL without its LCID card");
-    if (eq.terms.empty()) tetio::fail_line(path_, kline, "*CONSTRAINED_LINEAR_GLOBAL without terms");
+    if (first)
+      tetio::fail_line(path_, kline,
+                       "*CONSTRAINED_LINEAR_GLOBAL without its LCID card");
+    if (eq.terms.empty())
+      tetio::fail_line(path_, kline,
+                       "*CONSTRAINED_LINEAR_GLOBAL without terms");
     eq_terms_.push_back(terms_.size() - eq.terms.size());
     b_.out().equations.push_back(std::move(eq));
     return have;
   }
 
   static bool parents_header(std::string_view l) {
-    return tetio::upper(l.substr(0, std::min<std::size_t>(l.size(), 15))) == "$ TTHEX PARENTS";
+    return tetio::upper(l.substr(0, std::min<std::size_t>(l.size(), 15))) ==
+           "$ TTHEX PARENTS";
   }
 
   // "$ TTHEX PARENTS n", then comment cards of n comma-separated ids.
@@ -186,22 +205,26 @@ class KReader {
     if (b_.out().parents_line) lines_.fail("a second TTHEX PARENTS table");
     std::vector<std::string_view> f;
     tetio::split(l.substr(15), f, false);
-    if (f.size() != 1) lines_.fail("TTHEX PARENTS: expected the number of elements");
+    if (f.size() != 1)
+      lines_.fail("TTHEX PARENTS: expected the number of elements");
     const std::int64_t n = tetio::to_int(f[0], "number of elements", path_, ln);
     tetio::check_count(n, 2, lines_.bytes_left(), "parent", path_, ln);
     b_.out().parents_line = static_cast<std::uint32_t>(ln);
     auto& out = b_.out().hex_parents;
     while (static_cast<std::int64_t>(out.size()) < n) {
       if (!lines_.next() || lines_.line().rfind("$", 0) != 0)
-        tetio::fail_line(path_, lines_.number(), "TTHEX PARENTS: " + std::to_string(n) +
-                                                     " ids announced, " + std::to_string(out.size()) +
-                                                     " given");
+        tetio::fail_line(path_, lines_.number(),
+                         "TTHEX PARENTS: " + std::to_string(n) +
+                             " ids announced, " + std::to_string(out.size()) +
+                             " given");
       tetio::split(lines_.line().substr(1), fields_, true);
       for (std::string_view x : fields_) {
         if (tetio::trim(x).empty()) continue;
         if (static_cast<std::int64_t>(out.size()) == n)
-          lines_.fail("TTHEX PARENTS: more than the " + std::to_string(n) + " ids announced");
-        out.push_back(tetio::to_int(tetio::trim(x), "parent id", path_, lines_.number()));
+          lines_.fail("TTHEX PARENTS: more than the " + std::to_string(n) +
+                      " ids announced");
+        out.push_back(
+            tetio::to_int(tetio::trim(x), "parent id", path_, lines_.number()));
       }
     }
     return lines_.next();
@@ -246,8 +269,9 @@ class KReader {
       for (std::size_t t = 0; t < out.equations[e].terms.size(); ++t) {
         const auto& [nid, ln] = terms_[eq_terms_[e] + t];
         if (!b_.has_node(nid))
-          tetio::fail_line(path_, ln, "*CONSTRAINED_LINEAR_GLOBAL names missing node " +
-                                          std::to_string(nid));
+          tetio::fail_line(path_, ln,
+                           "*CONSTRAINED_LINEAR_GLOBAL names missing node " +
+                               std::to_string(nid));
         out.equations[e].terms[t].first = b_.node(nid, 0, ln);
       }
     return b_.take("k");

@@ -14,17 +14,28 @@ namespace {
 // Sections skipped with their number of fields per record.
 int skipped_fields(const std::string& kw) {
   static const std::pair<const char*, int> table[] = {
-      {"EDGES", 3},          {"TRIANGLES", 4},
-      {"QUADRILATERALS", 5}, {"HEXAHEDRA", 9},
-      {"PRISMS", 7},         {"PYRAMIDS", 6},
-      {"CORNERS", 1},        {"RIDGES", 1},
-      {"REQUIREDVERTICES", 1}, {"REQUIREDEDGES", 1},
-      {"REQUIREDTRIANGLES", 1}, {"REQUIREDQUADRILATERALS", 1},
-      {"NORMALS", 3},        {"TANGENTS", 3},
-      {"NORMALATVERTICES", 2}, {"NORMALATTRIANGLEVERTICES", 3},
-      {"TANGENTATEDGES", 3}, {"TETRAHEDRAP2", 11},
-      {"TRIANGLESP2", 7},    {"EDGESP2", 4},
-      {"SUBDOMAINFROMMESH", 4}, {"VERTEXONGEOMETRICVERTEX", 2},
+      {"EDGES", 3},
+      {"TRIANGLES", 4},
+      {"QUADRILATERALS", 5},
+      {"HEXAHEDRA", 9},
+      {"PRISMS", 7},
+      {"PYRAMIDS", 6},
+      {"CORNERS", 1},
+      {"RIDGES", 1},
+      {"REQUIREDVERTICES", 1},
+      {"REQUIREDEDGES", 1},
+      {"REQUIREDTRIANGLES", 1},
+      {"REQUIREDQUADRILATERALS", 1},
+      {"NORMALS", 3},
+      {"TANGENTS", 3},
+      {"NORMALATVERTICES", 2},
+      {"NORMALATTRIANGLEVERTICES", 3},
+      {"TANGENTATEDGES", 3},
+      {"TETRAHEDRAP2", 11},
+      {"TRIANGLESP2", 7},
+      {"EDGESP2", 4},
+      {"SUBDOMAINFROMMESH", 4},
+      {"VERTEXONGEOMETRICVERTEX", 2},
   };
   for (const auto& [k, n] : table)
     if (kw == k) return n;
@@ -93,9 +104,9 @@ TetFile read_medit(const std::string& path, std::string_view text) {
                    " (there are " + std::to_string(nodes) + ")");
           q[a] = b.node(v, id, t.line());
         }
-        const std::int64_t ref = t.integer(
-            "tetrahedron reference", std::numeric_limits<int>::min(),
-            std::numeric_limits<int>::max());
+        const std::int64_t ref =
+            t.integer("tetrahedron reference", std::numeric_limits<int>::min(),
+                      std::numeric_limits<int>::max());
         b.add_tet(id, q, static_cast<int>(ref), line);
       }
     } else {

@@ -66,7 +66,8 @@ TetFile read_tetgen(const std::string& node_path, std::string_view node_text,
     const std::int64_t k = t.integer("nodes per tet");
     if (k != 4 && k != 10)
       t.fail("nodes per tet must be 4 or 10, found " + std::to_string(k));
-    const std::int64_t nattr = t.integer("number of region attributes", 0, 1000);
+    const std::int64_t nattr =
+        t.integer("number of region attributes", 0, 1000);
     end_of_record(t, "the .ele header");
     // errors in the .ele name the .ele file (Tokens t), not the Builder's
     for (std::int64_t i = 0; i < n; ++i) {

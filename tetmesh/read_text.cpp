@@ -8,8 +8,7 @@
 namespace tthex::tetio {
 
 void Builder::add_node(std::int64_t id, const Point& p, std::size_t line) {
-  if (id < 0)
-    fail_line(file_, line, "negative node id " + std::to_string(id));
+  if (id < 0) fail_line(file_, line, "negative node id " + std::to_string(id));
   if (out_.points.size() >= 0xfffffff0u)
     fail_line(file_, line, "too many nodes");
   auto [it, fresh] =
@@ -36,8 +35,7 @@ std::uint32_t Builder::node(std::int64_t id, std::int64_t elem,
 void Builder::check_elem_id(std::int64_t id, std::size_t line) {
   if (id < 0)
     fail_line(file_, line, "negative element id " + std::to_string(id));
-  auto [it, fresh] =
-      elem_lines_.emplace(id, static_cast<std::uint32_t>(line));
+  auto [it, fresh] = elem_lines_.emplace(id, static_cast<std::uint32_t>(line));
   if (!fresh)
     fail_line(file_, line,
               "duplicate element id " + std::to_string(id) +
@@ -55,7 +53,8 @@ void Builder::add_tet(std::int64_t id, const std::array<std::uint32_t, 4>& q,
 
 void Builder::add_hex(std::int64_t id, const std::array<std::uint32_t, 8>& q,
                       int material, std::size_t line) {
-  if (out_.hexes.size() >= 0xfffffff0u) fail_line(file_, line, "too many hexes");
+  if (out_.hexes.size() >= 0xfffffff0u)
+    fail_line(file_, line, "too many hexes");
   out_.hexes.push_back(q);
   out_.hex_ids.push_back(id);
   out_.hex_materials.push_back(material);
@@ -102,12 +101,14 @@ TetFile Builder::take(const char* format) {
   }
   if (out_.quadratic_tets || out_.quadratic_hexes)
     out_.warnings.push_back(
-        (out_.quadratic_tets ? std::to_string(out_.quadratic_tets) +
-                                   " quadratic (10-node) tets read as their 4 corners; "
-                             : std::string()) +
-        (out_.quadratic_hexes ? std::to_string(out_.quadratic_hexes) +
-                                    " quadratic (20/27-node) hexes read as their 8 corners; "
-                              : std::string()) +
+        (out_.quadratic_tets
+             ? std::to_string(out_.quadratic_tets) +
+                   " quadratic (10-node) tets read as their 4 corners; "
+             : std::string()) +
+        (out_.quadratic_hexes
+             ? std::to_string(out_.quadratic_hexes) +
+                   " quadratic (20/27-node) hexes read as their 8 corners; "
+             : std::string()) +
         std::to_string(dropped) + " midside nodes dropped");
   return std::move(out_);
 }
@@ -115,14 +116,18 @@ TetFile Builder::take(const char* format) {
 bool named_material(const std::string& set, int& id, std::string& name) {
   const std::string u = upper(set);
   std::size_t p = 0;
-  if (u.rfind("PHYSICALVOLUME", 0) == 0) p = 14;
-  else if (u.rfind("MAT", 0) == 0) p = 3;
-  else return false;
+  if (u.rfind("PHYSICALVOLUME", 0) == 0)
+    p = 14;
+  else if (u.rfind("MAT", 0) == 0)
+    p = 3;
+  else
+    return false;
   std::size_t e = p;
   while (e < u.size() && e < p + 9 && u[e] >= '0' && u[e] <= '9') ++e;
   if (e == p || (e < u.size() && (p == 14 || u[e] != '_'))) return false;
   id = std::stoi(u.substr(p, e - p));
-  name = p == 3 && e < u.size() ? set.substr(e + 1) : (p == 14 ? set : std::string());
+  name = p == 3 && e < u.size() ? set.substr(e + 1)
+                                : (p == 14 ? set : std::string());
   return true;
 }
 

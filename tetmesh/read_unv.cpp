@@ -44,7 +44,8 @@ class UnvReader {
       lines_.require_next("a dataset number");
       const std::size_t at = lines_.number();
       tetio::split(lines_.line(), f_, false);
-      if (f_.empty()) lines_.fail("expected a dataset number, found a blank line");
+      if (f_.empty())
+        lines_.fail("expected a dataset number, found a blank line");
       const std::int64_t ds = tetio::to_int(f_[0], "dataset number", path_, at);
       any = true;
       if (ds == 2411)
@@ -130,7 +131,8 @@ class UnvReader {
                       std::to_string(nodes.size()) + " of its " +
                       std::to_string(nn) + " nodes (truncated dataset 2412)");
         tetio::split(lines_.line(), f_, false);
-        if (f_.empty()) lines_.fail("blank line in element " + std::to_string(id));
+        if (f_.empty())
+          lines_.fail("blank line in element " + std::to_string(id));
         for (std::size_t i = 0; i < f_.size(); ++i)
           nodes.push_back(field(i, "node label"));
       }
@@ -147,12 +149,15 @@ class UnvReader {
                                std::to_string(nn) + " nodes, expected " +
                                std::to_string(want));
         b_.check_elem_id(id, ln);
-        Pending p{id, {nodes[0], nodes[1], nodes[2], nodes[3]},
-                  static_cast<int>(mat), ln};
+        Pending p{id,
+                  {nodes[0], nodes[1], nodes[2], nodes[3]},
+                  static_cast<int>(mat),
+                  ln};
         if (fe == 118) {  // c1 m12 c2 m23 c3 m31 m14 m24 m34 c4
           p.nodes = {nodes[0], nodes[2], nodes[4], nodes[9]};
           ++b_.out().quadratic_tets;
-          for (int k : {1, 3, 5, 6, 7, 8}) b_.add_midside(nodes[static_cast<std::size_t>(k)]);
+          for (int k : {1, 3, 5, 6, 7, 8})
+            b_.add_midside(nodes[static_cast<std::size_t>(k)]);
         }
         pending_.push_back(p);
       } else {

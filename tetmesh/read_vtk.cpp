@@ -82,8 +82,8 @@ class VtkReader {
     if (!have_points) fail("no POINTS section");
     if (!have_cells) fail("no CELLS section");
     if (types.size() + 1 != offsets.size())
-      fail("CELL_TYPES has " + std::to_string(types.size()) +
-           " entries for " + std::to_string(offsets.size() - 1) + " cells");
+      fail("CELL_TYPES has " + std::to_string(types.size()) + " entries for " +
+           std::to_string(offsets.size() - 1) + " cells");
     return build(offsets, conn, types);
   }
 
@@ -95,9 +95,9 @@ class VtkReader {
   [[nodiscard]] std::size_t line_of(std::size_t p) const {
     p = std::min(p, text_.size());
     if (p < cache_pos_) cache_pos_ = 0, cache_line_ = 1;
-    cache_line_ += static_cast<std::size_t>(std::count(
-        text_.begin() + static_cast<std::ptrdiff_t>(cache_pos_),
-        text_.begin() + static_cast<std::ptrdiff_t>(p), '\n'));
+    cache_line_ += static_cast<std::size_t>(
+        std::count(text_.begin() + static_cast<std::ptrdiff_t>(cache_pos_),
+                   text_.begin() + static_cast<std::ptrdiff_t>(p), '\n'));
     cache_pos_ = p;
     return cache_line_;
   }
@@ -111,9 +111,8 @@ class VtkReader {
     return l;
   }
   void skip_space() {
-    while (pos_ < text_.size() &&
-           (text_[pos_] == ' ' || text_[pos_] == '\n' || text_[pos_] == '\t' ||
-            text_[pos_] == '\r'))
+    while (pos_ < text_.size() && (text_[pos_] == ' ' || text_[pos_] == '\n' ||
+                                   text_[pos_] == '\t' || text_[pos_] == '\r'))
       ++pos_;
   }
   std::string_view word_or_end() {
@@ -218,7 +217,8 @@ class VtkReader {
     const std::int64_t n = count("number of points");
     const std::string type = tetio::upper(word("point data type"));
     const std::size_t s = type_size(type);
-    if (s == 0) fail("unknown point data type '" + tetio::printable(type) + "'");
+    if (s == 0)
+      fail("unknown point data type '" + tetio::printable(type) + "'");
     tetio::check_count(n, binary_ ? 3 * s : 6, text_.size() - pos_, "point",
                        path_, line_of(pos_));
     if (binary_) to_payload();
@@ -231,9 +231,9 @@ class VtkReader {
         if (binary_) {
           p[k] = binary_value(type);
           if (!std::isfinite(p[k]))
-            tetio::fail_line(path_, line_of(at),
-                             "point " + std::to_string(i) +
-                                 " has a non-finite coordinate");
+            tetio::fail_line(
+                path_, line_of(at),
+                "point " + std::to_string(i) + " has a non-finite coordinate");
         } else {
           skip_space();
           const std::size_t a = pos_;
@@ -302,7 +302,8 @@ class VtkReader {
   }
 
   // values of a data array: ints when integral types, else skipped reals
-  void values(std::int64_t n, const std::string& type, const std::string& name) {
+  void values(std::int64_t n, const std::string& type,
+              const std::string& name) {
     const std::size_t s = type_size(type);
     if (s == 0) fail("unknown data type '" + tetio::printable(type) + "'");
     const bool integral = type != "FLOAT" && type != "DOUBLE";
@@ -386,8 +387,7 @@ class VtkReader {
     out.node_ids.resize(out.points.size());
     for (std::size_t i = 0; i < out.points.size(); ++i)
       out.node_ids[i] = static_cast<std::int64_t>(i);
-    const bool use_mats =
-        mat_rank_ >= 0 && mats_.size() == types.size();
+    const bool use_mats = mat_rank_ >= 0 && mats_.size() == types.size();
     for (std::size_t c = 0; c < types.size(); ++c) {
       const std::int64_t t = types[c];
       const std::int64_t k = off[c + 1] - off[c];

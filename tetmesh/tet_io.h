@@ -26,13 +26,13 @@ namespace tthex {
 
 //! What a tet reader found, in file order.
 struct TetFile {
-  std::string format;                  //!< "tetgen", "unv", "inp", ...
-  std::vector<Point> points;           //!< in file order
-  std::vector<std::int64_t> node_ids;  //!< the file's id of each point
+  std::string format;                     //!< "tetgen", "unv", "inp", ...
+  std::vector<Point> points;              //!< in file order
+  std::vector<std::int64_t> node_ids;     //!< the file's id of each point
   std::vector<std::uint32_t> node_lines;  //!< line of each point
   std::vector<std::array<std::uint32_t, 4>> tets;  //!< indices into points
-  std::vector<std::int64_t> tet_ids;   //!< the file's id of each tet
-  std::vector<int> materials;          //!< one per tet
+  std::vector<std::int64_t> tet_ids;     //!< the file's id of each tet
+  std::vector<int> materials;            //!< one per tet
   std::vector<std::uint32_t> tet_lines;  //!< line of each tet
   std::map<int, std::string> material_names;
   std::size_t quadratic_tets = 0;    //!< 10-node tets read as corners
@@ -43,10 +43,10 @@ struct TetFile {
   // (they are counted in skipped_elements as well), hexmesh/mesh_io.h does.
   //! Linear hexes (corners in DESIGN.md order, indices into points).
   std::vector<std::array<std::uint32_t, 8>> hexes;
-  std::vector<std::int64_t> hex_ids;      //!< the file's id of each hex
-  std::vector<int> hex_materials;         //!< one per hex
-  std::vector<std::uint32_t> hex_lines;   //!< line of each hex
-  std::size_t quadratic_hexes = 0;        //!< 20/27-node hexes read as corners
+  std::vector<std::int64_t> hex_ids;     //!< the file's id of each hex
+  std::vector<int> hex_materials;        //!< one per hex
+  std::vector<std::uint32_t> hex_lines;  //!< line of each hex
+  std::size_t quadratic_hexes = 0;       //!< 20/27-node hexes read as corners
   //! One linear constraint of one dof (*EQUATION, *CONSTRAINED_LINEAR_GLOBAL):
   //! sum coef_i u_i = 0 over (point index, coef) terms, in file order.
   struct Equation {

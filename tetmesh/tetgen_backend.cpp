@@ -291,13 +291,17 @@ void validate(const TriSurface& s, const TetOptions& opt) {
                        fmt(opt.max_dihedral) +
                        " outside (70.6, 180) degrees (0 = TetGen's own)");
   if (!opt.zones.empty() && opt.radius_edge <= 0)
-    throw InvalidInput("tetrahedralize: size zones need quality meshing "
-                       "(a radius-edge bound > 0: TetGen asks for sizes only while it refines)");
+    throw InvalidInput(
+        "tetrahedralize: size zones need quality meshing "
+        "(a radius-edge bound > 0: TetGen asks for sizes only while it "
+        "refines)");
   if (!opt.zones.empty() && !(opt.grading > 1 && std::isfinite(opt.grading)))
-    throw InvalidInput("tetrahedralize: grading " + fmt(opt.grading) + " must be > 1");
+    throw InvalidInput("tetrahedralize: grading " + fmt(opt.grading) +
+                       " must be > 1");
   for (const SizeZone& z : opt.zones)
     if (!(z.size > 0 && std::isfinite(z.size)))
-      throw InvalidInput("tetrahedralize: a size zone's size " + fmt(z.size) + " must be > 0");
+      throw InvalidInput("tetrahedralize: a size zone's size " + fmt(z.size) +
+                         " must be > 0");
   if (opt.optimize_level < 0 || opt.optimize_level > 10)
     throw InvalidInput("tetrahedralize: optimize level " +
                        std::to_string(opt.optimize_level) + " outside 0-10");
@@ -391,7 +395,6 @@ double max_tet_volume(const TetMesh& m) {
   return v;
 }
 
-
 // The zones of the run in progress: TetGen's callback takes no user data.
 // Set before the fork, so the TetGen child reads its own copy.
 const TetOptions* g_sizing = nullptr;
@@ -412,20 +415,27 @@ bool size_unsuitable(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL) {
 
 SizeZone parse_size_zone(const std::string& spec, const std::string& option) {
   const auto colon = spec.rfind(':');
-  if (std::count(spec.begin(), spec.end(), ':') < 2 || spec.compare(0, 5, "near:") == 0)
-    throw InvalidInput(option + ": expected box:x0,y0,z0,x1,y1,z1:H or sphere:x,y,z,r:H, got '" +
-                       spec + "'" +
-                       (spec.compare(0, 5, "near:") == 0 ? " (near:FILE zones are not built yet)" : ""));
+  if (std::count(spec.begin(), spec.end(), ':') < 2 ||
+      spec.compare(0, 5, "near:") == 0)
+    throw InvalidInput(
+        option +
+        ": expected box:x0,y0,z0,x1,y1,z1:H or sphere:x,y,z,r:H, got '" + spec +
+        "'" +
+        (spec.compare(0, 5, "near:") == 0
+             ? " (near:FILE zones are not built yet)"
+             : ""));
   SizeZone z;
   z.region = parse_region(spec.substr(0, colon), option);
-  z.size = parse_real(spec.substr(colon + 1), option + " " + spec + ": the size");
+  z.size =
+      parse_real(spec.substr(colon + 1), option + " " + spec + ": the size");
   if (!(z.size > 0))
     throw InvalidInput(option + " " + spec + ": the size must be > 0");
   return z;
 }
 
 double target_edge_size(const TetOptions& opt, const Point& p) {
-  double h = opt.edge_size > 0 ? opt.edge_size : std::numeric_limits<double>::infinity();
+  double h = opt.edge_size > 0 ? opt.edge_size
+                               : std::numeric_limits<double>::infinity();
   for (const SizeZone& z : opt.zones)
     h = std::min(h, z.size + (opt.grading - 1) * z.region.distance(p));
   return h;

@@ -47,7 +47,8 @@ struct TetOptions {
 
 //! Parses "box:x0,y0,z0,x1,y1,z1:H" or "sphere:x,y,z,r:H" (a region and
 //! its edge length H > 0). \throw InvalidInput naming the spec
-SizeZone parse_size_zone(const std::string& spec, const std::string& option = "--size");
+SizeZone parse_size_zone(const std::string& spec,
+                         const std::string& option = "--size");
 
 //! The target tet edge length at p under opt (inf where nothing bounds it).
 double target_edge_size(const TetOptions& opt, const Point& p);

@@ -58,9 +58,8 @@ std::vector<FaceRec> sorted_faces(const TetMesh& m,
     if (!live[t]) continue;
     const TetCorners& c = m.tet(TetId(t));
     for (std::uint8_t lf = 0; lf < 4; ++lf) {
-      std::array<std::uint32_t, 3> k = {c[kFace[lf][0]].idx(),
-                                        c[kFace[lf][1]].idx(),
-                                        c[kFace[lf][2]].idx()};
+      std::array<std::uint32_t, 3> k = {
+          c[kFace[lf][0]].idx(), c[kFace[lf][1]].idx(), c[kFace[lf][2]].idx()};
       std::sort(k.begin(), k.end());
       if (k[0] == k[1] || k[1] == k[2]) continue;
       f.push_back({k, static_cast<std::uint32_t>(t), lf});
@@ -219,8 +218,8 @@ namespace {
 // Non-finite nodes, corners naming no node, zero-volume, inverted and
 // sliver tets, unused nodes; finite[v] and live[t] (a tet whose corners
 // are all finite nodes) for the steps after.
-void check_nodes_and_tets(const TetMesh& m, const TetCheckOptions& opt, TetProblems& r,
-                          std::vector<std::uint8_t>& finite,
+void check_nodes_and_tets(const TetMesh& m, const TetCheckOptions& opt,
+                          TetProblems& r, std::vector<std::uint8_t>& finite,
                           std::vector<std::uint8_t>& live) {
   const std::size_t n = m.num_nodes(), nt = m.num_tets();
   std::vector<std::uint8_t> used(n, 0);
@@ -275,12 +274,13 @@ void check_nodes_and_tets(const TetMesh& m, const TetCheckOptions& opt, TetProbl
 // share a face are united, and so are their corners and edges on it.
 struct Fans {
   UnionFind comp, node_fan, edge_fan;
-  explicit Fans(std::size_t nt) : comp(nt), node_fan(4 * nt), edge_fan(6 * nt) {}
+  explicit Fans(std::size_t nt)
+      : comp(nt), node_fan(4 * nt), edge_fan(6 * nt) {}
 };
 
 // Boundary, interior and overshared faces; unites across every face.
-void link_faces(const TetMesh& m, const std::vector<std::uint8_t>& live, TetProblems& r,
-                Fans& fans) {
+void link_faces(const TetMesh& m, const std::vector<std::uint8_t>& live,
+                TetProblems& r, Fans& fans) {
   const std::vector<FaceRec> f = sorted_faces(m, live);
   for (std::size_t i = 0; i < f.size();) {
     std::size_t j = i;
@@ -297,11 +297,13 @@ void link_faces(const TetMesh& m, const std::vector<std::uint8_t>& live, TetProb
       const TetCorners &c1 = m.tet(TetId(t1)), &c2 = m.tet(TetId(t2));
       for (int a = 0; a < 3; ++a) {
         const std::uint32_t v = f[i].key[static_cast<std::size_t>(a)];
-        fans.node_fan.unite(4 * t1 + static_cast<std::uint32_t>(slot_of(c1, v)),
-                            4 * t2 + static_cast<std::uint32_t>(slot_of(c2, v)));
+        fans.node_fan.unite(
+            4 * t1 + static_cast<std::uint32_t>(slot_of(c1, v)),
+            4 * t2 + static_cast<std::uint32_t>(slot_of(c2, v)));
         const std::uint32_t w = f[i].key[static_cast<std::size_t>((a + 1) % 3)];
-        fans.edge_fan.unite(6 * t1 + static_cast<std::uint32_t>(local_edge(c1, v, w)),
-                            6 * t2 + static_cast<std::uint32_t>(local_edge(c2, v, w)));
+        fans.edge_fan.unite(
+            6 * t1 + static_cast<std::uint32_t>(local_edge(c1, v, w)),
+            6 * t2 + static_cast<std::uint32_t>(local_edge(c2, v, w)));
       }
     }
     i = j;
@@ -320,8 +322,8 @@ void count_components(const std::vector<std::uint8_t>& live, UnionFind& comp,
 }
 
 // Nodes and edges whose tets form more than one fan.
-void nonmanifold_fans(const TetMesh& m, const std::vector<std::uint8_t>& live, Fans& fans,
-                      TetProblems& r) {
+void nonmanifold_fans(const TetMesh& m, const std::vector<std::uint8_t>& live,
+                      Fans& fans, TetProblems& r) {
   const std::size_t nt = m.num_tets();
   // fans: (node, fan root) and (edge, fan root) pairs, counted per key
   std::vector<std::pair<std::uint32_t, std::uint32_t>> nf;
@@ -410,7 +412,8 @@ bool removable(const TetMesh& m, TetId t, const std::array<bool, 4>& boundary) {
 
 // 1. merge duplicate nodes into the earliest node of their cluster, and
 // 2. flip inverted tets: a working copy with the same nodes.
-TetMesh merge_and_flip(const TetMesh& m, const TetProblems& before, TetRepairReport& rep) {
+TetMesh merge_and_flip(const TetMesh& m, const TetProblems& before,
+                       TetRepairReport& rep) {
   const std::size_t n = m.num_nodes(), nt = m.num_tets();
   std::vector<std::uint32_t> to(n);
   std::iota(to.begin(), to.end(), std::uint32_t{0});
@@ -423,9 +426,8 @@ TetMesh merge_and_flip(const TetMesh& m, const TetProblems& before, TetRepairRep
     TetCorners c = m.tet(TetId(t));
     for (NodeId& v : c) v = NodeId(to[v.idx()]);
     // 2. flip inverted tets
-    if (!repeated(c) &&
-        orient3d(w.point(c[0]), w.point(c[1]), w.point(c[2]), w.point(c[3])) <
-            0) {
+    if (!repeated(c) && orient3d(w.point(c[0]), w.point(c[1]), w.point(c[2]),
+                                 w.point(c[3])) < 0) {
       std::swap(c[1], c[2]);
       ++rep.flipped;
     }
@@ -437,8 +439,8 @@ TetMesh merge_and_flip(const TetMesh& m, const TetProblems& before, TetRepairRep
 // One pass of step 3 over the live tets: removes those flat or sliver tets
 // whose removal opens no hole, none next to a tet removed in the same pass.
 // Returns whether it removed any.
-bool removal_pass(const TetMesh& w, const TetCheckOptions& opt, std::vector<std::uint8_t>& live,
-                  TetRepairReport& rep) {
+bool removal_pass(const TetMesh& w, const TetCheckOptions& opt,
+                  std::vector<std::uint8_t>& live, TetRepairReport& rep) {
   const std::size_t nt = w.num_tets();
   const std::vector<FaceRec> f = sorted_faces(w, live);
   std::vector<std::array<bool, 4>> bnd(nt, {false, false, false, false});
@@ -460,8 +462,8 @@ bool removal_pass(const TetMesh& w, const TetCheckOptions& opt, std::vector<std:
     const TetCorners& c = w.tet(TetId(t));
     bool bad = repeated(c);
     if (!bad) {
-      const Point &a = w.point(c[0]), &b = w.point(c[1]),
-                  &cc = w.point(c[2]), &d = w.point(c[3]);
+      const Point &a = w.point(c[0]), &b = w.point(c[1]), &cc = w.point(c[2]),
+                  &d = w.point(c[3]);
       bad = orient3d(a, b, cc, d) == 0 ||
             normalized_volume(a, b, cc, d) < opt.sliver_threshold;
     }
@@ -469,9 +471,9 @@ bool removal_pass(const TetMesh& w, const TetCheckOptions& opt, std::vector<std:
     live[t] = 0;
     rep.removed.emplace_back(t);
     changed = true;
-    auto it = std::lower_bound(adj.begin(), adj.end(),
-                               std::make_pair(static_cast<std::uint32_t>(t),
-                                              std::uint32_t{0}));
+    auto it = std::lower_bound(
+        adj.begin(), adj.end(),
+        std::make_pair(static_cast<std::uint32_t>(t), std::uint32_t{0}));
     for (; it != adj.end() && it->first == t; ++it) touched[it->second] = 1;
   }
   return changed;
@@ -518,9 +520,9 @@ void require_repaired(const TetMesh& out, const TetCheckOptions& opt,
   o2.node_ids = &vid;
   const TetProblems after = check_tet_mesh(out, o2);
   if (!after.ok() || out.num_tets() == 0)
-    throw TopologyError("tet mesh cannot be repaired: " +
-                        (out.num_tets() ? after.describe(o2)
-                                        : std::string("no tets left")));
+    throw TopologyError(
+        "tet mesh cannot be repaired: " +
+        (out.num_tets() ? after.describe(o2) : std::string("no tets left")));
 }
 
 }  // namespace

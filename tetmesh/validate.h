@@ -69,11 +69,11 @@ struct TetProblems {
 TetProblems check_tet_mesh(const TetMesh& m, const TetCheckOptions& opt = {});
 
 struct TetRepairReport {
-  std::size_t flipped = 0;       //!< inverted tets turned positive
-  std::size_t merged_nodes = 0;  //!< duplicates merged into an earlier node
-  std::size_t dropped_nodes = 0; //!< unused nodes removed (after merging)
-  std::size_t removed_tets = 0;  //!< zero-volume tets and slivers removed
-  std::vector<TetId> removed;    //!< their ids in the input mesh
+  std::size_t flipped = 0;        //!< inverted tets turned positive
+  std::size_t merged_nodes = 0;   //!< duplicates merged into an earlier node
+  std::size_t dropped_nodes = 0;  //!< unused nodes removed (after merging)
+  std::size_t removed_tets = 0;   //!< zero-volume tets and slivers removed
+  std::vector<TetId> removed;     //!< their ids in the input mesh
   //! new_to_old_node[i] is the input index of node i of the result.
   std::vector<std::uint32_t> new_to_old_node;
   //! new_to_old_tet[i] is the input index of tet i of the result.

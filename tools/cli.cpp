@@ -64,9 +64,7 @@ std::string dashes(std::string_view name) {
   return name == "output" ? "-o" : "--" + std::string(name);
 }
 
-bool has_range(const Option& o) {
-  return o.min != -kInf || o.max != kInf;
-}
+bool has_range(const Option& o) { return o.min != -kInf || o.max != kInf; }
 
 // "> 0", ">= 1", "in [0, 1]", "0 or in (70.6, 180)"
 std::string range_text(const Option& o) {
@@ -94,8 +92,8 @@ bool is_numeric(Type t) {
 
 void check_number(const Option& o, double v, std::string_view raw) {
   if (!in_range(o, v))
-    throw UsageError(dashes(o.name) + ": must be " + range_text(o) +
-                     ", got '" + std::string(raw) + "'");
+    throw UsageError(dashes(o.name) + ": must be " + range_text(o) + ", got '" +
+                     std::string(raw) + "'");
 }
 
 // The value's type and range; extensions of outputs. Paths come later.
@@ -112,8 +110,8 @@ void check_value(const Option& o, const std::string& v) {
       return;
     case Type::Choice:
       if (!contains(o.values, v))
-        throw UsageError(what + ": expected " + or_list(o.values) +
-                         ", got '" + v + "'");
+        throw UsageError(what + ": expected " + or_list(o.values) + ", got '" +
+                         v + "'");
       return;
     case Type::Int:
       check_number(o, static_cast<double>(parse_integer(v, what)), v);
@@ -236,8 +234,7 @@ void check_combinations(const Args& a) {
     for (std::string_view n : group)
       if (a.has(n)) given.push_back(dashes(n));
     if (given.size() > 1)
-      throw UsageError(given[0] + " and " + given[1] +
-                       " cannot be combined");
+      throw UsageError(given[0] + " and " + given[1] + " cannot be combined");
   }
   if (!c.one_of.empty()) {
     bool any = false;
@@ -305,7 +302,8 @@ std::string which(std::string_view what) {
 void check_input(const std::string& path, std::string_view what) {
   std::error_code ec;
   const auto st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) throw IoError(path + ": no such file" + which(what));
+  if (ec || !fs::exists(st))
+    throw IoError(path + ": no such file" + which(what));
   if (fs::is_directory(st))
     throw IoError(path + ": is a folder, not a file" + which(what));
   if (::access(path.c_str(), R_OK) != 0)
@@ -317,10 +315,11 @@ void check_extension(const std::string& path, std::string_view exts,
   const std::string e = extension(path);
   if (exts.empty() || contains(exts, e)) return;
   const bool deck = contains(".inp|.k|.key|.exo|.e|.mesh", e);
-  throw UsageError(path + ": " +
-                   (e.empty() ? "no extension" : "unknown format '" + e + "'") +
-                   which(what) + " (use " + or_list(exts) + ")" +
-                   (deck ? "; solver decks are written by 'tthex export'" : ""));
+  throw UsageError(
+      path + ": " +
+      (e.empty() ? "no extension" : "unknown format '" + e + "'") +
+      which(what) + " (use " + or_list(exts) + ")" +
+      (deck ? "; solver decks are written by 'tthex export'" : ""));
 }
 
 void check_output(const std::string& path, std::string_view exts,
@@ -332,10 +331,11 @@ void check_output(const std::string& path, std::string_view exts,
   fs::path dir = fs::path(path).parent_path();
   if (dir.empty()) dir = ".";
   if (!fs::is_directory(dir, ec))
-    throw IoError(path + ": folder " + dir.string() + " does not exist" + which(what));
+    throw IoError(path + ": folder " + dir.string() + " does not exist" +
+                  which(what));
   if (::access(dir.c_str(), W_OK | X_OK) != 0)
-    throw IoError(path + ": folder " + dir.string() + " is not writable: " +
-                  std::strerror(errno) + which(what));
+    throw IoError(path + ": folder " + dir.string() +
+                  " is not writable: " + std::strerror(errno) + which(what));
 }
 
 bool Args::has(std::string_view name) const {
@@ -414,12 +414,10 @@ Args parse(const Command& c, int argc, char** argv, int first) {
       key.resize(eq);
       has_val = true;
     }
-    if (single && key != "o")
-      throw UsageError(unknown_option(c, s, key));
+    if (single && key != "o") throw UsageError(unknown_option(c, s, key));
     if (key == "o") key = "output";
     const Option* o = c.find(key);
-    if (!o)
-      throw UsageError(unknown_option(c, s, key));
+    if (!o) throw UsageError(unknown_option(c, s, key));
     if (!o->repeat && a.has(key))
       throw UsageError(dashes(key) + " given twice");
     if (o->type == Type::Flag) {
@@ -451,8 +449,8 @@ Args parse(const Command& c, int argc, char** argv, int first) {
     const Positional& p = c.args[i];
     const std::string& v = a.positional[i];
     if (p.type == Type::Choice && !contains(p.values, v))
-      throw UsageError(std::string(p.name) + ": expected " +
-                       or_list(p.values) + ", got '" + v + "'");
+      throw UsageError(std::string(p.name) + ": expected " + or_list(p.values) +
+                       ", got '" + v + "'");
     if (p.type == Type::Output || p.type == Type::Input)
       check_extension(v, p.values, p.name);
   }
@@ -544,8 +542,8 @@ std::string details(const Option& o) {
 }  // namespace
 
 std::string help_text(const Command& c) {
-  std::string out = "usage: " + synopsis(c) + "\n\n" + std::string(c.summary) +
-                    "\n";
+  std::string out =
+      "usage: " + synopsis(c) + "\n\n" + std::string(c.summary) + "\n";
   if (!c.args.empty()) {
     out += "\narguments:\n";
     for (const Positional& p : c.args) {
@@ -565,7 +563,8 @@ std::string help_text(const Command& c) {
   if (!c.exclusive.empty() || !c.one_of.empty()) out += "\n";
   for (const auto& g : c.exclusive) {
     std::string names;
-    for (std::string_view n : g) names += (names.empty() ? "" : " and ") + dashes(n);
+    for (std::string_view n : g)
+      names += (names.empty() ? "" : " and ") + dashes(n);
     out += names + " exclude each other.\n";
   }
   if (!c.one_of.empty()) {
@@ -579,30 +578,33 @@ std::string help_text(const Command& c) {
     paragraph(out, c.notes);
   }
   out += "\n";
-  paragraph(out, "Exit status: 0 done, 1 failed (a file or the mesh), 2 usage error "
-                 "(this command line)" +
-                     std::string(c.name == "verify" ? ", 3 patch test failed" : "") + ".");
+  paragraph(out,
+            "Exit status: 0 done, 1 failed (a file or the mesh), 2 usage error "
+            "(this command line)" +
+                std::string(c.name == "verify" ? ", 3 patch test failed" : "") +
+                ".");
   return out;
 }
 
 std::string overview_text() {
-  std::string out =
-      "tthex " TTHEX_VERSION " -- graded all-hexahedral meshes from solids\n\n"
-      "usage: tthex COMMAND [ARGS] [options]\n\ncommands:\n";
+  std::string out = "tthex " TTHEX_VERSION
+                    " -- graded all-hexahedral meshes from solids\n\n"
+                    "usage: tthex COMMAND [ARGS] [options]\n\ncommands:\n";
   // the pipeline's order, not the link order of the registrations
   static constexpr std::string_view kOrder[] = {
-      "mesh", "dice", "smooth", "quality", "coarsen", "export",
-      "verify", "generate", "convert", "info"};
+      "mesh",   "dice",   "smooth",   "quality", "coarsen",
+      "export", "verify", "generate", "convert", "info"};
   std::vector<const Command*> cs;
   for (const Command& c : registry()) cs.push_back(&c);
   auto rank = [](const Command* c) {
     return std::find(std::begin(kOrder), std::end(kOrder), c->name) -
            std::begin(kOrder);
   };
-  std::stable_sort(cs.begin(), cs.end(), [&](const Command* a, const Command* b) {
-    return rank(a) < rank(b);
-  });
-  for (const Command* c : cs) entry(out, std::string(c->name), c->summary, {}, 12);
+  std::stable_sort(
+      cs.begin(), cs.end(),
+      [&](const Command* a, const Command* b) { return rank(a) < rank(b); });
+  for (const Command* c : cs)
+    entry(out, std::string(c->name), c->summary, {}, 12);
   out +=
       "\nOutput formats follow the extension. 'tthex COMMAND --help' lists "
       "every option\nwith its meaning and default.\n";
@@ -618,10 +620,9 @@ Outputs::~Outputs() {
 std::string Outputs::stage(const std::string& path) {
   const fs::path p(path);
   const std::string tmp =
-      (p.parent_path() / (p.stem().string() + ".tmp-" +
-                          std::to_string(::getpid()) + "-" +
-                          std::to_string(files_.size()) +
-                          p.extension().string()))
+      (p.parent_path() /
+       (p.stem().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+        std::to_string(files_.size()) + p.extension().string()))
           .string();
   files_.emplace_back(path, tmp);
   return tmp;
@@ -655,8 +656,8 @@ void Outputs::commit() {
     if (!fs::exists(tmp)) throw IoError(path + ": was not written");
   for (const auto& [path, tmp] : files_)
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
-      throw IoError(path + ": cannot rename " + tmp + " onto it: " +
-                    std::strerror(errno));
+      throw IoError(path + ": cannot rename " + tmp +
+                    " onto it: " + std::strerror(errno));
   files_.clear();
 }
 
@@ -709,15 +710,16 @@ std::string Json::str(int indent) const {
   std::string pad(static_cast<std::size_t>(indent), ' ');
   std::string r = "{";
   for (std::size_t i = 0; i < items_.size(); ++i) {
-    r += (i ? ",\n" : "\n") + pad + "  " + json_quote(items_[i].first) +
-         ": " + items_[i].second;
+    r += (i ? ",\n" : "\n") + pad + "  " + json_quote(items_[i].first) + ": " +
+         items_[i].second;
   }
   return r + "\n" + pad + "}";
 }
 
 WriteOptions write_options(const Args& a) {
   WriteOptions wo;
-  wo.drop_transitions = a.command().find("drop-transitions") && a.has("drop-transitions");
+  wo.drop_transitions =
+      a.command().find("drop-transitions") && a.has("drop-transitions");
   wo.vtu_ascii = a.command().find("ascii") && a.has("ascii");
   return wo;
 }

@@ -86,18 +86,20 @@ struct Option {
 //! the corner hexes alone (a non-conforming mesh) instead.
 inline constexpr Option kDropTransitionsOption{
     .name = "drop-transitions",
-    .help = "write a graded mesh's transition elements as their corner hexes alone "
-            "(the hanging-node ties are lost: the mesh is then non-conforming)"};
+    .help =
+        "write a graded mesh's transition elements as their corner hexes alone "
+        "(the hanging-node ties are lost: the mesh is then non-conforming)"};
 
 //! --ascii, for every command that writes a mesh: .vtu as text.
 inline constexpr Option kAsciiOption{
     .name = "ascii",
-    .help = "write .vtu arrays as ASCII text (default: binary, appended and "
-            "zlib-compressed, as ParaView writes)"};
+    .help =
+        "write .vtu arrays as ASCII text (default: binary, appended and "
+        "zlib-compressed, as ParaView writes)"};
 
 struct Positional {
   std::string_view name = {};  //!< "INPUT"
-  Type type = Type::Input;  //!< Input, Output, Text or Choice
+  Type type = Type::Input;     //!< Input, Output, Text or Choice
   std::string_view help = {};
   std::string_view values = {};  //!< extensions (Input/Output) or choices
 };

@@ -26,8 +26,11 @@ int run(const Args& a) {
     nodes = f.tets->num_nodes();
     cells = f.tets->num_tets();
     if (extension(out) == ".tth")
-      throw InvalidInput(in + ": holds tets; .tth holds hex meshes only (use .vtu or .msh)");
-    files.write(out, [&](const std::string& tmp) { write_tet_mesh(*f.tets, tmp, write_options(a).vtu_ascii); });
+      throw InvalidInput(
+          in + ": holds tets; .tth holds hex meshes only (use .vtu or .msh)");
+    files.write(out, [&](const std::string& tmp) {
+      write_tet_mesh(*f.tets, tmp, write_options(a).vtu_ascii);
+    });
   } else {
     HexMesh& m = *f.hexes;
     m.build_adjacency();
@@ -37,7 +40,8 @@ int run(const Args& a) {
     for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
       if (m.is_alive(CellId(c)) && m.is_transition(CellId(c))) ++transition;
     const WriteOptions wo = write_options(a);
-    files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp, wo); });
+    files.write(out,
+                [&](const std::string& tmp) { write_hex_mesh(m, tmp, wo); });
   }
   files.commit();
   const auto t2 = std::chrono::steady_clock::now();
@@ -59,8 +63,11 @@ int run(const Args& a) {
       std::printf("warning: %s is non-conforming (%zu faces): %s\n", in.c_str(),
                   nonconforming.faces, nonconforming.first.c_str());
     if (transition && a.has("drop-transitions") && extension(out) != ".tth")
-      std::printf("warning: --drop-transitions: %s holds the corners of the %zu transition "
-                  "elements only; it is non-conforming\n", out.c_str(), transition);
+      std::printf(
+          "warning: --drop-transitions: %s holds the corners of the %zu "
+          "transition "
+          "elements only; it is non-conforming\n",
+          out.c_str(), transition);
   }
   return kExitOk;
 }
@@ -68,12 +75,15 @@ int run(const Args& a) {
 const Register reg(Command{
     .name = "convert",
     .summary = "any mesh format read -> .vtu, .msh or .tth, by extension",
-    .args = {{"IN", Type::Input, "a hex or tet mesh (.tth: hexes only)", kMeshFormats},
+    .args = {{"IN", Type::Input, "a hex or tet mesh (.tth: hexes only)",
+              kMeshFormats},
              {"OUT", Type::Output, "the mesh to write (.tth: hexes only)",
               ".vtu|.msh|.tth"}},
     .options = {{.name = "json",
-                 .help = "print the summary as JSON on stdout instead of a line"},
-                kDropTransitionsOption, kAsciiOption},
+                 .help =
+                     "print the summary as JSON on stdout instead of a line"},
+                kDropTransitionsOption,
+                kAsciiOption},
     .run = run});
 
 }  // namespace

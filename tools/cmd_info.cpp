@@ -26,8 +26,9 @@ struct Box {
   }
   [[nodiscard]] std::string json() const {
     char buf[256];
-    std::snprintf(buf, sizeof buf, "[[%.17g, %.17g, %.17g], [%.17g, %.17g, %.17g]]",
-                  lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z());
+    std::snprintf(buf, sizeof buf,
+                  "[[%.17g, %.17g, %.17g], [%.17g, %.17g, %.17g]]", lo.x(),
+                  lo.y(), lo.z(), hi.x(), hi.y(), hi.z());
     return buf;
   }
   void print() const {
@@ -52,7 +53,8 @@ void print_materials(const std::map<int, std::size_t>& mats,
   for (const auto& [m, n] : mats) {
     auto it = names.find(m);
     std::printf("  material %-5d %zu elements%s%s\n", m, n,
-                it == names.end() ? "" : "  ", it == names.end() ? "" : it->second.c_str());
+                it == names.end() ? "" : "  ",
+                it == names.end() ? "" : it->second.c_str());
   }
 }
 
@@ -70,17 +72,23 @@ int run(const Args& a) {
     std::printf("  surface        %zu triangles, %zu vertices\n",
                 s.triangles.size(), s.points.size());
     b.print();
-    std::printf("  solid          %s\n", r.ok() ? "yes (closed, manifold, no self-intersections)"
-                                                 : r.describe().c_str());
-    std::printf("  volume         %.10g\n  area           %.10g\n", r.volume, r.area);
-    j.add("kind", "surface").add("triangles", s.triangles.size())
-        .add("vertices", s.points.size()).add_raw("bounding_box", b.json())
-        .add("solid", r.ok()).add("border_edges", r.border_edges)
+    std::printf("  solid          %s\n",
+                r.ok() ? "yes (closed, manifold, no self-intersections)"
+                       : r.describe().c_str());
+    std::printf("  volume         %.10g\n  area           %.10g\n", r.volume,
+                r.area);
+    j.add("kind", "surface")
+        .add("triangles", s.triangles.size())
+        .add("vertices", s.points.size())
+        .add_raw("bounding_box", b.json())
+        .add("solid", r.ok())
+        .add("border_edges", r.border_edges)
         .add("nonmanifold_edges", r.nonmanifold_edges)
         .add("nonmanifold_vertices", r.nonmanifold_vertices)
         .add("degenerate_triangles", r.degenerate_triangles)
         .add("self_intersections", r.self_intersections)
-        .add("components", r.components).add("volume", r.volume)
+        .add("components", r.components)
+        .add("volume", r.volume)
         .add("area", r.area);
   } else {
     std::optional<TetFile> tf;
@@ -88,7 +96,8 @@ int run(const Args& a) {
     if (is_tet_file_extension(ext)) {
       TetFile t = read_tet_file(in);
       if (t.tets.empty()) {
-        f = read_mesh(in);  // a hex deck (tthex export's), or the refusal naming what is read
+        f = read_mesh(in);  // a hex deck (tthex export's), or the refusal
+                            // naming what is read
       } else {
         tf = std::move(t);
         f.tets = to_tet_mesh(*tf);
@@ -101,7 +110,8 @@ int run(const Args& a) {
       Box b;
       for (const auto& p : t.points()) b.add(p);
       std::map<int, std::size_t> mats;
-      for (std::size_t i = 0; i < t.num_tets(); ++i) ++mats[t.material(TetId(i))];
+      for (std::size_t i = 0; i < t.num_tets(); ++i)
+        ++mats[t.material(TetId(i))];
       TetCheckOptions opt;
       if (tf) {
         opt.tet_ids = &tf->tet_ids;
@@ -109,31 +119,43 @@ int run(const Args& a) {
       }
       const TetProblems r = check_tet_mesh(t, opt);
       std::printf("  tet mesh       %zu tets, %zu nodes%s%s\n", t.num_tets(),
-                  t.num_nodes(), tf ? ", format " : "", tf ? tf->format.c_str() : "");
+                  t.num_nodes(), tf ? ", format " : "",
+                  tf ? tf->format.c_str() : "");
       b.print();
       print_materials(mats, t.material_names());
       const std::vector<std::string>& warn = tf ? tf->warnings : f.warnings;
-      for (const auto& w : warn) std::printf("  warning        %s\n", w.c_str());
+      for (const auto& w : warn)
+        std::printf("  warning        %s\n", w.c_str());
       if (tf && tf->skipped_elements)
-        std::printf("  skipped        %zu elements of other kinds\n", tf->skipped_elements);
-      std::printf("  volume         %.10g\n  min norm. vol. %.4g (1 = regular tet)\n",
-                  t.total_volume(), r.min_normalized_volume);
-      std::printf("  faces          %zu interior, %zu boundary\n", r.interior_faces,
-                  r.boundary_faces);
-      std::printf("  problems       %zu inverted, %zu zero-volume, %zu slivers, "
-                  "%zu duplicate nodes, %zu unused nodes, %zu faces in >2 tets, "
-                  "%zu non-manifold nodes, %zu non-manifold edges, %zu parts\n",
-                  r.inverted.size(), r.zero_volume.size(), r.slivers.size(),
-                  r.duplicate_nodes.size(), r.unused_nodes.size(),
-                  r.overshared_faces.size(), r.nonmanifold_nodes.size(),
-                  r.nonmanifold_edges.size(), r.components);
+        std::printf("  skipped        %zu elements of other kinds\n",
+                    tf->skipped_elements);
+      std::printf(
+          "  volume         %.10g\n  min norm. vol. %.4g (1 = regular tet)\n",
+          t.total_volume(), r.min_normalized_volume);
+      std::printf("  faces          %zu interior, %zu boundary\n",
+                  r.interior_faces, r.boundary_faces);
+      std::printf(
+          "  problems       %zu inverted, %zu zero-volume, %zu slivers, "
+          "%zu duplicate nodes, %zu unused nodes, %zu faces in >2 tets, "
+          "%zu non-manifold nodes, %zu non-manifold edges, %zu parts\n",
+          r.inverted.size(), r.zero_volume.size(), r.slivers.size(),
+          r.duplicate_nodes.size(), r.unused_nodes.size(),
+          r.overshared_faces.size(), r.nonmanifold_nodes.size(),
+          r.nonmanifold_edges.size(), r.components);
       std::printf("  status         %s%s\n",
-                  r.ok() ? "ok" : r.unrepairable() ? "refused: " : "repairable: ",
+                  r.ok()             ? "ok"
+                  : r.unrepairable() ? "refused: "
+                                     : "repairable: ",
                   r.ok() ? "" : r.describe(opt).c_str());
-      j.add("kind", "tets").add("tets", t.num_tets()).add("nodes", t.num_nodes())
-          .add_raw("bounding_box", b.json()).add_raw("materials", materials_json(mats))
-          .add("volume", t.total_volume()).add("inverted", r.inverted.size())
-          .add("flat", r.zero_volume.size()).add("zero_volume", r.zero_volume.size())
+      j.add("kind", "tets")
+          .add("tets", t.num_tets())
+          .add("nodes", t.num_nodes())
+          .add_raw("bounding_box", b.json())
+          .add_raw("materials", materials_json(mats))
+          .add("volume", t.total_volume())
+          .add("inverted", r.inverted.size())
+          .add("flat", r.zero_volume.size())
+          .add("zero_volume", r.zero_volume.size())
           .add("slivers", r.slivers.size())
           .add("min_normalized_volume", r.min_normalized_volume)
           .add("duplicate_nodes", r.duplicate_nodes.size())
@@ -141,10 +163,14 @@ int run(const Args& a) {
           .add("overshared_faces", r.overshared_faces.size())
           .add("nonmanifold_nodes", r.nonmanifold_nodes.size())
           .add("nonmanifold_edges", r.nonmanifold_edges.size())
-          .add("components", r.components).add("boundary_faces", r.boundary_faces)
-          .add("interior_faces", r.interior_faces).add("ok", r.ok())
+          .add("components", r.components)
+          .add("boundary_faces", r.boundary_faces)
+          .add("interior_faces", r.interior_faces)
+          .add("ok", r.ok())
           .add("repairable", !r.ok() && !r.unrepairable());
-      if (tf) j.add("format", tf->format).add("skipped_elements", tf->skipped_elements);
+      if (tf)
+        j.add("format", tf->format)
+            .add("skipped_elements", tf->skipped_elements);
     } else {
       HexMesh& h = *f.hexes;
       h.build_adjacency();
@@ -171,23 +197,34 @@ int run(const Args& a) {
       print_materials(mats, h.material_names());
       // faces matched on one side only come first: they are what a lost
       // slot table looks like
-      const std::string topo =
-          r.ok() ? "ok"
-          : r.nonconforming_faces
-              ? "non-conforming (" + std::to_string(r.nonconforming_faces) + " faces)"
-              : r.problems[0];
-      std::printf("  volume         %.10g\n  faces          %zu interior, %zu boundary, %zu graded\n"
-                  "  inverted       %zu\n  topology       %s\n",
-                  vol, r.interior_faces, r.boundary_faces, r.graded_faces,
-                  r.inverted, topo.c_str());
+      const std::string topo = r.ok() ? "ok"
+                               : r.nonconforming_faces
+                                   ? "non-conforming (" +
+                                         std::to_string(r.nonconforming_faces) +
+                                         " faces)"
+                                   : r.problems[0];
+      std::printf(
+          "  volume         %.10g\n  faces          %zu interior, %zu "
+          "boundary, %zu graded\n"
+          "  inverted       %zu\n  topology       %s\n",
+          vol, r.interior_faces, r.boundary_faces, r.graded_faces, r.inverted,
+          topo.c_str());
       for (const auto& p : r.problems)
-        if (p.rfind("non-conforming", 0) == 0) std::printf("                 %s\n", p.c_str());
-      j.add("kind", "hexes").add("hexes", h.num_cells()).add("transition", transition)
-          .add("nodes", h.num_nodes()).add_raw("bounding_box", b.json())
-          .add_raw("materials", materials_json(mats)).add("volume", vol)
-          .add("interior_faces", r.interior_faces).add("boundary_faces", r.boundary_faces)
-          .add("graded_faces", r.graded_faces).add("inverted", r.inverted)
-          .add("nonconforming_faces", r.nonconforming_faces).add("topology_ok", r.ok());
+        if (p.rfind("non-conforming", 0) == 0)
+          std::printf("                 %s\n", p.c_str());
+      j.add("kind", "hexes")
+          .add("hexes", h.num_cells())
+          .add("transition", transition)
+          .add("nodes", h.num_nodes())
+          .add_raw("bounding_box", b.json())
+          .add_raw("materials", materials_json(mats))
+          .add("volume", vol)
+          .add("interior_faces", r.interior_faces)
+          .add("boundary_faces", r.boundary_faces)
+          .add("graded_faces", r.graded_faces)
+          .add("inverted", r.inverted)
+          .add("nonconforming_faces", r.nonconforming_faces)
+          .add("topology_ok", r.ok());
     }
   }
   if (a.has("json")) {
@@ -200,12 +237,18 @@ int run(const Args& a) {
 
 const Register reg(Command{
     .name = "info",
-    .summary = "what a surface or mesh file holds: counts, materials, bounding box, "
-               "volume, problems",
-    .args = {{"FILE", Type::Input, "a surface (.stl, .off), a tet mesh or a hex mesh",
-              ".stl|.off|.vtu|.msh|.tth|.node|.ele|.unv|.inp|.cdb|.ans|.mesh|.vtk"}},
-    .options = {{.name = "json", .type = Type::Output, .meta = "FILE",
-                 .help = "also write the report as JSON (keys in docs/cli.md)"}},
+    .summary =
+        "what a surface or mesh file holds: counts, materials, bounding box, "
+        "volume, problems",
+    .args = {{"FILE", Type::Input,
+              "a surface (.stl, .off), a tet mesh or a hex mesh",
+              ".stl|.off|.vtu|.msh|.tth|.node|.ele|.unv|.inp|.cdb|.ans|.mesh|."
+              "vtk"}},
+    .options = {{.name = "json",
+                 .type = Type::Output,
+                 .meta = "FILE",
+                 .help =
+                     "also write the report as JSON (keys in docs/cli.md)"}},
     .run = run});
 
 }  // namespace

@@ -44,8 +44,8 @@ struct Output {
   std::function<void(const HexMesh&)> inspect = [](const HexMesh&) {};
 };
 
-void dice_and_write(const TetMesh& tets, const std::string& out,
-                    Outputs& files, Summary& sum, const Output& opt) {
+void dice_and_write(const TetMesh& tets, const std::string& out, Outputs& files,
+                    Summary& sum, const Output& opt) {
   Timer t;
   DiceStats st;
   HexMesh hexes;
@@ -76,7 +76,8 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
         .add("smooth_method", opt.smooth)
         .add("smooth_sweeps", sr.sweeps)
         .add("smooth_min_scaled_jacobian_before", sr.before.min_scaled_jacobian)
-        .add("smooth_mean_scaled_jacobian_before", sr.before.mean_scaled_jacobian)
+        .add("smooth_mean_scaled_jacobian_before",
+             sr.before.mean_scaled_jacobian)
         .add("smooth_volume_change_rel", sr.volume_change_rel)
         .add("smooth_classify_seconds", sr.classify_seconds)
         .add("smooth_sweeps_seconds", sr.iterate_seconds)
@@ -126,7 +127,8 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
         .add("aspect_out", qs.aspect_out)
         .add("skew_out", qs.skew_out);
   } else {
-    const std::vector<double> sjv = compute_scaled_jacobian(hexes, {.threads = 0});
+    const std::vector<double> sjv =
+        compute_scaled_jacobian(hexes, {.threads = 0});
     double mn = sjv.empty() ? 0 : sjv[0], mx = mn, me = 0;
     for (double x : sjv) {
       mn = std::min(mn, x);
@@ -134,7 +136,8 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
       me += x;
     }
     if (!sjv.empty()) me /= static_cast<double>(sjv.size());
-    sum.stage("quality", tq.seconds(), "scaled Jacobian (--quality for all metrics)");
+    sum.stage("quality", tq.seconds(),
+              "scaled Jacobian (--quality for all metrics)");
     std::printf("quality: %zu hexes, scaled Jacobian min %g mean %g max %g\n",
                 sjv.size(), mn, me, mx);
     jq.add("scaled_jacobian_min", mn)
@@ -144,7 +147,8 @@ void dice_and_write(const TetMesh& tets, const std::string& out,
   }
   opt.gate();
   Timer tw;
-  files.write(out, [&](const std::string& tmp) { write_hex_mesh(hexes, tmp, wo); });
+  files.write(out,
+              [&](const std::string& tmp) { write_hex_mesh(hexes, tmp, wo); });
   sum.stage("write", tw.seconds(), out);
   sum.json().add_raw("quality", jq.str(2));
   sum.json()
@@ -166,28 +170,34 @@ std::string format(const char* fmt, auto... v) {
 
 //! Remeshes the input (with --remesh) and reports it.
 TriSurface prepare_surface(const TriSurface& input, const std::string& in,
-                           const Args& a, const TetOptions& topt, Summary& sum) {
+                           const Args& a, const TetOptions& topt,
+                           Summary& sum) {
   sum.json().add("remeshed", a.has("remesh"));
   if (!a.has("remesh")) return input;
   RemeshOptions ro;
   ro.feature_angle_deg = a.real("feature-angle");
   // the cap is --edge-size, or the edge of a regular tet of --max-volume
-  ro.max_edge = topt.edge_size > 0    ? topt.edge_size
-                : topt.max_volume > 0 ? std::cbrt(6 * std::sqrt(2.0) * topt.max_volume)
-                                      : 0;
+  ro.max_edge = topt.edge_size > 0 ? topt.edge_size
+                : topt.max_volume > 0
+                    ? std::cbrt(6 * std::sqrt(2.0) * topt.max_volume)
+                    : 0;
   RemeshReport rr;
   TriSurface out;
   try {
     out = remesh_surface(input, ro, &rr);
   } catch (const TopologyError& e) {
-    throw TopologyError(in + ": " + e.what() +
-                        "; without --remesh the input triangles are meshed as they are");
+    throw TopologyError(
+        in + ": " + e.what() +
+        "; without --remesh the input triangles are meshed as they are");
   }
-  sum.stage("remesh", rr.seconds,
-            format("%zu -> %zu triangles, %zu patches, %zu feature edges, %zu corners, "
-                   "target edge %.3g-%.3g, volume %+.3f%%",
-                   rr.triangles_in, rr.triangles_out, rr.patches, rr.feature_edges,
-                   rr.corners, rr.min_length, rr.max_length, 100 * rr.volume_change_rel));
+  sum.stage(
+      "remesh", rr.seconds,
+      format(
+          "%zu -> %zu triangles, %zu patches, %zu feature edges, %zu corners, "
+          "target edge %.3g-%.3g, volume %+.3f%%",
+          rr.triangles_in, rr.triangles_out, rr.patches, rr.feature_edges,
+          rr.corners, rr.min_length, rr.max_length,
+          100 * rr.volume_change_rel));
   sum.json()
       .add("remesh_triangles", rr.triangles_out)
       .add("remesh_patches", rr.patches)
@@ -219,13 +229,15 @@ void check_hex_estimate(const TriSurface& s, const TetOptions& topt,
                            : 0;
   const double by_volume = bound > 0 ? kTetsPerBound * volume / bound : 0;
   const double by_surface =
-      kTetsPerTriangle15 * std::pow(static_cast<double>(s.triangles.size()), 1.5);
+      kTetsPerTriangle15 *
+      std::pow(static_cast<double>(s.triangles.size()), 1.5);
   const double est = 4 * std::max(by_volume, by_surface);
   sum.json().add("hexes_estimate", est);
   const long long limit = a.integer("max-hexes");
   if (est > static_cast<double>(limit))
     throw InvalidInput(format(
-        "about %.3g hexes estimated (4 per tet; tets: %.3g from the volume %.4g "
+        "about %.3g hexes estimated (4 per tet; tets: %.3g from the volume "
+        "%.4g "
         "over the bound's regular tet, %.3g from %zu surface triangles), more "
         "than --max-hexes %lld: give a larger --edge-size",
         est, by_volume, volume, by_surface, s.triangles.size(), limit));
@@ -236,8 +248,8 @@ void check_hex_estimate(const TriSurface& s, const TetOptions& topt,
 void measure_fidelity(const HexMesh& hexes, const TriSurface& input,
                       const std::string& in, const Args& a, Summary& sum) {
   Timer t;
-  const SurfaceFidelity f =
-      compare_surfaces(input, boundary_triangles(hexes), a.real("feature-angle"));
+  const SurfaceFidelity f = compare_surfaces(input, boundary_triangles(hexes),
+                                             a.real("feature-angle"));
   sum.stage("fidelity", t.seconds(),
             format("Hausdorff %.3g (%.2e of the diagonal), volume %+.3f%%, "
                    "feature edges kept %zu/%zu",
@@ -250,9 +262,10 @@ void measure_fidelity(const HexMesh& hexes, const TriSurface& input,
       .add("feature_edges", f.feature_edges)
       .add("feature_edges_kept", f.feature_edges_kept);
   if (a.has("max-deviation") && f.hausdorff > a.real("max-deviation"))
-    throw InvalidInput(in + format(": the hex mesh's boundary lies up to %.4g from the "
-                                   "surface, more than --max-deviation %.4g",
-                                   f.hausdorff, a.real("max-deviation")));
+    throw InvalidInput(
+        in + format(": the hex mesh's boundary lies up to %.4g from the "
+                    "surface, more than --max-deviation %.4g",
+                    f.hausdorff, a.real("max-deviation")));
 }
 
 TetOptions tet_options(const Args& a) {
@@ -270,13 +283,15 @@ TetOptions tet_options(const Args& a) {
     }
   opt.grading = a.real("grading");
   if (!opt.zones.empty() && opt.radius_edge == 0)
-    throw UsageError("--size needs quality meshing, which --radius-edge 0 turns off");
+    throw UsageError(
+        "--size needs quality meshing, which --radius-edge 0 turns off");
   for (const char* o : {"feature-angle", "max-deviation"})
     if (a.has(o) && !a.has("remesh"))
       throw UsageError(std::string("--") + o + " is a step of --remesh");
   if (opt.radius_edge == 0 && opt.min_dihedral > 0)
-    throw UsageError("--min-dihedral is part of the quality bound, which "
-                     "--radius-edge 0 turns off");
+    throw UsageError(
+        "--min-dihedral is part of the quality bound, which "
+        "--radius-edge 0 turns off");
   return opt;
 }
 
@@ -284,7 +299,8 @@ int run_mesh(const Args& a) {
   const std::string in = a.positional[0];
   const std::string out = a.text("output");
   const TetOptions opt = tet_options(a);
-  const CentroidPlacement centroid = parse_centroid_placement(a.text("centroid"));
+  const CentroidPlacement centroid =
+      parse_centroid_placement(a.text("centroid"));
 
   Outputs files;
   Summary sum;
@@ -296,7 +312,8 @@ int run_mesh(const Args& a) {
                 count(input.points.size(), "vertices"));
   Timer tc;
   require_solid(input, in);
-  sum.stage("surface check", tc.seconds(), "closed, manifold, no self-intersections");
+  sum.stage("surface check", tc.seconds(),
+            "closed, manifold, no self-intersections");
   const TriSurface s = prepare_surface(input, in, a, opt, sum);
   check_hex_estimate(s, opt, a, sum);
   Timer tt;
@@ -304,11 +321,13 @@ int run_mesh(const Args& a) {
   TetMesh tets = tetrahedralize(s, opt, &switches);
   sum.stage("tetrahedralize", tt.seconds(),
             count(tets.num_tets(), "tets") + ", " +
-                count(tets.num_nodes(), "nodes") + " (tetgen -" + switches + ")");
+                count(tets.num_nodes(), "nodes") + " (tetgen -" + switches +
+                ")");
   if (a.has("tets")) {
     Timer tw;
-    files.write(a.text("tets"),
-                [&](const std::string& tmp) { write_tet_mesh(tets, tmp, write_options(a).vtu_ascii); });
+    files.write(a.text("tets"), [&](const std::string& tmp) {
+      write_tet_mesh(tets, tmp, write_options(a).vtu_ascii);
+    });
     sum.stage("write tets", tw.seconds(), a.text("tets"));
   }
   sum.json()
@@ -319,7 +338,8 @@ int run_mesh(const Args& a) {
       .add("tets", tets.num_tets())
       .add("tet_volume", tets.total_volume());
   dice_and_write(tets, out, files, sum,
-                 {.full_quality = a.has("quality"), .check = true,
+                 {.full_quality = a.has("quality"),
+                  .check = true,
                   .smooth = a.has("no-smooth") ? "" : a.text("smooth"),
                   .iterations = static_cast<int>(a.integer("iterations")),
                   .centroid = centroid,
@@ -336,7 +356,8 @@ int run_mesh(const Args& a) {
 int run_dice(const Args& a) {
   const std::string in = a.positional[0];
   const std::string out = a.text("output");
-  const CentroidPlacement centroid = parse_centroid_placement(a.text("centroid"));
+  const CentroidPlacement centroid =
+      parse_centroid_placement(a.text("centroid"));
   Outputs files;
   Summary sum;
   std::printf("tthex dice %s -> %s\n", in.c_str(), out.c_str());
@@ -347,9 +368,9 @@ int run_dice(const Args& a) {
   TetCheckOptions ids;
   ids.tet_ids = &file.tet_ids;
   ids.node_ids = &file.node_ids;
-  sum.stage("read", t.seconds(),
-            count(tets.num_tets(), "tets") + ", " +
-                count(tets.num_nodes(), "nodes"));
+  sum.stage(
+      "read", t.seconds(),
+      count(tets.num_tets(), "tets") + ", " + count(tets.num_nodes(), "nodes"));
   // Validate the tets (issue 4): refuse with every problem named, or repair
   // what can be repaired without changing the domain (--repair). Without
   // --repair the check runs on the second core while the tets are diced
@@ -367,13 +388,18 @@ int run_dice(const Args& a) {
     }
     sum.json().add("input", in).add("tets", tets.num_tets());
     dice_and_write(tets, out, files, sum,
-                   {.full_quality = a.has("quality"), .check = a.has("check"),
-                    .smooth = "", .iterations = 0, .centroid = centroid,
-                    .gate = [] {}, .write = write_options(a)});
+                   {.full_quality = a.has("quality"),
+                    .check = a.has("check"),
+                    .smooth = "",
+                    .iterations = 0,
+                    .centroid = centroid,
+                    .gate = [] {},
+                    .write = write_options(a)});
   } else {
     Timer tv;
-    auto pending = std::async(std::launch::async,
-                              [&tets, &ids] { return check_tet_mesh(tets, ids); });
+    auto pending = std::async(std::launch::async, [&tets, &ids] {
+      return check_tet_mesh(tets, ids);
+    });
     bool checked = false;
     auto gate = [&] {
       if (checked) return;
@@ -387,9 +413,13 @@ int run_dice(const Args& a) {
     sum.json().add("input", in).add("tets", tets.num_tets());
     try {
       dice_and_write(tets, out, files, sum,
-                     {.full_quality = a.has("quality"), .check = a.has("check"),
-                      .smooth = "", .iterations = 0, .centroid = centroid,
-                      .gate = gate, .write = write_options(a)});
+                     {.full_quality = a.has("quality"),
+                      .check = a.has("check"),
+                      .smooth = "",
+                      .iterations = 0,
+                      .centroid = centroid,
+                      .gate = gate,
+                      .write = write_options(a)});
     } catch (...) {
       if (pending.valid()) pending.wait();  // never leave the thread running
       throw;
@@ -402,125 +432,215 @@ int run_dice(const Args& a) {
 
 // The options both commands share, in --help order.
 const Option kCentroid{
-    .name = "centroid", .type = Type::Choice, .meta = "WHERE",
-    .help = "where each tet's centroid node goes: volume = its centre of volume "
-            "(every hex convex with planar faces), shape = moved from there to raise "
-            "the worst scaled Jacobian of the tet's 4 hexes",
-    .def = "volume", .values = "volume|shape"};
+    .name = "centroid",
+    .type = Type::Choice,
+    .meta = "WHERE",
+    .help =
+        "where each tet's centroid node goes: volume = its centre of volume "
+        "(every hex convex with planar faces), shape = moved from there to "
+        "raise "
+        "the worst scaled Jacobian of the tet's 4 hexes",
+    .def = "volume",
+    .values = "volume|shape"};
 const Option kQuality{
     .name = "quality",
-    .help = "compute every quality metric (a .vtu output then holds them all as cell "
-            "data); otherwise the scaled Jacobian alone (a .vtu holds that one)"};
-const Option kJson{.name = "json", .type = Type::Output, .meta = "FILE",
-                   .help = "also write the summary as JSON (keys in docs/cli.md)"};
-const Option kHexOut{.name = "output", .type = Type::Output, .meta = "OUT",
-                     .help = "the hex mesh to write", .values = ".vtu|.msh|.tth",
+    .help =
+        "compute every quality metric (a .vtu output then holds them all as "
+        "cell "
+        "data); otherwise the scaled Jacobian alone (a .vtu holds that one)"};
+const Option kJson{
+    .name = "json",
+    .type = Type::Output,
+    .meta = "FILE",
+    .help = "also write the summary as JSON (keys in docs/cli.md)"};
+const Option kHexOut{.name = "output",
+                     .type = Type::Output,
+                     .meta = "OUT",
+                     .help = "the hex mesh to write",
+                     .values = ".vtu|.msh|.tth",
                      .required = true};
 
 const Register reg_mesh(Command{
     .name = "mesh",
-    .summary = "a closed surface -> remeshed -> TetGen tets -> 4 hexes per tet, smoothed",
+    .summary = "a closed surface -> remeshed -> TetGen tets -> 4 hexes per "
+               "tet, smoothed",
     .args = {{"INPUT", Type::Input,
               "the surface; it must bound a solid (closed, manifold, no "
               "self-intersections)",
               ".stl|.off"}},
     .options =
         {kHexOut,
-         {.name = "max-volume", .type = Type::Real, .meta = "V",
-          .help = "largest tet volume (TetGen -a); without it or --edge-size, no bound",
-          .min = 0, .min_open = true},
-         {.name = "edge-size", .type = Type::Real, .meta = "H",
-          .help = "target tet edge length: the volume bound H^3/(6 sqrt 2) of a "
-                  "regular tet of edge H",
-          .min = 0, .min_open = true},
-         {.name = "size", .type = Type::Text, .meta = "SPEC",
-          .help = "a finer zone: box:x0,y0,z0,x1,y1,z1:H or sphere:x,y,z,r:H, tets of edge H "
+         {.name = "max-volume",
+          .type = Type::Real,
+          .meta = "V",
+          .help = "largest tet volume (TetGen -a); without it or --edge-size, "
+                  "no bound",
+          .min = 0,
+          .min_open = true},
+         {.name = "edge-size",
+          .type = Type::Real,
+          .meta = "H",
+          .help =
+              "target tet edge length: the volume bound H^3/(6 sqrt 2) of a "
+              "regular tet of edge H",
+          .min = 0,
+          .min_open = true},
+         {.name = "size",
+          .type = Type::Text,
+          .meta = "SPEC",
+          .help = "a finer zone: box:x0,y0,z0,x1,y1,z1:H or sphere:x,y,z,r:H, "
+                  "tets of edge H "
                   "inside, growing by --grading per layer away from it",
           .repeat = true},
-         {.name = "grading", .type = Type::Real, .meta = "G",
+         {.name = "grading",
+          .type = Type::Real,
+          .meta = "G",
           .help = "growth of the edge length per layer away from a --size zone",
-          .def = "1.3", .min = 1, .max = 4, .min_open = true},
-         {.name = "radius-edge", .type = Type::Real, .meta = "Q",
-          .help = "TetGen's quality bound on the radius-edge ratio (-q); 0 turns "
-                  "quality meshing off",
-          .def = "1.2", .min = 1, .zero_off = true},
-         {.name = "min-dihedral", .type = Type::Real, .meta = "DEG",
-          .help = "smallest dihedral angle of the quality bound (-q/DEG); 0 = TetGen's own",
-          .def = "0", .min = 0, .max = 70, .max_open = true},
+          .def = "1.3",
+          .min = 1,
+          .max = 4,
+          .min_open = true},
+         {.name = "radius-edge",
+          .type = Type::Real,
+          .meta = "Q",
+          .help =
+              "TetGen's quality bound on the radius-edge ratio (-q); 0 turns "
+              "quality meshing off",
+          .def = "1.2",
+          .min = 1,
+          .zero_off = true},
+         {.name = "min-dihedral",
+          .type = Type::Real,
+          .meta = "DEG",
+          .help = "smallest dihedral angle of the quality bound (-q/DEG); 0 = "
+                  "TetGen's own",
+          .def = "0",
+          .min = 0,
+          .max = 70,
+          .max_open = true},
          // 140, not TetGen's 165: the smoothed hexes' quality depends on
          // the tets' largest angles (docs/cli.md, docs/smoothing.md)
-         {.name = "max-dihedral", .type = Type::Real, .meta = "DEG",
+         {.name = "max-dihedral",
+          .type = Type::Real,
+          .meta = "DEG",
           .help = "largest dihedral angle TetGen's optimisation works towards "
                   "(-o/DEG); 0 = TetGen's own target, 165",
-          .def = "140", .min = 70.6, .max = 180, .min_open = true,
-          .max_open = true, .zero_off = true},
-         {.name = "tets", .type = Type::Output, .meta = "TETS",
-          .help = "also write TetGen's tets", .values = ".vtu|.msh"},
+          .def = "140",
+          .min = 70.6,
+          .max = 180,
+          .min_open = true,
+          .max_open = true,
+          .zero_off = true},
+         {.name = "tets",
+          .type = Type::Output,
+          .meta = "TETS",
+          .help = "also write TetGen's tets",
+          .values = ".vtu|.msh"},
          kCentroid,
-         {.name = "smooth", .type = Type::Choice, .meta = "METHOD",
-          .help = "smoothing method (see tthex smooth)", .def = "opt",
+         {.name = "smooth",
+          .type = Type::Choice,
+          .meta = "METHOD",
+          .help = "smoothing method (see tthex smooth)",
+          .def = "opt",
           .values = "opt|cond|iso|skew|ar|thesis"},
-         {.name = "iterations", .type = Type::Int, .meta = "N",
-          .help = "smoothing sweeps", .def = "15", .min = 0, .max = 100000},
+         {.name = "iterations",
+          .type = Type::Int,
+          .meta = "N",
+          .help = "smoothing sweeps",
+          .def = "15",
+          .min = 0,
+          .max = 100000},
          {.name = "no-smooth",
           .help = "keep the raw dicing (every hex convex with planar faces)"},
          {.name = "remesh",
-          .help = "remesh the surface first (docs/meshing.md; not the default yet: "
-                  "some remeshed samples self-intersect and are refused, and the "
-                  "element count grows several times on coarsely faceted inputs)"},
+          .help =
+              "remesh the surface first (docs/meshing.md; not the default yet: "
+              "some remeshed samples self-intersect and are refused, and the "
+              "element count grows several times on coarsely faceted inputs)"},
          {.name = "keep-surface",
-          .help = "mesh the input triangles exactly as they are (the default: the "
-                  "boundary matches the input node for node)"},
-         {.name = "feature-angle", .type = Type::Real, .meta = "DEG",
-          .help = "an edge whose triangles' normals differ by more than DEG is a "
-                  "feature the remeshing keeps (and the fidelity counts)",
-          .def = "35", .min = 0, .max = 180, .min_open = true, .max_open = true},
-         {.name = "max-deviation", .type = Type::Real, .meta = "D",
-          .help = "refuse (no output) when the hexes' boundary lies farther than D "
-                  "from the input surface (two-sided Hausdorff distance)",
+          .help =
+              "mesh the input triangles exactly as they are (the default: the "
+              "boundary matches the input node for node)"},
+         {.name = "feature-angle",
+          .type = Type::Real,
+          .meta = "DEG",
+          .help =
+              "an edge whose triangles' normals differ by more than DEG is a "
+              "feature the remeshing keeps (and the fidelity counts)",
+          .def = "35",
+          .min = 0,
+          .max = 180,
+          .min_open = true,
+          .max_open = true},
+         {.name = "max-deviation",
+          .type = Type::Real,
+          .meta = "D",
+          .help =
+              "refuse (no output) when the hexes' boundary lies farther than D "
+              "from the input surface (two-sided Hausdorff distance)",
           .min = 0},
-         {.name = "max-hexes", .type = Type::Int, .meta = "N",
-          .help = "refuse before TetGen runs when the estimated hex count exceeds N",
-          .def = "20000000", .min = 1},
+         {.name = "max-hexes",
+          .type = Type::Int,
+          .meta = "N",
+          .help = "refuse before TetGen runs when the estimated hex count "
+                  "exceeds N",
+          .def = "20000000",
+          .min = 1},
          kJson,
          kQuality,
-         kDropTransitionsOption, kAsciiOption,
+         kDropTransitionsOption,
+         kAsciiOption,
          {.name = "verbose", .help = "show TetGen's own output"}},
     .exclusive = {{"max-volume", "edge-size"},
                   {"no-smooth", "smooth"},
                   {"no-smooth", "iterations"},
                   {"remesh", "keep-surface"}},
-    .notes = "With --remesh the surface is remeshed first (docs/meshing.md): features kept as "
-             "polylines, each patch between features with its own edge length from "
-             "its curvature, at most --edge-size (or --max-volume's regular edge, or "
-             "the diagonal / 30), and the fidelity to the input is measured. The hex count is estimated "
-             "before TetGen as 4 hexes per tet, the tets the larger of 3.5 per volume "
-             "of a regular tet of the volume bound and 0.05 n^1.5 for n surface "
-             "triangles. TetGen's switches: -pz[q<Q>[/<MIN>]][a<V>]O2[o/<MAX>]Q with Q = "
-             "--radius-edge (no q when 0), MIN = --min-dihedral (when > 0), V = the "
-             "volume bound (--max-volume, or --edge-size's), MAX = --max-dihedral (when "
-             "> 0); V instead of the last Q with --verbose. When TetGen's optimisation "
-             "leaves a tet above the volume bound, TetGen runs again with a smaller "
-             "a<V>, at last without O2. The summary and the JSON key tetgen_switches "
-             "give the switches as passed.",
+    .notes =
+        "With --remesh the surface is remeshed first (docs/meshing.md): "
+        "features kept as "
+        "polylines, each patch between features with its own edge length from "
+        "its curvature, at most --edge-size (or --max-volume's regular edge, "
+        "or "
+        "the diagonal / 30), and the fidelity to the input is measured. The "
+        "hex count is estimated "
+        "before TetGen as 4 hexes per tet, the tets the larger of 3.5 per "
+        "volume "
+        "of a regular tet of the volume bound and 0.05 n^1.5 for n surface "
+        "triangles. TetGen's switches: -pz[q<Q>[/<MIN>]][a<V>]O2[o/<MAX>]Q "
+        "with Q = "
+        "--radius-edge (no q when 0), MIN = --min-dihedral (when > 0), V = the "
+        "volume bound (--max-volume, or --edge-size's), MAX = --max-dihedral "
+        "(when "
+        "> 0); V instead of the last Q with --verbose. When TetGen's "
+        "optimisation "
+        "leaves a tet above the volume bound, TetGen runs again with a smaller "
+        "a<V>, at last without O2. The summary and the JSON key "
+        "tetgen_switches "
+        "give the switches as passed.",
     .run = run_mesh});
 
 const Register reg_dice(Command{
     .name = "dice",
     .summary = "a tet mesh made elsewhere -> 4 hexes per tet (no smoothing)",
     .args = {{"TETS", Type::Input,
-              "the tets (every one positive and non-flat; .node/.ele: either file of "
+              "the tets (every one positive and non-flat; .node/.ele: either "
+              "file of "
               "the pair)",
               kTetFormats}},
-    .options = {kHexOut, kCentroid,
+    .options = {kHexOut,
+                kCentroid,
                 {.name = "repair",
-                 .help = "fix what can be fixed without changing the domain "
-                         "(duplicate or unused nodes, inverted tets, ...) instead "
-                         "of refusing it"},
+                 .help =
+                     "fix what can be fixed without changing the domain "
+                     "(duplicate or unused nodes, inverted tets, ...) instead "
+                     "of refusing it"},
                 {.name = "check",
                  .help = "also build the half-face adjacency and run the "
                          "topology check (as mesh always does)"},
-                kQuality, kDropTransitionsOption, kAsciiOption, kJson},
+                kQuality,
+                kDropTransitionsOption,
+                kAsciiOption,
+                kJson},
     .run = run_dice});
 
 }  // namespace

@@ -16,7 +16,8 @@ namespace {
 std::string summary_json(const QualitySummary& s, const std::string& in,
                          double seconds) {
   Json j;
-  j.add("input", in).add("kind", s.tets ? "tets" : "hexes")
+  j.add("input", in)
+      .add("kind", s.tets ? "tets" : "hexes")
       .add("elements", s.elements);
   Json metrics;
   for (const auto& m : s.metrics) {
@@ -24,10 +25,13 @@ std::string summary_json(const QualitySummary& s, const std::string& in,
     e.add("min", m.min).add("mean", m.mean).add("max", m.max);
     if (m.has_range) {
       Json r;
-      r.add("lo", m.range.lo).add("hi", m.range.hi)
-          .add("lo_open", m.range.lo_open).add("hi_open", m.range.hi_open)
+      r.add("lo", m.range.lo)
+          .add("hi", m.range.hi)
+          .add("lo_open", m.range.lo_open)
+          .add("hi_open", m.range.hi_open)
           .add("source", m.range.source);
-      e.add_raw("acceptable", r.str(6)).add("outside", m.outside)
+      e.add_raw("acceptable", r.str(6))
+          .add("outside", m.outside)
           .add("outside_pct", m.outside_pct);
     }
     metrics.add_raw(m.name, e.str(4));
@@ -59,7 +63,8 @@ std::string summary_json(const QualitySummary& s, const std::string& in,
 
 int run(const Args& a) {
   const std::string in = a.positional[0];
-  const QualityOptions opt{.threads = static_cast<unsigned>(a.integer("threads"))};
+  const QualityOptions opt{.threads =
+                               static_cast<unsigned>(a.integer("threads"))};
   Outputs files;
 
   // a tet file's own element ids name its elements (docs/formats.md)
@@ -110,19 +115,33 @@ int run(const Args& a) {
 
 const Register reg(Command{
     .name = "quality",
-    .summary = "element quality of a hex or tet mesh: Verdict's and the thesis's "
-               "metrics, histograms, the worst elements",
+    .summary =
+        "element quality of a hex or tet mesh: Verdict's and the thesis's "
+        "metrics, histograms, the worst elements",
     .args = {{"FILE", Type::Input, "a hex or tet mesh", kMeshFormats}},
-    .options = {{.name = "json", .type = Type::Output, .meta = "FILE",
-                 .help = "also write the report as JSON (keys in docs/cli.md)"},
-                {.name = "cells", .type = Type::Output, .meta = "FILE",
-                 .help = "also write one CSV row of metrics per element, in file order",
-                 .values = ".csv"},
-                {.name = "plot", .type = Type::Output, .meta = "FILE",
-                 .help = "also write the histograms as an SVG plot", .values = ".svg"},
-                {.name = "threads", .type = Type::Int, .meta = "N",
-                 .help = "worker threads; 0 = every hardware thread", .def = "0",
-                 .min = 0, .max = 1024}},
+    .options =
+        {{.name = "json",
+          .type = Type::Output,
+          .meta = "FILE",
+          .help = "also write the report as JSON (keys in docs/cli.md)"},
+         {.name = "cells",
+          .type = Type::Output,
+          .meta = "FILE",
+          .help =
+              "also write one CSV row of metrics per element, in file order",
+          .values = ".csv"},
+         {.name = "plot",
+          .type = Type::Output,
+          .meta = "FILE",
+          .help = "also write the histograms as an SVG plot",
+          .values = ".svg"},
+         {.name = "threads",
+          .type = Type::Int,
+          .meta = "N",
+          .help = "worker threads; 0 = every hardware thread",
+          .def = "0",
+          .min = 0,
+          .max = 1024}},
     .run = run});
 
 }  // namespace

@@ -19,25 +19,38 @@ int run(const Args& a) {
   return view::run_view(o);
 #else
   (void)a;
-  throw Error("tthex view is not built: install libcpp-httplib-dev and nlohmann-json3-dev, "
-              "then reconfigure");
+  throw Error(
+      "tthex view is not built: install libcpp-httplib-dev and "
+      "nlohmann-json3-dev, "
+      "then reconfigure");
 #endif
 }
 
 const Register reg(Command{
     .name = "view",
-    .summary = "the browser app: inspect, colour by quality, clip, coarsen, undo, save "
+    .summary = "the browser app: inspect, colour by quality, clip, coarsen, "
+               "undo, save "
                "(docs/view.md)",
     .args = {{"MESH", Type::Input, "the mesh to open (tets are diced on load)",
               kMeshFormats}},
-    .options = {{.name = "port", .type = Type::Int, .meta = "N",
-                 .help = "the port on 127.0.0.1 (0: a free one)", .def = "0", .min = 0,
-                 .max = 65535},
-                {.name = "no-browser", .type = Type::Flag,
-                 .help = "do not run xdg-open on the URL"},
-                {.name = "root", .type = Type::Text, .meta = "DIR",
-                 .help = "the folder saves are confined to (default: the current one)"}},
-    .notes = "The first line on stdout is the URL to open, with a fresh token; every request "
+    .options =
+        {{.name = "port",
+          .type = Type::Int,
+          .meta = "N",
+          .help = "the port on 127.0.0.1 (0: a free one)",
+          .def = "0",
+          .min = 0,
+          .max = 65535},
+         {.name = "no-browser",
+          .type = Type::Flag,
+          .help = "do not run xdg-open on the URL"},
+         {.name = "root",
+          .type = Type::Text,
+          .meta = "DIR",
+          .help =
+              "the folder saves are confined to (default: the current one)"}},
+    .notes = "The first line on stdout is the URL to open, with a fresh token; "
+             "every request "
              "without it gets 403. Ctrl-C or SIGTERM stops the server.",
     .run = run});
 

@@ -20,9 +20,10 @@ void overview() { std::fputs(tthex::cli::overview_text().c_str(), stdout); }
 int main(int argc, char** argv) {
   using namespace tthex::cli;
   if (argc < 2) {
-    std::fprintf(stderr,
-                 "usage: tthex COMMAND [ARGS] [options] ('tthex --help' lists the "
-                 "commands)\n");
+    std::fprintf(
+        stderr,
+        "usage: tthex COMMAND [ARGS] [options] ('tthex --help' lists the "
+        "commands)\n");
     return kExitUsage;
   }
   const std::string cmd = argv[1];
@@ -51,20 +52,24 @@ int main(int argc, char** argv) {
       return c.run(a);
     } catch (const UsageError& e) {
       const std::string m = e.what();
-      std::fprintf(stderr, "tthex %s: error: %s%s\n", std::string(c.name).c_str(), m.c_str(),
+      std::fprintf(stderr, "tthex %s: error: %s%s\n",
+                   std::string(c.name).c_str(), m.c_str(),
                    m.find("(usage: ") == std::string::npos
                        ? ("; see 'tthex " + cmd + " --help'").c_str()
                        : "");
       return kExitUsage;
     } catch (const std::bad_alloc&) {
-      std::fprintf(stderr, "tthex %s: error: out of memory\n", std::string(c.name).c_str());
+      std::fprintf(stderr, "tthex %s: error: out of memory\n",
+                   std::string(c.name).c_str());
       return kExitFailure;
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "tthex %s: error: %s\n", std::string(c.name).c_str(), e.what());
+      std::fprintf(stderr, "tthex %s: error: %s\n", std::string(c.name).c_str(),
+                   e.what());
       return kExitFailure;
     }
   }
-  std::fprintf(stderr, "tthex: unknown command '%s' (tthex --help lists them)\n",
+  std::fprintf(stderr,
+               "tthex: unknown command '%s' (tthex --help lists them)\n",
                cmd.c_str());
   return kExitUsage;
 }

@@ -38,8 +38,10 @@ class Blob {
       nlohmann::json h = meta_;
       h["arrays"] = nlohmann::json::array();
       std::size_t off = align(8 + reserve);
-      auto entry = [&](const std::string& name, const char* type, std::size_t n) {
-        h["arrays"].push_back({{"name", name}, {"type", type}, {"offset", off}, {"count", n}});
+      auto entry = [&](const std::string& name, const char* type,
+                       std::size_t n) {
+        h["arrays"].push_back(
+            {{"name", name}, {"type", type}, {"offset", off}, {"count", n}});
         off = align(off + 4 * n);
       };
       for (const auto& [n, v] : floats_) entry(n, "f32", v.size());
@@ -53,7 +55,8 @@ class Blob {
       std::string out(off, '\0');
       std::memcpy(out.data(), "TTHV", 4);
       const auto len = static_cast<std::uint32_t>(js.size());
-      std::memcpy(out.data() + 4, &len, 4);  // x86-64 and the page: little-endian
+      std::memcpy(out.data() + 4, &len,
+                  4);  // x86-64 and the page: little-endian
       std::memcpy(out.data() + 8, js.data(), js.size());
       std::size_t i = 0;
       for (const auto& [n, v] : floats_) copy(out, h["arrays"][i++], v);
@@ -65,10 +68,12 @@ class Blob {
  private:
   static std::size_t align(std::size_t n) { return (n + 3) & ~std::size_t(3); }
   template <class T>
-  static void copy(std::string& out, const nlohmann::json& e, const std::vector<T>& v) {
+  static void copy(std::string& out, const nlohmann::json& e,
+                   const std::vector<T>& v) {
     static_assert(sizeof(T) == 4 && std::is_trivially_copyable_v<T>);
     if (!v.empty())
-      std::memcpy(out.data() + e["offset"].get<std::size_t>(), v.data(), 4 * v.size());
+      std::memcpy(out.data() + e["offset"].get<std::size_t>(), v.data(),
+                  4 * v.size());
   }
   nlohmann::json meta_ = nlohmann::json::object();
   std::vector<std::pair<std::string, std::vector<float>>> floats_;

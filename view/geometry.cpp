@@ -13,8 +13,12 @@ namespace {
 // Faces gathered for the page, with their nodes numbered locally.
 class FaceSet {
  public:
-  FaceSet(const HexMesh& m, const std::vector<std::uint32_t>& rows, const Point& origin)
-      : m_(m), rows_(rows), origin_(origin), local_(m.num_node_slots(), kNoRow) {}
+  FaceSet(const HexMesh& m, const std::vector<std::uint32_t>& rows,
+          const Point& origin)
+      : m_(m),
+        rows_(rows),
+        origin_(origin),
+        local_(m.num_node_slots(), kNoRow) {}
 
   void add(CellId c, int lf) {
     for (NodeId v : m_.face_corners(c, lf)) quads_.push_back(local(v));
@@ -42,8 +46,9 @@ class FaceSet {
       l = static_cast<std::uint32_t>(ids_.size());
       ids_.push_back(v.idx() + 1);
       const Point p = m_.point(v) - origin_;
-      pos_.insert(pos_.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
-                               static_cast<float>(p.z())});
+      pos_.insert(pos_.end(),
+                  {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                   static_cast<float>(p.z())});
     }
     return l;
   }
@@ -99,16 +104,17 @@ Blob boundary_blob(const HexMesh& m, const std::vector<std::uint32_t>& rows,
     if (!any) continue;
     const Point lo = cell_min(m, c) - origin;
     for (std::size_t k = cmin.size() / 3; k < fs.faces(); ++k)
-      cmin.insert(cmin.end(), {static_cast<float>(lo.x()), static_cast<float>(lo.y()),
-                               static_cast<float>(lo.z())});
+      cmin.insert(cmin.end(),
+                  {static_cast<float>(lo.x()), static_cast<float>(lo.y()),
+                   static_cast<float>(lo.z())});
   }
   Blob b = fs.blob();
   b.add("face_cell_min", std::move(cmin));
   return b;
 }
 
-std::vector<std::uint32_t> boundary_face_rows(const HexMesh& m,
-                                              const std::vector<std::uint32_t>& rows) {
+std::vector<std::uint32_t> boundary_face_rows(
+    const HexMesh& m, const std::vector<std::uint32_t>& rows) {
   std::vector<std::uint32_t> r;
   for (std::size_t i = 0; i < m.num_cell_slots(); ++i) {
     const CellId c(i);
@@ -170,7 +176,8 @@ bool on_boundary(const HexMesh& m, NodeId v) {
       if (!m.is_boundary(half_face(c, lf))) continue;
       for (int i = 0; i < 4; ++i) {
         if (m.corners(c)[ref::kFace[lf][i]] == v) return true;
-        if (m.slot(c, ref::kFirstMidEdge + ref::kFaceEdge[lf][i]) == v) return true;
+        if (m.slot(c, ref::kFirstMidEdge + ref::kFaceEdge[lf][i]) == v)
+          return true;
       }
       if (m.slot(c, ref::kFirstMidFace + lf) == v) return true;
     }

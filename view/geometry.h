@@ -43,8 +43,8 @@ Blob cut_blob(const HexMesh& m, const std::vector<std::uint32_t>& rows,
               std::vector<std::uint32_t>* face_rows = nullptr);
 
 //! The row of each boundary face's cell, in boundary_blob's order.
-std::vector<std::uint32_t> boundary_face_rows(const HexMesh& m,
-                                              const std::vector<std::uint32_t>& rows);
+std::vector<std::uint32_t> boundary_face_rows(
+    const HexMesh& m, const std::vector<std::uint32_t>& rows);
 
 //! True when v is a corner, midedge or midface node of a boundary face.
 bool on_boundary(const HexMesh& m, NodeId v);

@@ -12,20 +12,20 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
-#include <atomic>
-#include <chrono>
-#include <csignal>
 #include <fcntl.h>
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <map>
 #include <pthread.h>
 #include <spawn.h>
 #include <sys/random.h>
 #include <sys/wait.h>
-#include <thread>
 #include <unistd.h>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <thread>
 
 extern char** environ;
 
@@ -56,7 +56,8 @@ std::string random_token() {
 bool same(const std::string& a, const std::string& b) {
   if (a.size() != b.size()) return false;
   unsigned char d = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) d |= static_cast<unsigned char>(a[i] ^ b[i]);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    d |= static_cast<unsigned char>(a[i] ^ b[i]);
   return d == 0;
 }
 
@@ -74,7 +75,8 @@ std::string cookie_value(const std::string& header, const std::string& name) {
 }
 
 bool authorized(const httplib::Request& req, const std::string& token) {
-  if (req.has_param("token") && same(req.get_param_value("token"), token)) return true;
+  if (req.has_param("token") && same(req.get_param_value("token"), token))
+    return true;
   const std::string auth = req.get_header_value("Authorization");
   if (auth.rfind("Bearer ", 0) == 0 && same(auth.substr(7), token)) return true;
   return same(cookie_value(req.get_header_value("Cookie"), kCookie), token);
@@ -83,7 +85,8 @@ bool authorized(const httplib::Request& req, const std::string& token) {
 // The page's files, read once at start.
 struct Assets {
   fs::path dir;
-  std::map<std::string, std::pair<std::string, std::string>> files;  // name -> type, bytes
+  std::map<std::string, std::pair<std::string, std::string>>
+      files;  // name -> type, bytes
 };
 
 fs::path self_dir() {
@@ -109,15 +112,20 @@ Assets load_assets() {
     const std::pair<const char*, const char*> kFiles[] = {
         {"index.html", "text/html; charset=utf-8"},
         {"app.js", "application/javascript; charset=utf-8"},
-        {"app.css", "text/css; charset=utf-8"}, {"app.js.map", "application/json; charset=utf-8"}};
+        {"app.css", "text/css; charset=utf-8"},
+        {"app.js.map", "application/json; charset=utf-8"}};
     for (const auto& [name, type] : kFiles)
-      if (fs::exists(d / name)) a.files[name] = {type, read_file((d / name).string())};
+      if (fs::exists(d / name))
+        a.files[name] = {type, read_file((d / name).string())};
     return a;
   }
   std::string where;
-  for (const fs::path& d : dirs) where += (where.empty() ? "" : ", ") + d.string();
-  throw IoError("tthex view: the page's assets are not built (no index.html and app.js in " +
-                where + "); build them with: cmake --build build --target view_web");
+  for (const fs::path& d : dirs)
+    where += (where.empty() ? "" : ", ") + d.string();
+  throw IoError(
+      "tthex view: the page's assets are not built (no index.html and app.js "
+      "in " +
+      where + "); build them with: cmake --build build --target view_web");
 }
 
 // Debian's cpp-httplib brotli- or gzip-compresses "text/*", exactly
@@ -152,20 +160,23 @@ json body_json(const httplib::Request& req) {
   }
 }
 
-void routes(httplib::Server& svr, Session& s, const Assets& assets, const std::string& token) {
-  svr.Get("/", [&assets, &token](const httplib::Request&, httplib::Response& res) {
-    const auto& [type, bytes] = assets.files.at("index.html");
-    res.set_header("Set-Cookie", std::string(kCookie) + "=" + token +
-                                     "; Path=/; HttpOnly; SameSite=Strict");
-    res.set_header("Cache-Control", "no-store");
-    res.set_content(bytes, type.c_str());
-  });
-  svr.Get(R"(/(app\.js|app\.css|app\.js\.map))", [&assets](const httplib::Request& req,
-                                                        httplib::Response& res) {
-    const auto it = assets.files.find(req.matches[1]);
-    if (it == assets.files.end()) return send_json(res, 404, {{"error", "no such file"}});
-    res.set_content(it->second.second, it->second.first.c_str());
-  });
+void routes(httplib::Server& svr, Session& s, const Assets& assets,
+            const std::string& token) {
+  svr.Get(
+      "/", [&assets, &token](const httplib::Request&, httplib::Response& res) {
+        const auto& [type, bytes] = assets.files.at("index.html");
+        res.set_header("Set-Cookie", std::string(kCookie) + "=" + token +
+                                         "; Path=/; HttpOnly; SameSite=Strict");
+        res.set_header("Cache-Control", "no-store");
+        res.set_content(bytes, type.c_str());
+      });
+  svr.Get(R"(/(app\.js|app\.css|app\.js\.map))",
+          [&assets](const httplib::Request& req, httplib::Response& res) {
+            const auto it = assets.files.find(req.matches[1]);
+            if (it == assets.files.end())
+              return send_json(res, 404, {{"error", "no such file"}});
+            res.set_content(it->second.second, it->second.first.c_str());
+          });
   auto get_json = [&svr](const char* path, auto f) {
     svr.Get(path, [f](const httplib::Request& req, httplib::Response& res) {
       answer(res, [&] { send_json(res, 200, f(req)); });
@@ -181,35 +192,46 @@ void routes(httplib::Server& svr, Session& s, const Assets& assets, const std::s
       answer(res, [&] { res.set_content(f(req), "application/octet-stream"); });
     });
   };
-  get_json("/api/summary", [&s](const httplib::Request&) { return s.summary(); });
-  get_json(R"(/api/node/([^/]*))", [&s](const httplib::Request& r) { return s.node(r.matches[1]); });
+  get_json("/api/summary",
+           [&s](const httplib::Request&) { return s.summary(); });
+  get_json(R"(/api/node/([^/]*))",
+           [&s](const httplib::Request& r) { return s.node(r.matches[1]); });
   post_json("/api/coarsen", [&s](const json& j) { return s.coarsen(j); });
   post_json("/api/undo", [&s](const json&) { return s.undo(); });
   post_json("/api/redo", [&s](const json&) { return s.redo(); });
   post_json("/api/smooth", [&s](const json& j) { return s.smooth(j); });
   post_json("/api/save", [&s](const json& j) { return s.save(j); });
-  get_blob("/api/boundary", [&s](const httplib::Request&) { return s.boundary(); });
+  get_blob("/api/boundary",
+           [&s](const httplib::Request&) { return s.boundary(); });
   get_blob("/api/cut", [&s](const httplib::Request& r) {
     return s.cut(r.get_param_value("axis"), r.get_param_value("offset"),
-                 r.has_param("metric") ? r.get_param_value("metric") : "scaled_jacobian");
+                 r.has_param("metric") ? r.get_param_value("metric")
+                                       : "scaled_jacobian");
   });
   get_blob("/api/metric", [&s](const httplib::Request& r) {
-    return s.metric(r.has_param("name") ? r.get_param_value("name") : "scaled_jacobian");
+    return s.metric(r.has_param("name") ? r.get_param_value("name")
+                                        : "scaled_jacobian");
   });
 }
 
 void configure(httplib::Server& svr, const std::string& token) {
   svr.set_payload_max_length(std::size_t(1) << 20);  // commands are small
-  svr.set_pre_routing_handler([&token](const httplib::Request& req, httplib::Response& res) {
-    if (authorized(req, token)) return httplib::Server::HandlerResponse::Unhandled;
-    send_json(res, 403, {{"error", "forbidden: this tthex view needs its token (the URL it printed)"}});
+  svr.set_pre_routing_handler([&token](const httplib::Request& req,
+                                       httplib::Response& res) {
+    if (authorized(req, token))
+      return httplib::Server::HandlerResponse::Unhandled;
+    send_json(
+        res, 403,
+        {{"error",
+          "forbidden: this tthex view needs its token (the URL it printed)"}});
     return httplib::Server::HandlerResponse::Handled;
   });
   svr.set_error_handler([](const httplib::Request&, httplib::Response& res) {
     if (!res.body.empty()) return;
-    const char* what = res.status == 404   ? "no such route"
-                       : res.status == 413 ? "request body too large (1 MiB at most)"
-                                           : "bad request";
+    const char* what = res.status == 404 ? "no such route"
+                       : res.status == 413
+                           ? "request body too large (1 MiB at most)"
+                           : "bad request";
     send_json(res, res.status, {{"error", what}});
   });
 }
@@ -232,18 +254,21 @@ void open_browser(const std::string& url) {
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-  char* argv[] = {const_cast<char*>("xdg-open"), const_cast<char*>(url.c_str()), nullptr};
+  char* argv[] = {const_cast<char*>("xdg-open"), const_cast<char*>(url.c_str()),
+                  nullptr};
   if (posix_spawnp(&pid, "xdg-open", &fa, nullptr, argv, environ) == 0)
     std::thread([pid] { waitpid(pid, nullptr, 0); }).detach();
   else
-    std::fprintf(stderr, "tthex view: could not run xdg-open; open the URL yourself\n");
+    std::fprintf(stderr,
+                 "tthex view: could not run xdg-open; open the URL yourself\n");
   posix_spawn_file_actions_destroy(&fa);
 }
 
 }  // namespace
 
 int run_view(const ViewOptions& opt) {
-  if (opt.port < 0 || opt.port > 65535) throw InvalidInput("--port: expected 0 to 65535");
+  if (opt.port < 0 || opt.port > 65535)
+    throw InvalidInput("--port: expected 0 to 65535");
   // SIGINT/SIGTERM go to sigwait below: block them before any thread starts
   // (the library's thread pool starts its workers on the first parallel
   // loop, while the mesh loads; they inherit this mask)
@@ -255,8 +280,11 @@ int run_view(const ViewOptions& opt) {
   const Assets assets = load_assets();
   SessionOptions so;
   std::error_code ec;
-  so.root = fs::canonical(opt.root.empty() ? fs::current_path() : fs::path(opt.root), ec);
-  if (ec) throw IoError("tthex view: cannot resolve the save folder: " + ec.message());
+  so.root = fs::canonical(
+      opt.root.empty() ? fs::current_path() : fs::path(opt.root), ec);
+  if (ec)
+    throw IoError("tthex view: cannot resolve the save folder: " +
+                  ec.message());
   HexMesh m = load(opt.mesh, so.source);
   Session session(std::move(m), so);
   session.summary();  // the quality and the boundary, before the page asks
@@ -266,14 +294,18 @@ int run_view(const ViewOptions& opt) {
   httplib::Server svr;
   configure(svr, token);
   routes(svr, session, assets, token);
-  const int port = opt.port == 0 ? svr.bind_to_any_port("127.0.0.1")
-                                 : (svr.bind_to_port("127.0.0.1", opt.port) ? opt.port : -1);
+  const int port =
+      opt.port == 0 ? svr.bind_to_any_port("127.0.0.1")
+                    : (svr.bind_to_port("127.0.0.1", opt.port) ? opt.port : -1);
   if (port <= 0)
-    throw IoError("tthex view: cannot listen on 127.0.0.1:" + std::to_string(opt.port));
-  const std::string url = "http://127.0.0.1:" + std::to_string(port) + "/?token=" + token;
+    throw IoError("tthex view: cannot listen on 127.0.0.1:" +
+                  std::to_string(opt.port));
+  const std::string url =
+      "http://127.0.0.1:" + std::to_string(port) + "/?token=" + token;
   std::printf("%s\n", url.c_str());
   std::fflush(stdout);
-  std::fprintf(stderr, "tthex view: %s, serving on 127.0.0.1:%d (Ctrl-C stops)\n",
+  std::fprintf(stderr,
+               "tthex view: %s, serving on 127.0.0.1:%d (Ctrl-C stops)\n",
                so.source.c_str(), port);
   std::atomic<bool> failed = false, done = false;
   std::thread listener([&] {
@@ -286,7 +318,8 @@ int run_view(const ViewOptions& opt) {
   sigwait(&sigs, &sig);
   // stop() does nothing before the listener runs: a signal right after the
   // URL line must not leave it serving
-  while (!svr.is_running() && !done) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  while (!svr.is_running() && !done)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   svr.stop();
   listener.join();
   std::fprintf(stderr, "tthex view: stopped\n");

@@ -49,7 +49,8 @@ long long parse_integer(const json& v, const std::string& what) {
 
 }  // namespace
 
-Session::Session(HexMesh m, SessionOptions opt) : m_(std::move(m)), opt_(std::move(opt)) {
+Session::Session(HexMesh m, SessionOptions opt)
+    : m_(std::move(m)), opt_(std::move(opt)) {
   const Bounds b = bounds(m_);
   origin_ = 0.5 * (b.lo + b.hi);
 }
@@ -68,7 +69,8 @@ void Session::push_undo(HexMesh before, std::string what) {
   redo_.clear();
   std::size_t bytes = 0;
   for (const Step& s : undo_) bytes += mesh_bytes(s.mesh);
-  while (undo_.size() > 1 && (undo_.size() > opt_.max_undo || bytes > opt_.max_undo_bytes)) {
+  while (undo_.size() > 1 &&
+         (undo_.size() > opt_.max_undo || bytes > opt_.max_undo_bytes)) {
     bytes -= mesh_bytes(undo_.front().mesh);
     undo_.pop_front();
   }
@@ -114,7 +116,8 @@ json Session::build_summary() {
   for (std::size_t c = 0; c < m_.num_cell_slots(); ++c) {
     if (!m_.is_alive(CellId(c))) continue;
     transition += m_.is_transition(CellId(c));
-    for (int lf = 0; lf < 6; ++lf) boundary_faces += m_.is_boundary(half_face(CellId(c), lf));
+    for (int lf = 0; lf < 6; ++lf)
+      boundary_faces += m_.is_boundary(half_face(CellId(c), lf));
   }
   const Bounds b = bounds(m_);
   return {{"version", version_},
@@ -123,17 +126,23 @@ json Session::build_summary() {
           {"nodes", m_.num_nodes()},
           {"transition", transition},
           {"boundary_faces", boundary_faces},
-          {"bounds", {{"lo", {b.lo.x(), b.lo.y(), b.lo.z()}}, {"hi", {b.hi.x(), b.hi.y(), b.hi.z()}}}},
+          {"bounds",
+           {{"lo", {b.lo.x(), b.lo.y(), b.lo.z()}},
+            {"hi", {b.hi.x(), b.hi.y(), b.hi.z()}}}},
           {"origin", {origin_.x(), origin_.y(), origin_.z()}},
-          {"quality", {{"elements", qs.elements}, {"inverted", qs.inverted},
-                       {"dp_nonpositive", qs.dp_nonpositive}, {"metrics", metrics}}},
+          {"quality",
+           {{"elements", qs.elements},
+            {"inverted", qs.inverted},
+            {"dp_nonpositive", qs.dp_nonpositive},
+            {"metrics", metrics}}},
           {"metrics", metric_names()},
           {"coarsen_built", {{"2", true}, {"4", true}, {"8", true}}}};
 }
 
 NodeId Session::parse_node(const json& v) const {
   const long long id = parse_integer(v, "node id");
-  if (id < 1 || static_cast<std::size_t>(id) > m_.num_node_slots() || !m_.is_alive(NodeId(id - 1)))
+  if (id < 1 || static_cast<std::size_t>(id) > m_.num_node_slots() ||
+      !m_.is_alive(NodeId(id - 1)))
     throw RequestError(404, "node " + std::to_string(id) + " does not exist");
   return NodeId(id - 1);
 }
@@ -163,30 +172,37 @@ json Session::node(const std::string& id) {
 
 json Session::coarsen(const json& req) {
   std::lock_guard lock(mu_);
-  if (!req.is_object()) throw RequestError(400, "coarsen: expected a JSON object");
+  if (!req.is_object())
+    throw RequestError(400, "coarsen: expected a JSON object");
   const long long n = req.contains("n") ? parse_integer(req["n"], "n") : 2;
   if (n != 2 && n != 4 && n != 8)
     throw RequestError(400, "n must be 2, 4 or 8, got " + std::to_string(n));
   std::vector<NodeId> nodes;
   if (req.contains("nodes")) {
-    if (!req["nodes"].is_array()) throw RequestError(400, "nodes: expected an array of node ids");
+    if (!req["nodes"].is_array())
+      throw RequestError(400, "nodes: expected an array of node ids");
     for (const json& v : req["nodes"]) nodes.push_back(parse_node(v));
   }
   std::string region;
   if (req.contains("region")) {
     if (!req["region"].is_string())
-      throw RequestError(400, "region: expected a string such as \"box:x0,y0,z0,x1,y1,z1\"");
+      throw RequestError(
+          400, "region: expected a string such as \"box:x0,y0,z0,x1,y1,z1\"");
     region = req["region"].get<std::string>();
     try {
-      const std::vector<NodeId> in = nodes_in(m_, parse_region(region, "region"));
+      const std::vector<NodeId> in =
+          nodes_in(m_, parse_region(region, "region"));
       nodes.insert(nodes.end(), in.begin(), in.end());
     } catch (const InvalidInput& e) {
       throw RequestError(400, e.what());
     }
   }
   if (!req.contains("nodes") && !req.contains("region"))
-    throw RequestError(400, "coarsen: give \"nodes\": [ids] or \"region\": \"box:...\"");
-  if (nodes.empty()) throw RequestError(400, "coarsen: no node to coarsen (empty list or region)");
+    throw RequestError(
+        400, "coarsen: give \"nodes\": [ids] or \"region\": \"box:...\"");
+  if (nodes.empty())
+    throw RequestError(400,
+                       "coarsen: no node to coarsen (empty list or region)");
   CoarsenRunOptions ro;
   // exactly n cells per merge, as GITTH's codes 2, 4 and 8 (the library's
   // default would try blocks first, then pairs)
@@ -209,16 +225,20 @@ json Session::coarsen(const json& req) {
     run = coarsen_nodes(m_, nodes, ro);
     if (run.merged) {
       const TopologyReport t = check_topology(m_);
-      if (!t.ok()) throw TopologyError("coarsened mesh failed its check: " + t.problems[0]);
+      if (!t.ok())
+        throw TopologyError("coarsened mesh failed its check: " +
+                            t.problems[0]);
     }
   } catch (const Error& e) {
     m_ = std::move(before);
-    throw RequestError(422, std::string("coarsen: ") + e.what() + " (mesh unchanged)");
+    throw RequestError(
+        422, std::string("coarsen: ") + e.what() + " (mesh unchanged)");
   }
   if (run.merged) {
     const std::string what = region.empty()
-        ? "coarsen " + std::to_string(nodes.size()) + " node" + (nodes.size() > 1 ? "s" : "")
-        : "coarsen " + region;
+                                 ? "coarsen " + std::to_string(nodes.size()) +
+                                       " node" + (nodes.size() > 1 ? "s" : "")
+                                 : "coarsen " + region;
     push_undo(std::move(before), what);
     changed();
   }
@@ -228,10 +248,11 @@ json Session::coarsen(const json& req) {
           {"refused", run.refused},
           {"refused_by", by},
           {"attempts", attempts},
-          {"region", {{"hexes_before", run.region.hexes_before},
-                      {"hexes_after", run.region.hexes_after},
-                      {"scaled_jacobian_min_before", run.region.min_before},
-                      {"scaled_jacobian_min_after", run.region.min_after}}},
+          {"region",
+           {{"hexes_before", run.region.hexes_before},
+            {"hexes_after", run.region.hexes_after},
+            {"scaled_jacobian_min_before", run.region.min_before},
+            {"scaled_jacobian_min_after", run.region.min_after}}},
           {"summary", summary_locked()}};
 }
 
@@ -259,11 +280,13 @@ json Session::redo() {
 
 json Session::smooth(const json& req) {
   std::lock_guard lock(mu_);
-  if (!req.is_object()) throw RequestError(400, "smooth: expected a JSON object");
+  if (!req.is_object())
+    throw RequestError(400, "smooth: expected a JSON object");
   SmoothOptions so;
   try {
     if (req.contains("method")) {
-      if (!req["method"].is_string()) throw RequestError(400, "method: expected a string");
+      if (!req["method"].is_string())
+        throw RequestError(400, "method: expected a string");
       so.method = parse_smooth_method(req["method"].get<std::string>());
     }
   } catch (const InvalidInput& e) {
@@ -271,7 +294,8 @@ json Session::smooth(const json& req) {
   }
   if (req.contains("iterations")) {
     const long long it = parse_integer(req["iterations"], "iterations");
-    if (it < 1 || it > 1000) throw RequestError(400, "iterations: expected 1 to 1000");
+    if (it < 1 || it > 1000)
+      throw RequestError(400, "iterations: expected 1 to 1000");
     so.iterations = static_cast<int>(it);
   }
   HexMesh before = m_;
@@ -280,7 +304,8 @@ json Session::smooth(const json& req) {
     r = ::tthex::smooth(m_, so);
   } catch (const Error& e) {
     m_ = std::move(before);
-    throw RequestError(422, std::string("smooth: ") + e.what() + " (mesh unchanged)");
+    throw RequestError(
+        422, std::string("smooth: ") + e.what() + " (mesh unchanged)");
   }
   if (r.accepted) {
     push_undo(std::move(before), "smooth " + std::string(to_string(so.method)));
@@ -290,8 +315,12 @@ json Session::smooth(const json& req) {
           {"sweeps", r.sweeps},
           {"moves", r.accepted},
           {"seconds", r.seconds},
-          {"before", {{"min", r.before.min_scaled_jacobian}, {"mean", r.before.mean_scaled_jacobian}}},
-          {"after", {{"min", r.after.min_scaled_jacobian}, {"mean", r.after.mean_scaled_jacobian}}},
+          {"before",
+           {{"min", r.before.min_scaled_jacobian},
+            {"mean", r.before.mean_scaled_jacobian}}},
+          {"after",
+           {{"min", r.after.min_scaled_jacobian},
+            {"mean", r.after.mean_scaled_jacobian}}},
           {"summary", summary_locked()}};
 }
 
@@ -308,8 +337,9 @@ json Session::save(const json& req) {
     else if (is_solver_extension(ext))
       write_solver_mesh(m_, p.string());
     else
-      throw RequestError(400, "save: unknown format '" + ext +
-                                  "' (use .vtu, .msh, .tth, .inp, .k, .exo or .mesh)");
+      throw RequestError(
+          400, "save: unknown format '" + ext +
+                   "' (use .vtu, .msh, .tth, .inp, .k, .exo or .mesh)");
   } catch (const IoError& e) {
     throw RequestError(500, std::string("save: ") + e.what());
   } catch (const Error& e) {
@@ -317,10 +347,14 @@ json Session::save(const json& req) {
   }
   std::error_code ec;
   const auto bytes = fs::file_size(p, ec);
-  json r = {{"saved", rel}, {"bytes", ec ? 0 : bytes}, {"summary", summary_locked()}};
-  if ((ext == ".vtu" || ext == ".msh") && r["summary"]["transition"].get<std::size_t>() > 0)
-    r["note"] = ext + " holds the 8 corners of each hex (and every node); .tth keeps the "
-                      "transition elements' midedge and midface nodes";
+  json r = {
+      {"saved", rel}, {"bytes", ec ? 0 : bytes}, {"summary", summary_locked()}};
+  if ((ext == ".vtu" || ext == ".msh") &&
+      r["summary"]["transition"].get<std::size_t>() > 0)
+    r["note"] =
+        ext +
+        " holds the 8 corners of each hex (and every node); .tth keeps the "
+        "transition elements' midedge and midface nodes";
   return r;
 }
 
@@ -343,7 +377,8 @@ std::string Session::cut(const std::string& axis, const std::string& offset,
   char* end = nullptr;
   const double d = std::strtod(offset.c_str(), &end);
   if (offset.empty() || *end != '\0' || !std::isfinite(d))
-    throw RequestError(400, "cut: offset must be a number, got '" + offset + "'");
+    throw RequestError(400,
+                       "cut: offset must be a number, got '" + offset + "'");
   std::vector<std::uint32_t> face_rows;
   Blob b = cut_blob(m_, rows(), origin_, axis[0] - 'x', d, &face_rows);
   std::vector<float> faces;
@@ -360,14 +395,19 @@ std::vector<float> Session::metric_values(const std::string& name) {
   v.reserve(m_.num_cells());
   if (name == kSlotsMetric) {
     for (std::size_t c = 0; c < m_.num_cell_slots(); ++c)
-      if (m_.is_alive(CellId(c))) v.push_back(static_cast<float>(m_.num_slots_used(CellId(c))));
+      if (m_.is_alive(CellId(c)))
+        v.push_back(static_cast<float>(m_.num_slots_used(CellId(c))));
     return v;
   }
-  const auto it = std::find(kHexMetricNames.begin(), kHexMetricNames.end(), name);
+  const auto it =
+      std::find(kHexMetricNames.begin(), kHexMetricNames.end(), name);
   if (it == kHexMetricNames.end())
-    throw RequestError(400, "unknown metric '" + name + "' (one of " + metric_names().dump() + ")");
-  const auto field = kHexMetricFields[static_cast<std::size_t>(it - kHexMetricNames.begin())];
-  for (const HexQuality& q : quality()) v.push_back(static_cast<float>(q.*field));
+    throw RequestError(400, "unknown metric '" + name + "' (one of " +
+                                metric_names().dump() + ")");
+  const auto field =
+      kHexMetricFields[static_cast<std::size_t>(it - kHexMetricNames.begin())];
+  for (const HexQuality& q : quality())
+    v.push_back(static_cast<float>(q.*field));
   return v;
 }
 
@@ -389,7 +429,8 @@ std::string Session::metric(const std::string& name) {
       continue;
     }
     const auto b = static_cast<long>((double(x) - lo) / span * kHistogramBins);
-    ++hist[static_cast<std::size_t>(std::clamp(b, 0L, long(kHistogramBins) - 1))];
+    ++hist[static_cast<std::size_t>(
+        std::clamp(b, 0L, long(kHistogramBins) - 1))];
   }
   std::vector<float> faces;
   if (!boundary_rows_) boundary_rows_ = boundary_face_rows(m_, rows());
@@ -402,7 +443,8 @@ std::string Session::metric(const std::string& name) {
   b.meta()["degenerate"] = degenerate;
   b.meta()["min"] = std::isfinite(lo) ? json(lo) : json(nullptr);
   b.meta()["max"] = std::isfinite(hi) ? json(hi) : json(nullptr);
-  if (const AcceptableRange* r = hex_acceptable_range(name)) b.meta()["range"] = {r->lo, r->hi};
+  if (const AcceptableRange* r = hex_acceptable_range(name))
+    b.meta()["range"] = {r->lo, r->hi};
   b.add("boundary_values", std::move(faces));
   b.add("histogram", std::move(hist));
   return b.str();

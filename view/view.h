@@ -7,8 +7,8 @@
 namespace tthex::view {
 
 struct ViewOptions {
-  std::string mesh;         //!< any mesh tthex reads; tets are diced
-  int port = 0;             //!< 0: a free port
+  std::string mesh;          //!< any mesh tthex reads; tets are diced
+  int port = 0;              //!< 0: a free port
   bool open_browser = true;  //!< try xdg-open on the URL
   //! Saves are confined here; empty = the current folder.
   std::string root;

@@ -88,7 +88,8 @@ Stage Coarsener::Impl::place_block(NodeId v, NodeId w, int n, Plan& p,
         for (int a = 0; a < 3; ++a)
           if (fc[0][a] == 1 && fc[1][a] == 1 && fc[2][a] == 1 && fc[3][a] == 1)
             ax = a;
-        if (ax < 0 || fc[0][0] < 0 || fc[1][0] < 0 || fc[2][0] < 0 || fc[3][0] < 0)
+        if (ax < 0 || fc[0][0] < 0 || fc[1][0] < 0 || fc[2][0] < 0 ||
+            fc[3][0] < 0)
           return kFaceMatch;
         oct[i] = oct[j];
         oct[i][ax] ^= 1;
@@ -125,7 +126,8 @@ Stage Coarsener::Impl::place_block(NodeId v, NodeId w, int n, Plan& p,
 // The parent's outer faces: each made of 4 (or 2) faces of the block's
 // cells, all boundary or all interior (else the 26-node element cannot
 // represent it).
-Stage Coarsener::Impl::block_faces(const Plan& p, const std::array<NodeId, 27>& lat,
+Stage Coarsener::Impl::block_faces(const Plan& p,
+                                   const std::array<NodeId, 27>& lat,
                                    const Coord& lo, const Coord& hi) {
   std::array<int, 6> bnd;
   bnd.fill(-1);
@@ -134,10 +136,12 @@ Stage Coarsener::Impl::block_faces(const Plan& p, const std::array<NodeId, 27>& 
     for (int lf = 0; lf < 6; ++lf) {
       const HalfFaceId h = half_face(d, lf);
       const HalfFaceId o = m.opposite(h);
-      if (o.is_valid() && !m.is_master(h) && !m.is_slave(h) && p.member(cell_of(o)))
+      if (o.is_valid() && !m.is_master(h) && !m.is_slave(h) &&
+          p.member(cell_of(o)))
         continue;  // inside the block
       std::array<Coord, 4> fc{};
-      for (int q = 0; q < 4; ++q) fc[q] = coord_of(lat, m.corners(d)[ref::kFace[lf][q]]);
+      for (int q = 0; q < 4; ++q)
+        fc[q] = coord_of(lat, m.corners(d)[ref::kFace[lf][q]]);
       int f = -1;
       for (int a = 0; a < 3; ++a) {
         const int val = fc[0][a];
@@ -161,7 +165,8 @@ Stage Coarsener::Impl::block_staggered_edges(const Plan& p) {
   for (int e = 0; e < 12; ++e) {
     const NodeId s = p.extra[e];
     if (!s.is_valid()) continue;
-    const NodeId x = p.corners[ref::kEdge[e][0]], y = p.corners[ref::kEdge[e][1]];
+    const NodeId x = p.corners[ref::kEdge[e][0]],
+                 y = p.corners[ref::kEdge[e][1]];
     for (CellId d : m.cells_of(s)) {
       if (p.member(d) || !m.is_transition(d)) continue;
       const int ks = local_index(m.corners(d), s);
@@ -187,7 +192,8 @@ Stage Coarsener::Impl::block_dimple(const Plan& p) {
       if (surf.on_surface(u)) return kDimple;
   }
   for (const auto& [u, target] : p.moves)
-    if (surf.on_surface(u) && !on_plane_of_star(u, target)) return kBoundaryPlane;
+    if (surf.on_surface(u) && !on_plane_of_star(u, target))
+      return kBoundaryPlane;
   return kNone;
 }
 
@@ -200,7 +206,8 @@ Stage Coarsener::Impl::plan_block(NodeId v, NodeId w, int n, Plan& p) {
   int k = 0;
   for (CellId d : m.cells_of(v))
     // the cells v is a corner of (not those it hangs in)
-    if (local_index(m.corners(d), v) >= 0 && (n == 8 || local_index(m.corners(d), w) >= 0)) {
+    if (local_index(m.corners(d), v) >= 0 &&
+        (n == 8 || local_index(m.corners(d), w) >= 0)) {
       if (k == n) return kFaceMatch;
       p.members[k++] = d;
     }
@@ -219,7 +226,8 @@ Stage Coarsener::Impl::plan_block(NodeId v, NodeId w, int n, Plan& p) {
   }
   std::array<NodeId, 27> lat{};
   Coord lo{}, hi{};
-  if (const Stage s = place_block(v, w, n, p, lat, lo, hi); s != kNone) return s;
+  if (const Stage s = place_block(v, w, n, p, lat, lo, hi); s != kNone)
+    return s;
   for (int c = 0; c < 8; ++c) p.corners[c] = lat[at(slot_coord(c, lo, hi))];
   for (int s = 8; s < 26; ++s) {
     const Coord c = slot_coord(s, lo, hi);

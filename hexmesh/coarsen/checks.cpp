@@ -19,8 +19,7 @@ std::string Coarsener::Impl::edge_check(NodeId v) {
     for (int f1 = 0; f1 < 6; ++f1) {
       if (!m.is_boundary(half_face(c, f1))) continue;
       for (int f2 = f1 + 1; f2 < 6; ++f2) {
-        if (f2 == ref::kOppositeFace[f1] ||
-            !m.is_boundary(half_face(c, f2)))
+        if (f2 == ref::kOppositeFace[f1] || !m.is_boundary(half_face(c, f2)))
           continue;
         // the common edge of faces f1 and f2
         int e0 = -1, e1 = -1;
@@ -37,11 +36,9 @@ std::string Coarsener::Impl::edge_check(NodeId v) {
   const auto faces = surf.faces_at(v);
   for (std::size_t i = 0; i < faces.size(); ++i)
     for (std::size_t j = i + 1; j < faces.size(); ++j)
-      if (face_normal(m, faces[i]).dot(face_normal(m, faces[j])) <
-          cos_edge)
+      if (face_normal(m, faces[i]).dot(face_normal(m, faces[j])) < cos_edge)
         return "edge-check: free-face normals differ by more than " +
-               std::to_string(static_cast<int>(opt.edge_angle_deg)) +
-               " deg";
+               std::to_string(static_cast<int>(opt.edge_angle_deg)) + " deg";
   return "";
 }
 
@@ -85,8 +82,7 @@ bool Coarsener::Impl::on_plane_of_star(NodeId v, const Point& target) {
     for (NodeId n : surf.polygon(h)) pts.push_back(m.point(n));
   if (pts.size() < 3) return false;
   std::sort(pts.begin(), pts.end(), [](const Point& x, const Point& y) {
-    return std::lexicographical_compare(x.begin(), x.end(), y.begin(),
-                                        y.end());
+    return std::lexicographical_compare(x.begin(), x.end(), y.begin(), y.end());
   });
   const Point& p0 = pts.front();
   const Point& p1 = pts.back();
@@ -106,8 +102,8 @@ bool Coarsener::Impl::on_plane_of_star(NodeId v, const Point& target) {
     if (orient3d(p0, p1, pts[i2], q) != 0) return false;
   if (orient3d(p0, p1, pts[i2], target) == 0) return true;
   const Point n = (p1 - p0).cross(pts[i2] - p0).normalized();
-  const double scale = std::max({p0.cwiseAbs().maxCoeff(),
-                                 target.cwiseAbs().maxCoeff(), 1e-300});
+  const double scale = std::max(
+      {p0.cwiseAbs().maxCoeff(), target.cwiseAbs().maxCoeff(), 1e-300});
   return std::abs(n.dot(target - p0)) <= 8e-16 * scale;
 }
 
@@ -128,8 +124,7 @@ bool Coarsener::Impl::is_wedge(const HexPoints& x) {
       if (face_has(f, k)) fs[n++] = f;
     for (int i = 0; i < 3; ++i)
       for (int j = i + 1; j < 3; ++j)
-        if (normal(fs[i]).dot(normal(fs[j])) >= cos_wedge)
-          return true;
+        if (normal(fs[i]).dot(normal(fs[j])) >= cos_wedge) return true;
   }
   return false;
 }

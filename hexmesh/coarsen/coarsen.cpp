@@ -49,7 +49,8 @@ CoarsenAttempt Coarsener::Impl::run(NodeId v) {
     at.a = p->a;
     at.b = p->b;
     at.n_cells = p->n_members;
-    std::copy(p->members.begin(), p->members.begin() + p->n_members, at.cells.begin());
+    std::copy(p->members.begin(), p->members.begin() + p->n_members,
+              at.cells.begin());
     // a pair doubles the volume once, a 2x2 block twice, a 2x2x2 one thrice
     const int doublings = p->n_members == 8 ? 3 : p->n_members == 4 ? 2 : 1;
     set_generation(p->a, generation(p->a) + doublings);
@@ -85,7 +86,8 @@ Stage Coarsener::Impl::judge_parent(Plan& p) {
 // The candidates of one size (8, 4 or 2 cells), ranked and searched.
 const Plan* Coarsener::Impl::search_size(NodeId v, int size, CoarsenAttempt& at,
                                          Refusal& why) {
-  const std::size_t n = size == 2 ? candidates(why) : block_candidates(v, size, why);
+  const std::size_t n =
+      size == 2 ? candidates(why) : block_candidates(v, size, why);
   rank_candidates(n);
   return search(n, at, why);
 }
@@ -206,8 +208,8 @@ const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
   bool pending = false;
   while (Plan* next = next_candidate(n)) {
     Plan& p = *next;
-    if (best && (p.bound() < best_q ||
-                 (p.bound() == best_q && p.rank > best->rank)))
+    if (best &&
+        (p.bound() < best_q || (p.bound() == best_q && p.rank > best->rank)))
       break;  // cannot beat it
     if (pending) {
       m.rollback_edit();
@@ -230,9 +232,8 @@ const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
     double psj = 0, msj = 0;
     bool surf_changed = false;
     const Stage s = trial(p, psj, msj, surf_changed);
-    const bool better =
-        s == kNone &&
-        (!best || msj > best_q || (msj == best_q && p.rank < best->rank));
+    const bool better = s == kNone && (!best || msj > best_q ||
+                                       (msj == best_q && p.rank < best->rank));
     if (better && (!opt.best_pair || msj == p.bound())) {
       m.commit_edit();
       at.parent_scaled_jacobian = psj;
@@ -272,7 +273,8 @@ const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
 Coarsener::Coarsener(HexMesh& m, const CoarsenOptions& opt) : m_(m) {
   if (!m.has_adjacency()) m.build_adjacency();
   CoarsenOptions o = opt;
-  if (o.min_scaled_jacobian < 0) o.min_scaled_jacobian = default_quality_floor(m);
+  if (o.min_scaled_jacobian < 0)
+    o.min_scaled_jacobian = default_quality_floor(m);
   impl_ = std::make_unique<Impl>(m, o);
 }
 

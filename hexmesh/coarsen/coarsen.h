@@ -56,8 +56,8 @@ struct CoarsenAttempt {
   NodeId node;
   bool merged = false;
   //! For a refusal: the check that refused ("edge-check: ...",
-  //! "element-edge", "material", "generation", "face-match", "binary-grading", "dimple",
-  //! "boundary-plane", "grading", "verification: inverted",
+  //! "element-edge", "material", "generation", "face-match", "binary-grading",
+  //! "dimple", "boundary-plane", "grading", "verification: inverted",
   //! "verification: wedge", "verification: distorted", "no-pair"; in a
   //! sweep of blocks alone, "no-block": the node has no 2x2x2 or 2x2 block
   //! of hexes), the furthest any pair or block got.

@@ -13,8 +13,8 @@
 #include "hexmesh/coarsen/coarsen.h"
 
 #include "core/error.h"
-#include "core/predicates.h"
 #include "core/hex_jacobian.h"
+#include "core/predicates.h"
 #include "hexmesh/element/transition.h"
 #include "surface/boundary_surface.h"
 
@@ -30,7 +30,6 @@
 namespace tthex {
 
 namespace coarsen_detail {
-
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -83,21 +82,36 @@ enum Stage {
 };
 inline const char* stage_name(Stage s) {
   switch (s) {
-    case kNoBlock: return "no-block";
-    case kElementEdge: return "element-edge";
-    case kMaterial: return "material";
-    case kGeneration: return "generation";
-    case kFaceMatch: return "face-match";
-    case kBinaryGrading: return "binary-grading";
-    case kBoundaryMismatch: return "boundary-mismatch";
-    case kDimple: return "dimple";
-    case kBoundaryPlane: return "boundary-plane";
-    case kGrading: return "grading";
-    case kBoundarySurface: return "boundary-surface";
-    case kDistorted: return "verification: distorted";
-    case kInverted: return "verification: inverted";
-    case kWedge: return "verification: wedge";
-    default: return "no-pair";
+    case kNoBlock:
+      return "no-block";
+    case kElementEdge:
+      return "element-edge";
+    case kMaterial:
+      return "material";
+    case kGeneration:
+      return "generation";
+    case kFaceMatch:
+      return "face-match";
+    case kBinaryGrading:
+      return "binary-grading";
+    case kBoundaryMismatch:
+      return "boundary-mismatch";
+    case kDimple:
+      return "dimple";
+    case kBoundaryPlane:
+      return "boundary-plane";
+    case kGrading:
+      return "grading";
+    case kBoundarySurface:
+      return "boundary-surface";
+    case kDistorted:
+      return "verification: distorted";
+    case kInverted:
+      return "verification: inverted";
+    case kWedge:
+      return "verification: wedge";
+    default:
+      return "no-pair";
   }
 }
 
@@ -194,7 +208,6 @@ struct Plan {
   }
 };
 
-
 // The furthest check any pair reached, reported by a refusal. Among pairs
 // that reached it in preverification or a trial: the last in rank (the
 // thesis loop's own order of events).
@@ -232,27 +245,27 @@ struct Coarsener::Impl {
   double cos_edge, cos_wedge;
   // Scratch reused by every attempt (no per-attempt heap allocation once
   // warm); each is owned by one function below.
-  std::vector<CellId> cells_;                        // run()
-  std::vector<std::pair<CellId, bool>> on_edge_;     // run()
+  std::vector<CellId> cells_;                               // run()
+  std::vector<std::pair<CellId, bool>> on_edge_;            // run()
   std::vector<std::pair<std::size_t, std::size_t>> pairs_;  // run()
-  std::vector<Plan> plans_;                          // run(): first n_plans_
-  std::vector<std::size_t> order_;                   // run(): candidates
-  std::vector<CellId> touched_;                      // run() <-> apply()
-  CellList seen_;                                    // preverify_begin()
-  std::vector<HexPoints> ck_pts_;                    // apply(): check_'s
-  std::vector<double> ck_sj_, ck_dj_;                // apply()
-  std::vector<HexPoints> miss_pts_;                  // apply()
-  std::vector<std::size_t> miss_at_;                 // apply()
-  std::vector<double> miss_sj_;                      // apply()
-  std::vector<HalfFaceId> partners_;                 // apply()
-  std::vector<std::pair<NodeId, CellId>> bcells_;    // merge_block()
-  std::vector<int> edge_count_;                      // block_candidates()
-  std::vector<NodeId> bnodes_, moved_;               // apply()
-  std::vector<CellId> users_;                        // apply()
-  CellList check_;                                   // apply()
-  std::vector<CellId> rc_cells_;                     // recentre()
-  std::vector<Point> star_pts_;                      // on_plane_of_star()
-  IdList<NodeId> ring_;                              // prefetch_neighbourhood()
+  std::vector<Plan> plans_;                        // run(): first n_plans_
+  std::vector<std::size_t> order_;                 // run(): candidates
+  std::vector<CellId> touched_;                    // run() <-> apply()
+  CellList seen_;                                  // preverify_begin()
+  std::vector<HexPoints> ck_pts_;                  // apply(): check_'s
+  std::vector<double> ck_sj_, ck_dj_;              // apply()
+  std::vector<HexPoints> miss_pts_;                // apply()
+  std::vector<std::size_t> miss_at_;               // apply()
+  std::vector<double> miss_sj_;                    // apply()
+  std::vector<HalfFaceId> partners_;               // apply()
+  std::vector<std::pair<NodeId, CellId>> bcells_;  // merge_block()
+  std::vector<int> edge_count_;                    // block_candidates()
+  std::vector<NodeId> bnodes_, moved_;             // apply()
+  std::vector<CellId> users_;                      // apply()
+  CellList check_;                                 // apply()
+  std::vector<CellId> rc_cells_;                   // recentre()
+  std::vector<Point> star_pts_;                    // on_plane_of_star()
+  IdList<NodeId> ring_;                            // prefetch_neighbourhood()
   // C1's siblings: per cell slot, how many times its volume doubled by
   // merges in this coarsener (0 for every input cell). Two cells merge only
   // when equal: a parent of 4 cells and one of 2 would put the shift's
@@ -267,7 +280,9 @@ struct Coarsener::Impl {
   }
 
   Impl(HexMesh& mesh, const CoarsenOptions& o)
-      : m(mesh), opt(o), surf(mesh),
+      : m(mesh),
+        opt(o),
+        surf(mesh),
         cos_edge(std::cos(o.edge_angle_deg * kDeg)),
         cos_wedge(std::cos(o.wedge_angle_deg * kDeg)) {}
 

@@ -14,7 +14,8 @@ namespace {
 std::vector<double> slot_scaled_jacobians(const HexMesh& m) {
   std::vector<double> sj(m.num_cell_slots(), 0);
   for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
-    if (m.is_alive(CellId(c))) sj[c] = hex_scaled_jacobian(m.cell_points(CellId(c)));
+    if (m.is_alive(CellId(c)))
+      sj[c] = hex_scaled_jacobian(m.cell_points(CellId(c)));
   return sj;
 }
 
@@ -54,7 +55,8 @@ RegionQuality region_quality(const HexMesh& input,
                              const HexMesh& m,
                              const std::vector<CellId>& parents) {
   std::vector<double> before, after;
-  for (CellId c : with_neighbours(input, merged)) before.push_back(sj0[c.idx()]);
+  for (CellId c : with_neighbours(input, merged))
+    before.push_back(sj0[c.idx()]);
   for (CellId c : with_neighbours(m, parents))
     after.push_back(hex_scaled_jacobian(m.cell_points(c)));
   RegionQuality q;
@@ -121,7 +123,8 @@ bool in_any(const std::vector<Region>& rs, const Point& x) {
 
 // A cell with a corner in a kept region is not merged: opt's pair filter
 // (and any it had) says so.
-void keep_fine(const HexMesh& m, const std::vector<Region>& keep, CoarsenOptions& opt) {
+void keep_fine(const HexMesh& m, const std::vector<Region>& keep,
+               CoarsenOptions& opt) {
   if (keep.empty()) return;
   auto fine = [&m, &keep](CellId c) {
     for (NodeId v : m.corners(c))
@@ -161,7 +164,9 @@ struct RunState {
   std::vector<CellId> merged_cells, parents;
   std::size_t merged_this_pass = 0, floor_refusals = 0;
 
-  [[nodiscard]] bool has_goal() const { return opt.target_ratio > 0 || opt.target_hexes > 0; }
+  [[nodiscard]] bool has_goal() const {
+    return opt.target_ratio > 0 || opt.target_hexes > 0;
+  }
   [[nodiscard]] bool reached() const {
     if (opt.target_hexes > 0 && m.num_cells() <= opt.target_hexes) return true;
     return opt.target_ratio > 0 &&
@@ -179,7 +184,8 @@ struct RunState {
       ++run.merged;
       ++merged_this_pass;
       for (int i = 0; i < at.n_cells; ++i)
-        if (at.cells[i].idx() < input_slots) merged_cells.push_back(at.cells[i]);
+        if (at.cells[i].idx() < input_slots)
+          merged_cells.push_back(at.cells[i]);
       parents.push_back(at.a);
       goal.merged(at);
     } else {
@@ -190,7 +196,8 @@ struct RunState {
     if (opt.on_attempt) opt.on_attempt(at);
   }
   // Returns false when the goal was reached.
-  bool sweep(const std::vector<NodeId>& tried, const std::string& stage, bool last_size) {
+  bool sweep(const std::vector<NodeId>& tried, const std::string& stage,
+             bool last_size) {
     Progress progress(stage, tried.size());
     std::size_t done = 0;
     for (NodeId v : tried) {
@@ -233,7 +240,8 @@ CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
   // 2x2 blocks and misalign every block inside).
   std::vector<int> sizes;
   for (int size : {8, 4, 2})
-    if (size <= opt.coarsen.max_cells && size >= opt.coarsen.min_cells) sizes.push_back(size);
+    if (size <= opt.coarsen.max_cells && size >= opt.coarsen.min_cells)
+      sizes.push_back(size);
   run.stopped = "passes";
   for (long pass = 0; pass < opt.passes && run.stopped == "passes"; ++pass) {
     if (st.has_goal() && st.reached()) {
@@ -246,7 +254,8 @@ CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
       co.set_cell_range(size, size);
       std::string stage = "coarsening";
       if (opt.passes > 1) stage += ", pass " + std::to_string(pass + 1);
-      if (sizes.size() > 1) stage += ", " + std::to_string(size) + "-cell merges";
+      if (sizes.size() > 1)
+        stage += ", " + std::to_string(size) + "-cell merges";
       if (!st.sweep(tried, stage, size == sizes.back())) {
         run.stopped = "goal";
         break;

@@ -87,7 +87,8 @@ Stage Coarsener::Impl::staggered_edges(const Plan& p) {
 }
 
 // Far-side edges and midface carry over from a; near side from b.
-void Coarsener::Impl::plan_carried_slots(Plan& p, const std::array<int, 8>& jb) {
+void Coarsener::Impl::plan_carried_slots(Plan& p,
+                                         const std::array<int, 8>& jb) {
   const CellId a = p.a, b = p.b;
   const int fa = p.fa, bx = p.fb / 2;
   const int oa = ref::kOppositeFace[fa];
@@ -151,8 +152,8 @@ void Coarsener::Impl::plan_moves(Plan& p) {
   const int oa = ref::kOppositeFace[fa];
   for (int k : ref::kFace[fa]) {
     const int kf = partner(k, ax);
-    p.moves.emplace_back(
-        ca[k], slot_position(m, p.corners, 8 + ref::edge_of(k, kf)));
+    p.moves.emplace_back(ca[k],
+                         slot_position(m, p.corners, 8 + ref::edge_of(k, kf)));
   }
   for (int lf = 0; lf < 6; ++lf) {
     const NodeId n = p.extra[20 + lf - 8];
@@ -206,7 +207,8 @@ bool Coarsener::Impl::hanging_in_place(NodeId v) {
 }
 
 // The same with v at x, the plan's cells left out.
-bool Coarsener::Impl::hanging_in_place(NodeId v, const Point& x, const Plan& skip) {
+bool Coarsener::Impl::hanging_in_place(NodeId v, const Point& x,
+                                       const Plan& skip) {
   for (CellId d : m.cells_of(v)) {
     if (skip.member(d)) continue;
     const HexCorners& q = m.corners(d);
@@ -216,7 +218,8 @@ bool Coarsener::Impl::hanging_in_place(NodeId v, const Point& x, const Plan& ski
       const Point want = hanging_position(m, ps);
       // the edge's length / the face's diagonal (kFace corners 0 and 2)
       const double len =
-          (m.point(ps.node[0]) - m.point(ps.node[ps.count == 2 ? 1 : 2])).norm();
+          (m.point(ps.node[0]) - m.point(ps.node[ps.count == 2 ? 1 : 2]))
+              .norm();
       if ((x - want).norm() > 1e-12 * len) return false;
     }
   }

@@ -96,7 +96,7 @@ bool Coarsener::Impl::moves_keep_hanging_nodes(const Plan& p) {
 
 // Whether preverify_step(p) computed hex_scaled_jacobian(x) of cell c.
 bool Coarsener::Impl::preverified(const Plan& p, CellId c, const HexPoints& x,
-                                         double& sj) {
+                                  double& sj) {
   for (std::size_t i = 0; i < p.pv_next; ++i)
     if (p.pv_cells[i] == c &&
         std::memcmp(p.pv_pts[i].data(), x.data(), sizeof x) == 0) {
@@ -108,7 +108,8 @@ bool Coarsener::Impl::preverified(const Plan& p, CellId c, const HexPoints& x,
 
 // surf.update(m, cells), skipped when it has nothing to remove or add (it
 // would change nothing); `changed` is set when the surface was updated.
-bool Coarsener::Impl::surf_update(const std::vector<CellId>& cells, bool& changed) {
+bool Coarsener::Impl::surf_update(const std::vector<CellId>& cells,
+                                  bool& changed) {
   for (CellId c : cells)
     for (int lf = 0; lf < 6; ++lf) {
       const HalfFaceId h = half_face(c, lf);
@@ -123,8 +124,9 @@ bool Coarsener::Impl::surf_update(const std::vector<CellId>& cells, bool& change
 // Applies the plan inside an edit. Returns the failing stage or kNone and
 // the quality; the caller commits or rolls back. surf_changed: whether the
 // boundary surface was updated (else it is exactly as before).
-Stage Coarsener::Impl::apply(const Plan& p, std::vector<CellId>& touched, double& parent_sj,
-                             double& min_sj, bool& surf_changed) {
+Stage Coarsener::Impl::apply(const Plan& p, std::vector<CellId>& touched,
+                             double& parent_sj, double& min_sj,
+                             bool& surf_changed) {
   surf_changed = false;
   collect_partners(p);
   if (p.n_members == 2)
@@ -156,7 +158,8 @@ void Coarsener::Impl::collect_partners(const Plan& p) {
       const HalfFaceId h = half_face(p.members[i], lf);
       if (const NcFace* nc = m.nc_face(h)) {
         for (int j = 0; j < nc->count; ++j) partners.push_back(nc->slaves[j]);
-      } else if (m.opposite(h).is_valid() && !p.member(cell_of(m.opposite(h)))) {
+      } else if (m.opposite(h).is_valid() &&
+                 !p.member(cell_of(m.opposite(h)))) {
         partners.push_back(m.opposite(h));
       }
     }
@@ -169,7 +172,8 @@ void Coarsener::Impl::merge_block(const Plan& p) {
   const CellId a = p.a;
   bcells_.clear();
   for (int i = 1; i < p.n_members; ++i)
-    for (NodeId v : m.corners(p.members[i])) bcells_.emplace_back(v, p.members[i]);
+    for (NodeId v : m.corners(p.members[i]))
+      bcells_.emplace_back(v, p.members[i]);
   m.set_corners(a, p.corners);
   for (int s = 8; s < 26; ++s) m.set_slot(a, s, p.extra[s - 8]);
   for (int i = 1; i < p.n_members; ++i) m.remove_cell(p.members[i]);
@@ -208,7 +212,8 @@ void Coarsener::Impl::merge_pair(const Plan& p) {
 
 // C6: nodes that are no element's corner any more are removed; touched
 // becomes the plan's cells and every cell that lost such a node.
-void Coarsener::Impl::remove_orphan_nodes(const Plan& p, std::vector<CellId>& touched) {
+void Coarsener::Impl::remove_orphan_nodes(const Plan& p,
+                                          std::vector<CellId>& touched) {
   const CellId a = p.a;
   touched.assign(p.members.begin(), p.members.begin() + p.n_members);
   for (int s = 8; s < 26; ++s) {
@@ -234,7 +239,8 @@ void Coarsener::Impl::remove_orphan_nodes(const Plan& p, std::vector<CellId>& to
 // After relinking: the partners are still linked, every graded face around
 // keeps a legal 2- or 4-way pattern, conforming faces match, and the
 // parent's edges carry their midedge nodes in every cell.
-bool Coarsener::Impl::grading_kept(const Plan& p, const std::vector<CellId>& touched) {
+bool Coarsener::Impl::grading_kept(const Plan& p,
+                                   const std::vector<CellId>& touched) {
   for (HalfFaceId h : partners_)
     if (m.is_boundary(h)) return false;
   // every graded face around keeps a legal 2- or 4-way pattern
@@ -248,7 +254,8 @@ bool Coarsener::Impl::grading_kept(const Plan& p, const std::vector<CellId>& tou
 
 // Conforming faces of the touched cells carry the same optional nodes on
 // both sides.
-bool Coarsener::Impl::conforming_faces_match(const std::vector<CellId>& touched) {
+bool Coarsener::Impl::conforming_faces_match(
+    const std::vector<CellId>& touched) {
   for (CellId d : touched) {
     if (!m.is_alive(d)) continue;
     for (int lf = 0; lf < 6; ++lf) {
@@ -267,8 +274,7 @@ bool Coarsener::Impl::conforming_faces_match(const std::vector<CellId>& touched)
               m.slot(e, 8 + ref::edge_of(l1, l2)))
             return false;
         }
-        if (m.slot(d, 20 + lf) != m.slot(e, 20 + local_face(o)))
-          return false;
+        if (m.slot(d, 20 + lf) != m.slot(e, 20 + local_face(o))) return false;
       }
     }
   }
@@ -297,7 +303,8 @@ bool Coarsener::Impl::parent_edges_carry_midedges(const Plan& p) {
 // 4.7.7: verification of the parent and of every neighbour whose shape
 // changed: those around a moved node, and those whose optional nodes
 // changed (their piecewise geometry). The others are as they were.
-Stage Coarsener::Impl::verify_cells(const Plan& p, const std::vector<CellId>& touched,
+Stage Coarsener::Impl::verify_cells(const Plan& p,
+                                    const std::vector<CellId>& touched,
                                     double& parent_sj, double& min_sj) {
   const CellId a = p.a;
   check_.clear();

@@ -11,9 +11,9 @@ namespace tthex {
 namespace {
 
 struct Tables {
-  std::array<std::array<int, 2>, 12> edge_faces{};    // faces containing edge
-  std::array<std::array<int, 3>, 8> corner_edges{};   // edges at a corner
-  std::array<std::array<int, 3>, 8> corner_faces{};   // faces at a corner
+  std::array<std::array<int, 2>, 12> edge_faces{};   // faces containing edge
+  std::array<std::array<int, 3>, 8> corner_edges{};  // edges at a corner
+  std::array<std::array<int, 3>, 8> corner_faces{};  // faces at a corner
   std::array<std::array<int, 3>, 26> rst{};
   constexpr Tables() {
     std::array<int, 12> ne{};
@@ -41,7 +41,7 @@ inline void factor(double x, int c, double& f, double& df) {
 }
 
 std::vector<QuadPoint> make_rule(unsigned dirs) {
-  const double g = 0.57735026918962576451;  // 1/sqrt(3)
+  const double g = 0.57735026918962576451;                    // 1/sqrt(3)
   std::array<std::vector<std::pair<double, double>>, 3> pts;  // (x, w)
   for (int d = 0; d < 3; ++d) {
     if (dirs & (1u << d)) {
@@ -69,7 +69,8 @@ SlotMask slot_mask(const HexMesh& m, CellId c) {
 }
 
 bool is_legal_slot_mask(SlotMask mask) {
-  if ((mask & kCornerMask) != kCornerMask || (mask & ~kAllSlotsMask)) return false;
+  if ((mask & kCornerMask) != kCornerMask || (mask & ~kAllSlotsMask))
+    return false;
   for (int f = 0; f < 6; ++f) {
     if (!(mask & (1u << (20 + f)))) continue;
     for (int e : ref::kFaceEdge[f])

@@ -63,9 +63,9 @@ std::span<const QuadPoint> transition_quadrature(SlotMask mask);
 //! An element ready for integration: its present slots and, per quadrature
 //! point, w * det J, N and dN/dx (physical) of the present slots.
 struct ElementBasis {
-  int n = 0;                        //!< present slots
-  std::array<int, 26> slot{};       //!< slot of local function i
-  std::array<NodeId, 26> node{};    //!< node of local function i
+  int n = 0;                      //!< present slots
+  std::array<int, 26> slot{};     //!< slot of local function i
+  std::array<NodeId, 26> node{};  //!< node of local function i
   struct Point_ {
     double wdet;
     std::array<double, 26> n;

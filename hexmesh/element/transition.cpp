@@ -1,7 +1,7 @@
 #include "hexmesh/element/transition.h"
 
-#include "core/hex_jacobian.h"
 #include "core/error.h"
+#include "core/hex_jacobian.h"
 
 #include <algorithm>
 #include <string>
@@ -64,9 +64,9 @@ std::array<Point, 27> transition_lattice(const HexMesh& m, CellId c) {
   // surpluses
   std::array<Point, 12> de;
   for (int e = 0; e < 12; ++e)
-    de[e] = present[8 + e]
-                ? Point(x[8 + e] - 0.5 * (x[ref::kEdge[e][0]] + x[ref::kEdge[e][1]]))
-                : Point(Point::Zero());
+    de[e] = present[8 + e] ? Point(x[8 + e] - 0.5 * (x[ref::kEdge[e][0]] +
+                                                     x[ref::kEdge[e][1]]))
+                           : Point(Point::Zero());
   std::array<Point, 6> df;
   for (int f = 0; f < 6; ++f) {
     df[f] = Point::Zero();
@@ -107,11 +107,13 @@ std::array<Point, 27> transition_lattice(const HexMesh& m, CellId c) {
       for (int i = 0; i < 3; ++i) {
         const double r = i - 1.0, s = j - 1.0, t = k - 1.0;
         Point p = Point::Zero();
-        for (int a = 0; a < 8; ++a) p += base(ref::kCornerRst[a], r, s, t) * x[a];
+        for (int a = 0; a < 8; ++a)
+          p += base(ref::kCornerRst[a], r, s, t) * x[a];
         for (int e = 0; e < 12; ++e)
           if (present[8 + e]) p += base(ref::slot_rst(8 + e), r, s, t) * de[e];
         for (int f = 0; f < 6; ++f)
-          if (present[20 + f]) p += base(ref::slot_rst(20 + f), r, s, t) * df[f];
+          if (present[20 + f])
+            p += base(ref::slot_rst(20 + f), r, s, t) * df[f];
         out[lattice_index(i, j, k)] = p;
       }
   // present nodes exactly where they are (no rounding through the sums)

@@ -76,8 +76,8 @@ struct SolverMesh {
   std::vector<int> materials;                       //!< per hex
   std::vector<std::int64_t> parent;                 //!< source cell id + 1
   std::vector<NodeEquation> equations;
-  std::vector<std::uint32_t> boundary;   //!< boundary nodes, none dependent
-  std::vector<std::uint32_t> hanging;    //!< dependent nodes
+  std::vector<std::uint32_t> boundary;  //!< boundary nodes, none dependent
+  std::vector<std::uint32_t> hanging;   //!< dependent nodes
   std::map<int, std::string> material_names;
   std::size_t transition_cells = 0;
 };

@@ -25,7 +25,7 @@ struct Fields {
   double size = 1;
   Eigen::Matrix3d g;  // elasticity: u = u0 + g x'
   Point u0;
-  Point tg;           // heat: T = 1 + tg . x'
+  Point tg;  // heat: T = 1 + tg . x'
   Fields(const HexMesh& m, const VerifyOptions& opt) {
     Point lo = Point::Constant(1e300), hi = Point::Constant(-1e300);
     for (std::size_t v = 0; v < m.num_node_slots(); ++v)
@@ -42,14 +42,17 @@ struct Fields {
     } else {
       // plane stress: eps_xz = eps_yz = 0, sigma_zz = 0, plus a rotation
       // about z; the +-z faces are traction free
-      const double nu = opt.poisson, exx = 0.10, eyy = -0.07, exy = 0.04, w = 0.02;
+      const double nu = opt.poisson, exx = 0.10, eyy = -0.07, exy = 0.04,
+                   w = 0.02;
       const double ezz = -nu / (1 - nu) * (exx + eyy);
       g << exx, exy - w, 0, exy + w, eyy, 0, 0, 0, ezz;
       tg = Point(0.3, -0.2, 0);
     }
   }
   [[nodiscard]] Point xs(const Point& x) const { return (x - centre) / size; }
-  [[nodiscard]] double temp(const Point& x) const { return 1.0 + tg.dot(xs(x)); }
+  [[nodiscard]] double temp(const Point& x) const {
+    return 1.0 + tg.dot(xs(x));
+  }
   [[nodiscard]] Point disp(const Point& x) const { return u0 + g * xs(x); }
 };
 
@@ -58,15 +61,19 @@ struct Solved {
   int iterations = 0;
 };
 
-Solved solve(const SpMat& k, const Vec& b, const VerifyOptions& opt, const char* what) {
+Solved solve(const SpMat& k, const Vec& b, const VerifyOptions& opt,
+             const char* what) {
   Solved r;
   if (k.rows() == 0) return r;
-  const bool direct = opt.solver == VerifyOptions::Solver::Direct ||
-                      (opt.solver == VerifyOptions::Solver::Auto && k.rows() <= 20000);
+  const bool direct =
+      opt.solver == VerifyOptions::Solver::Direct ||
+      (opt.solver == VerifyOptions::Solver::Auto && k.rows() <= 20000);
   if (direct) {
     Eigen::SimplicialLDLT<SpMat> ldlt(k);
     if (ldlt.info() != Eigen::Success)
-      throw BackendError(std::string(what) + ": sparse LDLT factorisation failed (singular stiffness?)");
+      throw BackendError(
+          std::string(what) +
+          ": sparse LDLT factorisation failed (singular stiffness?)");
     r.x = ldlt.solve(b);
     // one step of iterative refinement
     const Vec res = b - k * r.x;
@@ -86,7 +93,8 @@ Solved solve(const SpMat& k, const Vec& b, const VerifyOptions& opt, const char*
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+      .count();
 }
 
 // The patch's nodes: every node of an element once, in order of first use
@@ -126,7 +134,8 @@ PatchNodes collect_nodes(const HexMesh& m, VerifyReport& rep) {
 // The nodes where the field is imposed: every boundary node, or with
 // free_z those of the boundary faces that do not face +-z.
 std::vector<std::uint8_t> fixed_nodes(const HexMesh& m, const PatchNodes& pn,
-                                      const VerifyOptions& opt, VerifyReport& rep) {
+                                      const VerifyOptions& opt,
+                                      VerifyReport& rep) {
   const std::vector<std::int32_t>& dof = pn.dof;
   std::vector<std::uint8_t> fixed(pn.nodes.size(), 0);
   const auto bnodes = boundary_nodes(m);
@@ -140,11 +149,14 @@ std::vector<std::uint8_t> fixed_nodes(const HexMesh& m, const PatchNodes& pn,
       for (int f = 0; f < 6; ++f) {
         if (!m.is_boundary(half_face(c, f))) continue;
         const auto q = m.face_corners(c, f);
-        const Point n = (m.point(q[2]) - m.point(q[0])).cross(m.point(q[3]) - m.point(q[1]));
-        if (std::abs(n.normalized().z()) > 0.999) continue;  // a +-z face stays free
+        const Point n = (m.point(q[2]) - m.point(q[0]))
+                            .cross(m.point(q[3]) - m.point(q[1]));
+        if (std::abs(n.normalized().z()) > 0.999)
+          continue;  // a +-z face stays free
         for (NodeId v : q) fixed[dof[v.idx()]] = 1;
         for (int e : ref::kFaceEdge[f])
-          if (NodeId v = m.slot(c, 8 + e); v.is_valid()) fixed[dof[v.idx()]] = 1;
+          if (NodeId v = m.slot(c, 8 + e); v.is_valid())
+            fixed[dof[v.idx()]] = 1;
         if (NodeId v = m.slot(c, 20 + f); v.is_valid()) fixed[dof[v.idx()]] = 1;
       }
     }
@@ -159,15 +171,17 @@ std::vector<std::uint8_t> fixed_nodes(const HexMesh& m, const PatchNodes& pn,
 struct Problem {
   int ncomp = 1;
   std::function<double(const Point&, int)> exact;
-  std::function<void(const ElementBasis::Point_&, int, Eigen::MatrixXd&)> ke_add;
+  std::function<void(const ElementBasis::Point_&, int, Eigen::MatrixXd&)>
+      ke_add;
   std::function<Eigen::MatrixXd(const Point&)> exact_grad;
   const char* what = "";
 };
 
 // The stiffness of the free dofs (eq: global dof -> equation, -1 when
 // fixed) and the right-hand side the fixed values ub give them.
-void assemble(const PatchNodes& pn, const Problem& pb, const std::vector<std::int32_t>& eq,
-              std::int32_t nfree, const Vec& ub, SpMat& k, Vec& rhs) {
+void assemble(const PatchNodes& pn, const Problem& pb,
+              const std::vector<std::int32_t>& eq, std::int32_t nfree,
+              const Vec& ub, SpMat& k, Vec& rhs) {
   const int ncomp = pb.ncomp;
   const std::vector<std::int32_t>& dof = pn.dof;
   std::vector<Eigen::Triplet<double>> trip;
@@ -211,11 +225,13 @@ void nodal_errors(const PatchNodes& pn, int ncomp, const Vec& u, const Vec& ub,
     }
     res.max_value = std::max(res.max_value, std::sqrt(v2));
   }
-  res.rel_error = res.max_value > 0 ? res.max_error / res.max_value : res.max_error;
+  res.rel_error =
+      res.max_value > 0 ? res.max_error / res.max_value : res.max_error;
 }
 
 // The largest gradient error at the quadrature points, relative to |grad|.
-void gradient_errors(const PatchNodes& pn, const Problem& pb, const Vec& u, PatchResult& res) {
+void gradient_errors(const PatchNodes& pn, const Problem& pb, const Vec& u,
+                     PatchResult& res) {
   const int ncomp = pb.ncomp;
   const Eigen::MatrixXd g_exact = pb.exact_grad(Point::Zero());
   const double gnorm = std::max(g_exact.norm(), 1e-300);
@@ -226,14 +242,16 @@ void gradient_errors(const PatchNodes& pn, const Problem& pb, const Vec& u, Patc
         for (int d = 0; d < ncomp; ++d)
           for (int j = 0; j < 3; ++j)
             g(d, j) += u[pn.dof[b.node[i].idx()] * ncomp + d] * q.dndx[i][j];
-      res.max_gradient_error = std::max(res.max_gradient_error, (g - g_exact).norm() / gnorm);
+      res.max_gradient_error =
+          std::max(res.max_gradient_error, (g - g_exact).norm() / gnorm);
     }
 }
 
 // Imposes the exact field on the fixed nodes, solves for the others and
 // measures the errors.
-void run_problem(const HexMesh& m, const PatchNodes& pn, const std::vector<std::uint8_t>& fixed,
-                 const Problem& pb, const VerifyOptions& opt, PatchResult& res) {
+void run_problem(const HexMesh& m, const PatchNodes& pn,
+                 const std::vector<std::uint8_t>& fixed, const Problem& pb,
+                 const VerifyOptions& opt, PatchResult& res) {
   const auto t0 = std::chrono::steady_clock::now();
   const int ncomp = pb.ncomp;
   res.run = true;
@@ -247,7 +265,8 @@ void run_problem(const HexMesh& m, const PatchNodes& pn, const std::vector<std::
   res.free_dofs = static_cast<std::size_t>(nfree);
   Vec ub(nn * ncomp);
   for (std::size_t i = 0; i < nn; ++i)
-    for (int d = 0; d < ncomp; ++d) ub[i * ncomp + d] = pb.exact(m.point(pn.nodes[i]), d);
+    for (int d = 0; d < ncomp; ++d)
+      ub[i * ncomp + d] = pb.exact(m.point(pn.nodes[i]), d);
   Solved sol;
   {
     SpMat k;
@@ -267,11 +286,13 @@ void run_problem(const HexMesh& m, const PatchNodes& pn, const std::vector<std::
 void heat_stiffness(const ElementBasis::Point_& q, int n, Eigen::MatrixXd& ke) {
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b)
-      ke(a, b) += q.wdet * (q.dndx[a][0] * q.dndx[b][0] + q.dndx[a][1] * q.dndx[b][1] +
-                            q.dndx[a][2] * q.dndx[b][2]);
+      ke(a, b) +=
+          q.wdet * (q.dndx[a][0] * q.dndx[b][0] + q.dndx[a][1] * q.dndx[b][1] +
+                    q.dndx[a][2] * q.dndx[b][2]);
 }
 
-void elasticity_stiffness(double lambda, double mu, const ElementBasis::Point_& q, int n,
+void elasticity_stiffness(double lambda, double mu,
+                          const ElementBasis::Point_& q, int n,
                           Eigen::MatrixXd& ke) {
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b) {
@@ -281,7 +302,8 @@ void elasticity_stiffness(double lambda, double mu, const ElementBasis::Point_& 
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
           ke(3 * a + i, 3 * b + j) +=
-              q.wdet * (lambda * ga[i] * gb[j] + mu * ga[j] * gb[i] + (i == j ? mu * dot : 0.0));
+              q.wdet * (lambda * ga[i] * gb[j] + mu * ga[j] * gb[i] +
+                        (i == j ? mu * dot : 0.0));
     }
 }
 
@@ -295,20 +317,26 @@ VerifyReport verify_patch(const HexMesh& m, const VerifyOptions& opt) {
   const PatchNodes pn = collect_nodes(m, rep);
   const std::vector<std::uint8_t> fixed = fixed_nodes(m, pn, opt, rep);
   if (opt.heat) {
-    const Problem heat{
-        1, [&](const Point& x, int) { return fld.temp(x); }, heat_stiffness,
-        [&](const Point&) { return Eigen::MatrixXd(fld.tg.transpose() / fld.size); }, "heat"};
+    const Problem heat{1, [&](const Point& x, int) { return fld.temp(x); },
+                       heat_stiffness,
+                       [&](const Point&) {
+                         return Eigen::MatrixXd(fld.tg.transpose() / fld.size);
+                       },
+                       "heat"};
     run_problem(m, pn, fixed, heat, opt, rep.heat);
   }
   if (opt.elasticity) {
     const double nu = opt.poisson, e = 1.0;
-    const double lambda = e * nu / ((1 + nu) * (1 - 2 * nu)), mu = e / (2 * (1 + nu));
+    const double lambda = e * nu / ((1 + nu) * (1 - 2 * nu)),
+                 mu = e / (2 * (1 + nu));
     const Problem elasticity{
         3, [&](const Point& x, int d) { return fld.disp(x)[d]; },
-        [lambda, mu](const ElementBasis::Point_& q, int n, Eigen::MatrixXd& ke) {
+        [lambda, mu](const ElementBasis::Point_& q, int n,
+                     Eigen::MatrixXd& ke) {
           elasticity_stiffness(lambda, mu, q, n, ke);
         },
-        [&](const Point&) { return Eigen::MatrixXd(fld.g / fld.size); }, "elasticity"};
+        [&](const Point&) { return Eigen::MatrixXd(fld.g / fld.size); },
+        "elasticity"};
     run_problem(m, pn, fixed, elasticity, opt, rep.elasticity);
   }
   return rep;

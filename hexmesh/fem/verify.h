@@ -1,10 +1,10 @@
 // tthex -- the patch test: proof that a graded mesh of 8- to 26-node
 // transition hexes is a valid (conforming, linearly complete) finite-element
 // mesh. Heat conduction and linear elasticity are assembled with the
-// transition element (hexmesh/element/shape.h, sub-cell quadrature); a linear field
-// is imposed on the boundary nodes; the solution must reproduce it at every
-// node. Hanging nodes are degrees of freedom of the transition elements, so
-// no constraint is needed.
+// transition element (hexmesh/element/shape.h, sub-cell quadrature); a linear
+// field is imposed on the boundary nodes; the solution must reproduce it at
+// every node. Hanging nodes are degrees of freedom of the transition elements,
+// so no constraint is needed.
 #pragma once
 
 #include "core/hex_mesh.h"
@@ -35,13 +35,13 @@ struct VerifyOptions {
 struct PatchResult {
   bool run = false;
   std::size_t dofs = 0, free_dofs = 0;
-  double max_error = 0;     //!< largest nodal |u - u_exact| (vector norm)
-  double max_value = 0;     //!< largest |u_exact| at a node
-  double rel_error = 0;     //!< max_error / max_value
+  double max_error = 0;           //!< largest nodal |u - u_exact| (vector norm)
+  double max_value = 0;           //!< largest |u_exact| at a node
+  double rel_error = 0;           //!< max_error / max_value
   double max_gradient_error = 0;  //!< largest |grad u - exact| at a
                                   //!< quadrature point, relative to |grad|
-  NodeId worst_node;        //!< where max_error is
-  int iterations = 0;       //!< CG only
+  NodeId worst_node;              //!< where max_error is
+  int iterations = 0;             //!< CG only
   double seconds = 0;
 };
 

@@ -6,8 +6,8 @@
 #include "core/file_io.h"
 #include "hexmesh/fem/solver_io.h"
 
-#include <cstdio>
 #include <unistd.h>
+#include <cstdio>
 
 #if defined(TTHEX_HAVE_EXODUS)
 #include <exodusII.h>
@@ -30,11 +30,13 @@ void write_exo(const SolverMesh& s, const std::string& path) {
     }
   };
   std::map<int, std::vector<std::size_t>> by_mat;
-  for (std::size_t e = 0; e < s.hexes.size(); ++e) by_mat[s.materials[e]].push_back(e);
+  for (std::size_t e = 0; e < s.hexes.size(); ++e)
+    by_mat[s.materials[e]].push_back(e);
   const int nsets = (s.boundary.empty() ? 0 : 1) + (s.hanging.empty() ? 0 : 1);
-  check(ex_put_init(id, "tthex graded hex mesh", 3, static_cast<int64_t>(s.points.size()),
-                    static_cast<int64_t>(s.hexes.size()), static_cast<int64_t>(by_mat.size()),
-                    nsets, 0),
+  check(ex_put_init(id, "tthex graded hex mesh", 3,
+                    static_cast<int64_t>(s.points.size()),
+                    static_cast<int64_t>(s.hexes.size()),
+                    static_cast<int64_t>(by_mat.size()), nsets, 0),
         "init");
   std::vector<double> x(s.points.size()), y(x.size()), z(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -49,10 +51,13 @@ void write_exo(const SolverMesh& s, const std::string& path) {
   int bid = 0;
   for (const auto& [mat, els] : by_mat) {
     ++bid;
-    check(ex_put_elem_block(id, bid, "HEX8", static_cast<int64_t>(els.size()), 8, 0), "block");
+    check(ex_put_elem_block(id, bid, "HEX8", static_cast<int64_t>(els.size()),
+                            8, 0),
+          "block");
     std::vector<int> conn;
     for (std::size_t e : els) {
-      for (std::uint32_t v : s.hexes[e]) conn.push_back(static_cast<int>(v + 1));
+      for (std::uint32_t v : s.hexes[e])
+        conn.push_back(static_cast<int>(v + 1));
       emap.push_back(static_cast<int>(e + 1));
     }
     check(ex_put_elem_conn(id, bid, conn.data()), "connectivity");
@@ -60,11 +65,13 @@ void write_exo(const SolverMesh& s, const std::string& path) {
     check(ex_put_name(id, EX_ELEM_BLOCK, bid, name.c_str()), "block name");
   }
   check(ex_put_elem_num_map(id, emap.data()), "element map");
-  auto nset = [&](int sid, const std::vector<std::uint32_t>& idx, const char* name) {
+  auto nset = [&](int sid, const std::vector<std::uint32_t>& idx,
+                  const char* name) {
     if (idx.empty()) return;
     std::vector<int> l;
     for (std::uint32_t i : idx) l.push_back(static_cast<int>(i + 1));
-    check(ex_put_node_set_param(id, sid, static_cast<int64_t>(l.size()), 0), "node set");
+    check(ex_put_node_set_param(id, sid, static_cast<int64_t>(l.size()), 0),
+          "node set");
     check(ex_put_node_set(id, sid, l.data()), "node set");
     check(ex_put_name(id, EX_NODE_SET, sid, name), "node set name");
   };
@@ -80,8 +87,10 @@ void write_exo(const SolverMesh& s, const std::string& path) {
 #else
 
 void write_exo(const SolverMesh&, const std::string& path) {
-  throw BackendError(path + ": this tthex was built without Exodus II (Debian libexodusii-dev; "
-                     "configure with TTHEX_HAVE_EXODUS)");
+  throw BackendError(
+      path +
+      ": this tthex was built without Exodus II (Debian libexodusii-dev; "
+      "configure with TTHEX_HAVE_EXODUS)");
 }
 
 #endif

@@ -4,8 +4,8 @@
 #include "core/file_io.h"
 #include "core/reference_hex.h"
 #include "hexmesh/element/shape.h"
-#include "hexmesh/fem/solver_io.h"
 #include "hexmesh/element/transition.h"
+#include "hexmesh/fem/solver_io.h"
 
 #include <algorithm>
 #include <set>
@@ -38,7 +38,8 @@ void note(SolverMeshCheck& r, std::size_t& counter, std::string msg) {
 }
 
 // Reference coordinates of node v in cell c (a corner or slot), or false.
-bool node_rst(const HexMesh& m, CellId c, NodeId v, std::array<double, 3>& out) {
+bool node_rst(const HexMesh& m, CellId c, NodeId v,
+              std::array<double, 3>& out) {
   for (int s = 0; s < 26; ++s)
     if (m.slot(c, s) == v) {
       const auto r = ref::slot_rst(s);
@@ -52,7 +53,8 @@ bool node_rst(const HexMesh& m, CellId c, NodeId v, std::array<double, 3>& out) 
 // trace: same nodal weights at sample points of every finer face (a face
 // with a midedge node parallel to a 2:1 split, say, kinks on the coarse side
 // only).
-void check_traces(const HexMesh& m, HalfFaceId master, const NcFace& nc, SolverMeshCheck& r) {
+void check_traces(const HexMesh& m, HalfFaceId master, const NcFace& nc,
+                  SolverMeshCheck& r) {
   const CellId c = cell_of(master);
   const SlotMask mc = slot_mask(m, c);
   ShapeValues a, b;
@@ -71,7 +73,8 @@ void check_traces(const HexMesh& m, HalfFaceId master, const NcFace& nc, SolverM
     double worst = 0;
     for (double al : {0.25, 0.5, 0.75})
       for (double be : {0.25, 0.5, 0.75}) {
-        const double w[4] = {(1 - al) * (1 - be), al * (1 - be), al * be, (1 - al) * be};
+        const double w[4] = {(1 - al) * (1 - be), al * (1 - be), al * be,
+                             (1 - al) * be};
         std::array<double, 3> xc{}, xs{};
         for (int k = 0; k < 4; ++k)
           for (int d = 0; d < 3; ++d) {
@@ -89,10 +92,13 @@ void check_traces(const HexMesh& m, HalfFaceId master, const NcFace& nc, SolverM
       }
     if (worst > 1e-9)
       note(r, r.broken_grading,
-           hex_name(c) + " and the finer " + hex_name(sc) + " do not conform on face " +
-               std::to_string(local_face(master)) + " of " + hex_name(c) +
-               " (the coarse face's midedge/midface nodes do not match the finer faces; "
-               "interpolation weights differ by " + std::to_string(worst) + ")");
+           hex_name(c) + " and the finer " + hex_name(sc) +
+               " do not conform on face " + std::to_string(local_face(master)) +
+               " of " + hex_name(c) +
+               " (the coarse face's midedge/midface nodes do not match the "
+               "finer faces; "
+               "interpolation weights differ by " +
+               std::to_string(worst) + ")");
   }
 }
 
@@ -108,11 +114,13 @@ SolverMeshCheck check_solver_mesh(const HexMesh& m, bool element_traces) {
     if (!m.is_alive(c)) continue;
     const double dj = transition_min_detj(m, c);
     if (!(dj > 0))
-      note(r, r.inverted, hex_name(c) + ": inverted (min det J " + std::to_string(dj) + ")");
+      note(r, r.inverted,
+           hex_name(c) + ": inverted (min det J " + std::to_string(dj) + ")");
     const SlotMask mask = slot_mask(m, c);
     if (!is_legal_slot_mask(mask))
       note(r, r.illegal_slots,
-           hex_name(c) + ": a midface node without the 4 midedge nodes of its face");
+           hex_name(c) +
+               ": a midface node without the 4 midedge nodes of its face");
     const auto& cc = m.corners(c);
     for (int e = 0; e < 12; ++e) {
       const NodeId mid = m.slot(c, 8 + e);
@@ -120,14 +128,16 @@ SolverMeshCheck check_solver_mesh(const HexMesh& m, bool element_traces) {
       auto [it, fresh] = edges.try_emplace(key, mid, c);
       if (!fresh && it->second.first != mid)
         note(r, r.broken_grading,
-             hex_name(it->second.second) + " and " + hex_name(c) + " share the edge " +
-                 node_name(cc[ref::kEdge[e][0]]) + "-" + node_name(cc[ref::kEdge[e][1]]) +
-                 " but not its midedge node (" + node_name(it->second.first) + " vs " +
-                 node_name(mid) + ")");
+             hex_name(it->second.second) + " and " + hex_name(c) +
+                 " share the edge " + node_name(cc[ref::kEdge[e][0]]) + "-" +
+                 node_name(cc[ref::kEdge[e][1]]) +
+                 " but not its midedge node (" + node_name(it->second.first) +
+                 " vs " + node_name(mid) + ")");
     }
     for (int f = 0; f < 6; ++f) {
       const NodeId mid = m.slot(c, 20 + f);
-      auto [it, fresh] = faces.try_emplace(face_key(m.face_corners(c, f)), mid, c);
+      auto [it, fresh] =
+          faces.try_emplace(face_key(m.face_corners(c, f)), mid, c);
       if (!fresh && it->second.first != mid)
         note(r, r.broken_grading,
              hex_name(it->second.second) + " and " + hex_name(c) +
@@ -150,11 +160,13 @@ SolverMeshCheck check_solver_mesh(const HexMesh& m, bool element_traces) {
       }
     const NodeId fm = m.slot(c, 20 + lf);
     if (fm.is_valid()) allowed.insert(fm.idx());
-    const bool shape_ok = (nc.count == 4 && fm.is_valid()) || (nc.count == 2 && mids >= 2);
+    const bool shape_ok =
+        (nc.count == 4 && fm.is_valid()) || (nc.count == 2 && mids >= 2);
     if (!shape_ok)
       note(r, r.broken_grading,
-           hex_name(c) + ": face " + std::to_string(lf) + " meets " + std::to_string(nc.count) +
-               " finer faces but has " + std::to_string(mids) + " midedge and " +
+           hex_name(c) + ": face " + std::to_string(lf) + " meets " +
+               std::to_string(nc.count) + " finer faces but has " +
+               std::to_string(mids) + " midedge and " +
                (fm.is_valid() ? "a" : "no") + " midface node");
     bool nodes_ok = true;
     for (int i = 0; i < nc.count; ++i)
@@ -162,8 +174,9 @@ SolverMeshCheck check_solver_mesh(const HexMesh& m, bool element_traces) {
         if (!allowed.count(v.idx())) {
           nodes_ok = false;
           note(r, r.broken_grading,
-               hex_name(cell_of(nc.slaves[i])) + ": " + node_name(v) + " hangs on face " +
-                   std::to_string(lf) + " of " + hex_name(c) + " but is not one of its slot nodes");
+               hex_name(cell_of(nc.slaves[i])) + ": " + node_name(v) +
+                   " hangs on face " + std::to_string(lf) + " of " +
+                   hex_name(c) + " but is not one of its slot nodes");
         }
     if (nodes_ok && element_traces) check_traces(m, h, nc, r);
   }
@@ -171,20 +184,24 @@ SolverMeshCheck check_solver_mesh(const HexMesh& m, bool element_traces) {
   const NonConformity nonconf = find_nonconforming_faces(m);
   if (nonconf.coarse_faces) {
     note(r, r.broken_grading,
-         "non-conforming (" + std::to_string(nonconf.faces) + " faces): " + nonconf.first);
+         "non-conforming (" + std::to_string(nonconf.faces) +
+             " faces): " + nonconf.first);
     r.broken_grading += nonconf.coarse_faces - 1;
   }
   return r;
 }
 
-void require_solver_mesh(const HexMesh& m, const std::string& what, bool element_traces) {
+void require_solver_mesh(const HexMesh& m, const std::string& what,
+                         bool element_traces) {
   require_adjacency(m, "require_solver_mesh");
   const SolverMeshCheck r = check_solver_mesh(m, element_traces);
   if (r.ok()) return;
-  std::string msg = what + ": the mesh is not fit for a solver (" + std::to_string(r.inverted) +
-                    " inverted, " + std::to_string(r.illegal_slots) + " illegal slot sets, " +
+  std::string msg = what + ": the mesh is not fit for a solver (" +
+                    std::to_string(r.inverted) + " inverted, " +
+                    std::to_string(r.illegal_slots) + " illegal slot sets, " +
                     std::to_string(r.broken_grading) + " broken 2:1 grading)";
-  for (std::size_t i = 0; i < r.problems.size() && i < 10; ++i) msg += "; " + r.problems[i];
+  for (std::size_t i = 0; i < r.problems.size() && i < 10; ++i)
+    msg += "; " + r.problems[i];
   throw TopologyError(msg);
 }
 
@@ -217,7 +234,9 @@ using Terms = std::map<std::uint32_t, double>;  // mesh node idx -> weight
 class Hanging {
  public:
   explicit Hanging(const HexMesh& m) : hn_(m) {}
-  [[nodiscard]] bool hangs(std::uint32_t v) const { return hn_.hangs(NodeId(v)); }
+  [[nodiscard]] bool hangs(std::uint32_t v) const {
+    return hn_.hangs(NodeId(v));
+  }
   //! v in terms of free nodes only. \throw TopologyError (staggered edges)
   const Terms& resolved(std::uint32_t v) {
     if (auto it = done_.find(v); it != done_.end()) return it->second;
@@ -290,7 +309,8 @@ class SolverMeshBuilder {
   void number_nodes() {
     index_.assign(m_.num_node_slots(), 0xffffffffu);
     for (std::size_t v = 0; v < used_.size(); ++v) {
-      next_label_ = std::max<std::int64_t>(next_label_, static_cast<std::int64_t>(v) + 2);
+      next_label_ =
+          std::max<std::int64_t>(next_label_, static_cast<std::int64_t>(v) + 2);
       if (!used_[v]) continue;
       index_[v] = static_cast<std::uint32_t>(s_.points.size());
       s_.points.push_back(m_.point(NodeId(v)));
@@ -356,14 +376,16 @@ class SolverMeshBuilder {
       if (r[0] == i - 1 && r[1] == j - 1 && r[2] == k - 1) slot = q;
     }
     if (slot >= 20) {
-      auto [it, fresh] = new_face_.try_emplace(face_key(m_.face_corners(c, slot - 20)), 0u);
+      auto [it, fresh] =
+          new_face_.try_emplace(face_key(m_.face_corners(c, slot - 20)), 0u);
       if (!fresh) {
         at = it->second;
         return true;
       }
       shared = &it->second;
     } else if (slot >= 8) {
-      const auto key = edge_key(cc[ref::kEdge[slot - 8][0]], cc[ref::kEdge[slot - 8][1]]);
+      const auto key =
+          edge_key(cc[ref::kEdge[slot - 8][0]], cc[ref::kEdge[slot - 8][1]]);
       auto [it, fresh] = new_edge_.try_emplace(key, 0u);
       if (!fresh) {
         at = it->second;
@@ -428,14 +450,17 @@ class SolverMeshBuilder {
 
 SolverMesh make_solver_mesh(const HexMesh& m, TransitionExport mode) {
   require_adjacency(m, "make_solver_mesh");
-  require_solver_mesh(m, std::string("solver export (") +
-                           (mode == TransitionExport::Exact ? "exact" : "constraints") + ")",
-                      mode == TransitionExport::Exact);
+  require_solver_mesh(
+      m,
+      std::string("solver export (") +
+          (mode == TransitionExport::Exact ? "exact" : "constraints") + ")",
+      mode == TransitionExport::Exact);
   return SolverMeshBuilder(m, mode == TransitionExport::Exact).build();
 }
 
 bool is_solver_extension(const std::string& e) {
-  return e == ".inp" || e == ".k" || e == ".key" || e == ".exo" || e == ".e" || e == ".mesh";
+  return e == ".inp" || e == ".k" || e == ".key" || e == ".exo" || e == ".e" ||
+         e == ".mesh";
 }
 
 void write_solver_mesh(const HexMesh& m, const std::string& path,

@@ -22,11 +22,12 @@ std::string check_slot_row(const std::array<std::uint32_t, 8>& q,
   for (int k = 0; k < 18; ++k) {
     if (e[k] == MeshContents::kNoPoint) continue;
     if (std::find(q.begin(), q.end(), e[k]) != q.end())
-      return "slot " + std::to_string(k + 8) + " holds one of the hex's corners";
+      return "slot " + std::to_string(k + 8) +
+             " holds one of the hex's corners";
     for (int j = 0; j < k; ++j)
       if (e[j] == e[k])
-        return "slots " + std::to_string(j + 8) + " and " + std::to_string(k + 8) +
-               " hold the same node";
+        return "slots " + std::to_string(j + 8) + " and " +
+               std::to_string(k + 8) + " hold the same node";
   }
   return {};
 }
@@ -68,12 +69,14 @@ std::string graded_elements(const HexMesh& m, GradedElements& out) {
     for (int e = 0; e < 12; ++e)
       if (const NodeId v = m.slot(c, 8 + e); v.is_valid()) {
         const NodeId a = q[ref::kEdge[e][0]], b = q[ref::kEdge[e][1]];
-        auto [it, fresh] = edges.try_emplace(edge_key(a.idx(), b.idx()), Mid{v, ci});
+        auto [it, fresh] =
+            edges.try_emplace(edge_key(a.idx(), b.idx()), Mid{v, ci});
         if (fresh) out.lines.push_back({a, b, v});
       }
     for (int f = 0; f < 6; ++f)
       if (const NodeId v = m.slot(c, 20 + f); v.is_valid())
-        if (faces.try_emplace(face_key(m.face_corners(c, f)), Mid{v, ci}).second) {
+        if (faces.try_emplace(face_key(m.face_corners(c, f)), Mid{v, ci})
+                .second) {
           const auto fc = m.face_corners(c, f);
           std::array<NodeId, 9> quad;
           for (int k = 0; k < 4; ++k) {
@@ -81,13 +84,16 @@ std::string graded_elements(const HexMesh& m, GradedElements& out) {
             bool found = false;
             for (int e : ref::kFaceEdge[f]) {
               const NodeId a = q[ref::kEdge[e][0]], b = q[ref::kEdge[e][1]];
-              if ((a == fc[k] && b == fc[(k + 1) % 4]) || (b == fc[k] && a == fc[(k + 1) % 4])) {
+              if ((a == fc[k] && b == fc[(k + 1) % 4]) ||
+                  (b == fc[k] && a == fc[(k + 1) % 4])) {
                 quad[4 + k] = m.slot(c, 8 + e);
                 found = quad[4 + k].is_valid();
               }
             }
             if (!found)
-              return hex_name(ci) + " has a midface node without the 4 midedge nodes of its face";
+              return hex_name(ci) +
+                     " has a midface node without the 4 midedge nodes of its "
+                     "face";
           }
           quad[8] = v;
           out.quads.push_back(quad);
@@ -102,9 +108,10 @@ std::string graded_elements(const HexMesh& m, GradedElements& out) {
       const NodeId a = q[ref::kEdge[e][0]], b = q[ref::kEdge[e][1]];
       auto it = edges.find(edge_key(a.idx(), b.idx()));
       if (it != edges.end() && it->second.mid != m.slot(c, 8 + e))
-        return hex_name(it->second.cell) + " and " + hex_name(ci) + " share the edge " +
-               node_name(a) + "-" + node_name(b) + " but not its midedge node (" +
-               node_name(it->second.mid) + " vs " + node_name(m.slot(c, 8 + e)) + ")";
+        return hex_name(it->second.cell) + " and " + hex_name(ci) +
+               " share the edge " + node_name(a) + "-" + node_name(b) +
+               " but not its midedge node (" + node_name(it->second.mid) +
+               " vs " + node_name(m.slot(c, 8 + e)) + ")";
     }
     if (faces.empty()) continue;
     for (int f = 0; f < 6; ++f) {
@@ -117,12 +124,14 @@ std::string graded_elements(const HexMesh& m, GradedElements& out) {
   return {};
 }
 
-void slots_from_graded(MeshContents& c, const std::vector<GradedLine>& lines,
-                       const std::vector<GradedQuad>& quads,
-                       const std::function<void(std::size_t, const std::string&)>& fail) {
+void slots_from_graded(
+    MeshContents& c, const std::vector<GradedLine>& lines,
+    const std::vector<GradedQuad>& quads,
+    const std::function<void(std::size_t, const std::string&)>& fail) {
   if (lines.empty() && quads.empty()) return;
   auto name = [&](std::uint32_t p) {
-    return "node " + std::to_string(p < c.node_ids.size() ? c.node_ids[p] + 1 : p + 1);
+    return "node " +
+           std::to_string(p < c.node_ids.size() ? c.node_ids[p] + 1 : p + 1);
   };
   std::unordered_map<std::uint64_t, std::size_t> edge;  // -> line
   for (std::size_t i = 0; i < lines.size(); ++i) {
@@ -131,7 +140,8 @@ void slots_from_graded(MeshContents& c, const std::vector<GradedLine>& lines,
       fail(lines[i].pos, "midedge line with a repeated node");
     auto [it, fresh] = edge.try_emplace(edge_key(l[0], l[1]), i);
     if (!fresh && lines[it->second].nodes[2] != l[2])
-      fail(lines[i].pos, "two midedge lines on the edge " + name(l[0]) + "-" + name(l[1]));
+      fail(lines[i].pos,
+           "two midedge lines on the edge " + name(l[0]) + "-" + name(l[1]));
   }
   std::map<std::array<std::uint32_t, 4>, std::size_t> face;  // -> quad
   for (std::size_t i = 0; i < quads.size(); ++i) {
@@ -147,11 +157,13 @@ void slots_from_graded(MeshContents& c, const std::vector<GradedLine>& lines,
       const auto& n = quads[i].nodes;
       auto e = edge.find(edge_key(n[j], n[(j + 1) % 4]));
       if (e == edge.end() || lines[e->second].nodes[2] != n[4 + j])
-        fail(quads[i].pos, "midface quad: the midedge node of its edge " + name(n[j]) + "-" +
-                               name(n[(j + 1) % 4]) + " is not the one of the midedge lines");
+        fail(quads[i].pos, "midface quad: the midedge node of its edge " +
+                               name(n[j]) + "-" + name(n[(j + 1) % 4]) +
+                               " is not the one of the midedge lines");
     }
   }
-  std::vector<std::uint8_t> used_line(lines.size(), 0), used_quad(quads.size(), 0);
+  std::vector<std::uint8_t> used_line(lines.size(), 0),
+      used_quad(quads.size(), 0);
   for (std::size_t h = 0; h < c.hexes.size(); ++h) {
     const auto& q = c.hexes[h];
     std::array<std::uint32_t, 18> e;
@@ -179,15 +191,18 @@ void slots_from_graded(MeshContents& c, const std::vector<GradedLine>& lines,
     }
     if (!any) continue;
     const std::string err = check_slot_row(q, e);
-    if (!err.empty()) fail(pos, "hexahedron " + std::to_string(h + 1) + ": " + err);
+    if (!err.empty())
+      fail(pos, "hexahedron " + std::to_string(h + 1) + ": " + err);
     c.extra.emplace_back(static_cast<std::uint32_t>(h), e);
   }
   for (std::size_t i = 0; i < lines.size(); ++i)
     if (!used_line[i])
       fail(lines[i].pos, "midedge line " + name(lines[i].nodes[0]) + "-" +
-                             name(lines[i].nodes[1]) + " is on no hexahedron's edge");
+                             name(lines[i].nodes[1]) +
+                             " is on no hexahedron's edge");
   for (std::size_t i = 0; i < quads.size(); ++i)
-    if (!used_quad[i]) fail(quads[i].pos, "midface quad is on no hexahedron's face");
+    if (!used_quad[i])
+      fail(quads[i].pos, "midface quad is on no hexahedron's face");
 }
 
 }  // namespace tthex::io

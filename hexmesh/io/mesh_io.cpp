@@ -1,4 +1,5 @@
-// tthex -- mesh file dispatch by extension, and the conversion of a file's contents into a HexMesh or a TetMesh.
+// tthex -- mesh file dispatch by extension, and the conversion of a file's
+// contents into a HexMesh or a TetMesh.
 #include "hexmesh/io/mesh_io.h"
 
 #include "core/file_io.h"
@@ -33,12 +34,14 @@ Format writable_format_of(const std::string& path) {
 
 // What each tet-file reader reads, for refusals.
 std::string kinds_read(const std::string& format) {
-  if (format == "inp") return "C3D4/C3D10 tets and C3D8 hexes (C3D20/C3D27 as their corners)";
+  if (format == "inp")
+    return "C3D4/C3D10 tets and C3D8 hexes (C3D20/C3D27 as their corners)";
   if (format == "k") return "*ELEMENT_SOLID hexes and tets";
   if (format == "unv") return "4- and 10-node tets (FE ids 111, 118)";
   if (format == "medit") return "Tetrahedra";
   if (format == "vtk") return "VTK_TETRA and VTK_QUADRATIC_TETRA cells";
-  if (format == "cdb" || format == "ans") return "4- and 10-node tets, or bricks in the I,J,K,K,L,L,L,L form";
+  if (format == "cdb" || format == "ans")
+    return "4- and 10-node tets, or bricks in the I,J,K,K,L,L,L,L form";
   return "4- and 10-node tets";
 }
 
@@ -56,15 +59,18 @@ MeshContents contents_of(TetFile&& f, const std::string& path) {
   std::vector<std::size_t> order(f.hexes.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return f.hex_ids[a] < f.hex_ids[b]; });
+                   [&](std::size_t a, std::size_t b) {
+                     return f.hex_ids[a] < f.hex_ids[b];
+                   });
   for (std::size_t i : order) {
     c.hexes.push_back(f.hexes[i]);
     c.hex_materials.push_back(f.hex_materials[i]);
   }
   if (c.tets.empty() && c.hexes.empty() && c.skipped_elements)
-    throw InvalidInput(path + ": none of its " + std::to_string(c.skipped_elements) +
-                       " elements is of a kind tthex reads from " + extension(path) + " (" +
-                       kinds_read(f.format) + ")");
+    throw InvalidInput(path + ": none of its " +
+                       std::to_string(c.skipped_elements) +
+                       " elements is of a kind tthex reads from " +
+                       extension(path) + " (" + kinds_read(f.format) + ")");
   if (!c.hexes.empty()) {
     // a hex mesh keeps the file's ids, 1-based in solver decks
     for (auto& v : c.node_ids) v -= 1;
@@ -168,9 +174,10 @@ TetFile read_tet_contents(const std::string& path) {
     if (t.tets.empty() && !t.hexes.empty())
       throw InvalidInput(path + ": holds hexes, a tet mesh was expected");
     if (t.tets.empty() && t.skipped_elements)
-      throw InvalidInput(path + ": none of its " + std::to_string(t.skipped_elements) +
-                         " elements is of a kind tthex reads from " + extension(path) + " (" +
-                         kinds_read(t.format) + ")");
+      throw InvalidInput(path + ": none of its " +
+                         std::to_string(t.skipped_elements) +
+                         " elements is of a kind tthex reads from " +
+                         extension(path) + " (" + kinds_read(t.format) + ")");
     return t;
   }
   MeshContents c = read_mesh_contents(path);
@@ -209,11 +216,12 @@ MeshFile read_mesh(const std::string& path) {
                        std::to_string(c.tets.size()) + " tets, " +
                        std::to_string(c.hexes.size()) + " hexes)");
   if (c.hexes.empty() && c.tets.empty() && c.skipped_elements)
-    throw InvalidInput(path + ": none of its " + std::to_string(c.skipped_elements) +
-                       " elements is of a kind tthex reads from " + extension(path) + " (" +
-                       (extension(path) == ".vtu" ? "VTK_TETRA and VTK_HEXAHEDRON cells"
-                                                  : "4-node tets and 8-node hexes") +
-                       ")");
+    throw InvalidInput(
+        path + ": none of its " + std::to_string(c.skipped_elements) +
+        " elements is of a kind tthex reads from " + extension(path) + " (" +
+        (extension(path) == ".vtu" ? "VTK_TETRA and VTK_HEXAHEDRON cells"
+                                   : "4-node tets and 8-node hexes") +
+        ")");
   if (!c.tets.empty())
     r.tets = to_tet_mesh(std::move(c));
   else

@@ -44,16 +44,18 @@ void write_hex_mesh(const HexMesh& m, const std::string& path,
                     const WriteOptions& opt = {});
 void write_vtu(const HexMesh& m, const std::string& path,
                const WriteOptions& opt = {});
-void write_msh(const HexMesh& m, const std::string& path, const WriteOptions& opt = {});
+void write_msh(const HexMesh& m, const std::string& path,
+               const WriteOptions& opt = {});
 void write_tth(const HexMesh& m, const std::string& path);
 
 //! Writes a tet mesh (.vtu or .msh), material as cell data / physical group.
-void write_tet_mesh(const TetMesh& m, const std::string& path, bool vtu_ascii = false);
+void write_tet_mesh(const TetMesh& m, const std::string& path,
+                    bool vtu_ascii = false);
 
 //! What a mesh file holds.
 struct MeshFile {
-  std::optional<TetMesh> tets;   //!< set when the file holds tets only
-  std::optional<HexMesh> hexes;  //!< set when the file holds hexes only
+  std::optional<TetMesh> tets;        //!< set when the file holds tets only
+  std::optional<HexMesh> hexes;       //!< set when the file holds hexes only
   std::vector<std::string> warnings;  //!< e.g. quadratic tets read as corners
 };
 
@@ -88,7 +90,8 @@ MeshContents read_mesh_contents(const std::string& path);
 //! i-th element of the file. Hex meshes keep the file's node ids (missing
 //! ids become dead nodes) when the largest id is below 8 * nodes + 2^20;
 //! otherwise (.msh/.vtu only) nodes are renumbered in file order. Tet meshes
-//! are numbered in file order. Other element kinds are skipped. \throw InvalidInput naming file, line, problem
+//! are numbered in file order. Other element kinds are skipped. \throw
+//! InvalidInput naming file, line, problem
 MeshFile read_mesh(const std::string& path);
 //! read_mesh(), requiring hexes / tets. \throw InvalidInput otherwise
 HexMesh read_hex_mesh(const std::string& path);

@@ -63,9 +63,10 @@ struct GradedQuad {
 //! midedge node, a hex face with a quad its midface node. Calls fail(pos,
 //! what), which must throw, for a line or quad on no hex, two on one edge
 //! or face, or a slot row that check_slot_row() refuses.
-void slots_from_graded(MeshContents& c, const std::vector<GradedLine>& lines,
-                       const std::vector<GradedQuad>& quads,
-                       const std::function<void(std::size_t, const std::string&)>& fail);
+void slots_from_graded(
+    MeshContents& c, const std::vector<GradedLine>& lines,
+    const std::vector<GradedQuad>& quads,
+    const std::function<void(std::size_t, const std::string&)>& fail);
 
 // ---- solver decks read back (deck_io.cpp) ----------------------------------
 
@@ -76,7 +77,8 @@ void slots_from_graded(MeshContents& c, const std::vector<GradedLine>& lines,
 //! element become that element. Then the deck must be exactly what tthex
 //! export writes for the rebuilt mesh. A deck without ties or table is left
 //! alone. \throw InvalidInput naming file (and line) otherwise
-void graded_from_deck(MeshContents& c, const TetFile& f, const std::string& path);
+void graded_from_deck(MeshContents& c, const TetFile& f,
+                      const std::string& path);
 //! The HexMesh of c (mesh_io.cpp's conversion: the file's node ids kept).
 HexMesh hex_mesh_of(const MeshContents& c);
 

@@ -24,7 +24,9 @@ constexpr int kMshQuad9 = 10;
 // while the entity keeps 0; gmsh 4.8.4), and in MSH 2.2 a physical tag 0
 // means "none". Read back as 0 (docs/formats.md).
 constexpr int kMaterial0Tag = std::numeric_limits<int>::max();
-int physical_tag(int material) { return material == 0 ? kMaterial0Tag : material; }
+int physical_tag(int material) {
+  return material == 0 ? kMaterial0Tag : material;
+}
 int material_of(int tag) { return tag == kMaterial0Tag ? 0 : tag; }
 
 // ---- writing --------------------------------------------------------------
@@ -75,7 +77,8 @@ std::string quoted_name(const std::string& s) {
 
 // Bounding box of the nodes of the graded lines or quads.
 template <class Elems>
-std::pair<Point, Point> box_of(const Elems& elems, const std::vector<Point>& pts) {
+std::pair<Point, Point> box_of(const Elems& elems,
+                               const std::vector<Point>& pts) {
   Point lo = Point::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const auto& e : elems)
     for (NodeId v : e) {
@@ -88,7 +91,8 @@ std::pair<Point, Point> box_of(const Elems& elems, const std::vector<Point>& pts
 // A curve or surface entity (tag 1, physical group 1) holding the graded
 // lines or quads.
 template <class Elems>
-void write_graded_entity(AtomicWriter& w, const Elems& elems, const std::vector<Point>& pts) {
+void write_graded_entity(AtomicWriter& w, const Elems& elems,
+                         const std::vector<Point>& pts) {
   if (elems.empty()) return;
   const auto [lo, hi] = box_of(elems, pts);
   w << 1;
@@ -124,7 +128,8 @@ struct MshLayout {
 };
 
 template <class Mesh>
-MshLayout msh_layout(const Mesh& a, const std::vector<Point>& pts, const std::string& path) {
+MshLayout msh_layout(const Mesh& a, const std::vector<Point>& pts,
+                     const std::string& path) {
   MshLayout l;
   for (std::size_t v = 0; v < a.node_slots(); ++v)
     if (a.node_alive(v)) {
@@ -138,7 +143,8 @@ MshLayout msh_layout(const Mesh& a, const std::vector<Point>& pts, const std::st
     const int mat = a.material(c);
     if (mat == kMaterial0Tag)
       throw InvalidInput(path + ": material " + std::to_string(mat) +
-                         " cannot be written to .msh (its physical tag stands for material 0)");
+                         " cannot be written to .msh (its physical tag stands "
+                         "for material 0)");
     if (mat < 0)
       throw InvalidInput(path + ": material " + std::to_string(mat) +
                          " cannot be a gmsh physical tag (must be >= 0)");
@@ -147,8 +153,7 @@ MshLayout msh_layout(const Mesh& a, const std::vector<Point>& pts, const std::st
     ++l.cells;
     MshLayout::Box& b = l.mats[mat];
     for (NodeId v : a.corners(c)) {
-      if (!v.is_valid() || v.idx() >= a.node_slots() ||
-          !a.node_alive(v.idx()))
+      if (!v.is_valid() || v.idx() >= a.node_slots() || !a.node_alive(v.idx()))
         throw InvalidInput(path + ": element " + std::to_string(c) +
                            " uses a missing or dead node");
       b.lo = b.lo.cwiseMin(pts[v.idx()]);
@@ -164,10 +169,12 @@ MshLayout msh_layout(const Mesh& a, const std::vector<Point>& pts, const std::st
 // per material).
 void write_msh_entities(AtomicWriter& w, const MshLayout& l,
                         const std::map<int, std::string>& names,
-                        const std::vector<Point>& pts, const io::GradedElements& g) {
+                        const std::vector<Point>& pts,
+                        const io::GradedElements& g) {
   w << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
   const std::size_t nl = g.lines.size(), nq = g.quads.size();
-  w << "$PhysicalNames\n" << l.mats.size() + (nl ? 1 : 0) + (nq ? 1 : 0) << '\n';
+  w << "$PhysicalNames\n"
+    << l.mats.size() + (nl ? 1 : 0) + (nq ? 1 : 0) << '\n';
   if (nl) w << "1 1 \"" << io::kMshMidedgeGroup << "\"\n";
   if (nq) w << "2 1 \"" << io::kMshMidfaceGroup << "\"\n";
   for (const auto& [mat, b] : l.mats) {
@@ -180,7 +187,8 @@ void write_msh_entities(AtomicWriter& w, const MshLayout& l,
     w << "\"\n";
   }
   w << "$EndPhysicalNames\n";
-  w << "$Entities\n0 " << (nl ? 1 : 0) << ' ' << (nq ? 1 : 0) << ' ' << l.mats.size() << '\n';
+  w << "$Entities\n0 " << (nl ? 1 : 0) << ' ' << (nq ? 1 : 0) << ' '
+    << l.mats.size() << '\n';
   write_graded_entity(w, g.lines, pts);
   write_graded_entity(w, g.quads, pts);
   for (const auto& [mat, b] : l.mats) {
@@ -194,9 +202,10 @@ void write_msh_entities(AtomicWriter& w, const MshLayout& l,
 
 // all nodes in one block of the first volume entity
 template <class Mesh>
-void write_msh_nodes(AtomicWriter& w, const Mesh& a, const std::vector<Point>& pts,
-                     const MshLayout& l) {
-  w << "$Nodes\n" << (l.nodes ? 1 : 0) << ' ' << l.nodes << ' ' << l.min_tag << ' '
+void write_msh_nodes(AtomicWriter& w, const Mesh& a,
+                     const std::vector<Point>& pts, const MshLayout& l) {
+  w << "$Nodes\n"
+    << (l.nodes ? 1 : 0) << ' ' << l.nodes << ' ' << l.min_tag << ' '
     << l.max_tag << '\n';
   if (l.nodes) {
     w << "3 1 0 " << l.nodes << '\n';
@@ -218,7 +227,8 @@ void write_msh_elements(AtomicWriter& w, const Mesh& a, const MshLayout& l,
                         const io::GradedElements& g) {
   const std::size_t nl = g.lines.size(), nq = g.quads.size();
   const std::size_t all = l.cells + nl + nq;
-  w << "$Elements\n" << l.blocks + (nl ? 1 : 0) + (nq ? 1 : 0) << ' ' << all << ' '
+  w << "$Elements\n"
+    << l.blocks + (nl ? 1 : 0) + (nq ? 1 : 0) << ' ' << all << ' '
     << (all ? 1 : 0) << ' ' << all << '\n';
   std::size_t tag = 0, c = 0;
   while (c < a.cell_slots()) {
@@ -233,7 +243,8 @@ void write_msh_elements(AtomicWriter& w, const Mesh& a, const MshLayout& l,
       if (a.material(e) != mat) break;
       ++n;
     }
-    w << "3 " << l.mats.at(mat).entity << ' ' << Mesh::kType << ' ' << n << '\n';
+    w << "3 " << l.mats.at(mat).entity << ' ' << Mesh::kType << ' ' << n
+      << '\n';
     for (; c < e; ++c) {
       if (!a.cell_alive(c)) continue;
       w << ++tag;
@@ -281,8 +292,8 @@ class MshReader {
     if (type == 1) {
       binary_ = true;
       if (dsize != 8)
-        cur_.fail_at(at, "binary .msh with data size " +
-                             std::to_string(dsize) + " (8 is read)");
+        cur_.fail_at(at, "binary .msh with data size " + std::to_string(dsize) +
+                             " (8 is read)");
       cur_.skip_line();
       const std::uint32_t one = raw<std::uint32_t>("the binary 1");
       if (one != 1) {
@@ -304,7 +315,8 @@ class MshReader {
       else if (n == "Entities" && v4_)
         binary_ ? entities_bin() : entities();
       else if (n == "Nodes")
-        binary_ ? (v4_ ? nodes4_bin() : nodes2_bin()) : (v4_ ? nodes4() : nodes2());
+        binary_ ? (v4_ ? nodes4_bin() : nodes2_bin())
+                : (v4_ ? nodes4() : nodes2());
       else if (n == "Elements")
         binary_ ? (v4_ ? elements4_bin() : elements2_bin())
                 : (v4_ ? elements4() : elements2());
@@ -315,9 +327,10 @@ class MshReader {
       cur_.expect("$End" + n);
     }
     if (!have_nodes_) cur_.fail("no $Nodes section");
-    io::slots_from_graded(out_, lines_, quads_, [this](std::size_t pos, const std::string& what) {
-      cur_.fail_at(pos, what);
-    });
+    io::slots_from_graded(out_, lines_, quads_,
+                          [this](std::size_t pos, const std::string& what) {
+                            cur_.fail_at(pos, what);
+                          });
     return std::move(out_);
   }
 
@@ -335,9 +348,9 @@ class MshReader {
     cur_.check_count(n, 6, "physical name");
     for (std::int64_t i = 0; i < n; ++i) {
       const int dim = static_cast<int>(cur_.integer("dimension", 0, 3));
-      const int tag = static_cast<int>(cur_.integer(
-          "physical tag", std::numeric_limits<int>::min(),
-          std::numeric_limits<int>::max()));
+      const int tag = static_cast<int>(
+          cur_.integer("physical tag", std::numeric_limits<int>::min(),
+                       std::numeric_limits<int>::max()));
       std::string_view s = cur_.rest_of_line();
       if (s.size() < 2 || s.front() != '"' || s.back() != '"')
         cur_.fail_at(cur_.pos() - 1, "physical name must be quoted");
@@ -345,7 +358,8 @@ class MshReader {
       // "material_<id>" is the name the writer gives an unnamed material
       if (dim == 3 && name != "material_" + std::to_string(material_of(tag)))
         out_.material_names[material_of(tag)] = std::string(name);
-      if ((dim == 1 && name == io::kMshMidedgeGroup) || (dim == 2 && name == io::kMshMidfaceGroup))
+      if ((dim == 1 && name == io::kMshMidedgeGroup) ||
+          (dim == 2 && name == io::kMshMidfaceGroup))
         graded_phys_[dim - 1] = tag;
     }
   }
@@ -364,7 +378,8 @@ class MshReader {
         cur_.check_count(np, 2, "physical tag");
         for (std::int64_t p = 0; p < np; ++p) {
           const std::int64_t ph = cur_.integer("physical tag");
-          if (p == 0 && dim == 3) volume_phys_[tag] = material_of(clamp_int(ph));
+          if (p == 0 && dim == 3)
+            volume_phys_[tag] = material_of(clamp_int(ph));
           if (dim == 1 || dim == 2) graded_entity(dim, tag, ph);
         }
         if (dim > 0) {
@@ -390,7 +405,8 @@ class MshReader {
   }
 
   std::int64_t node_tag() {
-    return cur_.integer("node tag", 1, std::numeric_limits<std::int64_t>::max());
+    return cur_.integer("node tag", 1,
+                        std::numeric_limits<std::int64_t>::max());
   }
 
   Point point() {
@@ -430,7 +446,8 @@ class MshReader {
       for (std::int64_t i = 0; i < k; ++i) {
         out_.points.push_back(point());
         if (param)
-          for (std::int64_t d = 0; d < dim; ++d) cur_.real("parametric coordinate");
+          for (std::int64_t d = 0; d < dim; ++d)
+            cur_.real("parametric coordinate");
       }
       (void)first;
     }
@@ -586,14 +603,16 @@ class MshReader {
   // ---- binary ------------------------------------------------------------
 
   static std::uint32_t swap_bytes(std::uint32_t v) {
-    return (v >> 24) | ((v >> 8) & 0xff00u) | ((v << 8) & 0xff0000u) | (v << 24);
+    return (v >> 24) | ((v >> 8) & 0xff00u) | ((v << 8) & 0xff0000u) |
+           (v << 24);
   }
   template <class T>
   T raw(const char* what) {
     const std::string_view t = cur_.text();
     if (cur_.pos() + sizeof(T) > t.size())
-      cur_.fail(std::string("unexpected end of file in binary data, expected ") +
-                what);
+      cur_.fail(
+          std::string("unexpected end of file in binary data, expected ") +
+          what);
     T v;
     std::memcpy(&v, t.data() + cur_.pos(), sizeof v);
     if (swap_) {
@@ -613,7 +632,8 @@ class MshReader {
   }
   std::int64_t size_field(const char* what) {
     const std::uint64_t v = raw<std::uint64_t>(what);
-    if (v > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+    if (v >
+        static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
       cur_.fail(std::string(what) + " out of range");
     return static_cast<std::int64_t>(v);
   }
@@ -625,9 +645,9 @@ class MshReader {
   }
   // nodes per element of the gmsh element types (0 = unknown)
   static int nodes_of_type(int type) {
-    static const int n[] = {0, 2, 3, 4, 4, 8, 6, 5, 3, 6, 9, 10, 27, 18, 14,
-                            1, 8, 20, 15, 13, 9, 10, 12, 15, 15, 21, 4, 5, 6,
-                            20, 35, 56};
+    static const int n[] = {0,  2,  3,  4,  4, 8, 6,  5,  3,  6, 9,
+                            10, 27, 18, 14, 1, 8, 20, 15, 13, 9, 10,
+                            12, 15, 15, 21, 4, 5, 6,  20, 35, 56};
     if (type >= 0 && type < static_cast<int>(sizeof n / sizeof n[0]))
       return n[type];
     if (type == 92) return 64;
@@ -734,7 +754,9 @@ class MshReader {
         for (std::int64_t i = 0; i < k; ++i) {
           const std::size_t at = cur_.pos();
           const std::int64_t e = size_field("element tag");
-          graded_element(type, at, [&] { return node_ref_bin(e, size_field("node tag")); });
+          graded_element(type, at, [&] {
+            return node_ref_bin(e, size_field("node tag"));
+          });
         }
         continue;
       }
@@ -810,7 +832,9 @@ class MshReader {
         const int gdim = type == kMshLine3 ? 1 : 2;
         if ((type == kMshLine3 || type == kMshQuad9) &&
             is_graded(type, gdim, phys == graded_phys_[gdim - 1])) {
-          graded_element(type, cur_.pos(), [&] { return node_ref_bin(e, int_field("node tag")); });
+          graded_element(type, cur_.pos(), [&] {
+            return node_ref_bin(e, int_field("node tag"));
+          });
         } else if (type == kMshHex) {
           auto& q = out_.hexes.emplace_back();
           for (auto& v : q) v = node_ref_bin(e, int_field("node tag"));
@@ -845,7 +869,8 @@ class MshReader {
     if ((dim == 1 && type != kMshLine3) || (dim == 2 && type != kMshQuad9))
       cur_.fail(std::string("physical group ") +
                 (dim == 1 ? io::kMshMidedgeGroup : io::kMshMidfaceGroup) +
-                " holds elements of type " + std::to_string(type) + ", expected " +
+                " holds elements of type " + std::to_string(type) +
+                ", expected " +
                 (dim == 1 ? "3-node lines (8)" : "9-node quads (10)"));
     return true;
   }
@@ -868,8 +893,9 @@ class MshReader {
   bool have_nodes_ = false;
   io::TagMap tags_;
   std::unordered_map<std::int64_t, int> volume_phys_;
-  std::array<std::int64_t, 2> graded_phys_{std::numeric_limits<std::int64_t>::min(),
-                                           std::numeric_limits<std::int64_t>::min()};
+  std::array<std::int64_t, 2> graded_phys_{
+      std::numeric_limits<std::int64_t>::min(),
+      std::numeric_limits<std::int64_t>::min()};
   std::array<std::vector<std::int64_t>, 2> graded_entities_;
   std::vector<io::GradedLine> lines_;
   std::vector<io::GradedQuad> quads_;
@@ -878,14 +904,16 @@ class MshReader {
 
 }  // namespace
 
-void write_msh(const HexMesh& m, const std::string& path, const WriteOptions& opt) {
+void write_msh(const HexMesh& m, const std::string& path,
+               const WriteOptions& opt) {
   io::GradedElements g;
   if (!opt.drop_transitions && io::has_transitions(m)) {
     const std::string why = io::graded_elements(m, g);
     if (!why.empty())
-      throw InvalidInput(path + ": .msh cannot carry this mesh's transition elements (" + why +
-                         "); write .tth or .vtu, or a solver deck with tthex export, or drop "
-                         "them (--drop-transitions)");
+      throw InvalidInput(
+          path + ": .msh cannot carry this mesh's transition elements (" + why +
+          "); write .tth or .vtu, or a solver deck with tthex export, or drop "
+          "them (--drop-transitions)");
   }
   write_msh_impl(HexAccess{m}, m.points(), m.material_names(), path, g);
 }

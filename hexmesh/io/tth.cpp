@@ -101,7 +101,8 @@ void read_tth_materials(TextCursor& cur, MeshContents& out) {
   std::set<int> listed;
   for (std::int64_t i = 0; i < nm; ++i) {
     const std::size_t at = (cur.skip_space(), cur.pos());
-    const int mat = static_cast<int>(cur.integer("material id", kIntMin, kIntMax));
+    const int mat =
+        static_cast<int>(cur.integer("material id", kIntMin, kIntMax));
     const std::string_view name = cur.rest_of_line();
     if (!listed.insert(mat).second)
       cur.fail_at(at, "material " + std::to_string(mat) + " listed twice");
@@ -115,7 +116,8 @@ std::vector<std::uint32_t> read_tth_nodes(TextCursor& cur, MeshContents& out) {
   cur.expect("NODES");
   const std::int64_t nn = cur.integer("number of nodes");
   cur.check_count(nn, 8, "node");
-  const std::int64_t max_id = max_kept_node_id(static_cast<std::size_t>(nn)) + 1;
+  const std::int64_t max_id =
+      max_kept_node_id(static_cast<std::size_t>(nn)) + 1;
   out.points.reserve(static_cast<std::size_t>(nn));
   out.node_ids.reserve(static_cast<std::size_t>(nn));
   std::int64_t last = 0;
@@ -126,10 +128,10 @@ std::vector<std::uint32_t> read_tth_nodes(TextCursor& cur, MeshContents& out) {
       cur.fail_at(at, "node id " + std::to_string(id) + " out of range [1, " +
                           std::to_string(max_id) + "]");
     if (id <= last)
-      cur.fail_at(at, id == last ? "duplicate node id " + std::to_string(id)
-                                 : "node ids must increase (" +
-                                       std::to_string(id) + " after " +
-                                       std::to_string(last) + ")");
+      cur.fail_at(at, id == last
+                          ? "duplicate node id " + std::to_string(id)
+                          : "node ids must increase (" + std::to_string(id) +
+                                " after " + std::to_string(last) + ")");
     last = id;
     Point p;
     p[0] = cur.real("x coordinate");
@@ -148,7 +150,8 @@ std::vector<std::uint32_t> read_tth_nodes(TextCursor& cur, MeshContents& out) {
 }
 
 void read_tth_hexes(TextCursor& cur, std::string_view text,
-                    const std::vector<std::uint32_t>& index, MeshContents& out) {
+                    const std::vector<std::uint32_t>& index,
+                    MeshContents& out) {
   const std::int64_t last = static_cast<std::int64_t>(index.size()) - 1;
   cur.expect("HEXES");
   const std::int64_t nh = cur.integer("number of hexes");
@@ -160,7 +163,8 @@ void read_tth_hexes(TextCursor& cur, std::string_view text,
     const std::int64_t id = cur.integer("hex id");
     if (id != i + 1)
       cur.fail_at(at, "hex id " + std::to_string(id) + " where " +
-                          std::to_string(i + 1) + " was expected (ids are 1..n)");
+                          std::to_string(i + 1) +
+                          " was expected (ids are 1..n)");
     out.hex_materials.push_back(
         static_cast<int>(cur.integer("material id", kIntMin, kIntMax)));
     std::array<std::uint32_t, 26> s;
@@ -175,7 +179,8 @@ void read_tth_hexes(TextCursor& cur, std::string_view text,
         s[k] = MeshContents::kNoPoint;
         continue;
       }
-      if (v < 0 || v > last || index[static_cast<std::size_t>(v)] == MeshContents::kNoPoint)
+      if (v < 0 || v > last ||
+          index[static_cast<std::size_t>(v)] == MeshContents::kNoPoint)
         cur.fail_at(nat, "hex " + std::to_string(id) + " names missing node " +
                              std::to_string(v));
       s[k] = index[static_cast<std::size_t>(v)];
@@ -200,7 +205,8 @@ MeshContents read_tth(const std::string& path, std::string_view text) {
   TextCursor cur(text, path);
   MeshContents out;
   const std::size_t head = (cur.skip_space(), cur.pos());
-  if (cur.peek() != "TTHEX") cur.fail_at(head, "not a .tth file (no 'TTHEX' header)");
+  if (cur.peek() != "TTHEX")
+    cur.fail_at(head, "not a .tth file (no 'TTHEX' header)");
   cur.expect("TTHEX");
   const std::size_t vat = cur.pos();
   const std::int64_t ver = cur.integer("version");

@@ -86,8 +86,8 @@ class XmlScanner {
       const std::string_view an = t_.substr(ab, i - ab);
       while (i < t_.size() && TextCursor::is_space(t_[i])) ++i;
       if (an.empty() || i >= t_.size() || t_[i] != '=')
-        cur_.fail_at(ab, "malformed XML attribute in <" +
-                             std::string(tag.name) + ">");
+        cur_.fail_at(
+            ab, "malformed XML attribute in <" + std::string(tag.name) + ">");
       ++i;
       while (i < t_.size() && TextCursor::is_space(t_[i])) ++i;
       if (i >= t_.size() || (t_[i] != '"' && t_[i] != '\''))
@@ -134,13 +134,20 @@ std::string unescape(std::string_view s) {
       continue;
     }
     const std::string_view ent = s.substr(i + 1, e - i - 1);
-    if (ent == "amp") r += '&';
-    else if (ent == "lt") r += '<';
-    else if (ent == "gt") r += '>';
-    else if (ent == "quot") r += '"';
-    else if (ent == "apos") r += '\'';
-    else if (ent == "#10") r += '\n';
-    else r += std::string(s.substr(i, e - i + 1));
+    if (ent == "amp")
+      r += '&';
+    else if (ent == "lt")
+      r += '<';
+    else if (ent == "gt")
+      r += '>';
+    else if (ent == "quot")
+      r += '"';
+    else if (ent == "apos")
+      r += '\'';
+    else if (ent == "#10")
+      r += '\n';
+    else
+      r += std::string(s.substr(i, e - i + 1));
     i = e;
   }
   return r;
@@ -152,10 +159,18 @@ enum class VType { kI8, kU8, kI16, kU16, kI32, kU32, kI64, kU64, kF32, kF64 };
 
 std::size_t vsize(VType t) {
   switch (t) {
-    case VType::kI8: case VType::kU8: return 1;
-    case VType::kI16: case VType::kU16: return 2;
-    case VType::kI32: case VType::kU32: case VType::kF32: return 4;
-    default: return 8;
+    case VType::kI8:
+    case VType::kU8:
+      return 1;
+    case VType::kI16:
+    case VType::kU16:
+      return 2;
+    case VType::kI32:
+    case VType::kU32:
+    case VType::kF32:
+      return 4;
+    default:
+      return 8;
   }
 }
 
@@ -164,9 +179,9 @@ struct DataArray {
   VType type = VType::kF64;
   int components = 1;
   enum class Format { kAscii, kBinary, kAppended } format = Format::kAscii;
-  std::size_t offset = 0;         // appended
+  std::size_t offset = 0;          // appended
   std::size_t begin = 0, end = 0;  // content (ascii, binary)
-  std::size_t pos = 0;            // of the tag, for errors
+  std::size_t pos = 0;             // of the tag, for errors
 };
 
 // Bytes from raw appended data or a base64 stream (whitespace skipped,
@@ -303,7 +318,8 @@ class VtuReader {
     if (!appended_ && !stack.empty())
       cur_.fail_at(t_.size(), "unexpected end of file inside <" +
                                   std::string(stack.back()) + ">");
-    if (!have_piece_) cur_.fail_at(t_.size(), "no <Piece> in <UnstructuredGrid>");
+    if (!have_piece_)
+      cur_.fail_at(t_.size(), "no <Piece> in <UnstructuredGrid>");
   }
 
   void vtk_file(const XmlTag& tag) {
@@ -323,8 +339,8 @@ class VtuReader {
       cur_.fail_at(tag.pos, "unknown header_type '" + std::string(ht) + "'");
     compressor_ = tag.attr("compressor");
     if (!compressor_.empty() && compressor_ != "vtkZLibDataCompressor")
-      cur_.fail_at(tag.pos, "unsupported compressor '" +
-                                std::string(compressor_) + "'");
+      cur_.fail_at(tag.pos,
+                   "unsupported compressor '" + std::string(compressor_) + "'");
   }
 
   std::size_t count_attr(const XmlTag& tag, std::string_view k) {
@@ -346,8 +362,9 @@ class VtuReader {
     // every point and cell takes at least one byte in any encoding
     const std::size_t bound = t_.size() * (compressor_.empty() ? 1 : 1100);
     if (np_ > bound || nc_ > bound)
-      cur_.fail_at(tag.pos, "NumberOfPoints/NumberOfCells exceed what the "
-                            "file can hold");
+      cur_.fail_at(tag.pos,
+                   "NumberOfPoints/NumberOfCells exceed what the "
+                   "file can hold");
   }
 
   void data_array(const XmlTag& tag, std::string_view parent) {
@@ -378,8 +395,7 @@ class VtuReader {
                                 std::string(ty.substr(0, 40)) + "'");
     if (tag.has("NumberOfComponents")) {
       const std::size_t c = count_attr(tag, "NumberOfComponents");
-      if (c < 1 || c > 1024)
-        cur_.fail_at(tag.pos, "bad NumberOfComponents");
+      if (c < 1 || c > 1024) cur_.fail_at(tag.pos, "bad NumberOfComponents");
       a.components = static_cast<int>(c);
     }
     const std::string_view f = tag.attr("format");
@@ -438,16 +454,26 @@ class VtuReader {
     prepare();
     const unsigned char* p = bytes.data();
     switch (a.type) {
-      case VType::kI8: return each<std::int8_t>(p, count, f);
-      case VType::kU8: return each<std::uint8_t>(p, count, f);
-      case VType::kI16: return each<std::int16_t>(p, count, f);
-      case VType::kU16: return each<std::uint16_t>(p, count, f);
-      case VType::kI32: return each<std::int32_t>(p, count, f);
-      case VType::kU32: return each<std::uint32_t>(p, count, f);
-      case VType::kI64: return each<std::int64_t>(p, count, f);
-      case VType::kU64: return each<std::uint64_t>(p, count, f);
-      case VType::kF32: return each<float>(p, count, f);
-      case VType::kF64: return each<double>(p, count, f);
+      case VType::kI8:
+        return each<std::int8_t>(p, count, f);
+      case VType::kU8:
+        return each<std::uint8_t>(p, count, f);
+      case VType::kI16:
+        return each<std::int16_t>(p, count, f);
+      case VType::kU16:
+        return each<std::uint16_t>(p, count, f);
+      case VType::kI32:
+        return each<std::int32_t>(p, count, f);
+      case VType::kU32:
+        return each<std::uint32_t>(p, count, f);
+      case VType::kI64:
+        return each<std::int64_t>(p, count, f);
+      case VType::kU64:
+        return each<std::uint64_t>(p, count, f);
+      case VType::kF32:
+        return each<float>(p, count, f);
+      case VType::kF64:
+        return each<double>(p, count, f);
     }
   }
 
@@ -485,7 +511,8 @@ class VtuReader {
   std::uint64_t header_word(ByteSource& src, const DataArray& a) {
     unsigned char b[8];
     if (!src.read(b, header_size_))
-      cur_.fail_at(a.pos, "DataArray '" + a.name + "': truncated binary header");
+      cur_.fail_at(a.pos,
+                   "DataArray '" + a.name + "': truncated binary header");
     if (swap_) std::reverse(b, b + header_size_);
     if (header_size_ == 4) {
       std::uint32_t v;
@@ -522,7 +549,8 @@ class VtuReader {
             " expected");
       if (n > src.left()) bad("truncated binary data");
       out.resize(nbytes);
-      if (!src.read(out.data(), nbytes)) bad("truncated or corrupt binary data");
+      if (!src.read(out.data(), nbytes))
+        bad("truncated or corrupt binary data");
       return out;
     }
     const std::uint64_t nb = header_word(src, a);
@@ -618,26 +646,28 @@ class VtuReader {
     if (pts) {
       if (pts->components != 3)
         cur_.fail_at(pts->pos, "Points must have 3 components");
-      values(*pts, 3 * np_, [&] { out.points.resize(np_); },
-             [&](std::size_t i, auto v) {
-        const double d = static_cast<double>(v);
-        if (!std::isfinite(d))
-          cur_.fail_at(pts->pos, "point " + std::to_string(i / 3) +
-                                     " has a non-finite coordinate");
-        out.points[i / 3][static_cast<int>(i % 3)] = d;
-      });
+      values(
+          *pts, 3 * np_, [&] { out.points.resize(np_); },
+          [&](std::size_t i, auto v) {
+            const double d = static_cast<double>(v);
+            if (!std::isfinite(d))
+              cur_.fail_at(pts->pos, "point " + std::to_string(i / 3) +
+                                         " has a non-finite coordinate");
+            out.points[i / 3][static_cast<int>(i % 3)] = d;
+          });
     }
     if (const DataArray* ids = find("PointData", "node_id")) {
-      values(*ids, np_, [&] { out.node_ids.resize(np_); },
-             [&](std::size_t i, auto v) {
-               out.node_ids[i] = as_int(v, *ids);
-             });
+      values(
+          *ids, np_, [&] { out.node_ids.resize(np_); },
+          [&](std::size_t i, auto v) { out.node_ids[i] = as_int(v, *ids); });
       file_ids_ = out.node_ids;
       // node_id holds the file's 1-based ids; files that tthex wrote before
       // held 0-based ones, told apart by a 0 (no 1-based file has one)
-      if (std::find(out.node_ids.begin(), out.node_ids.end(), 0) != out.node_ids.end())
-        out.warnings.push_back("point data node_id starts at 0: read as 0-based ids "
-                               "(a file written by an older tthex)");
+      if (std::find(out.node_ids.begin(), out.node_ids.end(), 0) !=
+          out.node_ids.end())
+        out.warnings.push_back(
+            "point data node_id starts at 0: read as 0-based ids "
+            "(a file written by an older tthex)");
       else
         for (auto& v : out.node_ids) v -= 1;
     }
@@ -646,33 +676,41 @@ class VtuReader {
   std::vector<std::int64_t> cell_offsets(const DataArray& off) {
     std::vector<std::int64_t> offsets;
     std::int64_t prev = 0;
-    values(off, nc_, [&] { offsets.resize(nc_); }, [&](std::size_t i, auto v) {
-      const std::int64_t o = as_int(v, off);
-      if (o < prev)
-        cur_.fail_at(off.pos, "offsets decrease at cell " + std::to_string(i + 1));
-      offsets[i] = prev = o;
-    });
+    values(
+        off, nc_, [&] { offsets.resize(nc_); },
+        [&](std::size_t i, auto v) {
+          const std::int64_t o = as_int(v, off);
+          if (o < prev)
+            cur_.fail_at(off.pos,
+                         "offsets decrease at cell " + std::to_string(i + 1));
+          offsets[i] = prev = o;
+        });
     return offsets;
   }
 
-  std::vector<std::uint32_t> connectivity(const DataArray& con, std::size_t nconn) {
+  std::vector<std::uint32_t> connectivity(const DataArray& con,
+                                          std::size_t nconn) {
     std::vector<std::uint32_t> conn;
-    values(con, nconn, [&] { conn.resize(nconn); }, [&](std::size_t i, auto v) {
-      const std::int64_t x = as_int(v, con);
-      if (x < 0 || static_cast<std::uint64_t>(x) >= np_)
-        cur_.fail_at(con.pos, "connectivity names missing point " +
-                                  std::to_string(x));
-      conn[i] = static_cast<std::uint32_t>(x);
-    });
+    values(
+        con, nconn, [&] { conn.resize(nconn); },
+        [&](std::size_t i, auto v) {
+          const std::int64_t x = as_int(v, con);
+          if (x < 0 || static_cast<std::uint64_t>(x) >= np_)
+            cur_.fail_at(con.pos, "connectivity names missing point " +
+                                      std::to_string(x));
+          conn[i] = static_cast<std::uint32_t>(x);
+        });
     return conn;
   }
 
   std::vector<std::uint8_t> cell_types(const DataArray& typ) {
     std::vector<std::uint8_t> types;
-    values(typ, nc_, [&] { types.resize(nc_); }, [&](std::size_t i, auto v) {
-      const std::int64_t x = as_int(v, typ);
-      types[i] = (x < 0 || x > 255) ? 0 : static_cast<std::uint8_t>(x);
-    });
+    values(
+        typ, nc_, [&] { types.resize(nc_); },
+        [&](std::size_t i, auto v) {
+          const std::int64_t x = as_int(v, typ);
+          types[i] = (x < 0 || x > 255) ? 0 : static_cast<std::uint8_t>(x);
+        });
     return types;
   }
 
@@ -682,14 +720,17 @@ class VtuReader {
     for (const char* n : {"material", "mat", "gmsh:physical", "MaterialIds",
                           "CellEntityIds", "medit:ref"})
       if (const DataArray* m = find("CellData", n)) {
-        values(*m, nc_, [] {}, [&](std::size_t i, auto v) {
-          const double d = static_cast<double>(v);
-          if (!(d >= std::numeric_limits<int>::min() &&
-                d <= std::numeric_limits<int>::max()))
-            cur_.fail_at(m->pos, "material of cell " + std::to_string(i + 1) +
-                                     " out of range");
-          mat[i] = static_cast<int>(v);
-        });
+        values(
+            *m, nc_, [] {},
+            [&](std::size_t i, auto v) {
+              const double d = static_cast<double>(v);
+              if (!(d >= std::numeric_limits<int>::min() &&
+                    d <= std::numeric_limits<int>::max()))
+                cur_.fail_at(m->pos, "material of cell " +
+                                         std::to_string(i + 1) +
+                                         " out of range");
+              mat[i] = static_cast<int>(v);
+            });
         break;
       }
     return mat;
@@ -697,19 +738,22 @@ class VtuReader {
 
   // The transition elements' slot table (docs/formats.md): 18 node_id
   // values per cell, 0 for an empty slot; only hexes may have any.
-  void slot_table(const DataArray& a, const std::vector<std::uint32_t>& hex_of_cell,
+  void slot_table(const DataArray& a,
+                  const std::vector<std::uint32_t>& hex_of_cell,
                   MeshContents& out) {
     const std::string what = std::string("cell data ") + io::kVtuSlotArray;
     if (a.components != 18)
       cur_.fail_at(a.pos, what + " has " + std::to_string(a.components) +
                               " components, 18 expected (slots 8-25)");
     if (file_ids_.empty())
-      cur_.fail_at(a.pos, what + " names nodes by point data node_id, which is missing");
+      cur_.fail_at(
+          a.pos, what + " names nodes by point data node_id, which is missing");
     io::TagMap ids;
     ids.build(file_ids_, cur_, a.pos);
     std::vector<std::int64_t> raw;
-    values(a, 18 * nc_, [&] { raw.resize(18 * nc_); },
-           [&](std::size_t i, auto v) { raw[i] = as_int(v, a); });
+    values(
+        a, 18 * nc_, [&] { raw.resize(18 * nc_); },
+        [&](std::size_t i, auto v) { raw[i] = as_int(v, a); });
     auto bad = [&](std::size_t c, std::size_t k, const std::string& why) {
       cur_.fail_at(a.pos, what + ": cell " + std::to_string(c + 1) + ", slot " +
                               std::to_string(k + 8) + ": " + why);
@@ -721,7 +765,8 @@ class VtuReader {
         const std::int64_t v = raw[18 * c + k];
         e[k] = MeshContents::kNoPoint;
         if (v == 0) continue;
-        if (hex_of_cell[c] == MeshContents::kNoPoint) bad(c, k, "the cell is no hexahedron");
+        if (hex_of_cell[c] == MeshContents::kNoPoint)
+          bad(c, k, "the cell is no hexahedron");
         if (v < 0) bad(c, k, "node_id " + std::to_string(v) + " out of range");
         e[k] = ids.find(v);
         if (e[k] == MeshContents::kNoPoint)
@@ -730,7 +775,9 @@ class VtuReader {
       }
       if (!any) continue;
       const std::string err = io::check_slot_row(out.hexes[hex_of_cell[c]], e);
-      if (!err.empty()) cur_.fail_at(a.pos, what + ": cell " + std::to_string(c + 1) + ": " + err);
+      if (!err.empty())
+        cur_.fail_at(a.pos,
+                     what + ": cell " + std::to_string(c + 1) + ": " + err);
       out.extra.emplace_back(hex_of_cell[c], e);
     }
   }

@@ -23,12 +23,23 @@ std::string xml_escape(const std::string& s) {
   std::string r;
   for (char c : s) {
     switch (c) {
-      case '&': r += "&amp;"; break;
-      case '<': r += "&lt;"; break;
-      case '>': r += "&gt;"; break;
-      case '"': r += "&quot;"; break;
-      case '\n': r += "&#10;"; break;
-      default: r += c;
+      case '&':
+        r += "&amp;";
+        break;
+      case '<':
+        r += "&lt;";
+        break;
+      case '>':
+        r += "&gt;";
+        break;
+      case '"':
+        r += "&quot;";
+        break;
+      case '\n':
+        r += "&#10;";
+        break;
+      default:
+        r += c;
     }
   }
   return r;
@@ -43,17 +54,31 @@ struct VtuSource<HexMesh> {
   const HexMesh& m;
   static constexpr int kNodes = 8, kType = kVtkHexahedron;
   [[nodiscard]] std::size_t node_slots() const { return m.num_node_slots(); }
-  [[nodiscard]] bool node_alive(std::size_t v) const { return m.is_alive(NodeId(v)); }
+  [[nodiscard]] bool node_alive(std::size_t v) const {
+    return m.is_alive(NodeId(v));
+  }
   [[nodiscard]] std::size_t cell_slots() const { return m.num_cell_slots(); }
-  [[nodiscard]] bool cell_alive(std::size_t c) const { return m.is_alive(CellId(c)); }
-  [[nodiscard]] int material(std::size_t c) const { return m.material(CellId(c)); }
-  [[nodiscard]] const HexCorners& corners(std::size_t c) const { return m.corners(CellId(c)); }
-  [[nodiscard]] const Point& point(std::size_t v) const { return m.point(NodeId(v)); }
+  [[nodiscard]] bool cell_alive(std::size_t c) const {
+    return m.is_alive(CellId(c));
+  }
+  [[nodiscard]] int material(std::size_t c) const {
+    return m.material(CellId(c));
+  }
+  [[nodiscard]] const HexCorners& corners(std::size_t c) const {
+    return m.corners(CellId(c));
+  }
+  [[nodiscard]] const Point& point(std::size_t v) const {
+    return m.point(NodeId(v));
+  }
   [[nodiscard]] std::size_t live_cells() const { return m.num_cells(); }
   [[nodiscard]] std::size_t live_nodes() const { return m.num_nodes(); }
   [[nodiscard]] bool graded() const { return io::has_transitions(m); }
-  [[nodiscard]] bool is_transition(std::size_t c) const { return m.is_transition(CellId(c)); }
-  [[nodiscard]] NodeId slot(std::size_t c, int s) const { return m.slot(CellId(c), s); }
+  [[nodiscard]] bool is_transition(std::size_t c) const {
+    return m.is_transition(CellId(c));
+  }
+  [[nodiscard]] NodeId slot(std::size_t c, int s) const {
+    return m.slot(CellId(c), s);
+  }
 };
 
 template <>
@@ -64,9 +89,15 @@ struct VtuSource<TetMesh> {
   [[nodiscard]] bool node_alive(std::size_t) const { return true; }
   [[nodiscard]] std::size_t cell_slots() const { return m.num_tets(); }
   [[nodiscard]] bool cell_alive(std::size_t) const { return true; }
-  [[nodiscard]] int material(std::size_t c) const { return m.material(TetId(c)); }
-  [[nodiscard]] const TetCorners& corners(std::size_t c) const { return m.tet(TetId(c)); }
-  [[nodiscard]] const Point& point(std::size_t v) const { return m.point(NodeId(v)); }
+  [[nodiscard]] int material(std::size_t c) const {
+    return m.material(TetId(c));
+  }
+  [[nodiscard]] const TetCorners& corners(std::size_t c) const {
+    return m.tet(TetId(c));
+  }
+  [[nodiscard]] const Point& point(std::size_t v) const {
+    return m.point(NodeId(v));
+  }
   [[nodiscard]] std::size_t live_cells() const { return m.num_tets(); }
   [[nodiscard]] std::size_t live_nodes() const { return m.num_nodes(); }
   [[nodiscard]] bool graded() const { return false; }
@@ -140,8 +171,8 @@ class ZlibSink {
     // level 1: the file is written once per run and the CPU time is the
     // user's; it still shrinks a diced mesh's arrays several times
     if (compress2(reinterpret_cast<Bytef*>(comp_.data() + at), &len,
-                  reinterpret_cast<const Bytef*>(raw_.data()), static_cast<uLong>(n),
-                  1) != Z_OK)
+                  reinterpret_cast<const Bytef*>(raw_.data()),
+                  static_cast<uLong>(n), 1) != Z_OK)
       throw IoError("zlib could not compress a .vtu array");
     comp_.resize(at + len);
     sizes_.push_back(len);
@@ -159,7 +190,7 @@ struct Array {
   const char* type;
   std::string name;
   int components;
-  Emit emit;  // emit(sink): sink.put(value) for every value in file order
+  Emit emit;     // emit(sink): sink.put(value) for every value in file order
   int per_line;  // values per line of ASCII (a cell's nodes for connectivity)
 };
 
@@ -177,8 +208,10 @@ class ArrayWriter {
   ArrayWriter(AtomicWriter& w, bool binary) : w_(w), binary_(binary) {}
   template <class Emit>
   void write(const Array<Emit>& a) {
-    w_ << "<DataArray type=\"" << a.type << "\" Name=\"" << xml_escape(a.name) << '"';
-    if (a.components != 1) w_ << " NumberOfComponents=\"" << a.components << '"';
+    w_ << "<DataArray type=\"" << a.type << "\" Name=\"" << xml_escape(a.name)
+       << '"';
+    if (a.components != 1)
+      w_ << " NumberOfComponents=\"" << a.components << '"';
     if (!binary_) {
       w_ << " format=\"ascii\">\n";
       AsciiSink sink{w_, a.per_line};
@@ -221,14 +254,15 @@ void write_slot_table(ArrayWriter& out, const VtuSource<Mesh>& a) {
   }));
   out.write(array("UInt8", "transition", 1, [&](auto& sink) {
     for (std::size_t c = 0; c < a.cell_slots(); ++c)
-      if (a.cell_alive(c)) sink.put(static_cast<std::uint8_t>(a.is_transition(c) ? 1 : 0));
+      if (a.cell_alive(c))
+        sink.put(static_cast<std::uint8_t>(a.is_transition(c) ? 1 : 0));
   }));
 }
 
 // Every live node has a point index; every live cell's nodes are live.
 template <class Mesh>
-std::vector<std::uint32_t> point_index(const VtuSource<Mesh>& a, const std::string& path,
-                                       bool slots) {
+std::vector<std::uint32_t> point_index(const VtuSource<Mesh>& a,
+                                       const std::string& path, bool slots) {
   std::vector<std::uint32_t> index(a.node_slots(), MeshContents::kNoPoint);
   std::uint32_t next = 0;
   for (std::size_t v = 0; v < a.node_slots(); ++v)
@@ -258,7 +292,8 @@ void write_cell_data(ArrayWriter& out, const VtuSource<Mesh>& a, bool slots,
   }));
   // the element ids of .tth/.msh and of tthex's messages, for ParaView
   out.write(array("Int64", "element_id", 1, [&](auto& sink) {
-    for (std::size_t c = 1; c <= nc; ++c) sink.put(static_cast<std::int64_t>(c));
+    for (std::size_t c = 1; c <= nc; ++c)
+      sink.put(static_cast<std::int64_t>(c));
   }));
   if (slots) write_slot_table(out, a);
   for (const auto& f : opt.cell_fields)
@@ -287,11 +322,13 @@ void write_vtu_impl(const VtuSource<Mesh>& a, const std::string& path,
        "byte_order=\"LittleEndian\" header_type=\"UInt64\""
     << (opt.vtu_ascii ? "" : " compressor=\"vtkZLibDataCompressor\"") << ">\n"
     << "<UnstructuredGrid>\n"
-    << "<Piece NumberOfPoints=\"" << np << "\" NumberOfCells=\"" << nc << "\">\n";
+    << "<Piece NumberOfPoints=\"" << np << "\" NumberOfCells=\"" << nc
+    << "\">\n";
   w << "<PointData>\n";
   out.write(array("Int64", "node_id", 1, [&](auto& sink) {
     for (std::size_t v = 0; v < a.node_slots(); ++v)
-      if (a.node_alive(v)) sink.put(static_cast<std::int64_t>(v + 1));  // 1-based ids
+      if (a.node_alive(v))
+        sink.put(static_cast<std::int64_t>(v + 1));  // 1-based ids
   }));
   w << "</PointData>\n<CellData>\n";
   write_cell_data(out, a, slots, opt);
@@ -307,14 +344,17 @@ void write_vtu_impl(const VtuSource<Mesh>& a, const std::string& path,
       [&](auto& sink) {
         for (std::size_t c = 0; c < a.cell_slots(); ++c)
           if (a.cell_alive(c))
-            for (NodeId v : a.corners(c)) sink.put(static_cast<std::int64_t>(index[v.idx()]));
+            for (NodeId v : a.corners(c))
+              sink.put(static_cast<std::int64_t>(index[v.idx()]));
       },
       S::kNodes));
   out.write(array("Int64", "offsets", 1, [&](auto& sink) {
-    for (std::size_t c = 1; c <= nc; ++c) sink.put(static_cast<std::int64_t>(c * S::kNodes));
+    for (std::size_t c = 1; c <= nc; ++c)
+      sink.put(static_cast<std::int64_t>(c * S::kNodes));
   }));
   out.write(array("UInt8", "types", 1, [&](auto& sink) {
-    for (std::size_t c = 0; c < nc; ++c) sink.put(static_cast<std::uint8_t>(S::kType));
+    for (std::size_t c = 0; c < nc; ++c)
+      sink.put(static_cast<std::uint8_t>(S::kType));
   }));
   w << "</Cells>\n</Piece>\n</UnstructuredGrid>\n";
   out.finish();

@@ -42,8 +42,8 @@ inline double oddy_comp(const V& a, const V& b, const V& c, double det,
   if (!(det > kVerdictMin)) return kVerdictMax;
   const double g11 = a.dot(a), g12 = a.dot(b), g13 = a.dot(c);
   const double g22 = b.dot(b), g23 = b.dot(c), g33 = c.dot(c);
-  const double g2 = g11 * g11 + 2.0 * g12 * g12 + 2.0 * g13 * g13 +
-                    g22 * g22 + 2.0 * g23 * g23 + g33 * g33;
+  const double g2 = g11 * g11 + 2.0 * g12 * g12 + 2.0 * g13 * g13 + g22 * g22 +
+                    2.0 * g23 * g23 + g33 * g33;
   const double j2 = g11 + g22 + g33;
   const double r2 = inv_cbrt_det * inv_cbrt_det;
   return (g2 - (1.0 / 3.0) * j2 * j2) * (r2 * r2);
@@ -54,8 +54,7 @@ inline double condition_comp(const Frame& f) {
   if (f.det <= kVerdictMin) return kVerdictMax;
   const double t1 = f.la + f.lb + f.lc;
   const double t2 = f.a.cross(f.b).squaredNorm() +
-                    f.b.cross(f.c).squaredNorm() +
-                    f.c.cross(f.a).squaredNorm();
+                    f.b.cross(f.c).squaredNorm() + f.c.cross(f.a).squaredNorm();
   return std::sqrt(t1 * t2) / f.det;
 }
 
@@ -95,8 +94,7 @@ void verdict_axes_metrics(const HexPoints& x, const Efg& e, HexQuality& q) {
     const V u1 = e.e1 * (1.0 / n1), u2 = e.e2 * (1.0 / n2),
             u3 = e.e3 * (1.0 / n3);
     const double s = vmax(std::fabs(u1.dot(u2)),
-                               vmax(std::fabs(u1.dot(u3)),
-                                         std::fabs(u2.dot(u3))));
+                          vmax(std::fabs(u1.dot(u3)), std::fabs(u2.dot(u3))));
     q.skew = fix_nan(clamp_v(s));
   }
   // taper
@@ -121,8 +119,7 @@ void kerlick_klopfer(const Efg& e, HexQuality& q) {
   if (!(gmin > 0) || !(gmax < HUGE_VAL)) {
     q.kk_aspect_ratio_max = kVerdictMax;
   } else {
-    q.kk_aspect_ratio_max =
-        fix_nan(vmin(std::sqrt(gmax / gmin), kVerdictMax));
+    q.kk_aspect_ratio_max = fix_nan(vmin(std::sqrt(gmax / gmin), kVerdictMax));
   }
   const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
   double amin = 180, amax = 0;
@@ -145,7 +142,8 @@ void kerlick_klopfer(const Efg& e, HexQuality& q) {
 
 // Jacobian, scaled Jacobian, shear, shape, condition and oddy: the
 // principal axes e (det_c their determinant) and the 8 corner frames f.
-void verdict_frame_metrics(const Efg& e, double det_c, const Frame (&f)[8], HexQuality& q) {
+void verdict_frame_metrics(const Efg& e, double det_c, const Frame (&f)[8],
+                           HexQuality& q) {
   const double l1 = sq3(e.e1), l2 = sq3(e.e2), l3 = sq3(e.e3);
   double jac = kVerdictMax;
   if (det_c / 64.0 < jac) jac = det_c / 64.0;
@@ -175,8 +173,10 @@ void verdict_frame_metrics(const Efg& e, double det_c, const Frame (&f)[8], HexQ
     } else {
       const double t = c.det * std::fabs(c.det) / ((c.la * c.lb) * c.lc);
       if (t < sj2) sj2 = t;
-      if (c.det < kVerdictMin) shear_zero = true;
-      else shear2 = vmin(t, shear2);
+      if (c.det < kVerdictMin)
+        shear_zero = true;
+      else
+        shear2 = vmin(t, shear2);
     }
     const double cr = c.det > kVerdictMin ? inv_cbrt_pos(c.det) : 0;
     if (c.det > kVerdictMin) {
@@ -199,16 +199,19 @@ void verdict_frame_metrics(const Efg& e, double det_c, const Frame (&f)[8], HexQ
   if (shape_zero || shape <= kVerdictMin) shape = 0;
   q.shape = fix_nan(clamp_v(shape), 0);
   q.oddy = fix_nan(clamp_v(oddy));
-  if (std::isnan(cond) || cond >= kVerdictMax) q.max_aspect_frobenius = kVerdictMax;
-  else if (cond <= -kVerdictMax) q.max_aspect_frobenius = -kVerdictMax;
-  else q.max_aspect_frobenius = cond / 3.0;
+  if (std::isnan(cond) || cond >= kVerdictMax)
+    q.max_aspect_frobenius = kVerdictMax;
+  else if (cond <= -kVerdictMax)
+    q.max_aspect_frobenius = -kVerdictMax;
+  else
+    q.max_aspect_frobenius = cond / 3.0;
   q.condition = q.max_aspect_frobenius;
 }
 
 // Volume and distortion from the Gauss points, and the thesis's det J
 // (centroid, Gauss points, corners) and DP.
-void gauss_and_thesis_metrics(const HexPoints& x, double det_c, const Frame (&f)[8],
-                              HexQuality& q) {
+void gauss_and_thesis_metrics(const HexPoints& x, double det_c,
+                              const Frame (&f)[8], HexQuality& q) {
   double gd[8];
   gauss_dets(x, gd);
   double vol = 0, gmin = gd[0], gmin_prop = gd[0];
@@ -228,8 +231,10 @@ void gauss_and_thesis_metrics(const HexPoints& x, double det_c, const Frame (&f)
   double dist = kVerdictMax;
   const double mj = std::min(gmin, cmin);
   if (std::fabs(vol) > 0.0) dist = mj / vol * 8.0;
-  if (dist > kVerdictMax) dist = kVerdictMax;
-  else if (dist < -kVerdictMax) dist = -kVerdictMax;
+  if (dist > kVerdictMax)
+    dist = kVerdictMax;
+  else if (dist < -kVerdictMax)
+    dist = -kVerdictMax;
   q.distortion = fix_nan(dist);
 
   const double dc = det_c * (1.0 / 512.0);
@@ -276,7 +281,8 @@ bool hex_valid_reported(const HexPoints& x) {
          fix_nan(clamp_v(cmin_prop / dc), -kVerdictMax) > 0;
 }
 
-// ---- tets ---------------------------------------------------------------------
+// ---- tets
+// ---------------------------------------------------------------------
 
 TetQuality tet_quality(const Point& p0, const Point& p1, const Point& p2,
                        const Point& p3) {
@@ -296,13 +302,13 @@ TetQuality tet_quality(const Point& p0, const Point& p1, const Point& p2,
       q.aspect_ratio = kVerdictMax;
     } else {
       const V bc = p2 - p1, bd = p3 - p1, cd = p3 - p2;
-      const double hm = std::sqrt(std::max(
-          {ab.squaredNorm(), bc.squaredNorm(), ac.squaredNorm(),
-           ad.squaredNorm(), bd.squaredNorm(), cd.squaredNorm()}));
+      const double hm = std::sqrt(
+          std::max({ab.squaredNorm(), bc.squaredNorm(), ac.squaredNorm(),
+                    ad.squaredNorm(), bd.squaredNorm(), cd.squaredNorm()}));
       const double area = ab.cross(bc).norm() + ab.cross(ad).norm() +
                           ac.cross(ad).norm() + bc.cross(cd).norm();
-      q.aspect_ratio = fix_range((std::sqrt(6.0) / 12.0 * hm * area /
-                                       std::fabs(det)));
+      q.aspect_ratio =
+          fix_range((std::sqrt(6.0) / 12.0 * hm * area / std::fabs(det)));
     }
   }
   // radius ratio: CR / (3 IR)
@@ -310,9 +316,10 @@ TetQuality tet_quality(const Point& p0, const Point& p1, const Point& p2,
     const V num = side3.squaredNorm() * side2.cross(side0) +
                   side2.squaredNorm() * side3.cross(side0) +
                   side0.squaredNorm() * side3.cross(side2);
-    const double area = (side2.cross(side0).norm() + side3.cross(side0).norm() +
-                         side4.cross(side1).norm() + side3.cross(side2).norm()) *
-                        0.5;
+    const double area =
+        (side2.cross(side0).norm() + side3.cross(side0).norm() +
+         side4.cross(side1).norm() + side3.cross(side2).norm()) *
+        0.5;
     if (!(std::fabs(vol) >= kVerdictMin)) {
       q.radius_ratio = kVerdictMax;
     } else {
@@ -356,7 +363,8 @@ TetQuality tet_quality(const Point& p0, const Point& p1, const Point& p2,
   return q;
 }
 
-// ---- meshes ---------------------------------------------------------------------
+// ---- meshes
+// ---------------------------------------------------------------------
 
 namespace {
 
@@ -379,15 +387,17 @@ void for_live_cells(const HexMesh& m, unsigned threads, F&& f) {
   if (m.num_cells() == m.num_cell_slots()) {  // no dead cells: row = id
     parallel_blocks(m.num_cells(), threads, kMinBlock,
                     [&](std::size_t lo, std::size_t hi) {
-      for (std::size_t i = lo; i < hi; ++i) f(i, m.cell_points(CellId(i)));
-    });
+                      for (std::size_t i = lo; i < hi; ++i)
+                        f(i, m.cell_points(CellId(i)));
+                    });
     return;
   }
   const std::vector<CellId> ids = live_cells(m);
   parallel_blocks(ids.size(), threads, kMinBlock,
                   [&](std::size_t lo, std::size_t hi) {
-    for (std::size_t i = lo; i < hi; ++i) f(i, m.cell_points(ids[i]));
-  });
+                    for (std::size_t i = lo; i < hi; ++i)
+                      f(i, m.cell_points(ids[i]));
+                  });
 }
 
 std::vector<HexQuality> compute_quality(const HexMesh& m,
@@ -408,23 +418,26 @@ std::vector<double> compute_scaled_jacobian(const HexMesh& m,
   auto cell = [&](std::size_t i) { return dense ? CellId(i) : ids[i]; };
   parallel_blocks(out.size(), opt.threads, kMinBlock,
                   [&](std::size_t lo, std::size_t hi) {
-    double x[8][3][kSjLanes], r[kSjLanes];
-    std::size_t i = lo;
-    for (; i + kSjLanes <= hi; i += kSjLanes) {
-      for (int l = 0; l < kSjLanes; ++l) {
-        const HexCorners& c = m.corners(cell(i + static_cast<std::size_t>(l)));
-        for (int a = 0; a < 8; ++a) {
-          const Point& p = m.point(c[a]);
-          x[a][0][l] = p.x();
-          x[a][1][l] = p.y();
-          x[a][2][l] = p.z();
-        }
-      }
-      sj_batch(x, r);
-      for (int l = 0; l < kSjLanes; ++l) out[i + static_cast<std::size_t>(l)] = r[l];
-    }
-    for (; i < hi; ++i) out[i] = hex_scaled_jacobian(m.cell_points(cell(i)));
-  });
+                    double x[8][3][kSjLanes], r[kSjLanes];
+                    std::size_t i = lo;
+                    for (; i + kSjLanes <= hi; i += kSjLanes) {
+                      for (int l = 0; l < kSjLanes; ++l) {
+                        const HexCorners& c =
+                            m.corners(cell(i + static_cast<std::size_t>(l)));
+                        for (int a = 0; a < 8; ++a) {
+                          const Point& p = m.point(c[a]);
+                          x[a][0][l] = p.x();
+                          x[a][1][l] = p.y();
+                          x[a][2][l] = p.z();
+                        }
+                      }
+                      sj_batch(x, r);
+                      for (int l = 0; l < kSjLanes; ++l)
+                        out[i + static_cast<std::size_t>(l)] = r[l];
+                    }
+                    for (; i < hi; ++i)
+                      out[i] = hex_scaled_jacobian(m.cell_points(cell(i)));
+                  });
   return out;
 }
 
@@ -433,12 +446,12 @@ std::vector<TetQuality> compute_quality(const TetMesh& m,
   std::vector<TetQuality> out(m.num_tets());
   parallel_blocks(out.size(), opt.threads, kMinBlock,
                   [&](std::size_t lo, std::size_t hi) {
-    for (std::size_t i = lo; i < hi; ++i) {
-      const auto& t = m.tet(TetId(i));
-      out[i] = tet_quality(m.point(t[0]), m.point(t[1]), m.point(t[2]),
-                           m.point(t[3]));
-    }
-  });
+                    for (std::size_t i = lo; i < hi; ++i) {
+                      const auto& t = m.tet(TetId(i));
+                      out[i] = tet_quality(m.point(t[0]), m.point(t[1]),
+                                           m.point(t[2]), m.point(t[3]));
+                    }
+                  });
   return out;
 }
 

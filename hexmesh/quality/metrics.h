@@ -20,9 +20,9 @@
 // would return NaN, the value is kVerdictMax.
 #pragma once
 
+#include "core/cell_field.h"
 #include "core/hex_geometry.h"
 #include "core/hex_jacobian.h"
-#include "core/cell_field.h"
 #include "core/hex_mesh.h"
 #include "core/tet_mesh.h"
 
@@ -54,8 +54,8 @@ struct HexQuality {
   double diagonal = 0;
   // thesis (det J in [-1,1]^3 parameters)
   double detj_centroid = 0;
-  double detj_gauss_min = 0;   //!< min over the 8 Gauss points +-1/sqrt3
-  double detj_corner_min = 0;  //!< min over the 8 corners
+  double detj_gauss_min = 0;       //!< min over the 8 Gauss points +-1/sqrt3
+  double detj_corner_min = 0;      //!< min over the 8 corners
   double kk_aspect_ratio_max = 0;  //!< max sqrt(g_ii/g_jj), g=J^T J at centroid
   double kk_skew_min_deg = 0;      //!< min acos(g_ij/sqrt(g_ii g_jj))
   double kk_skew_max_deg = 0;      //!< max of the 3 skew angles
@@ -65,27 +65,50 @@ struct HexQuality {
 inline constexpr std::size_t kHexMetricCount = 21;
 //! Metric names in CSV column order (HexQuality field order).
 inline constexpr std::array<std::string_view, kHexMetricCount> kHexMetricNames =
-    {"volume",          "jacobian",        "scaled_jacobian",
-     "skew",            "taper",           "oddy",
-     "condition",       "max_aspect_frobenius", "shear",
-     "shape",           "distortion",      "edge_ratio",
-     "stretch",         "diagonal",        "detj_centroid",
-     "detj_gauss_min",  "detj_corner_min", "kk_aspect_ratio_max",
-     "kk_skew_min_deg", "kk_skew_max_deg", "dp"};
+    {"volume",
+     "jacobian",
+     "scaled_jacobian",
+     "skew",
+     "taper",
+     "oddy",
+     "condition",
+     "max_aspect_frobenius",
+     "shear",
+     "shape",
+     "distortion",
+     "edge_ratio",
+     "stretch",
+     "diagonal",
+     "detj_centroid",
+     "detj_gauss_min",
+     "detj_corner_min",
+     "kk_aspect_ratio_max",
+     "kk_skew_min_deg",
+     "kk_skew_max_deg",
+     "dp"};
 //! Member pointers in the same order: q.*kHexMetricFields[i].
 inline constexpr std::array<double HexQuality::*, kHexMetricCount>
-    kHexMetricFields = {
-        &HexQuality::volume,          &HexQuality::jacobian,
-        &HexQuality::scaled_jacobian, &HexQuality::skew,
-        &HexQuality::taper,           &HexQuality::oddy,
-        &HexQuality::condition,       &HexQuality::max_aspect_frobenius,
-        &HexQuality::shear,           &HexQuality::shape,
-        &HexQuality::distortion,      &HexQuality::edge_ratio,
-        &HexQuality::stretch,         &HexQuality::diagonal,
-        &HexQuality::detj_centroid,   &HexQuality::detj_gauss_min,
-        &HexQuality::detj_corner_min, &HexQuality::kk_aspect_ratio_max,
-        &HexQuality::kk_skew_min_deg, &HexQuality::kk_skew_max_deg,
-        &HexQuality::dp};
+    kHexMetricFields = {&HexQuality::volume,
+                        &HexQuality::jacobian,
+                        &HexQuality::scaled_jacobian,
+                        &HexQuality::skew,
+                        &HexQuality::taper,
+                        &HexQuality::oddy,
+                        &HexQuality::condition,
+                        &HexQuality::max_aspect_frobenius,
+                        &HexQuality::shear,
+                        &HexQuality::shape,
+                        &HexQuality::distortion,
+                        &HexQuality::edge_ratio,
+                        &HexQuality::stretch,
+                        &HexQuality::diagonal,
+                        &HexQuality::detj_centroid,
+                        &HexQuality::detj_gauss_min,
+                        &HexQuality::detj_corner_min,
+                        &HexQuality::kk_aspect_ratio_max,
+                        &HexQuality::kk_skew_min_deg,
+                        &HexQuality::kk_skew_max_deg,
+                        &HexQuality::dp};
 
 //! Every metric of one hex (corners in reference_hex order).
 HexQuality hex_quality(const HexPoints& x);
@@ -117,7 +140,8 @@ inline constexpr std::array<std::string_view, kTetMetricCount> kTetMetricNames =
      "scaled_jacobian"};
 inline constexpr std::array<double TetQuality::*, kTetMetricCount>
     kTetMetricFields = {&TetQuality::volume, &TetQuality::aspect_ratio,
-                        &TetQuality::radius_ratio, &TetQuality::min_dihedral_deg,
+                        &TetQuality::radius_ratio,
+                        &TetQuality::min_dihedral_deg,
                         &TetQuality::scaled_jacobian};
 TetQuality tet_quality(const Point& a, const Point& b, const Point& c,
                        const Point& d);

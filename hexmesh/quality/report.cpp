@@ -1,8 +1,8 @@
 // tthex -- quality report: acceptable ranges, summary statistics, worst
 // elements, text and SVG histograms, per-cell CSV.
+#include "hexmesh/quality/report.h"
 #include "core/error.h"
 #include "core/file_io.h"
-#include "hexmesh/quality/report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -184,9 +184,8 @@ std::vector<WorstCell> worst_by_sj(const std::vector<double>& sj,
 }
 
 const std::vector<std::string_view> kHexHistMetrics = {
-    "scaled_jacobian",     "shape",           "distortion",
-    "kk_aspect_ratio_max", "kk_skew_min_deg", "kk_skew_max_deg",
-    "dp"};
+    "scaled_jacobian", "shape",           "distortion", "kk_aspect_ratio_max",
+    "kk_skew_min_deg", "kk_skew_max_deg", "dp"};
 
 std::string fmt(double v) {
   char buf[32];
@@ -286,8 +285,9 @@ QualitySummary summarize(const TetMesh& m, const std::vector<TetQuality>& q,
   for (std::size_t k = 1; k < kTetMetricCount; ++k) {
     std::vector<double> v(q.size());
     for (std::size_t i = 0; i < q.size(); ++i) v[i] = q[i].*kTetMetricFields[k];
-    s.histograms.push_back(make_histogram(kTetMetricNames[k], v, histogram_bins,
-                                          tet_acceptable_range(kTetMetricNames[k])));
+    s.histograms.push_back(
+        make_histogram(kTetMetricNames[k], v, histogram_bins,
+                       tet_acceptable_range(kTetMetricNames[k])));
   }
   return s;
 }
@@ -300,10 +300,9 @@ std::string format_summary(const QualitySummary& s) {
                 "metric", "min", "mean", "max", "acceptable", "outside", "%");
   os << line;
   for (const auto& m : s.metrics) {
-    std::snprintf(line, sizeof line,
-                  "%-22s %13s %13s %13s  %-16s %10s %7s\n", m.name.c_str(),
-                  fmt(m.min).c_str(), fmt(m.mean).c_str(), fmt(m.max).c_str(),
-                  range_str(m).c_str(),
+    std::snprintf(line, sizeof line, "%-22s %13s %13s %13s  %-16s %10s %7s\n",
+                  m.name.c_str(), fmt(m.min).c_str(), fmt(m.mean).c_str(),
+                  fmt(m.max).c_str(), range_str(m).c_str(),
                   m.has_range ? std::to_string(m.outside).c_str() : "-",
                   m.has_range ? fmt(m.outside_pct).c_str() : "-");
     os << line;
@@ -317,19 +316,21 @@ std::string format_summary(const QualitySummary& s) {
        << s.inverted << " (" << fmt(s.inverted_pct) << " %), DP <= 0 "
        << s.dp_nonpositive << " (" << fmt(s.dp_nonpositive_pct)
        << " %), aspect ratio >= " << ar.hi << " " << s.aspect_out
-       << ", skew outside " << skew_lo << "-" << skew_hi << " deg " << s.skew_out
-       << "\n";
+       << ", skew outside " << skew_lo << "-" << skew_hi << " deg "
+       << s.skew_out << "\n";
   } else {
     os << "inverted (volume <= 0): " << s.inverted << " ("
        << fmt(s.inverted_pct) << " %)\n";
   }
   if (!s.worst.empty()) {
-    os << "worst " << s.worst.size() << " by scaled Jacobian (id: value at "
-                                         "centroid):\n";
+    os << "worst " << s.worst.size()
+       << " by scaled Jacobian (id: value at "
+          "centroid):\n";
     for (const auto& w : s.worst) {
-      std::snprintf(line, sizeof line, "  %10lld: %-12s at (%.6g, %.6g, %.6g)\n",
-                    static_cast<long long>(w.id), fmt(w.scaled_jacobian).c_str(), w.centroid.x(),
-                    w.centroid.y(), w.centroid.z());
+      std::snprintf(
+          line, sizeof line, "  %10lld: %-12s at (%.6g, %.6g, %.6g)\n",
+          static_cast<long long>(w.id), fmt(w.scaled_jacobian).c_str(),
+          w.centroid.x(), w.centroid.y(), w.centroid.z());
       os << line;
     }
   }
@@ -350,8 +351,8 @@ std::string format_summary_short(const QualitySummary& s) {
        << ", " << sj->outside << " (" << fmt(sj->outside_pct) << " %) < 0.5";
   os << ", inverted " << s.inverted;
   if (!s.tets) {
-    os << ", DP <= 0 " << s.dp_nonpositive << " ("
-       << fmt(s.dp_nonpositive_pct) << " %)";
+    os << ", DP <= 0 " << s.dp_nonpositive << " (" << fmt(s.dp_nonpositive_pct)
+       << " %)";
     if (const MetricStats* ar = find("kk_aspect_ratio_max"))
       os << ", aspect ratio max " << fmt(ar->max);
   }
@@ -374,18 +375,15 @@ std::string format_histograms(const QualitySummary& s, int width) {
     if (h.degenerate) os << "  degenerate: " << h.degenerate;
     os << "\n";
     for (std::size_t b = 0; b < h.bins.size(); ++b) {
-      const double a =
-          h.lo + (h.hi - h.lo) * static_cast<double>(b) /
-                     static_cast<double>(h.bins.size());
-      const double a1 =
-          h.lo + (h.hi - h.lo) * static_cast<double>(b + 1) /
-                     static_cast<double>(h.bins.size());
-      const int n = static_cast<int>(
-          std::lround(static_cast<double>(width) *
-                      static_cast<double>(h.bins[b]) /
-                      static_cast<double>(peak)));
-      std::snprintf(line, sizeof line, "  %11.4g .. %-11.4g %10zu |%s\n", a,
-                    a1, h.bins[b],
+      const double a = h.lo + (h.hi - h.lo) * static_cast<double>(b) /
+                                  static_cast<double>(h.bins.size());
+      const double a1 = h.lo + (h.hi - h.lo) * static_cast<double>(b + 1) /
+                                   static_cast<double>(h.bins.size());
+      const int n = static_cast<int>(std::lround(
+          static_cast<double>(width) * static_cast<double>(h.bins[b]) /
+          static_cast<double>(peak)));
+      std::snprintf(line, sizeof line, "  %11.4g .. %-11.4g %10zu |%s\n", a, a1,
+                    h.bins[b],
                     std::string(static_cast<std::size_t>(n), '#').c_str());
       os << line;
     }
@@ -402,10 +400,14 @@ std::string histogram_svg(const QualitySummary& s, const std::string& title) {
   auto esc = [](const std::string& t) {
     std::string r;
     for (char c : t) {
-      if (c == '<') r += "&lt;";
-      else if (c == '>') r += "&gt;";
-      else if (c == '&') r += "&amp;";
-      else r += c;
+      if (c == '<')
+        r += "&lt;";
+      else if (c == '>')
+        r += "&gt;";
+      else if (c == '&')
+        r += "&amp;";
+      else
+        r += c;
     }
     return r;
   };
@@ -422,13 +424,18 @@ std::string histogram_svg(const QualitySummary& s, const std::string& title) {
     const double y0 = oy + ph - 35, y1 = oy + 25;
     std::size_t peak = 1;
     for (auto c : h.bins) peak = std::max(peak, c);
-    auto X = [&](double v) { return x0 + (v - h.lo) / (h.hi - h.lo) * (x1 - x0); };
-    os << "<g>\n<text x=\"" << x0 << "\" y=\"" << oy + 16 << "\" font-size=\"13\">"
-       << esc(h.name) << (h.degenerate ? "  (degenerate: " + std::to_string(h.degenerate) + ")" : "")
+    auto X = [&](double v) {
+      return x0 + (v - h.lo) / (h.hi - h.lo) * (x1 - x0);
+    };
+    os << "<g>\n<text x=\"" << x0 << "\" y=\"" << oy + 16
+       << "\" font-size=\"13\">" << esc(h.name)
+       << (h.degenerate ? "  (degenerate: " + std::to_string(h.degenerate) + ")"
+                        : "")
        << "</text>\n";
     if (h.has_range) {
       const double a = std::clamp(X(h.range.lo), x0, x1);
-      const double b = std::clamp(std::isinf(h.range.hi) ? x1 : X(h.range.hi), x0, x1);
+      const double b =
+          std::clamp(std::isinf(h.range.hi) ? x1 : X(h.range.hi), x0, x1);
       if (b > a)
         os << "<rect x=\"" << a << "\" y=\"" << y1 << "\" width=\"" << b - a
            << "\" height=\"" << y0 - y1 << "\" fill=\"#dff3df\"/>\n";
@@ -463,7 +470,8 @@ namespace {
 template <class T, std::size_t N>
 void write_csv(const std::string& path, const std::vector<T>& q,
                const std::array<std::string_view, N>& names,
-               const std::array<double T::*, N>& fields, const std::vector<std::int64_t>* ids) {
+               const std::array<double T::*, N>& fields,
+               const std::vector<std::int64_t>* ids) {
   if (ids && ids->size() != q.size())
     throw InvalidInput(path + ": " + std::to_string(ids->size()) + " ids for " +
                        std::to_string(q.size()) + " elements");
@@ -480,11 +488,13 @@ void write_csv(const std::string& path, const std::vector<T>& q,
 }
 }  // namespace
 
-void write_quality_csv(const std::string& path, const std::vector<HexQuality>& q,
+void write_quality_csv(const std::string& path,
+                       const std::vector<HexQuality>& q,
                        const std::vector<std::int64_t>* ids) {
   write_csv(path, q, kHexMetricNames, kHexMetricFields, ids);
 }
-void write_quality_csv(const std::string& path, const std::vector<TetQuality>& q,
+void write_quality_csv(const std::string& path,
+                       const std::vector<TetQuality>& q,
                        const std::vector<std::int64_t>* ids) {
   write_csv(path, q, kTetMetricNames, kTetMetricFields, ids);
 }

@@ -66,8 +66,8 @@ struct QualitySummary {
   double inverted_pct = 0;
   std::size_t dp_nonpositive = 0;  //!< severely distorted, DP <= 0
   double dp_nonpositive_pct = 0;
-  std::size_t aspect_out = 0;  //!< outside_thesis_aspect()
-  std::size_t skew_out = 0;    //!< outside_thesis_skew()
+  std::size_t aspect_out = 0;    //!< outside_thesis_aspect()
+  std::size_t skew_out = 0;      //!< outside_thesis_skew()
   std::vector<WorstCell> worst;  //!< up to 10, ascending scaled Jacobian
   std::vector<Histogram> histograms;
 };
@@ -105,9 +105,11 @@ std::string histogram_svg(const QualitySummary& s, const std::string& title);
 //! Writes --cells CSV: header "id," + metric names, one row per element;
 //! id is ids[i] when given (the file's element ids), else i + 1 (position in
 //! file order, counted from 1). \throw IoError
-void write_quality_csv(const std::string& path, const std::vector<HexQuality>& q,
+void write_quality_csv(const std::string& path,
+                       const std::vector<HexQuality>& q,
                        const std::vector<std::int64_t>* ids = nullptr);
-void write_quality_csv(const std::string& path, const std::vector<TetQuality>& q,
+void write_quality_csv(const std::string& path,
+                       const std::vector<TetQuality>& q,
                        const std::vector<std::int64_t>* ids = nullptr);
 
 }  // namespace tthex

@@ -1,11 +1,11 @@
 // tthex -- smoothing engine: node classes (interior, exact plane, exact
 // line, fixed, hanging), the guarded move, the colouring.
+#include "core/hex_jacobian.h"
 #include "core/predicates.h"
 #include "core/reference_hex.h"
-#include "core/hex_jacobian.h"
+#include "hexmesh/element/transition.h"
 #include "hexmesh/quality/metrics.h"
 #include "hexmesh/smooth/smooth_detail.h"
-#include "hexmesh/element/transition.h"
 
 #include <algorithm>
 #include <cmath>
@@ -257,7 +257,8 @@ void Engine::classify_boundary(NodeId v) {
   std::vector<std::pair<NodeId, int>> edge_groups;  // (u, group mask)
   for (std::size_t i = 0; i < faces.size(); ++i) {
     const auto& f = faces[i];
-    const int at = static_cast<int>(std::find(f.begin(), f.end(), v) - f.begin());
+    const int at =
+        static_cast<int>(std::find(f.begin(), f.end(), v) - f.begin());
     for (int d : {1, 3}) {
       const NodeId u = f[(at + d) % 4];
       auto it = std::find_if(edge_groups.begin(), edge_groups.end(),
@@ -314,7 +315,8 @@ bool Engine::snap(const Constraint& k, bool plane, Point& q) const {
     const Point n = (k.p1 - k.p0).cross(k.p2 - k.p0);
     q -= ((q - k.p0).dot(n) / n.squaredNorm()) * n;
     const int ax = argmax(n), i = (ax + 1) % 3, j = (ax + 2) % 3;
-    q[ax] = k.p0[ax] - (n[i] * (q[i] - k.p0[i]) + n[j] * (q[j] - k.p0[j])) / n[ax];
+    q[ax] =
+        k.p0[ax] - (n[i] * (q[i] - k.p0[i]) + n[j] * (q[j] - k.p0[j])) / n[ax];
     if (orient3d(k.p0, k.p1, k.p2, q) == 0) return true;
     // the exact solution for q[ax] may be a neighbouring double
     const double base = q[ax];
@@ -331,7 +333,8 @@ bool Engine::snap(const Constraint& k, bool plane, Point& q) const {
         }
       }
     if (opt_.boundary_tolerance > 0) {
-      const double dist = std::abs((q - k.p0).dot(n)) / std::sqrt(n.squaredNorm());
+      const double dist =
+          std::abs((q - k.p0).dot(n)) / std::sqrt(n.squaredNorm());
       return dist <= opt_.boundary_tolerance * diag_;
     }
     return false;
@@ -347,9 +350,11 @@ bool Engine::snap(const Constraint& k, bool plane, Point& q) const {
     for (int dj = -2; dj <= 2; ++dj) {
       Point r = q;
       for (int s = 0; s < std::abs(di); ++s)
-        r[i] = std::nextafter(r[i], di * std::numeric_limits<double>::infinity());
+        r[i] =
+            std::nextafter(r[i], di * std::numeric_limits<double>::infinity());
       for (int s = 0; s < std::abs(dj); ++s)
-        r[j] = std::nextafter(r[j], dj * std::numeric_limits<double>::infinity());
+        r[j] =
+            std::nextafter(r[j], dj * std::numeric_limits<double>::infinity());
       if (collinear(k.p0, k.p1, r)) {
         q = r;
         return true;

@@ -17,10 +17,10 @@ namespace tthex::smooth_detail {
 namespace {
 
 constexpr double kEps0 = 0.02, kEpsMin = 1e-4;  // the active set's width
-constexpr int kSteps = 40;  // ascent steps per patch
-constexpr double kNear = 0.05;  // "near the worst" for the wider patch
+constexpr int kSteps = 40;                      // ascent steps per patch
+constexpr double kNear = 0.05;         // "near the worst" for the wider patch
 constexpr double kLengthMargin = 1.2;  // an edge this close to its floor
-constexpr double kAtCap = 1e-3;  // a hex this close to its surface cap
+constexpr double kAtCap = 1e-3;        // a hex this close to its surface cap
 
 // A hex and which of its 8 corners depend on the patch's nodes.
 struct JCell {
@@ -66,7 +66,8 @@ bool build(const HexMesh& m, const Engine& e, const std::vector<CellId>& seed,
     const auto& q = m.corners(d);
     for (int a = 0; a < 8; ++a) {
       const auto it = std::find(j.nodes.begin(), j.nodes.end(), q[a]);
-      jc.node[a] = it == j.nodes.end() ? -1 : static_cast<int>(it - j.nodes.begin());
+      jc.node[a] =
+          it == j.nodes.end() ? -1 : static_cast<int>(it - j.nodes.begin());
     }
     for (int b = 0; b < 8; ++b) {
       bool uses = jc.node[b] >= 0;
@@ -110,7 +111,8 @@ void active_gradients(const HexMesh& m, const Engine& e, const Joint& j,
     std::vector<double> flat(3 * n);
     for (std::size_t i = 0; i < n; ++i) {
       const Point q = e.project_dir(j.nodes[i], gp[i]);
-      for (int k = 0; k < 3; ++k) flat[3 * i + static_cast<std::size_t>(k)] = q[k];
+      for (int k = 0; k < 3; ++k)
+        flat[3 * i + static_cast<std::size_t>(k)] = q[k];
     }
     out.push_back(std::move(flat));
   };
@@ -166,12 +168,14 @@ void length_gradients(const HexMesh& m, const Engine& e, const Joint& j,
         if (!(l < kLengthMargin * floor_len[i]) || !(l > 0)) continue;
         std::vector<double> flat(3 * n, 0.0);
         const Point gv = e.project_dir(v, d * (scale / l));
-        for (int x = 0; x < 3; ++x) flat[3 * i + static_cast<std::size_t>(x)] = gv[x];
+        for (int x = 0; x < 3; ++x)
+          flat[3 * i + static_cast<std::size_t>(x)] = gv[x];
         const auto it = std::find(j.nodes.begin(), j.nodes.end(), u);
         if (it != j.nodes.end()) {
           const std::size_t p = static_cast<std::size_t>(it - j.nodes.begin());
           const Point gu = e.project_dir(u, -d * (scale / l));
-          for (int x = 0; x < 3; ++x) flat[3 * p + static_cast<std::size_t>(x)] = gu[x];
+          for (int x = 0; x < 3; ++x)
+            flat[3 * p + static_cast<std::size_t>(x)] = gu[x];
         }
         out.push_back(std::move(flat));
       }
@@ -212,13 +216,12 @@ std::vector<double> min_norm_point(const std::vector<std::vector<double>>& g) {
   return x;
 }
 
-
 // Ascends the patch's smallest dependent corner by epsilon-steepest ascent:
 // the direction is the least-norm convex combination of the gradients of
 // the corners within eps of the smallest; eps shrinks when no step along it
 // helps. True when the smallest rose.
-bool optimise(Engine& e, Joint& j, const std::vector<double>& ref_len, Scratch& s,
-              Counters& k, std::size_t work_end) {
+bool optimise(Engine& e, Joint& j, const std::vector<double>& ref_len,
+              Scratch& s, Counters& k, std::size_t work_end) {
   HexMesh& m = e.mesh();
   const std::size_t n = j.nodes.size();
   std::vector<double> floor_len(n);
@@ -252,8 +255,8 @@ bool optimise(Engine& e, Joint& j, const std::vector<double>& ref_len, Scratch& 
     for (int tr = 0; tr < 10 && !moved; ++tr, tstep *= 0.5) {
       for (std::size_t i = 0; i < n; ++i)
         target[i] = e.project_point(
-            j.nodes[i],
-            old[i] + (tstep / dmax) * Point(d[3 * i], d[3 * i + 1], d[3 * i + 2]));
+            j.nodes[i], old[i] + (tstep / dmax) * Point(d[3 * i], d[3 * i + 1],
+                                                        d[3 * i + 2]));
       // judge the trial positions in place, then restore
       for (std::size_t i = 0; i < n; ++i) m.set_point(j.nodes[i], target[i]);
       bool lengths_ok = true;
@@ -299,7 +302,9 @@ bool locked(const HexMesh& m, const Engine& e, CellId c) {
       worst = a;
     }
   }
-  const auto free = [&](NodeId u) { return e.movable(u) && !e.has_dependents(u); };
+  const auto free = [&](NodeId u) {
+    return e.movable(u) && !e.has_dependents(u);
+  };
   if (worst < 0) {
     for (NodeId u : q)
       if (free(u)) return false;
@@ -328,7 +333,8 @@ double corner_cap(const Engine& e, CellId c) {
     if (nf == 3) {
       cap = std::min(cap, sj_corner(A, nullptr));
     } else if (nf == 2) {
-      const Point u = A.col(fixed[0]).normalized(), w = A.col(fixed[1]).normalized();
+      const Point u = A.col(fixed[0]).normalized(),
+                  w = A.col(fixed[1]).normalized();
       cap = std::min(cap, u.cross(w).norm());
     }
   }
@@ -336,8 +342,9 @@ double corner_cap(const Engine& e, CellId c) {
 }
 
 JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
-                        std::size_t max_work, const std::vector<double>& ref_len,
-                        Scratch& s, Counters& k) {
+                        std::size_t max_work,
+                        const std::vector<double>& ref_len, Scratch& s,
+                        Counters& k) {
   HexMesh& m = e.mesh();
   JointStats st;
   using Item = std::pair<double, std::uint32_t>;

@@ -23,7 +23,8 @@ using namespace smooth_detail;
 
 double smooth_detail::sj_corner(const Mat3& A, Mat3* g) {
   const Point c0 = A.col(0), c1 = A.col(1), c2 = A.col(2);
-  const double l0 = c0.squaredNorm(), l1 = c1.squaredNorm(), l2 = c2.squaredNorm();
+  const double l0 = c0.squaredNorm(), l1 = c1.squaredNorm(),
+               l2 = c2.squaredNorm();
   if (!(l0 > 0 && l1 > 0 && l2 > 0)) return -1;
   const double inv = 1.0 / std::sqrt(l0 * l1 * l2);
   const Point x12 = c1.cross(c2);
@@ -39,20 +40,26 @@ double smooth_detail::sj_corner(const Mat3& A, Mat3* g) {
 
 std::string_view to_string(SmoothMethod m) {
   switch (m) {
-    case SmoothMethod::iso: return "iso";
-    case SmoothMethod::skew: return "skew";
-    case SmoothMethod::ar: return "ar";
-    case SmoothMethod::thesis: return "thesis";
-    case SmoothMethod::opt: return "opt";
-    case SmoothMethod::cond: return "cond";
+    case SmoothMethod::iso:
+      return "iso";
+    case SmoothMethod::skew:
+      return "skew";
+    case SmoothMethod::ar:
+      return "ar";
+    case SmoothMethod::thesis:
+      return "thesis";
+    case SmoothMethod::opt:
+      return "opt";
+    case SmoothMethod::cond:
+      return "cond";
   }
   return "?";
 }
 
 SmoothMethod parse_smooth_method(std::string_view n) {
-  for (SmoothMethod m : {SmoothMethod::iso, SmoothMethod::skew, SmoothMethod::ar,
-                         SmoothMethod::thesis, SmoothMethod::opt,
-                         SmoothMethod::cond})
+  for (SmoothMethod m :
+       {SmoothMethod::iso, SmoothMethod::skew, SmoothMethod::ar,
+        SmoothMethod::thesis, SmoothMethod::opt, SmoothMethod::cond})
     if (n == to_string(m)) return m;
   throw InvalidInput("unknown smoothing method '" + std::string(n) +
                      "' (use iso, skew, ar, thesis, opt or cond)");
@@ -111,7 +118,7 @@ struct PatchCell {
 
 struct Patch {
   std::vector<PatchCell> cells;
-  double len = 0;  // shortest edge at the node
+  double len = 0;       // shortest edge at the node
   double min_len2 = 0;  // opt: no edge at the node may get shorter (squared)
   bool tangled = false;
 };
@@ -122,7 +129,9 @@ double kappa2(const Mat3& A, Mat3* g) {
   if (!(det > 0)) return std::numeric_limits<double>::infinity();
   const Mat3 inv = A.inverse();
   const double fa = A.squaredNorm(), fi = inv.squaredNorm();
-  if (g) *g = (2.0 / 9.0) * (fi * A - fa * (inv.transpose() * inv * inv.transpose()));
+  if (g)
+    *g =
+        (2.0 / 9.0) * (fi * A - fa * (inv.transpose() * inv * inv.transpose()));
   return fa * fi / 9.0;
 }
 
@@ -154,12 +163,11 @@ double energy(const Patch& pa, const Point& p, Point* grad) {
 // Jacobian det(A) / (|a0| |a1| |a2|), phi(S) = S - exp(-k (S - s0)) / k (a
 // barrier below about s0; k = 0: phi(S) = S). Gradient analytic.
 struct SjParams {
-  double beta;  // soft-min sharpness
-  double k;     // barrier steepness (0: none)
-  double s0;    // barrier floor
+  double beta;        // soft-min sharpness
+  double k;           // barrier steepness (0: none)
+  double s0;          // barrier floor
   double floor = -2;  // no corner below this (-2: no such rule)
 };
-
 
 // Corner matrix of corner b of x with x[a] replaced by p.
 Mat3 corner_matrix_at(const HexPoints& x, int a, const Point& p, int b) {
@@ -180,7 +188,8 @@ void fixed_corners(PatchCell& pc, double beta) {
   pc.fixed_exp = 0;
   for (int b = 0; b < 8; ++b)
     if (b != a && b != t.nbr[a][0] && b != t.nbr[a][1] && b != t.nbr[a][2])
-      pc.fixed_exp += std::exp(-beta * sj_corner(corner_matrix(pc.x, b), nullptr));
+      pc.fixed_exp +=
+          std::exp(-beta * sj_corner(corner_matrix(pc.x, b), nullptr));
 }
 
 // sj in [-1, 1] and beta <= ~300 keep exp(-beta sj) finite, so the soft-min
@@ -297,11 +306,11 @@ void untangle_node(Engine& e, NodeId v, Patch& pa, Scratch& s, Counters& k) {
 // `step` is the node's step length from the last sweep (0 = unknown): it
 // grows after a success and shrinks after a failure, so most line searches
 // end at their first trial.
-// `ref_len` is the node's shortest edge before the smoothing: the scaled Jacobian does not see
-// lengths, so without a bound a node could creep towards a neighbour step
-// after step; no edge at the node may get shorter than kMinEdgeRatio times
-// it (or than it is, if it already is). So no edge of the mesh ends shorter
-// than kMinEdgeRatio times the shortest before.
+// `ref_len` is the node's shortest edge before the smoothing: the scaled
+// Jacobian does not see lengths, so without a bound a node could creep towards
+// a neighbour step after step; no edge at the node may get shorter than
+// kMinEdgeRatio times it (or than it is, if it already is). So no edge of the
+// mesh ends shorter than kMinEdgeRatio times the shortest before.
 
 template <class Obj>
 void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
@@ -356,8 +365,6 @@ double cell_min_corner_sj(const HexMesh& m, CellId c) {
   return mn;
 }
 
-
-
 // ---- opt's and cond's driver ------------------------------------------------
 //
 // The first full_sweeps sweeps visit every movable node; after them only the
@@ -389,10 +396,10 @@ double surface_cap(const Engine& e, unsigned nt) {
   std::vector<double> part(nt, 1.0);
   parallel_blocks(m.num_cell_slots(), nt, 4096,
                   [&](std::size_t b, std::size_t lo, std::size_t hi) {
-    for (std::size_t c = lo; c < hi; ++c)
-      if (m.is_alive(CellId(c)))
-        part[b] = std::min(part[b], corner_cap(e, CellId(c)));
-  });
+                    for (std::size_t c = lo; c < hi; ++c)
+                      if (m.is_alive(CellId(c)))
+                        part[b] = std::min(part[b], corner_cap(e, CellId(c)));
+                  });
   return *std::min_element(part.begin(), part.end());
 }
 
@@ -432,31 +439,33 @@ void opt_sweep(OptRun& r, const std::vector<std::vector<NodeId>>& lists,
   const HexMesh& m = r.e.mesh();
   for_colours(lists, r.nt, r.scratch, r.counters,
               [&](NodeId v, Scratch& s, Counters& k) {
-    // scratch index = thread block; patches follow the same index
-    Patch& pa = r.patches[static_cast<std::size_t>(&s - r.scratch.data())];
-    const std::size_t i = v.idx();
-    const Point p0 = m.point(v);
-    k.work += m.cells_of(v).size();
-    if (sj)
-      opt_node(r.e, v, inner, s, k, pa, r.step_memory[i], r.ref_len[i],
-               sp.beta, sj_obj);
-    else
-      opt_node(r.e, v, inner, s, k, pa, r.step_memory[i], r.ref_len[i], 0.0,
-               energy);
-    const double tol = r.opt.active_move * r.ref_len[i];
-    r.moved[i] = (m.point(v) - p0).squaredNorm() > tol * tol;
-  });
+                // scratch index = thread block; patches follow the same index
+                Patch& pa =
+                    r.patches[static_cast<std::size_t>(&s - r.scratch.data())];
+                const std::size_t i = v.idx();
+                const Point p0 = m.point(v);
+                k.work += m.cells_of(v).size();
+                if (sj)
+                  opt_node(r.e, v, inner, s, k, pa, r.step_memory[i],
+                           r.ref_len[i], sp.beta, sj_obj);
+                else
+                  opt_node(r.e, v, inner, s, k, pa, r.step_memory[i],
+                           r.ref_len[i], 0.0, energy);
+                const double tol = r.opt.active_move * r.ref_len[i];
+                r.moved[i] = (m.point(v) - p0).squaredNorm() > tol * tol;
+              });
 }
 
 // The active set (r.on) and its lists per colour, in the colours' order:
 // the movable corners of the hexes under `below` and of the hexes with a
-// corner that moved far, and with `ring` their neighbours. Returns the set's size; worst and under get the
-// smallest quality of its hexes and their count under `below`.
+// corner that moved far, and with `ring` their neighbours. Returns the set's
+// size; worst and under get the smallest quality of its hexes and their count
+// under `below`.
 std::size_t active_lists(OptRun& r,
                          const std::vector<std::vector<NodeId>>& colours,
                          double below, bool ring,
-                         std::vector<std::vector<NodeId>>& lists,
-                         double& worst, std::size_t& under) {
+                         std::vector<std::vector<NodeId>>& lists, double& worst,
+                         std::size_t& under) {
   const HexMesh& m = r.e.mesh();
   std::fill(r.on.begin(), r.on.end(), std::uint8_t{0});
   worst = 1;
@@ -601,7 +610,8 @@ void thesis_sweeps(OptRun& o, const std::vector<std::vector<NodeId>>& colours,
         ar_fix_sweep(e, scratch[0], counters[0]);
         iso_sweep(e, colours, opt.weight, scratch, counters);
         break;
-      default: return;
+      default:
+        return;
     }
     ++r.sweeps;
     if (o.accepted() == before) break;
@@ -625,8 +635,9 @@ void run_joint_polish(OptRun& o, SmoothReport& r) {
   r.joint_bad = js.bad;
   r.joint_work = js.work;
   r.joint_budget_hit = js.budget_hit;
-  r.joint_seconds = std::chrono::duration<double>(
-                        std::chrono::steady_clock::now() - j0).count();
+  r.joint_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - j0)
+          .count();
 }
 
 }  // namespace
@@ -676,15 +687,15 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
     // hanging nodes move with their parents, outside any node's active
     // hexes: graded meshes keep the full sweeps
     opt_sweeps(o, colours, opt.active_set && r.hanging_nodes == 0, r);
-  }
-  else
+  } else
     thesis_sweeps(o, colours, r);
   const auto ti = std::chrono::steady_clock::now();
   r.iterate_seconds = std::chrono::duration<double>(ti - t1).count();
   if (opt.method == SmoothMethod::opt && opt.iterations > 0) {
     polish_passes(o, colours, r);
-    r.polish_seconds = std::chrono::duration<double>(
-                           std::chrono::steady_clock::now() - ti).count();
+    r.polish_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - ti)
+            .count();
     e.set_dependent_floor(-2.0);  // the joint polish moves no parent
     if (opt.joint_patches > 0) run_joint_polish(o, r);
   }
@@ -717,23 +728,23 @@ std::string format_smooth_report(const SmoothReport& r) {
                   q.dp_nonpositive_pct, q.outside_tolerance_pct, q.inverted);
     return std::string(l);
   };
-  std::snprintf(b, sizeof b,
-                "smooth (%s): %d sweeps + %d polish passes (%zu node visits), "
-                "joint polish %zu hexes (%zu raised, %zu locked, %zu capped, "
-                "%.2f s), "
-                "%zu moves accepted, %zu reverted "
-                "(would invert), %zu not exactly on the boundary; %.3f s "
-                "(classify %.3f s, sweeps %.3f s)\n"
-                "  nodes: %zu interior, %zu sliding in planes, %zu on edges, "
-                "%zu fixed, %zu hanging; %zu colours\n"
-                "  volume change %.3g (relative %.3g)\n",
-                std::string(to_string(r.method)).c_str(), r.sweeps,
-                r.polish_sweeps, r.polish_nodes, r.joint_patches,
-                r.joint_improved, r.joint_locked, r.joint_capped, r.joint_seconds, r.accepted,
-                r.reverted, r.boundary_rejected, r.seconds, r.classify_seconds,
-                r.sweep_seconds, r.interior_nodes, r.plane_nodes, r.line_nodes,
-                r.fixed_nodes, r.hanging_nodes, r.colours, r.volume_change,
-                r.volume_change_rel);
+  std::snprintf(
+      b, sizeof b,
+      "smooth (%s): %d sweeps + %d polish passes (%zu node visits), "
+      "joint polish %zu hexes (%zu raised, %zu locked, %zu capped, "
+      "%.2f s), "
+      "%zu moves accepted, %zu reverted "
+      "(would invert), %zu not exactly on the boundary; %.3f s "
+      "(classify %.3f s, sweeps %.3f s)\n"
+      "  nodes: %zu interior, %zu sliding in planes, %zu on edges, "
+      "%zu fixed, %zu hanging; %zu colours\n"
+      "  volume change %.3g (relative %.3g)\n",
+      std::string(to_string(r.method)).c_str(), r.sweeps, r.polish_sweeps,
+      r.polish_nodes, r.joint_patches, r.joint_improved, r.joint_locked,
+      r.joint_capped, r.joint_seconds, r.accepted, r.reverted,
+      r.boundary_rejected, r.seconds, r.classify_seconds, r.sweep_seconds,
+      r.interior_nodes, r.plane_nodes, r.line_nodes, r.fixed_nodes,
+      r.hanging_nodes, r.colours, r.volume_change, r.volume_change_rel);
   return std::string(b) + line("before", r.before) + line("after", r.after);
 }
 

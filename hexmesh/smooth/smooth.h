@@ -133,8 +133,8 @@ struct SmoothReport {
   std::size_t interior_nodes = 0, plane_nodes = 0, line_nodes = 0,
               fixed_nodes = 0, hanging_nodes = 0;
   std::size_t colours = 0;
-  int polish_sweeps = 0;         //!< opt's polish passes run
-  std::size_t polish_nodes = 0;  //!< node visits in them
+  int polish_sweeps = 0;           //!< opt's polish passes run
+  std::size_t polish_nodes = 0;    //!< node visits in them
   std::size_t joint_patches = 0;   //!< joint polish: hexes tried
   std::size_t joint_improved = 0;  //!< of which raised their worst corner
   //! joint polish: hexes skipped because their worst corner and its three
@@ -143,7 +143,7 @@ struct SmoothReport {
   //! joint polish: hexes skipped because the fixed boundary holds them at
   //! their cap (within 1e-3), under joint_target (surface_cap)
   std::size_t joint_capped = 0;
-  std::size_t joint_bad = 0;    //!< hexes under joint_target at its start
+  std::size_t joint_bad = 0;  //!< hexes under joint_target at its start
   //! work units (hexes evaluated) of the sweeps and polish passes, and of
   //! the joint polish, which may not spend more than they did
   std::size_t sweep_work = 0, joint_work = 0;
@@ -153,9 +153,9 @@ struct SmoothReport {
   //! sine of their angle (1: nothing capped; bench/surface_bound.py's bound
   //! on the hex mesh)
   double surface_cap = 1;
-  double joint_seconds = 0;  //!< the joint polish's share of sweep_seconds
-  double iterate_seconds = 0;  //!< the sweeps' share of sweep_seconds
-  double polish_seconds = 0;   //!< the polish passes' share of sweep_seconds
+  double joint_seconds = 0;      //!< the joint polish's share of sweep_seconds
+  double iterate_seconds = 0;    //!< the sweeps' share of sweep_seconds
+  double polish_seconds = 0;     //!< the polish passes' share of sweep_seconds
   double volume_change = 0;      //!< after.volume - before.volume
   double volume_change_rel = 0;  //!< relative to before.volume
   double seconds = 0;            //!< smoothing alone (no quality figures)

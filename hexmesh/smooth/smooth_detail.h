@@ -6,8 +6,8 @@
 
 #include "core/hex_mesh.h"
 #include "core/parallel.h"
-#include "hexmesh/smooth/smooth.h"
 #include "hexmesh/element/transition.h"
+#include "hexmesh/smooth/smooth.h"
 
 #include <array>
 #include <cstdint>
@@ -167,8 +167,9 @@ void for_colours(const std::vector<std::vector<NodeId>>& colours,
     }
     parallel_blocks(n, t, 1,
                     [&](std::size_t b, std::size_t lo, std::size_t hi) {
-      for (std::size_t i = lo; i < hi; ++i) f(col[i], scratch[b], counters[b]);
-    });
+                      for (std::size_t i = lo; i < hi; ++i)
+                        f(col[i], scratch[b], counters[b]);
+                    });
   }
 }
 
@@ -190,18 +191,19 @@ double corner_cap(const Engine& e, CellId c);
 //! once.
 struct JointStats {
   std::size_t patches = 0, improved = 0;
-  std::size_t locked = 0;  //!< skipped: the worst corner's nodes are all fixed
-  std::size_t capped = 0;  //!< skipped: at its corner_cap(), under the target
-  std::size_t bad = 0;     //!< hexes under the target at the start
-  std::size_t work = 0;    //!< work units spent
-  bool budget_hit = false; //!< stopped by a bound, not an empty heap
+  std::size_t locked = 0;   //!< skipped: the worst corner's nodes are all fixed
+  std::size_t capped = 0;   //!< skipped: at its corner_cap(), under the target
+  std::size_t bad = 0;      //!< hexes under the target at the start
+  std::size_t work = 0;     //!< work units spent
+  bool budget_hit = false;  //!< stopped by a bound, not an empty heap
 };
 //! 64: the refined hinge (14 hexes under 0.25) needs 659 patches to reach
 //! its surface cap; 4 per hex stopped it at 0.2343 instead of 0.2418.
 inline constexpr std::size_t kPatchesPerBad = 64;
 JointStats joint_polish(Engine& e, double target, std::size_t max_patches,
-                        std::size_t max_work, const std::vector<double>& ref_len,
-                        Scratch& s, Counters& k);
+                        std::size_t max_work,
+                        const std::vector<double>& ref_len, Scratch& s,
+                        Counters& k);
 
 //! Thesis routines (thesis.cpp); each counts the moves it tried, kept and
 //! reverted in the Counters.

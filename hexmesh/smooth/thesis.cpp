@@ -40,7 +40,9 @@ void iso_sweep(Engine& e, const std::vector<std::vector<NodeId>>& colours,
 namespace {
 
 // Jacobian columns at the centroid (d x / d r, s, t).
-Mat3 centroid_jacobian(const HexPoints& x) { return HexJacobian(x).at(0, 0, 0); }
+Mat3 centroid_jacobian(const HexPoints& x) {
+  return HexJacobian(x).at(0, 0, 0);
+}
 
 // Moves the corners of cell c by d[a] (a = 0..7) as one guarded move.
 void move_cell(Engine& e, CellId c, const std::array<Point, 8>& d, Scratch& s,
@@ -69,8 +71,8 @@ void move_cell(Engine& e, CellId c, const std::array<Point, 8>& d, Scratch& s,
 // (s_b = +-1 its side), which changes j_b by exactly Delta.
 void skew_rotate_sweep(Engine& e, Scratch& s, Counters& k) {
   HexMesh& m = e.mesh();
-  const double lo =
-      std::cos(hex_acceptable_range("kk_skew_max_deg")->hi * std::numbers::pi / 180.0);
+  const double lo = std::cos(hex_acceptable_range("kk_skew_max_deg")->hi *
+                             std::numbers::pi / 180.0);
   for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
     const CellId c(ci);
     if (!m.is_alive(c) || !e.cell_ok(c)) continue;
@@ -79,8 +81,8 @@ void skew_rotate_sweep(Engine& e, Scratch& s, Counters& k) {
     double worst = 0;
     for (int a = 0; a < 3; ++a)
       for (int b = a + 1; b < 3; ++b) {
-        const double cs = j.col(a).dot(j.col(b)) /
-                          (j.col(a).norm() * j.col(b).norm());
+        const double cs =
+            j.col(a).dot(j.col(b)) / (j.col(a).norm() * j.col(b).norm());
         if (std::abs(cs) > -lo && std::abs(cs) > worst) {
           worst = std::abs(cs);
           best_a = a;

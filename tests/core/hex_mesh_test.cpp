@@ -1,5 +1,5 @@
-#include "core/error.h"
 #include "core/hex_mesh.h"
+#include "core/error.h"
 #include "core/reference_hex.h"
 #include "fixtures.h"
 #include "hexmesh/generate.h"
@@ -125,7 +125,8 @@ TEST(HexMesh, GradedFaceIsMatched) {
   const HalfFaceId master = half_face(coarse, 1);
   ASSERT_TRUE(m.is_master(master));
   EXPECT_EQ(m.nc_face(master)->count, 4);
-  for (int i = 0; i < 4; ++i) EXPECT_TRUE(m.is_slave(m.nc_face(master)->slaves[i]));
+  for (int i = 0; i < 4; ++i)
+    EXPECT_TRUE(m.is_slave(m.nc_face(master)->slaves[i]));
   EXPECT_FALSE(m.is_boundary(master));
 }
 

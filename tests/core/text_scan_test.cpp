@@ -1,5 +1,5 @@
-#include "core/parse.h"
 #include "core/text_scan.h"
+#include "core/parse.h"
 
 #include <gtest/gtest.h>
 
@@ -31,14 +31,16 @@ TEST(TextScan, NumbersAreWholeTokensAndFinite) {
   EXPECT_EQ(text::scan_real("1e999", d), Scan::kOutOfRange);
   EXPECT_EQ(text::scan_real("1.25D2", d, {.fortran_d = true}), Scan::kOk);
   EXPECT_EQ(d, 125);
-  EXPECT_EQ(text::scan_real("+2d-1", d, {.plus = true, .fortran_d = true}), Scan::kOk);
+  EXPECT_EQ(text::scan_real("+2d-1", d, {.plus = true, .fortran_d = true}),
+            Scan::kOk);
   EXPECT_EQ(d, 0.2);
 }
 
 // The three ways numbers are read agree on the rule, each with its message.
 TEST(TextScan, EveryCursorAppliesTheRule) {
   const std::string file = "f.txt";
-  EXPECT_EQ(text::to_int("1.0e+01", "id", file, 3), 10);  // integral reals in tet files
+  EXPECT_EQ(text::to_int("1.0e+01", "id", file, 3),
+            10);  // integral reals in tet files
   EXPECT_THROW(text::to_int("1.5", "id", file, 3), InvalidInput);
   EXPECT_EQ(text::to_real("+1D1", "x", file, 3), 10.0);
   try {

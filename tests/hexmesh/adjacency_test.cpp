@@ -23,22 +23,26 @@ using namespace tthex;
 namespace {
 
 // A diced, jittered cube of 2^3 Kuhn cubes: 192 hexes, no adjacency.
-HexMesh bare_mesh() { return dice(kuhn_tets(2, 0.1, 3), {.build_adjacency = false}); }
+HexMesh bare_mesh() {
+  return dice(kuhn_tets(2, 0.1, 3), {.build_adjacency = false});
+}
 
 void expect_refused(const std::function<void()>& f, const std::string& who) {
   try {
     f();
     ADD_FAILURE() << who << " accepted a mesh without adjacency";
   } catch (const InvalidInput& e) {
-    EXPECT_EQ(std::string(e.what()),
-              who + ": the mesh has no adjacency (call HexMesh::build_adjacency() first)");
+    EXPECT_EQ(std::string(e.what()), who +
+                                         ": the mesh has no adjacency (call "
+                                         "HexMesh::build_adjacency() first)");
   }
 }
 
 bool same_points(const HexMesh& a, const HexMesh& b) {
   if (a.num_node_slots() != b.num_node_slots()) return false;
   for (std::size_t v = 0; v < a.num_node_slots(); ++v)
-    if (std::memcmp(a.point(NodeId(v)).data(), b.point(NodeId(v)).data(), 3 * sizeof(double)))
+    if (std::memcmp(a.point(NodeId(v)).data(), b.point(NodeId(v)).data(),
+                    3 * sizeof(double)))
       return false;
   return true;
 }
@@ -49,15 +53,18 @@ TEST(Adjacency, ConstFunctionsRefuseAMeshWithoutIt) {
   const HexMesh m = bare_mesh();
   ASSERT_FALSE(m.has_adjacency());
   const std::string out =
-      (std::filesystem::path(::testing::TempDir()) / "adjacency_refused.inp").string();
+      (std::filesystem::path(::testing::TempDir()) / "adjacency_refused.inp")
+          .string();
   std::filesystem::remove(out);
   expect_refused([&] { (void)check_topology(m); }, "check_topology");
   expect_refused([&] { BoundarySurface s(m); }, "BoundarySurface");
   expect_refused([&] { (void)check_solver_mesh(m); }, "check_solver_mesh");
-  expect_refused([&] { require_solver_mesh(m, "export"); }, "require_solver_mesh");
+  expect_refused([&] { require_solver_mesh(m, "export"); },
+                 "require_solver_mesh");
   expect_refused([&] { (void)boundary_nodes(m); }, "boundary_nodes");
-  expect_refused([&] { (void)make_solver_mesh(m, TransitionExport::Constraints); },
-                 "make_solver_mesh");
+  expect_refused(
+      [&] { (void)make_solver_mesh(m, TransitionExport::Constraints); },
+      "make_solver_mesh");
   expect_refused([&] { write_solver_mesh(m, out); }, "write_solver_mesh");
   EXPECT_FALSE(std::filesystem::exists(out));
   expect_refused([&] { (void)verify_patch(m); }, "verify_patch");
@@ -69,7 +76,8 @@ TEST(Adjacency, ConstFunctionsRefuseAMeshWithoutIt) {
   EXPECT_GT(BoundarySurface(w).num_faces(), 0u);
   EXPECT_TRUE(check_solver_mesh(w).ok());
   EXPECT_FALSE(boundary_nodes(w).empty());
-  EXPECT_EQ(make_solver_mesh(w, TransitionExport::Constraints).hexes.size(), w.num_cells());
+  EXPECT_EQ(make_solver_mesh(w, TransitionExport::Constraints).hexes.size(),
+            w.num_cells());
   EXPECT_LE(verify_patch(w).worst(), 1e-9);
 }
 

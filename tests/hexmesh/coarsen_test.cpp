@@ -1,12 +1,12 @@
-#include "core/error.h"
-#include "fixtures.h"
 #include "hexmesh/coarsen/coarsen.h"
-#include "hexmesh/coarsen/driver.h"
+#include "core/error.h"
 #include "core/region.h"
+#include "fixtures.h"
+#include "hexmesh/coarsen/driver.h"
 #include "hexmesh/dice.h"
+#include "hexmesh/element/transition.h"
 #include "hexmesh/generate.h"
 #include "hexmesh/quality/metrics.h"
-#include "hexmesh/element/transition.h"
 #include "surface/boundary_surface.h"
 
 #include <gtest/gtest.h>
@@ -43,7 +43,8 @@ void expect_invariants(const HexMesh& m0, HexMesh& m, double area0,
       if (!v.is_valid()) continue;
       const Point mid = 0.5 * (m.point(m.corners(id)[ref::kEdge[e][0]]) +
                                m.point(m.corners(id)[ref::kEdge[e][1]]));
-      EXPECT_LT((m.point(v) - mid).norm(), 1e-12) << "hex " << c << " edge " << e;
+      EXPECT_LT((m.point(v) - mid).norm(), 1e-12)
+          << "hex " << c << " edge " << e;
     }
     for (int f = 0; f < 6; ++f) {
       const NodeId v = m.slot(id, 20 + f);
@@ -76,7 +77,8 @@ HexMesh shuffled_box(int nx, int ny, int nz, unsigned seed) {
   std::vector<std::size_t> inv(perm.size());
   for (std::size_t i = 0; i < perm.size(); ++i) inv[perm[i]] = i;
   HexMesh m;
-  for (std::size_t i = 0; i < perm.size(); ++i) m.add_node(b.point(NodeId(inv[i])));
+  for (std::size_t i = 0; i < perm.size(); ++i)
+    m.add_node(b.point(NodeId(inv[i])));
   std::vector<std::size_t> cells(b.num_cell_slots());
   for (std::size_t i = 0; i < cells.size(); ++i) cells[i] = i;
   std::shuffle(cells.begin(), cells.end(), rng);
@@ -290,8 +292,10 @@ TEST(Coarsen, BestPairIsTheBestLegalPair) {
     EXPECT_EQ(r.min_scaled_jacobian, best) << "node " << v.idx();
     m = std::move(c);  // go on from the merged mesh
   }
-  std::printf("  %d nodes, %d merged (%d with several legal pairs), %d "
-              "refusals checked\n", nodes, merged, contested, refusals_checked);
+  std::printf(
+      "  %d nodes, %d merged (%d with several legal pairs), %d "
+      "refusals checked\n",
+      nodes, merged, contested, refusals_checked);
   EXPECT_GE(merged, 80);
   EXPECT_GT(contested, 25);
   EXPECT_GT(refusals_checked, 10);
@@ -315,11 +319,13 @@ TEST(Coarsen, DicedJitteredMesh) {
     refused += !at.merged;
     if (!at.merged) {
       ++rules[at.rule];
-      EXPECT_TRUE(same_mesh(before, m)) << "refusal changed the mesh: " << at.rule;
+      EXPECT_TRUE(same_mesh(before, m))
+          << "refusal changed the mesh: " << at.rule;
     }
   }
   EXPECT_GE(rules.size(), 3u);
-  for (const auto& [r, n] : rules) std::printf("  refused %-28s %d\n", r.c_str(), n);
+  for (const auto& [r, n] : rules)
+    std::printf("  refused %-28s %d\n", r.c_str(), n);
   EXPECT_GT(merged, 10);
   EXPECT_GT(refused, 10);
   expect_invariants(m0, m, area0, co, true);
@@ -333,7 +339,9 @@ TEST(Coarsen, DicedJitteredMesh) {
 // numbering keeps the plate's perfect shape, and the refusals name it.
 TEST(Coarsen, EqualGenerationSiblingsKeepStructuredMeshesPerfect) {
   int generation_refusals = 0;
-  struct Case { int nx, ny, nz; };
+  struct Case {
+    int nx, ny, nz;
+  };
   for (const Case& cs : {Case{10, 6, 1}, Case{6, 6, 4}})
     for (unsigned seed = 0; seed < 24; ++seed) {
       HexMesh m = shuffled_box(cs.nx, cs.ny, cs.nz, seed / 2);
@@ -355,9 +363,10 @@ TEST(Coarsen, EqualGenerationSiblingsKeepStructuredMeshesPerfect) {
       double worst = 1;
       for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
         if (m.is_alive(CellId(c)))
-          worst = std::min(worst, hex_scaled_jacobian(m.cell_points(CellId(c))));
-      EXPECT_NEAR(worst, 1.0, 1e-12) << cs.nx << "x" << cs.ny << "x" << cs.nz
-                                     << " seed " << seed;
+          worst =
+              std::min(worst, hex_scaled_jacobian(m.cell_points(CellId(c))));
+      EXPECT_NEAR(worst, 1.0, 1e-12)
+          << cs.nx << "x" << cs.ny << "x" << cs.nz << " seed " << seed;
     }
   EXPECT_GT(generation_refusals, 0);
 }
@@ -518,7 +527,8 @@ TEST(CoarsenBlock, EightCellsAroundANode) {
   // refused by the floor (a jittered block, SJ floor 0.999): exact rollback
   HexMesh j = box_mesh(6, 6, 6, 6, 6, 6);
   j.set_point(grid_node(3, 3, 3, 6, 6), Point(3.2, 2.9, 3.1));
-  Coarsener coj(j, {.min_scaled_jacobian = 0.999, .max_cells = 8, .min_cells = 8});
+  Coarsener coj(j,
+                {.min_scaled_jacobian = 0.999, .max_cells = 8, .min_cells = 8});
   const HexMesh j0 = j;
   const auto r = coj.coarsen_at(grid_node(2, 2, 2, 6, 6));
   EXPECT_FALSE(r.merged);
@@ -568,9 +578,11 @@ TEST(CoarsenBlock, StructuredBoxCoarsensByEight) {
   const CoarsenRun r = coarsen_nodes(m, nodes, o);
   EXPECT_GE(by_size[8], 27);  // the 3 x 3 x 3 blocks inside the boundary layer
   std::size_t removed = 0;
-  for (const auto& [n, k] : by_size) removed += static_cast<std::size_t>((n - 1) * k);
+  for (const auto& [n, k] : by_size)
+    removed += static_cast<std::size_t>((n - 1) * k);
   EXPECT_EQ(m.num_cells(), 512u - removed);
-  EXPECT_EQ(r.merged, static_cast<std::size_t>(by_size[2] + by_size[4] + by_size[8]));
+  EXPECT_EQ(r.merged,
+            static_cast<std::size_t>(by_size[2] + by_size[4] + by_size[8]));
   for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
     if (m.is_alive(CellId(c))) {
       EXPECT_NEAR(hex_scaled_jacobian(m.cell_points(CellId(c))), 1.0, 1e-12);
@@ -601,10 +613,12 @@ TEST(CoarsenBlock, DicedMeshBlocks) {
     if (at.merged) ++by_size[at.n_cells];
     if (!at.merged && check) {
       ++refusals_checked;
-      EXPECT_TRUE(same_mesh(before, m)) << "refusal changed the mesh: " << at.rule;
+      EXPECT_TRUE(same_mesh(before, m))
+          << "refusal changed the mesh: " << at.rule;
     }
   }
-  for (const auto& [n, k] : by_size) std::printf("  %d-cell merges: %d\n", n, k);
+  for (const auto& [n, k] : by_size)
+    std::printf("  %d-cell merges: %d\n", n, k);
   EXPECT_GT(by_size[2], 10);
   EXPECT_GT(by_size[4] + by_size[8], 0);
   EXPECT_GT(refusals_checked, 50);
@@ -632,12 +646,12 @@ CellId cell_at(const HexMesh& m, int i, int j, int k) {
 HexMesh box_without(int n, const std::vector<std::array<int, 3>>& holes) {
   const HexMesh b = box_mesh(n, n, n, n, n, n);
   HexMesh m;
-  for (std::size_t v = 0; v < b.num_node_slots(); ++v) m.add_node(b.point(NodeId(v)));
+  for (std::size_t v = 0; v < b.num_node_slots(); ++v)
+    m.add_node(b.point(NodeId(v)));
   for (std::size_t c = 0; c < b.num_cell_slots(); ++c) {
     const Point x = b.point(b.corners(CellId(c))[0]);
     bool hole = false;
-    for (const auto& h : holes)
-      hole |= x == Point(h[0], h[1], h[2]);
+    for (const auto& h : holes) hole |= x == Point(h[0], h[1], h[2]);
     if (!hole) m.add_hex(b.corners(CellId(c)));
   }
   m.build_adjacency();
@@ -646,13 +660,15 @@ HexMesh box_without(int n, const std::vector<std::array<int, 3>>& holes) {
 
 // Only the pair {x, y} may merge.
 std::function<bool(CellId, CellId)> only(CellId x, CellId y) {
-  return [x, y](CellId a, CellId b) { return (a == x && b == y) || (a == y && b == x); };
+  return [x, y](CellId a, CellId b) {
+    return (a == x && b == y) || (a == y && b == x);
+  };
 }
 
 // One attempt at grid node (i, j, k) of an n^3 box; the refusal must name
 // `rule` and leave the mesh exactly as it was.
-void expect_refused(HexMesh& m, CoarsenOptions o, int n, std::array<int, 3> node,
-                    const std::string& rule) {
+void expect_refused(HexMesh& m, CoarsenOptions o, int n,
+                    std::array<int, 3> node, const std::string& rule) {
   Coarsener co(m, o);
   const HexMesh before = m;
   const auto at = co.coarsen_at(grid_node(node[0], node[1], node[2], n, n));
@@ -689,7 +705,8 @@ TEST(CoarsenRule, Material) {
   HexMesh m = box_mesh(4, 4, 4, 4, 4, 4);
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
-      for (int k = 0; k < 4; ++k) m.set_material(cell_at(m, i, j, k), (i + j + k) % 2);
+      for (int k = 0; k < 4; ++k)
+        m.set_material(cell_at(m, i, j, k), (i + j + k) % 2);
   expect_refused(m, {}, 4, {2, 2, 2}, "material");
 }
 
@@ -697,9 +714,11 @@ TEST(CoarsenRule, Generation) {
   // p + q merged first (2 cubes); p and r (1 cube) then share r's full x-
   // face, but are of different generations
   HexMesh m = box_mesh(4, 4, 4, 4, 4, 4);
-  const CellId p = cell_at(m, 1, 1, 1), q = cell_at(m, 2, 1, 1), r = cell_at(m, 3, 1, 1);
+  const CellId p = cell_at(m, 1, 1, 1), q = cell_at(m, 2, 1, 1),
+               r = cell_at(m, 3, 1, 1);
   Coarsener co(m, {.max_cells = 2, .pair_filter = [&](CellId a, CellId b) {
-                     return (a == p && (b == q || b == r)) || (b == p && (a == q || a == r));
+                     return (a == p && (b == q || b == r)) ||
+                            (b == p && (a == q || a == r));
                    }});
   ASSERT_TRUE(co.coarsen_at(grid_node(2, 1, 1, 4, 4)).merged);
   const HexMesh before = m;
@@ -712,8 +731,8 @@ TEST(CoarsenRule, Generation) {
 TEST(CoarsenRule, FaceMatch) {
   // no pair of the node's hexes may merge (every pair filtered out)
   HexMesh m = box_mesh(4, 4, 4, 4, 4, 4);
-  expect_refused(m, {.pair_filter = [](CellId, CellId) { return false; }}, 4, {2, 2, 2},
-                 "face-match");
+  expect_refused(m, {.pair_filter = [](CellId, CellId) { return false; }}, 4,
+                 {2, 2, 2}, "face-match");
 }
 
 TEST(CoarsenRule, BinaryGrading) {
@@ -741,18 +760,24 @@ TEST(CoarsenRule, BoundaryMismatch) {
   // a step in the top face: one hex of the pair has the boundary above it,
   // the other a hex (the edge check's angle opened, or element-edge wins)
   HexMesh m = box_without(4, {{2, 2, 3}});
-  expect_refused(m, {.edge_angle_deg = 179, .max_cells = 2,
-                     .pair_filter = only(cell_at(m, 1, 2, 2), cell_at(m, 2, 2, 2))},
-                 4, {2, 2, 2}, "boundary-mismatch");
+  expect_refused(
+      m,
+      {.edge_angle_deg = 179,
+       .max_cells = 2,
+       .pair_filter = only(cell_at(m, 1, 2, 2), cell_at(m, 2, 2, 2))},
+      4, {2, 2, 2}, "boundary-mismatch");
 }
 
 TEST(CoarsenRule, Dimple) {
   // two interior hexes sharing a face whose corner is on the surface (the
   // rim of a hole in the top face)
   HexMesh m = box_without(4, {{2, 2, 3}});
-  expect_refused(m, {.edge_angle_deg = 179, .max_cells = 2,
-                     .pair_filter = only(cell_at(m, 1, 1, 2), cell_at(m, 2, 1, 2))},
-                 4, {2, 1, 2}, "dimple");
+  expect_refused(
+      m,
+      {.edge_angle_deg = 179,
+       .max_cells = 2,
+       .pair_filter = only(cell_at(m, 1, 1, 2), cell_at(m, 2, 1, 2))},
+      4, {2, 1, 2}, "dimple");
 }
 
 TEST(CoarsenRule, BoundaryPlane) {
@@ -760,9 +785,11 @@ TEST(CoarsenRule, BoundaryPlane) {
   // whose faces are not exactly coplanar
   HexMesh m = box_mesh(4, 4, 4, 4, 4, 4);
   m.set_point(grid_node(2, 2, 4, 4, 4), Point(2, 2, 4.05));
-  expect_refused(m, {.max_cells = 2,
-                     .pair_filter = only(cell_at(m, 1, 1, 3), cell_at(m, 2, 1, 3))},
-                 4, {2, 1, 4}, "boundary-plane");
+  expect_refused(
+      m,
+      {.max_cells = 2,
+       .pair_filter = only(cell_at(m, 1, 1, 3), cell_at(m, 2, 1, 3))},
+      4, {2, 1, 4}, "boundary-plane");
 }
 
 TEST(CoarsenRule, VerificationDistorted) {
@@ -775,7 +802,8 @@ TEST(CoarsenRule, VerificationDistorted) {
     if (x.minCoeff() > 0.5 && x.maxCoeff() < 3.5)
       m.set_point(NodeId(v), x + Point(d(jit), d(jit), d(jit)));
   }
-  expect_refused(m, {.min_scaled_jacobian = 0.999}, 4, {2, 2, 2}, "verification: distorted");
+  expect_refused(m, {.min_scaled_jacobian = 0.999}, 4, {2, 2, 2},
+                 "verification: distorted");
 }
 
 // The rules that need a graded or diced mesh to arise (grading, the wedge
@@ -801,10 +829,13 @@ TEST(CoarsenRule, GradingWedgeInvertedOnSweeps) {
   };
   sweep(box_mesh(40, 4, 4, 40, 4, 4), {.max_cells = 2});
   sweep(dice(kuhn_tets(3, 0.2, 5)), {.min_scaled_jacobian = 0});
-  sweep(dice(kuhn_tets(4, 0.25, 9)), {.min_scaled_jacobian = 0, .max_cells = 2});
-  for (const auto& [r, n] : seen) std::printf("  refused %-40s %d\n", r.c_str(), n);
+  sweep(dice(kuhn_tets(4, 0.25, 9)),
+        {.min_scaled_jacobian = 0, .max_cells = 2});
+  for (const auto& [r, n] : seen)
+    std::printf("  refused %-40s %d\n", r.c_str(), n);
   EXPECT_GT(seen["grading"], 0);
   EXPECT_GT(seen["verification: wedge"], 0);
   EXPECT_GT(seen["edge-check: on an element edge between two free faces"], 0);
-  EXPECT_GT(seen["verification: inverted"] + seen["verification: distorted"], 0);
+  EXPECT_GT(seen["verification: inverted"] + seen["verification: distorted"],
+            0);
 }

@@ -1,7 +1,7 @@
+#include "hexmesh/dice.h"
 #include "core/error.h"
 #include "core/predicates.h"
 #include "fixtures.h"
-#include "hexmesh/dice.h"
 #include "hexmesh/generate.h"
 #include "hexmesh/quality/metrics.h"
 
@@ -76,10 +76,10 @@ void expect_dicing_invariants(const TetMesh& tm, const DiceOptions& opt = {}) {
     const CellId id(c);
     EXPECT_EQ(h.material(id), tm.material(TetId(c / 4)));
     // corner 0 is the tet vertex
-    EXPECT_EQ(h.corners(id)[0], tm.tet(TetId(c / 4))[c % 4 == 0 ? 0
-                                  : c % 4 == 1 ? 1
-                                  : c % 4 == 2 ? 2
-                                               : 3]);
+    EXPECT_EQ(h.corners(id)[0], tm.tet(TetId(c / 4))[c % 4 == 0   ? 0
+                                                     : c % 4 == 1 ? 1
+                                                     : c % 4 == 2 ? 2
+                                                                  : 3]);
   }
 }
 
@@ -218,24 +218,24 @@ double mean_sj(const HexMesh& h) {
 // Badly shaped tets: needles, caps, slivers, wedges, spindles.
 std::vector<std::pair<std::string, TetMesh>> bad_tets() {
   std::vector<std::pair<std::string, TetMesh>> v;
-  v.emplace_back("needle", one_tet({0, 0, 0}, {1, 0, 0}, {0.5, 0.8, 0},
-                                   {0.5, 0.3, 12}));
-  v.emplace_back("needle2", one_tet({0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0},
-                                    {3, 2, 1}));
-  v.emplace_back("cap", one_tet({0, 0, 0}, {1, 0, 0}, {0.5, 0.9, 0},
-                                {0.5, 0.3, 0.05}));
-  v.emplace_back("cap2", one_tet({0, 0, 0}, {4, 0, 0}, {1, 3, 0},
-                                 {1.6, 1.1, 0.2}));
-  v.emplace_back("sliver", one_tet({0, 0, 0}, {1, 0, 0.05}, {1, 1, 0},
-                                   {0, 1, 0.05}));
-  v.emplace_back("sliver2", one_tet({0, 0, 0}, {2, 0, 0.2}, {2, 1, 0},
-                                    {0, 1, 0.2}));
-  v.emplace_back("wedge", one_tet({0, 0, 0}, {0.05, 0.02, 0}, {1, 1, 0},
-                                  {0.3, 0.8, 1}));
-  v.emplace_back("wedge2", one_tet({0, 0, 0}, {1, 0, 0}, {0.5, 0, 1},
-                                   {0.5, 0.15, 0.5}));
-  v.emplace_back("spindle", one_tet({0, 0, 0}, {10, 0, 0}, {5, 0.5, 0},
-                                    {5, 0, 0.5}));
+  v.emplace_back("needle",
+                 one_tet({0, 0, 0}, {1, 0, 0}, {0.5, 0.8, 0}, {0.5, 0.3, 12}));
+  v.emplace_back("needle2",
+                 one_tet({0, 0, 0}, {0.1, 0, 0}, {0, 0.1, 0}, {3, 2, 1}));
+  v.emplace_back(
+      "cap", one_tet({0, 0, 0}, {1, 0, 0}, {0.5, 0.9, 0}, {0.5, 0.3, 0.05}));
+  v.emplace_back("cap2",
+                 one_tet({0, 0, 0}, {4, 0, 0}, {1, 3, 0}, {1.6, 1.1, 0.2}));
+  v.emplace_back("sliver",
+                 one_tet({0, 0, 0}, {1, 0, 0.05}, {1, 1, 0}, {0, 1, 0.05}));
+  v.emplace_back("sliver2",
+                 one_tet({0, 0, 0}, {2, 0, 0.2}, {2, 1, 0}, {0, 1, 0.2}));
+  v.emplace_back("wedge",
+                 one_tet({0, 0, 0}, {0.05, 0.02, 0}, {1, 1, 0}, {0.3, 0.8, 1}));
+  v.emplace_back("wedge2",
+                 one_tet({0, 0, 0}, {1, 0, 0}, {0.5, 0, 1}, {0.5, 0.15, 0.5}));
+  v.emplace_back("spindle",
+                 one_tet({0, 0, 0}, {10, 0, 0}, {5, 0.5, 0}, {5, 0, 0.5}));
   return v;
 }
 
@@ -314,8 +314,7 @@ TEST(DiceCentroid, ShapeMovesTheCentroidAndHelps) {
 }
 
 TEST(DiceCentroid, RegularTetKeepsTheCentre) {
-  const TetMesh tm =
-      one_tet({1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1});
+  const TetMesh tm = one_tet({1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1});
   const HexMesh hs = dice(tm, {.centroid = CentroidPlacement::shape});
   EXPECT_LT(hs.point(NodeId(14)).norm(), 1e-12);
   const HexMesh hv = dice(tm);

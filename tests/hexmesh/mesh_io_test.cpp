@@ -3,8 +3,8 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "fixtures.h"
-#include "mesh_test_support.h"
 #include "hexmesh/generate.h"
+#include "mesh_test_support.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -42,7 +42,8 @@ HexMesh awkward_mesh(bool transitions) {
     m.set_point(NodeId(v), p);
   }
   for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
-    m.set_material(CellId(c), static_cast<int>((c * 7) % 3) + (c == 3 ? 10 : 0));
+    m.set_material(CellId(c),
+                   static_cast<int>((c * 7) % 3) + (c == 3 ? 10 : 0));
   m.material_names()[0] = "steel";
   m.material_names()[2] = "aluminium alloy 6061";
   // a mid-list dead node: add an unused node, kill it
@@ -51,8 +52,8 @@ HexMesh awkward_mesh(bool transitions) {
   const NodeId face = m.add_node(Point(0.05, 0.05, 0.0));
   m.remove_node(extra);
   if (transitions) {
-    m.set_slot(CellId(0), 8, mid);     // midedge (0,1)
-    m.set_slot(CellId(0), 24, face);   // midface z-
+    m.set_slot(CellId(0), 8, mid);    // midedge (0,1)
+    m.set_slot(CellId(0), 24, face);  // midface z-
     m.set_slot(CellId(5), 19, mid);
   }
   const NodeId tail = m.add_node(Point(7, 7, 7));
@@ -118,7 +119,9 @@ TEST_F(MeshIo, MshRoundTrip) {
   EXPECT_EQ(r.material_names().at(0), "steel");
   EXPECT_EQ(r.material_names().at(2), "aluminium alloy 6061");
   // the writer's "material_<id>" for an unnamed material reads as no name
-  EXPECT_EQ(read_file(path("a.msh")).find("\"material_1\"") != std::string::npos, true);
+  EXPECT_EQ(
+      read_file(path("a.msh")).find("\"material_1\"") != std::string::npos,
+      true);
   EXPECT_EQ(r.material_names().count(1), 0u);
   EXPECT_EQ(r.material_names().count(10), 0u);
   EXPECT_EQ(r.material_names(), m.material_names());
@@ -130,7 +133,8 @@ TEST_F(MeshIo, VtuRoundTripWithFields) {
   const HexMesh m = awkward_mesh(true);
   WriteOptions opt;
   std::vector<double> q;
-  for (std::size_t i = 0; i < m.num_cells(); ++i) q.push_back(0.1 * static_cast<double>(i));
+  for (std::size_t i = 0; i < m.num_cells(); ++i)
+    q.push_back(0.1 * static_cast<double>(i));
   opt.cell_fields.push_back({"scaled_jacobian", q});
   write_hex_mesh(m, path("a.vtu"), opt);
   const HexMesh r = read_hex_mesh(path("a.vtu"));
@@ -209,7 +213,8 @@ TEST_F(MeshIo, ReadsGmshAndMeshioSamples) {
       read_mesh(kFormats + f);
       ADD_FAILURE() << f << " should be refused";
     } catch (const InvalidInput& e) {
-      EXPECT_NE(std::string(e.what()).find("mixed tets and hexes"), std::string::npos);
+      EXPECT_NE(std::string(e.what()).find("mixed tets and hexes"),
+                std::string::npos);
       EXPECT_NE(std::string(e.what()).find(f), std::string::npos);
     }
   }
@@ -219,7 +224,8 @@ TEST_F(MeshIo, SkipsOtherElementKinds) {
   // gmsh-style 4.1 with boundary quads and points, sparse node tags
   const std::string msh41 =
       "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n"
-      "$Entities\n0 0 1 1\n7 0 0 0 1 1 0 0 0\n3 0 0 0 1 1 1 1 42 1 7\n$EndEntities\n"
+      "$Entities\n0 0 1 1\n7 0 0 0 1 1 0 0 0\n3 0 0 0 1 1 1 1 42 1 "
+      "7\n$EndEntities\n"
       "$Comments\nanything $Nodes here\n$EndComments\n"
       "$Nodes\n1 8 10 80\n3 3 0 8\n10\n20\n30\n40\n50\n60\n70\n80\n"
       "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n$EndNodes\n"
@@ -277,7 +283,8 @@ std::string b64(const std::string& bytes) {
 
 template <class T>
 std::string raw(const std::vector<T>& v) {
-  return std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  return std::string(reinterpret_cast<const char*>(v.data()),
+                     v.size() * sizeof(T));
 }
 
 template <class H>
@@ -298,8 +305,8 @@ std::string vtk_binary_file(bool appended, bool raw_appended, bool u64,
   const std::vector<std::string> blobs = {raw(pts), raw(conn), raw(off),
                                           raw(types), raw(mat)};
   auto enc = [&](const std::string& d) {
-    const std::string h = u64 ? with_header<std::uint64_t>(d)
-                              : with_header<std::uint32_t>(d);
+    const std::string h =
+        u64 ? with_header<std::uint64_t>(d) : with_header<std::uint32_t>(d);
     if (!separate_header) return b64(h);
     return b64(h.substr(0, u64 ? 8 : 4)) + b64(d);
   };
@@ -309,29 +316,38 @@ std::string vtk_binary_file(bool appended, bool raw_appended, bool u64,
   for (const auto& d : blobs) {
     offsets.push_back(app.size());
     if (raw_appended)
-      app += u64 ? with_header<std::uint64_t>(d) : with_header<std::uint32_t>(d);
+      app +=
+          u64 ? with_header<std::uint64_t>(d) : with_header<std::uint32_t>(d);
     else
       app += enc(d);
     inl.push_back(enc(d));
   }
   auto arr = [&](const char* type, const char* name, int comp, std::size_t k) {
     std::string s = std::string("<DataArray type=\"") + type + "\" Name=\"" +
-                    name + "\" NumberOfComponents=\"" + std::to_string(comp) + "\"";
+                    name + "\" NumberOfComponents=\"" + std::to_string(comp) +
+                    "\"";
     if (appended)
-      return s + " format=\"appended\" offset=\"" + std::to_string(offsets[k]) + "\"/>\n";
+      return s + " format=\"appended\" offset=\"" + std::to_string(offsets[k]) +
+             "\"/>\n";
     return s + " format=\"binary\">\n  " + inl[k] + "\n</DataArray>\n";
   };
-  std::string f = std::string("<?xml version=\"1.0\"?>\n<!-- written like VTK -->\n"
-                  "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"") +
-                  (u64 ? "UInt64" : "UInt32") + "\">\n<UnstructuredGrid>\n"
-                  "<Piece NumberOfPoints=\"8\" NumberOfCells=\"2\">\n<CellData Scalars=\"material\">\n" +
+  std::string f = std::string(
+                      "<?xml version=\"1.0\"?>\n<!-- written like VTK -->\n"
+                      "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
+                      "byte_order=\"LittleEndian\" header_type=\"") +
+                  (u64 ? "UInt64" : "UInt32") +
+                  "\">\n<UnstructuredGrid>\n"
+                  "<Piece NumberOfPoints=\"8\" NumberOfCells=\"2\">\n<CellData "
+                  "Scalars=\"material\">\n" +
                   arr("Int32", "material", 1, 4) + "</CellData>\n<Points>\n" +
                   arr("Float64", "Points", 3, 0) + "</Points>\n<Cells>\n" +
-                  arr("Int64", "connectivity", 1, 1) + arr("Int64", "offsets", 1, 2) +
-                  arr("UInt8", "types", 1, 3) + "</Cells>\n</Piece>\n</UnstructuredGrid>\n";
+                  arr("Int64", "connectivity", 1, 1) +
+                  arr("Int64", "offsets", 1, 2) + arr("UInt8", "types", 1, 3) +
+                  "</Cells>\n</Piece>\n</UnstructuredGrid>\n";
   if (appended)
-    f += std::string("<AppendedData encoding=\"") + (raw_appended ? "raw" : "base64") +
-         "\">\n   _" + app + "\n</AppendedData>\n";
+    f += std::string("<AppendedData encoding=\"") +
+         (raw_appended ? "raw" : "base64") + "\">\n   _" + app +
+         "\n</AppendedData>\n";
   return f + "</VTKFile>\n";
 }
 
@@ -344,14 +360,16 @@ TEST_F(MeshIo, ReadsVtkBinaryEncodings) {
           if (!appended && rawa) continue;
           const std::string name = "b" + std::to_string(k++) + ".vtu";
           SCOPED_TRACE(name + (appended ? " appended" : " inline") +
-                       (rawa ? " raw" : " base64") + (u64 ? " UInt64" : " UInt32") +
+                       (rawa ? " raw" : " base64") +
+                       (u64 ? " UInt64" : " UInt32") +
                        (sep ? " separate header" : ""));
-          const MeshContents c =
-              read_mesh_contents(put(name, vtk_binary_file(appended, rawa, u64, sep)));
+          const MeshContents c = read_mesh_contents(
+              put(name, vtk_binary_file(appended, rawa, u64, sep)));
           ASSERT_EQ(c.points.size(), 8u);
           ASSERT_EQ(c.hexes.size(), 1u);
           EXPECT_EQ(c.skipped_elements, 1u);
-          EXPECT_EQ(c.hexes[0], (std::array<std::uint32_t, 8>{0, 1, 2, 3, 4, 5, 6, 7}));
+          EXPECT_EQ(c.hexes[0],
+                    (std::array<std::uint32_t, 8>{0, 1, 2, 3, 4, 5, 6, 7}));
           EXPECT_EQ(c.hex_materials[0], 3);
           EXPECT_EQ(c.points[6], Point(1, 1, 1));
         }
@@ -377,17 +395,24 @@ const std::string kTthNodes =
     "1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n5 0 0 1\n6 1 0 1\n7 1 1 1\n8 0 1 1\n";
 const std::string kTthZeros = " 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0\n";
 const std::string kVtuHead =
-    "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\">\n"
+    "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" "
+    "version=\"1.0\">\n"
     "<UnstructuredGrid>\n";
 
 std::string vtu(const std::string& np, const std::string& points,
                 const std::string& conn, const std::string& types = "12") {
-  return kVtuHead + "<Piece NumberOfPoints=\"" + np + "\" NumberOfCells=\"1\">\n"
-         "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">" +
-         points + "</DataArray></Points>\n<Cells>\n"
-         "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">" + conn +
-         "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">8</DataArray>\n"
-         "<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">" + types +
+  return kVtuHead + "<Piece NumberOfPoints=\"" + np +
+         "\" NumberOfCells=\"1\">\n"
+         "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" "
+         "format=\"ascii\">" +
+         points +
+         "</DataArray></Points>\n<Cells>\n"
+         "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">" +
+         conn +
+         "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" "
+         "format=\"ascii\">8</DataArray>\n"
+         "<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">" +
+         types +
          "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
 }
 const std::string kPts8 = "0 0 0 1 0 0 1 1 0 0 1 0 0 0 1 1 0 1 1 1 1 0 1 1";
@@ -397,26 +422,47 @@ std::vector<Bad> bad_cases() {
   std::mt19937 rng(7);
   for (int i = 0; i < 4000; ++i) garbage += static_cast<char>(rng() & 0xff);
   return {
-      {"trunc_nodes.msh", kMshHead + "$Nodes\n1 8 1 8\n3 1 0 8\n1\n2\n3\n", "exceeds"},
-      {"trunc_nodes2.msh", kMshHead + "$Nodes\n1 2 1 2\n3 1 0 2\n1\n2\n0 0 0\n1 0 0\n"
-                           "$EndNodes\n$Elements\n1 1 1 1\n3 1 4 1\n1 1 2",
+      {"trunc_nodes.msh", kMshHead + "$Nodes\n1 8 1 8\n3 1 0 8\n1\n2\n3\n",
+       "exceeds"},
+      {"trunc_nodes2.msh",
+       kMshHead + "$Nodes\n1 2 1 2\n3 1 0 2\n1\n2\n0 0 0\n1 0 0\n"
+                  "$EndNodes\n$Elements\n1 1 1 1\n3 1 4 1\n1 1 2",
        "end of file"},
-      {"wrong_count.msh", kMshHead + "$Nodes\n1 9 1 8\n3 1 0 8\n1\n2\n3\n4\n5\n6\n7\n8\n"
-                          "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n$EndNodes\n",
+      {"wrong_count.msh",
+       kMshHead + "$Nodes\n1 9 1 8\n3 1 0 8\n1\n2\n3\n4\n5\n6\n7\n8\n"
+                  "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 "
+                  "1\n$EndNodes\n",
        "announced"},
-      {"word.msh", kMshHead + "$Nodes\n1 1 1 1\n3 1 0 1\n1\n0 zero 0\n$EndNodes\n", "line 8"},
-      {"nan.msh", kMshHead + "$Nodes\n1 1 1 1\n3 1 0 1\n1\nnan 0 0\n$EndNodes\n", "not finite"},
-      {"inf.msh", kMshHead + "$Nodes\n1 1 1 1\n3 1 0 1\n1\n0 inf 0\n$EndNodes\n", "not finite"},
-      {"missing_node.msh", kMshHead + kMshNodes +
-           "$Elements\n1 1 1 1\n3 1 5 1\n1 1 2 3 4 5 6 7 9\n$EndElements\n", "missing node 9"},
-      {"dup_node.msh", kMshHead + "$Nodes\n1 2 1 1\n3 1 0 2\n1\n1\n0 0 0\n1 0 0\n$EndNodes\n",
+      {"word.msh",
+       kMshHead + "$Nodes\n1 1 1 1\n3 1 0 1\n1\n0 zero 0\n$EndNodes\n",
+       "line 8"},
+      {"nan.msh",
+       kMshHead + "$Nodes\n1 1 1 1\n3 1 0 1\n1\nnan 0 0\n$EndNodes\n",
+       "not finite"},
+      {"inf.msh",
+       kMshHead + "$Nodes\n1 1 1 1\n3 1 0 1\n1\n0 inf 0\n$EndNodes\n",
+       "not finite"},
+      {"missing_node.msh",
+       kMshHead + kMshNodes +
+           "$Elements\n1 1 1 1\n3 1 5 1\n1 1 2 3 4 5 6 7 9\n$EndElements\n",
+       "missing node 9"},
+      {"dup_node.msh",
+       kMshHead + "$Nodes\n1 2 1 1\n3 1 0 2\n1\n1\n0 0 0\n1 0 0\n$EndNodes\n",
        "duplicate node tag"},
-      {"neg_node.msh", kMshHead + "$Nodes\n1 1 1 1\n3 1 0 1\n-4\n0 0 0\n$EndNodes\n", "out of range"},
-      {"huge.msh", kMshHead + "$Nodes\n1 900000000000 1 9\n3 1 0 8\n", "exceeds"},
-      {"huge_elems.msh", kMshHead + kMshNodes + "$Elements\n1 99999999999 1 1\n", "exceeds"},
-      {"extra_node.msh", kMshHead + kMshNodes +
-           "$Elements\n1 1 1 1\n3 1 5 1\n1 1 2 3 4 5 6 7 8 8\n$EndElements\n", "more than 8"},
-      {"no_end.msh", kMshHead + kMshNodes + "$Elements\n1 1 1 1\n3 1 5 1\n1 1 2 3 4 5 6 7 8\n",
+      {"neg_node.msh",
+       kMshHead + "$Nodes\n1 1 1 1\n3 1 0 1\n-4\n0 0 0\n$EndNodes\n",
+       "out of range"},
+      {"huge.msh", kMshHead + "$Nodes\n1 900000000000 1 9\n3 1 0 8\n",
+       "exceeds"},
+      {"huge_elems.msh",
+       kMshHead + kMshNodes + "$Elements\n1 99999999999 1 1\n", "exceeds"},
+      {"extra_node.msh",
+       kMshHead + kMshNodes +
+           "$Elements\n1 1 1 1\n3 1 5 1\n1 1 2 3 4 5 6 7 8 8\n$EndElements\n",
+       "more than 8"},
+      {"no_end.msh",
+       kMshHead + kMshNodes +
+           "$Elements\n1 1 1 1\n3 1 5 1\n1 1 2 3 4 5 6 7 8\n",
        "$EndElements"},
       {"elems_first.msh", kMshHead + kMshElems + kMshNodes, "before $Nodes"},
       {"version.msh", "$MeshFormat\n3.0 0 8\n$EndMeshFormat\n", "version"},
@@ -433,34 +479,56 @@ std::vector<Bad> bad_cases() {
       {"order.tth", kTth2 + "2 0 0 0\n1 1 0 0\n", "increase"},
       {"neg.tth", kTth2 + "-1 0 0 0\n1 0 0 0\n", "out of range"},
       {"huge.tth", "TTHEX 1\nMATERIALS 0\nNODES 99999999999\n", "exceeds"},
-      {"huge_id.tth", "TTHEX 1\nMATERIALS 0\nNODES 1\n4000000000 0 0 0\n", "out of range"},
-      {"missing.tth", kTthHead + kTthNodes + "HEXES 1\n1 0 1 2 3 4 5 6 7 9" + kTthZeros + "END\n",
+      {"huge_id.tth", "TTHEX 1\nMATERIALS 0\nNODES 1\n4000000000 0 0 0\n",
+       "out of range"},
+      {"missing.tth",
+       kTthHead + kTthNodes + "HEXES 1\n1 0 1 2 3 4 5 6 7 9" + kTthZeros +
+           "END\n",
        "missing node 9"},
-      {"corner0.tth", kTthHead + kTthNodes + "HEXES 1\n1 0 1 2 3 4 5 6 7 0" + kTthZeros + "END\n",
+      {"corner0.tth",
+       kTthHead + kTthNodes + "HEXES 1\n1 0 1 2 3 4 5 6 7 0" + kTthZeros +
+           "END\n",
        "corner slot 7"},
-      {"hexid.tth", kTthHead + kTthNodes + "HEXES 1\n2 0 1 2 3 4 5 6 7 8" + kTthZeros + "END\n",
+      {"hexid.tth",
+       kTthHead + kTthNodes + "HEXES 1\n2 0 1 2 3 4 5 6 7 8" + kTthZeros +
+           "END\n",
        "hex id 2"},
-      {"slot27.tth", kTthHead + kTthNodes + "HEXES 1\n1 0 1 2 3 4 5 6 7 8 0" + kTthZeros + "END\n",
+      {"slot27.tth",
+       kTthHead + kTthNodes + "HEXES 1\n1 0 1 2 3 4 5 6 7 8 0" + kTthZeros +
+           "END\n",
        "more than 26"},
       {"after.tth", kTthHead + kTthNodes + "HEXES 0\nEND\nmore\n", "after END"},
-      {"matdup.tth", "TTHEX 1\nMATERIALS 2\n1 a\n1 b\nNODES 0\nHEXES 0\nEND\n", "twice"},
+      {"matdup.tth", "TTHEX 1\nMATERIALS 2\n1 a\n1 b\nNODES 0\nHEXES 0\nEND\n",
+       "twice"},
       {"garbage.tth", "TTHEX 1\n" + garbage, "line"},
       {"notvtk.vtu", "<html></html>", "VTKFile"},
-      {"polydata.vtu", "<VTKFile type=\"PolyData\"></VTKFile>", "UnstructuredGrid"},
+      {"polydata.vtu", "<VTKFile type=\"PolyData\"></VTKFile>",
+       "UnstructuredGrid"},
       {"huge.vtu", vtu("99999999999", kPts8, "0 1 2 3 4 5 6 7"), "exceed"},
       {"fewpts.vtu", vtu("8", "0 0 0 1", "0 1 2 3 4 5 6 7"), "values"},
-      {"word.vtu", vtu("8", kPts8.substr(0, kPts8.size() - 1) + "x", "0 1 2 3 4 5 6 7"), "expected"},
-      {"nan.vtu", vtu("8", "nan" + kPts8.substr(1), "0 1 2 3 4 5 6 7"), "not finite"},
+      {"word.vtu",
+       vtu("8", kPts8.substr(0, kPts8.size() - 1) + "x", "0 1 2 3 4 5 6 7"),
+       "expected"},
+      {"nan.vtu", vtu("8", "nan" + kPts8.substr(1), "0 1 2 3 4 5 6 7"),
+       "not finite"},
       {"conn.vtu", vtu("8", kPts8, "0 1 2 3 4 5 6 8"), "missing point 8"},
       {"negconn.vtu", vtu("8", kPts8, "0 1 2 3 4 5 6 -1"), "missing point"},
       {"shorthex.vtu", vtu("8", kPts8, "0 1 2 3 4 5 6 7", "10"), "has 8 nodes"},
       {"trunc.vtu", vtu("8", kPts8, "0 1 2 3 4 5 6 7").substr(0, 300), "line"},
-      {"badb64.vtu", kVtuHead + "<Piece NumberOfPoints=\"1\" NumberOfCells=\"0\">\n"
-           "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"binary\">"
-           "GAAAAA!!!!</DataArray></Points></Piece></UnstructuredGrid></VTKFile>", "binary"},
-      {"shortb64.vtu", kVtuHead + "<Piece NumberOfPoints=\"1\" NumberOfCells=\"0\">\n"
-           "<Points><DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"binary\">"
-           "GAAAAA==AAAA</DataArray></Points></Piece></UnstructuredGrid></VTKFile>", "truncated"},
+      {"badb64.vtu",
+       kVtuHead + "<Piece NumberOfPoints=\"1\" NumberOfCells=\"0\">\n"
+                  "<Points><DataArray type=\"Float64\" "
+                  "NumberOfComponents=\"3\" format=\"binary\">"
+                  "GAAAAA!!!!</DataArray></Points></Piece></UnstructuredGrid></"
+                  "VTKFile>",
+       "binary"},
+      {"shortb64.vtu",
+       kVtuHead + "<Piece NumberOfPoints=\"1\" NumberOfCells=\"0\">\n"
+                  "<Points><DataArray type=\"Float64\" "
+                  "NumberOfComponents=\"3\" format=\"binary\">"
+                  "GAAAAA==AAAA</DataArray></Points></Piece></"
+                  "UnstructuredGrid></VTKFile>",
+       "truncated"},
       {"garbage.vtu", kVtuHead + garbage, "line"},
       {"unknown.xyz", "whatever", "unknown mesh format"},
   };
@@ -504,7 +572,8 @@ TEST_F(MeshIo, CorruptedFilesNeverCrash) {
         t.resize(rng() % t.size());
       } else {
         const int flips = 1 + static_cast<int>(rng() % 3);
-        for (int k = 0; k < flips; ++k) t[rng() % t.size()] = static_cast<char>(rng() & 0xff);
+        for (int k = 0; k < flips; ++k)
+          t[rng() % t.size()] = static_cast<char>(rng() & 0xff);
       }
       std::ofstream(p, std::ios::binary | std::ios::trunc) << t;
       try {
@@ -525,7 +594,9 @@ TEST_F(MeshIo, FailedWriteLeavesNoFile) {
   const HexMesh m = awkward_mesh(true);
   for (const char* ext : {".vtu", ".msh", ".tth"}) {
     const std::string p = path(std::string("missing_dir/x") + ext);
-    EXPECT_THROW(write_hex_mesh(m, p, {.cell_fields = {}, .drop_transitions = true}), IoError)
+    EXPECT_THROW(
+        write_hex_mesh(m, p, {.cell_fields = {}, .drop_transitions = true}),
+        IoError)
         << ext;
     EXPECT_FALSE(fs::exists(path("missing_dir"))) << ext;
   }

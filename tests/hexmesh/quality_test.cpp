@@ -95,7 +95,8 @@ TEST(HexQualityVerdict, ReportedDetJMatchesIsInverted) {
     EXPECT_EQ(is_inverted(hex_quality(x)), !(d > 0)) << "theta " << theta;
     if ((d > 0) != (min_detj_centroid_gauss(x) > 0)) ++disagree;
   }
-  std::printf("near theta* = %.17g the two summations disagree on %d of 800\n", lo, disagree);
+  std::printf("near theta* = %.17g the two summations disagree on %d of 800\n",
+              lo, disagree);
 }
 
 TEST(HexQualityVerdict, UnitCube) {
@@ -126,9 +127,9 @@ TEST(HexQualityVerdict, UnitCube) {
 
 // TEST(verdict, hex_test3_flat)
 TEST(HexQualityVerdict, FlatHex) {
-  const double c[8][3] = {{0, 0, 0},       {1, 0, 0},     {1, 1, 0},
-                          {0, 1, 0},       {0.1, 0.1, 0}, {0.9, 0.1, 0},
-                          {0.9, 0.9, 0},   {0.1, 0.9, 0}};
+  const double c[8][3] = {{0, 0, 0},     {1, 0, 0},     {1, 1, 0},
+                          {0, 1, 0},     {0.1, 0.1, 0}, {0.9, 0.1, 0},
+                          {0.9, 0.9, 0}, {0.1, 0.9, 0}};
   const HexQuality q = hex_quality(make_hex(c));
   EXPECT_EQ(q.skew, kMax);
   EXPECT_EQ(q.taper, kMax);
@@ -206,7 +207,8 @@ TEST(HexQualityThesis, KerlickKlopferShearedHex) {
     for (int i = 4; i < 8; ++i) x[i].x() += a;
     const HexQuality q = hex_quality(x);
     EXPECT_NEAR(q.kk_aspect_ratio_max, std::sqrt(1 + a * a), 1e-14);
-    const double th = std::acos(a / std::sqrt(1 + a * a)) * 180 / std::numbers::pi;
+    const double th =
+        std::acos(a / std::sqrt(1 + a * a)) * 180 / std::numbers::pi;
     EXPECT_NEAR(q.kk_skew_min_deg, th, 1e-11);
     EXPECT_NEAR(q.kk_skew_max_deg, 90, 1e-11);
     EXPECT_NEAR(q.detj_centroid, 0.125, 1e-15);
@@ -220,7 +222,8 @@ TEST(HexQualityThesis, KerlickKlopferShearedHex) {
   // the hex is outside
   HexPoints x = unit_cube();
   for (int i = 4; i < 8; ++i) x[i].x() += 1.5;
-  EXPECT_LT(hex_quality(x).kk_skew_min_deg, hex_acceptable_range("kk_skew_min_deg")->lo);
+  EXPECT_LT(hex_quality(x).kk_skew_min_deg,
+            hex_acceptable_range("kk_skew_min_deg")->lo);
   EXPECT_TRUE(outside_thesis_skew(hex_quality(x)));
   for (int i = 4; i < 8; ++i) x[i].x() -= 1.25;  // a = 0.25
   EXPECT_FALSE(outside_thesis_skew(hex_quality(x)));
@@ -289,20 +292,40 @@ TEST(HexQualityBatch, BitIdenticalToSingleHex) {
     HexPoints x = unit_cube();
     for (auto& p : x) p += Point(u(rng), u(rng), u(rng));
     switch (kind(rng)) {
-      case 0: x[corner(rng)] = x[corner(rng)]; break;    // coincident corners
-      case 1: for (auto& p : x) p.z() = 0; break;         // flat
-      case 2: for (auto& p : x) p *= 1e-200; break;       // tiny
-      case 3: for (auto& p : x) p *= 1e200; break;        // huge
-      case 4: x[corner(rng)].x() = std::numeric_limits<double>::quiet_NaN(); break;
-      case 5: x[corner(rng)].y() = std::numeric_limits<double>::infinity(); break;
-      case 6: x.fill(Point(1, 2, 3)); break;              // a point
-      case 7: x[corner(rng)].z() = -0.0; break;
-      default: break;
+      case 0:
+        x[corner(rng)] = x[corner(rng)];
+        break;  // coincident corners
+      case 1:
+        for (auto& p : x) p.z() = 0;
+        break;  // flat
+      case 2:
+        for (auto& p : x) p *= 1e-200;
+        break;  // tiny
+      case 3:
+        for (auto& p : x) p *= 1e200;
+        break;  // huge
+      case 4:
+        x[corner(rng)].x() = std::numeric_limits<double>::quiet_NaN();
+        break;
+      case 5:
+        x[corner(rng)].y() = std::numeric_limits<double>::infinity();
+        break;
+      case 6:
+        x.fill(Point(1, 2, 3));
+        break;  // a point
+      case 7:
+        x[corner(rng)].z() = -0.0;
+        break;
+      default:
+        break;
     }
     xs.push_back(x);
   }
-  auto same = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
-  for (std::size_t len : {std::size_t(1), std::size_t(3), std::size_t(8), std::size_t(13), xs.size()}) {
+  auto same = [](double a, double b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+  };
+  for (std::size_t len : {std::size_t(1), std::size_t(3), std::size_t(8),
+                          std::size_t(13), xs.size()}) {
     const std::span<const HexPoints> in(xs.data(), len);
     std::vector<double> sj(len), dj(len);
     hex_scaled_jacobians(in, sj);
@@ -378,9 +401,9 @@ TEST(MeshQuality, ThreadsGiveIdenticalResults) {
   for (unsigned t : {2u, 3u, 0u}) {
     const auto many = compute_quality(m, {.threads = t});
     ASSERT_EQ(one.size(), many.size());
-    EXPECT_EQ(std::memcmp(one.data(), many.data(),
-                          one.size() * sizeof(HexQuality)),
-              0)
+    EXPECT_EQ(
+        std::memcmp(one.data(), many.data(), one.size() * sizeof(HexQuality)),
+        0)
         << t;
   }
   const auto sj1 = compute_scaled_jacobian(m, {.threads = 1});
@@ -409,8 +432,9 @@ TEST(MeshQuality, SkipsDeadCellsAndSummarizes) {
     }
   }
   ASSERT_EQ(s.worst.size(), 10u);
-  for (const auto& w : s.worst) EXPECT_NE(w.id, 5);  // dead cell 4 (id 5) is not reported
-  EXPECT_GE(s.worst.back().id, 1);                     // ids count from 1
+  for (const auto& w : s.worst)
+    EXPECT_NE(w.id, 5);             // dead cell 4 (id 5) is not reported
+  EXPECT_GE(s.worst.back().id, 1);  // ids count from 1
   EXPECT_NEAR(s.worst[0].centroid.z(), 1, 1e-12);
   EXPECT_FALSE(format_summary(s).empty());
   EXPECT_FALSE(format_histograms(s).empty());

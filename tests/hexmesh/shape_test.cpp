@@ -1,9 +1,9 @@
+#include "hexmesh/element/shape.h"
 #include "core/error.h"
 #include "core/reference_hex.h"
 #include "fixtures.h"
-#include "hexmesh/generate.h"
-#include "hexmesh/element/shape.h"
 #include "hexmesh/element/transition.h"
+#include "hexmesh/generate.h"
 
 #include <gtest/gtest.h>
 
@@ -87,7 +87,8 @@ TEST(Shape, PartitionOfUnityAndLinearCompletenessAllLegalSubsets) {
         }
       }
       worst = std::max(worst, std::abs(sum - 1));
-      worst = std::max(worst, std::abs(lin - (a + b0 * p[0] + b1 * p[1] + b2 * p[2])));
+      worst = std::max(worst,
+                       std::abs(lin - (a + b0 * p[0] + b1 * p[1] + b2 * p[2])));
       for (int d = 0; d < 3; ++d) worst = std::max(worst, std::abs(dsum[d]));
       worst = std::max({worst, std::abs(grad[0] - b0), std::abs(grad[1] - b1),
                         std::abs(grad[2] - b2)});
@@ -105,7 +106,8 @@ TEST(Shape, KroneckerDeltaAllLegalSubsets) {
       const auto p = rst(i);
       transition_shape(m, p[0], p[1], p[2], sv);
       for (int k = 0; k < 26; ++k)
-        if (m & (1u << k)) worst = std::max(worst, std::abs(sv.n[k] - (k == i)));
+        if (m & (1u << k))
+          worst = std::max(worst, std::abs(sv.n[k] - (k == i)));
     }
   EXPECT_LT(worst, 1e-15);
 }
@@ -118,7 +120,9 @@ TEST(Shape, NoOptionalNodeIsTrilinear) {
         transition_shape(kCornerMask, r, s, t, sv);
         for (int a = 0; a < 8; ++a) {
           const auto& c = ref::kCornerRst[a];
-          EXPECT_NEAR(sv.n[a], 0.125 * (1 + c[0] * r) * (1 + c[1] * s) * (1 + c[2] * t), 1e-15);
+          EXPECT_NEAR(sv.n[a],
+                      0.125 * (1 + c[0] * r) * (1 + c[1] * s) * (1 + c[2] * t),
+                      1e-15);
         }
         EXPECT_EQ(kink_directions(kCornerMask), 0u);
       }
@@ -147,8 +151,8 @@ TEST(Shape, GradedEdgeIsPiecewiseLinear) {
         transition_shape(m, p[0], p[1], p[2], sv);
         double f = 0;
         for (int k = 0; k < 26; ++k) f += sv.n[k] * val[k];
-        const double ref = l <= 0.5 ? ua + (um - ua) * (2 * l)
-                                    : um + (ub - um) * (2 * l - 1);
+        const double ref =
+            l <= 0.5 ? ua + (um - ua) * (2 * l) : um + (ub - um) * (2 * l - 1);
         EXPECT_NEAR(f, ref, 1e-13) << "edge " << e << " l " << l;
       }
     }
@@ -178,9 +182,10 @@ TEST(Shape, GradedFaceIsBilinearPerQuarter) {
       double f = 0;
       for (int k = 0; k < 26; ++k) f += sv.n[k] * val[k];
       const int i = r < 0 ? 0 : 1, j = s < 0 ? 0 : 1;
-      const double a = r - (i - 1.0) , b = s - (j - 1.0);  // in [0,1]
-      const double ref = (1 - a) * (1 - b) * nodal(i, j) + a * (1 - b) * nodal(i + 1, j) +
-                         a * b * nodal(i + 1, j + 1) + (1 - a) * b * nodal(i, j + 1);
+      const double a = r - (i - 1.0), b = s - (j - 1.0);  // in [0,1]
+      const double ref =
+          (1 - a) * (1 - b) * nodal(i, j) + a * (1 - b) * nodal(i + 1, j) +
+          a * b * nodal(i + 1, j + 1) + (1 - a) * b * nodal(i, j + 1);
       EXPECT_NEAR(f, ref, 1e-13);
     }
 }
@@ -212,8 +217,11 @@ TEST(Shape, DerivativesMatchFiniteDifferences) {
 
 TEST(Shape, QuadratureSplitsOnlyKinkedDirections) {
   EXPECT_EQ(transition_quadrature(kCornerMask).size(), 8u);
-  EXPECT_EQ(transition_quadrature(kCornerMask | (1u << 8)).size(), 16u);  // edge (0,1) along r
-  EXPECT_EQ(transition_quadrature(kCornerMask | (1u << 24) | (0xfu << 8)).size(), 32u);
+  EXPECT_EQ(transition_quadrature(kCornerMask | (1u << 8)).size(),
+            16u);  // edge (0,1) along r
+  EXPECT_EQ(
+      transition_quadrature(kCornerMask | (1u << 24) | (0xfu << 8)).size(),
+      32u);
   EXPECT_EQ(transition_quadrature(kAllSlotsMask).size(), 64u);
   for (unsigned d = 0; d < 8; ++d) {
     double w = 0;
@@ -241,10 +249,10 @@ TEST(Shape, SubCellIntegrationExactAndStable) {
     transition_shape(m, q.r, q.s, q.t, sv);
     for (int k = 0; k < 26; ++k) coarse[k] += q.w * sv.n[k];
   }
-  const double g4[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
-                        0.8611363115940526};
-  const double w4[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
-                        0.3478548451374538};
+  const double g4[4] = {-0.8611363115940526, -0.3399810435848563,
+                        0.3399810435848563, 0.8611363115940526};
+  const double w4[4] = {0.3478548451374538, 0.6521451548625461,
+                        0.6521451548625461, 0.3478548451374538};
   for (int o = 0; o < 8; ++o)
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j)
@@ -253,7 +261,8 @@ TEST(Shape, SubCellIntegrationExactAndStable) {
           const double s = (o & 2 ? 0.5 : -0.5) + 0.5 * g4[j];
           const double t = (o & 4 ? 0.5 : -0.5) + 0.5 * g4[k];
           transition_shape(m, r, s, t, sv);
-          for (int n = 0; n < 26; ++n) fine[n] += 0.125 * w4[i] * w4[j] * w4[k] * sv.n[n];
+          for (int n = 0; n < 26; ++n)
+            fine[n] += 0.125 * w4[i] * w4[j] * w4[k] * sv.n[n];
         }
   for (int k = 0; k < 26; ++k) EXPECT_NEAR(coarse[k], fine[k], 1e-14);
 
@@ -263,9 +272,11 @@ TEST(Shape, SubCellIntegrationExactAndStable) {
       transition_shape(m, q.r, q.s, q.t, sv);
       for (int a = 0; a < 26; ++a)
         for (int b = 0; b < 26; ++b)
-          for (int d = 0; d < 3; ++d) K(a, b) += q.w * sv.dn[a][d] * sv.dn[b][d];
+          for (int d = 0; d < 3; ++d)
+            K(a, b) += q.w * sv.dn[a][d] * sv.dn[b][d];
     }
-    const Eigen::VectorXd ev = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(K).eigenvalues();
+    const Eigen::VectorXd ev =
+        Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(K).eigenvalues();
     int z = 0;
     for (int i = 0; i < 26; ++i) z += std::abs(ev[i]) < 1e-10;
     return z;

@@ -1,13 +1,13 @@
+#include "hexmesh/smooth/smooth.h"
 #include "core/error.h"
 #include "core/predicates.h"
 #include "core/reference_hex.h"
 #include "fixtures.h"
 #include "hexmesh/coarsen/coarsen.h"
 #include "hexmesh/dice.h"
+#include "hexmesh/element/transition.h"
 #include "hexmesh/generate.h"
 #include "hexmesh/quality/report.h"
-#include "hexmesh/smooth/smooth.h"
-#include "hexmesh/element/transition.h"
 #include "surface/surface.h"
 #include "tetmesh/tetrahedralize.h"
 
@@ -24,7 +24,7 @@ using namespace tthex;
 namespace {
 
 constexpr SmoothMethod kAll[] = {SmoothMethod::iso, SmoothMethod::skew,
-                                 SmoothMethod::ar, SmoothMethod::thesis,
+                                 SmoothMethod::ar,  SmoothMethod::thesis,
                                  SmoothMethod::opt, SmoothMethod::cond};
 
 std::size_t count_inverted(const HexMesh& m) {
@@ -48,7 +48,8 @@ double min_corner_sj(const HexMesh& m) {
     for (int a = 0; a < 8; ++a) {
       const Point e0 = x[kN[a][0]] - x[a], e1 = x[kN[a][1]] - x[a],
                   e2 = x[kN[a][2]] - x[a];
-      mn = std::min(mn, e0.dot(e1.cross(e2)) / (e0.norm() * e1.norm() * e2.norm()));
+      mn = std::min(mn,
+                    e0.dot(e1.cross(e2)) / (e0.norm() * e1.norm() * e2.norm()));
     }
   }
   return mn;
@@ -120,7 +121,9 @@ TEST(Smooth, RejectsBadOptions) {
   EXPECT_THROW(smooth(m, {.weight = 1.5}), Error);
   EXPECT_THROW(smooth(m, {.joint_target = 1.5}), Error);
   EXPECT_THROW(smooth(m, {.joint_target = -1}), Error);
-  EXPECT_THROW(smooth(m, {.joint_target = std::numeric_limits<double>::quiet_NaN()}), Error);
+  EXPECT_THROW(
+      smooth(m, {.joint_target = std::numeric_limits<double>::quiet_NaN()}),
+      Error);
 }
 
 TEST(Smooth, PerfectGridStaysValid) {
@@ -174,7 +177,9 @@ TEST(Smooth, OptNeverCollapsesAnEdge) {
   for (unsigned seed = 1; seed <= 6; ++seed) {
     HexMesh m = diced_cube(4, 0.35, seed);
     const double before = shortest_edge(m);
-    smooth(m, {.method = SmoothMethod::opt, .iterations = 30, .polish_sweeps = 50});
+    smooth(
+        m,
+        {.method = SmoothMethod::opt, .iterations = 30, .polish_sweeps = 50});
     EXPECT_GE(shortest_edge(m), 0.3 * before * (1 - 1e-12)) << "seed " << seed;
     for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
       EXPECT_LT(hex_scaled_jacobian(m.cell_points(CellId(c))), 1.0 + 1e-12);
@@ -187,13 +192,15 @@ TEST(Smooth, OptNeverCollapsesAnEdge) {
 // still rises.
 TEST(Smooth, OptNeverLowersTheWorstCorner) {
   for (bool keep : {true, false}) {
-    const TriSurface s = read_surface(std::string(TTHEX_DATA_DIR) + "/cube.off");
+    const TriSurface s =
+        read_surface(std::string(TTHEX_DATA_DIR) + "/cube.off");
     HexMesh m = dice(tetrahedralize(s));
     m.build_adjacency();
     const double before = min_corner_sj(m);
     const SmoothReport r =
         smooth(m, {.method = SmoothMethod::opt, .sj_keep_worst = keep});
-    EXPECT_GT(r.after.mean_scaled_jacobian, r.before.mean_scaled_jacobian + 0.1);
+    EXPECT_GT(r.after.mean_scaled_jacobian,
+              r.before.mean_scaled_jacobian + 0.1);
     if (keep)
       EXPECT_GE(min_corner_sj(m), before);
     else  // shows that the rule is what keeps it
@@ -216,10 +223,12 @@ TEST(Smooth, JointPolishLiftsWhatNodeMovesCannot) {
     HexMesh a = diced_cube(4, 0.3, seed), b = a;
     const HexMesh orig = a;
     const double edge = shortest_edge(a);
-    const SmoothReport ra =
-        smooth(a, {.method = SmoothMethod::opt, .polish_sweeps = 100, .joint_patches = 0});
-    const SmoothReport rb = smooth(
-        b, {.method = SmoothMethod::opt, .polish_sweeps = 100, .joint_target = 0.4});
+    const SmoothReport ra = smooth(a, {.method = SmoothMethod::opt,
+                                       .polish_sweeps = 100,
+                                       .joint_patches = 0});
+    const SmoothReport rb = smooth(b, {.method = SmoothMethod::opt,
+                                       .polish_sweeps = 100,
+                                       .joint_target = 0.4});
     EXPECT_EQ(ra.joint_patches, 0u);
     EXPECT_GT(rb.joint_patches, 0u);
     EXPECT_GE(min_corner_sj(b), min_corner_sj(a)) << "seed " << seed;
@@ -242,11 +251,13 @@ TEST(Smooth, JointPolishLiftsWhatNodeMovesCannot) {
 TEST(Smooth, JointPolishSkipsLockedHexes) {
   HexMesh m = box_mesh(2, 2, 2, 2, 2, 2);
   for (std::size_t v = 0; v < m.num_node_slots(); ++v)
-    if (m.point(NodeId(v)) == Point(0, 0, 0)) m.set_point(NodeId(v), Point(0.3, 0.3, 0.3));
+    if (m.point(NodeId(v)) == Point(0, 0, 0))
+      m.set_point(NodeId(v), Point(0.3, 0.3, 0.3));
   const double before = min_corner_sj(m);
   ASSERT_LT(before, 0.25);
-  const SmoothReport r = smooth(
-      m, {.method = SmoothMethod::opt, .boundary_slide = false, .joint_target = 0.4});
+  const SmoothReport r = smooth(m, {.method = SmoothMethod::opt,
+                                    .boundary_slide = false,
+                                    .joint_target = 0.4});
   EXPECT_GE(r.joint_locked, 1u);
   EXPECT_NEAR(min_corner_sj(m), before, 1e-12);  // nothing can move it
   EXPECT_EQ(r.after.inverted, 0u);
@@ -389,7 +400,8 @@ TEST(Smooth, EveryMethodOnSamples) {
   }
 }
 
-// ---- hanging nodes (issue 13) ------------------------------------------------
+// ---- hanging nodes (issue 13)
+// ------------------------------------------------
 
 namespace {
 
@@ -406,10 +418,12 @@ HexMesh staggered_edges() {
     if (fresh) it->second = m.add_node(Point(x, y, z));
     return it->second;
   };
-  const auto box = [&](int x0, int x1, int y0, int y1, int z0, int z1, int mid) {
-    const CellId c = m.add_hex({node(x0, y0, z0), node(x1, y0, z0), node(x1, y1, z0),
-                                node(x0, y1, z0), node(x0, y0, z1), node(x1, y0, z1),
-                                node(x1, y1, z1), node(x0, y1, z1)});
+  const auto box = [&](int x0, int x1, int y0, int y1, int z0, int z1,
+                       int mid) {
+    const CellId c =
+        m.add_hex({node(x0, y0, z0), node(x1, y0, z0), node(x1, y1, z0),
+                   node(x0, y1, z0), node(x0, y0, z1), node(x1, y0, z1),
+                   node(x1, y1, z1), node(x0, y1, z1)});
     if (mid < 0) return;
     // the 4 edges along x: 0 (0,1), 2 (2,3), 4 (4,5), 6 (6,7)
     m.set_slot(c, 8 + 0, node(mid, y0, z0));
@@ -459,14 +473,16 @@ TEST(Smooth, StaggeredEdgesRefusedNotRecursed) {
       smooth(m, {.method = meth, .iterations = 2});
       ADD_FAILURE() << to_string(meth) << ": staggered edges accepted";
     } catch (const TopologyError& e) {
-      EXPECT_NE(std::string(e.what()).find("staggered"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("staggered"), std::string::npos)
+          << e.what();
     }
     for (std::size_t v = 0; v < m.num_node_slots(); ++v)
       EXPECT_EQ(m.point(NodeId(v)), orig.point(NodeId(v)));
   }
 }
 
-// ---- graded meshes keep every corner (issue 16) ------------------------------
+// ---- graded meshes keep every corner (issue 16)
+// ------------------------------
 
 namespace {
 
@@ -518,13 +534,15 @@ TEST(Smooth, CoarsenedDicedMeshKeepsEveryCorner) {
   const HexMesh graded = coarsened_cross();
   std::size_t transitions = 0;
   for (std::size_t c = 0; c < graded.num_cell_slots(); ++c)
-    if (graded.is_alive(CellId(c)) && graded.is_transition(CellId(c))) ++transitions;
+    if (graded.is_alive(CellId(c)) && graded.is_transition(CellId(c)))
+      ++transitions;
   ASSERT_GT(transitions, 200u);
   const Reported before = reported(graded);
   ASSERT_EQ(before.corner_nonpositive, 0u);
   ASSERT_EQ(before.dp_nonpositive, 0u);
   ASSERT_EQ(before.inverted, 0u);
-  for (SmoothMethod meth : {SmoothMethod::iso, SmoothMethod::thesis, SmoothMethod::opt}) {
+  for (SmoothMethod meth :
+       {SmoothMethod::iso, SmoothMethod::thesis, SmoothMethod::opt}) {
     HexMesh m = graded;
     const SmoothReport r =
         smooth(m, {.method = meth, .iterations = 5, .joint_patches = 0});
@@ -534,7 +552,8 @@ TEST(Smooth, CoarsenedDicedMeshKeepsEveryCorner) {
     EXPECT_LE(after.dp_nonpositive, before.dp_nonpositive) << what;
     EXPECT_EQ(after.inverted, 0u) << what;
     if (meth == SmoothMethod::opt) {
-      EXPECT_GE(after.min_sj, before.min_sj) << what;  // the keep-the-worst rule
+      EXPECT_GE(after.min_sj, before.min_sj)
+          << what;  // the keep-the-worst rule
       EXPECT_GT(r.after.mean_scaled_jacobian, r.before.mean_scaled_jacobian);
     }
     // the smoother's summary is the quality report's
@@ -554,7 +573,8 @@ TEST(Smooth, CoarsenedDicedMeshKeepsEveryCorner) {
         Point want = Point::Zero();
         const bool edge = sl < 20;
         for (int i = 0; i < (edge ? 2 : 4); ++i)
-          want += m.point(q[edge ? ref::kEdge[sl - 8][i] : ref::kFace[sl - 20][i]]);
+          want +=
+              m.point(q[edge ? ref::kEdge[sl - 8][i] : ref::kFace[sl - 20][i]]);
         want /= edge ? 2 : 4;
         EXPECT_LT((m.point(v) - want).norm(), 1e-12) << what << " hex " << c;
       }
@@ -586,7 +606,8 @@ TEST(Smooth, ValidReportedIsTheReportsVerdict) {
   EXPECT_GT(folded_corner, 100u);  // the case the smoother used to miss
 }
 
-// ---- active set and bounded polish (issue 14) ---------------------------------
+// ---- active set and bounded polish (issue 14)
+// ---------------------------------
 
 // After the full sweeps only the nodes of the poor hexes (and around far
 // moves) are swept: fewer node visits than sweeping every node each time,
@@ -634,8 +655,10 @@ TEST(Smooth, ActiveSweepsAndPolishMatchSerial) {
 // most) and tries at most kPatchesPerBad (64) patches per poor hex.
 TEST(Smooth, JointPolishBudgetBoundsItsWork) {
   HexMesh m = diced_cube(5, 0.3, 4);
-  const SmoothReport r = smooth(m, {.method = SmoothMethod::opt, .iterations = 1,
-                                    .polish_sweeps = 0, .joint_target = 0.99});
+  const SmoothReport r = smooth(m, {.method = SmoothMethod::opt,
+                                    .iterations = 1,
+                                    .polish_sweeps = 0,
+                                    .joint_target = 0.99});
   ASSERT_GT(r.joint_bad, m.num_cells() / 2);
   EXPECT_TRUE(r.joint_budget_hit);
   // one ascent step evaluates a patch (<= ~60 hexes) a dozen times
@@ -646,9 +669,12 @@ TEST(Smooth, JointPolishBudgetBoundsItsWork) {
   // and a budget of a few patches per poor hex: one poor hex, few patches
   HexMesh g = box_mesh(3, 3, 3, 3, 3, 3);
   for (std::size_t v = 0; v < g.num_node_slots(); ++v)
-    if (g.point(NodeId(v)) == Point(1, 1, 1)) g.set_point(NodeId(v), Point(1.8, 1.8, 1.8));
-  const SmoothReport rg = smooth(g, {.method = SmoothMethod::opt, .iterations = 1,
-                                     .polish_sweeps = 0, .joint_target = 0.99});
+    if (g.point(NodeId(v)) == Point(1, 1, 1))
+      g.set_point(NodeId(v), Point(1.8, 1.8, 1.8));
+  const SmoothReport rg = smooth(g, {.method = SmoothMethod::opt,
+                                     .iterations = 1,
+                                     .polish_sweeps = 0,
+                                     .joint_target = 0.99});
   EXPECT_LE(rg.joint_patches, 64 * rg.joint_bad);
   EXPECT_LT(rg.joint_bad, g.num_cells());
 }
@@ -663,7 +689,8 @@ TEST(Smooth, SurfaceCapOfAShearedBox) {
     const Point p = m.point(NodeId(v));
     m.set_point(NodeId(v), Point(p.x() + 4 * p.y(), p.y(), p.z()));
   }
-  const SmoothReport r = smooth(m, {.method = SmoothMethod::opt, .joint_target = 0.3});
+  const SmoothReport r =
+      smooth(m, {.method = SmoothMethod::opt, .joint_target = 0.3});
   EXPECT_NEAR(r.surface_cap, 1 / std::sqrt(17.0), 1e-9);
   EXPECT_GE(r.joint_capped, 1u);
   EXPECT_LE(r.after.min_scaled_jacobian, r.surface_cap + 1e-9);

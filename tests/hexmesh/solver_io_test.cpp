@@ -1,9 +1,9 @@
+#include "hexmesh/fem/solver_io.h"
 #include "core/error.h"
 #include "fixtures.h"
-#include "hexmesh/generate.h"
 #include "hexmesh/coarsen/coarsen.h"
 #include "hexmesh/element/shape.h"
-#include "hexmesh/fem/solver_io.h"
+#include "hexmesh/generate.h"
 
 #include <gtest/gtest.h>
 
@@ -41,7 +41,8 @@ TEST(SolverIo, ConstraintsTieEveryHangingNodeToFreeNodes) {
   EXPECT_EQ(s.hexes.size(), m.num_cells());
   ASSERT_FALSE(s.equations.empty());
   std::set<std::uint32_t> dep;
-  for (const auto& eq : s.equations) EXPECT_TRUE(dep.insert(eq.dependent).second);
+  for (const auto& eq : s.equations)
+    EXPECT_TRUE(dep.insert(eq.dependent).second);
   for (const auto& eq : s.equations) {
     double sum = 0;
     for (const auto& [v, w] : eq.terms) {
@@ -88,7 +89,8 @@ TEST(SolverIo, WritersProduceTheirFormats) {
   const std::string inp = slurp(dir + "t.inp");
   EXPECT_NE(inp.find("*NODE, NSET=NALL"), std::string::npos);
   EXPECT_NE(inp.find("*ELEMENT, TYPE=C3D8, ELSET=MAT0"), std::string::npos);
-  EXPECT_NE(inp.find("*SOLID SECTION, ELSET=MAT0, MATERIAL=MAT0"), std::string::npos);
+  EXPECT_NE(inp.find("*SOLID SECTION, ELSET=MAT0, MATERIAL=MAT0"),
+            std::string::npos);
   EXPECT_NE(inp.find("*NSET, NSET=BOUNDARY"), std::string::npos);
   EXPECT_NE(inp.find("*EQUATION\n3\n"), std::string::npos);
   write_solver_mesh(m, dir + "t.k");
@@ -99,7 +101,8 @@ TEST(SolverIo, WritersProduceTheirFormats) {
   EXPECT_NE(k.find("*END"), std::string::npos);
   write_solver_mesh(m, dir + "t.mesh");
   const std::string me = slurp(dir + "t.mesh");
-  EXPECT_NE(me.find("Hexahedra\n" + std::to_string(m.num_cells()) + "\n"), std::string::npos);
+  EXPECT_NE(me.find("Hexahedra\n" + std::to_string(m.num_cells()) + "\n"),
+            std::string::npos);
   EXPECT_THROW(write_solver_mesh(m, dir + "t.xyz"), InvalidInput);
 }
 
@@ -115,7 +118,8 @@ TEST(SolverIo, WritersRefuseBrokenMeshesNamingElements) {
     write_solver_mesh(m, out);
     FAIL() << "accepted";
   } catch (const TopologyError& e) {
-    EXPECT_NE(std::string(e.what()).find("hex 1 and hex 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("hex 1 and hex 2"), std::string::npos)
+        << e.what();
   }
   EXPECT_FALSE(std::ifstream(out).good());
   HexMesh inv = box_mesh(1, 1, 1, 1, 1, 1);
@@ -124,6 +128,7 @@ TEST(SolverIo, WritersRefuseBrokenMeshesNamingElements) {
     write_solver_mesh(inv, out);
     FAIL() << "accepted";
   } catch (const TopologyError& e) {
-    EXPECT_NE(std::string(e.what()).find("hex 1: inverted"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("hex 1: inverted"), std::string::npos)
+        << e.what();
   }
 }

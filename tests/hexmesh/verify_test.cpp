@@ -1,9 +1,9 @@
+#include "hexmesh/fem/verify.h"
 #include "core/error.h"
 #include "fixtures.h"
-#include "hexmesh/generate.h"
 #include "hexmesh/coarsen/coarsen.h"
 #include "hexmesh/fem/solver_io.h"
-#include "hexmesh/fem/verify.h"
+#include "hexmesh/generate.h"
 
 #include <gtest/gtest.h>
 
@@ -87,7 +87,8 @@ TEST(Verify, CoarsenedBlocks) {
     const auto r = verify_patch(m);
     EXPECT_GT(r.transition_cells, 0u);
     expect_pass(r);
-    const auto cg = verify_patch(m, {.solver = VerifyOptions::Solver::ConjugateGradient});
+    const auto cg =
+        verify_patch(m, {.solver = VerifyOptions::Solver::ConjugateGradient});
     expect_pass(cg, 1e-9);
     EXPECT_GT(cg.heat.iterations, 0);
   }

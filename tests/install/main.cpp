@@ -15,6 +15,7 @@ int main() {
   t.add_tet({NodeId(0), NodeId(1), NodeId(2), NodeId(3)});
   HexMesh h = dice(t);
   const TopologyReport r = check_topology(h);
-  std::printf("hexes %zu nodes %zu ok %d\n", h.num_cells(), h.num_nodes(), r.ok() ? 1 : 0);
+  std::printf("hexes %zu nodes %zu ok %d\n", h.num_cells(), h.num_nodes(),
+              r.ok() ? 1 : 0);
   return (h.num_cells() == 4 && r.ok()) ? 0 : 1;
 }

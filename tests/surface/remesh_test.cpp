@@ -34,7 +34,8 @@ TEST(Remesh, CubeKeepsItsTwelveEdgesAndEightCorners) {
   EXPECT_EQ(r.patches, 6u);
   EXPECT_GT(out.triangles.size(), 12u * 20);
   EXPECT_TRUE(check_solid(out).ok());
-  for (const Point& c : in.points) EXPECT_EQ(vertices_at(out, c), 1) << c.transpose();
+  for (const Point& c : in.points)
+    EXPECT_EQ(vertices_at(out, c), 1) << c.transpose();
   const SurfaceFidelity f = compare_surfaces(in, out);
   EXPECT_EQ(f.feature_edges, 12u);
   EXPECT_EQ(f.feature_edges_kept, 12u);
@@ -64,7 +65,8 @@ TEST(Remesh, RefusesBadOptionsAndTooManyTriangles) {
   EXPECT_THROW(remesh_surface(in, {.feature_angle_deg = 0}), InvalidInput);
   EXPECT_THROW(remesh_surface(in, {.feature_angle_deg = 180}), InvalidInput);
   EXPECT_THROW(remesh_surface(in, {.grading = 0.5}), InvalidInput);
-  EXPECT_THROW(remesh_surface(in, {.max_edge = 1e-3}), InvalidInput);  // ~1e7 triangles
+  EXPECT_THROW(remesh_surface(in, {.max_edge = 1e-3}),
+               InvalidInput);  // ~1e7 triangles
   EXPECT_THROW(remesh_surface(TriSurface{}), InvalidInput);
 }
 
@@ -74,8 +76,8 @@ TEST(Remesh, HexBoundaryTriangles) {
     for (int j = 0; j < 2; ++j)
       for (int i = 0; i < 2; ++i) m.add_node(Point(i ^ j, j, k));
   // VTK order: (0,0) (1,0) (1,1) (0,1) at z = 0, then at z = 1
-  m.add_hex({NodeId(0u), NodeId(1u), NodeId(2u), NodeId(3u), NodeId(4u), NodeId(5u),
-             NodeId(6u), NodeId(7u)});
+  m.add_hex({NodeId(0u), NodeId(1u), NodeId(2u), NodeId(3u), NodeId(4u),
+             NodeId(5u), NodeId(6u), NodeId(7u)});
   m.build_adjacency();
   const TriSurface s = boundary_triangles(m);
   EXPECT_EQ(s.triangles.size(), 12u);

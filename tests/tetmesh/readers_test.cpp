@@ -41,8 +41,9 @@ class Readers : public ::testing::Test {
     return path(n);
   }
   bool run(const std::string& cmd) const {
-    return std::system(("cd '" + dir_.string() + "' && " + cmd +
-                        " > /dev/null 2>&1").c_str()) == 0;
+    return std::system(
+               ("cd '" + dir_.string() + "' && " + cmd + " > /dev/null 2>&1")
+                   .c_str()) == 0;
   }
   fs::path dir_;
 };
@@ -66,8 +67,8 @@ void expect_sample_tet(const TetFile& f, const std::string& what,
   EXPECT_NEAR(volume(f), 1.0 / 6.0, 1e-15);
   std::vector<std::int64_t> ids;
   for (std::uint32_t v : f.tets[0]) ids.push_back(f.node_ids[v]);
-  EXPECT_EQ(ids, (std::vector<std::int64_t>{4 + base, 5 + base, 7 + base,
-                                            8 + base}));
+  EXPECT_EQ(
+      ids, (std::vector<std::int64_t>{4 + base, 5 + base, 7 + base, 8 + base}));
   EXPECT_EQ(f.materials[0], 2);
   EXPECT_EQ(f.points[f.tets[0][3]], Point(0.5, 0.5, 2));
 }
@@ -156,8 +157,11 @@ TEST_F(Readers, GmshFormatsAgree) {
       "Physical Volume(\"alu\", 2) = {2};\n"
       "Mesh.CharacteristicLengthMax = 0.3;\n");
   const std::vector<std::pair<std::string, std::string>> outs = {
-      {"unv", "two.unv"}, {"inp", "two.inp"},   {"mesh", "two.mesh"},
-      {"vtk", "two.vtk"}, {"vtk -bin", "twob.vtk"}};
+      {"unv", "two.unv"},
+      {"inp", "two.inp"},
+      {"mesh", "two.mesh"},
+      {"vtk", "two.vtk"},
+      {"vtk -bin", "twob.vtk"}};
   for (const auto& [fmt, out] : outs)
     if (!run("gmsh -3 two.geo -format " + fmt + " -o " + out))
       GTEST_SKIP() << "gmsh not runnable";
@@ -197,10 +201,12 @@ TEST_F(Readers, InpMaterialRules) {
   for (int v = 0; v < 4; ++v) {
     els += "*ELEMENT, TYPE=C3D4, ELSET=Volume" + std::to_string(v + 1) + "\n";
     const int a = 2 * v + 1;
-    els += std::to_string(v + 1) + ", " + std::to_string(a) + ", " + std::to_string(a + 1) +
-           ", " + std::to_string(a + 8) + ", 17\n";
+    els += std::to_string(v + 1) + ", " + std::to_string(a) + ", " +
+           std::to_string(a + 1) + ", " + std::to_string(a + 8) + ", 17\n";
   }
-  const std::string phys = "*ELSET, ELSET=PhysicalVolume1\n1, 2\n*ELSET, ELSET=PhysicalVolume2\n3, 4\n";
+  const std::string phys =
+      "*ELSET, ELSET=PhysicalVolume1\n1, 2\n*ELSET, ELSET=PhysicalVolume2\n3, "
+      "4\n";
   auto mats = [&](const std::string& text) {
     const TetFile f = read_tet_file(put("m.inp", text));
     return f.materials;
@@ -216,26 +222,30 @@ TEST_F(Readers, InpMaterialRules) {
   EXPECT_EQ(mats(nodes + els + phys + "*ELSET, ELSET=Odd\n1, 3\n"),
             (std::vector<int>{1, 2, 3, 4}));
   // *SOLID SECTION wins over both; its materials count 1, 2, ... in order
-  const TetFile s = read_tet_file(put("s.inp", nodes + els + phys +
-                                                   "*SOLID SECTION, ELSET=Volume4, MATERIAL=Steel\n"
-                                                   "*SOLID SECTION, ELSET=PhysicalVolume1, MATERIAL=Alu\n"));
+  const TetFile s = read_tet_file(put(
+      "s.inp", nodes + els + phys +
+                   "*SOLID SECTION, ELSET=Volume4, MATERIAL=Steel\n"
+                   "*SOLID SECTION, ELSET=PhysicalVolume1, MATERIAL=Alu\n"));
   EXPECT_EQ(s.materials, (std::vector<int>{2, 2, 0, 1}));
   EXPECT_EQ(s.material_names.at(1), "Steel");
   EXPECT_EQ(s.material_names.at(2), "Alu");
   // tthex export's MAT<N>[_NAME]
-  const TetFile t = read_tet_file(put("t.inp", nodes + els +
-                                                   "*ELSET, ELSET=MAT0\n1, 2\n*ELSET, ELSET=MAT7_STEEL\n3, 4\n"
-                                                   "*SOLID SECTION, ELSET=MAT0, MATERIAL=MAT0\n"
-                                                   "*SOLID SECTION, ELSET=MAT7_STEEL, MATERIAL=MAT7_STEEL\n"));
+  const TetFile t = read_tet_file(put(
+      "t.inp", nodes + els +
+                   "*ELSET, ELSET=MAT0\n1, 2\n*ELSET, ELSET=MAT7_STEEL\n3, 4\n"
+                   "*SOLID SECTION, ELSET=MAT0, MATERIAL=MAT0\n"
+                   "*SOLID SECTION, ELSET=MAT7_STEEL, MATERIAL=MAT7_STEEL\n"));
   EXPECT_EQ(t.materials, (std::vector<int>{0, 0, 7, 7}));
   EXPECT_EQ(t.material_names.at(7), "STEEL");
   EXPECT_EQ(t.material_names.count(0), 0u);
   // a section naming no set
   try {
-    read_tet_file(put("u.inp", nodes + els + "*SOLID SECTION, ELSET=Nope, MATERIAL=X\n"));
+    read_tet_file(
+        put("u.inp", nodes + els + "*SOLID SECTION, ELSET=Nope, MATERIAL=X\n"));
     ADD_FAILURE() << "read";
   } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("line 27: *SOLID SECTION names undefined element set 'NOPE'"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "line 27: *SOLID SECTION names undefined element set 'NOPE'"),
               std::string::npos)
         << e.what();
   }
@@ -255,9 +265,12 @@ std::vector<Sample> small_files() {
        "*SOLID SECTION, ELSET=A, MATERIAL=STEEL\n"},
       {"s.unv",
        "    -1\n  2411\n         1         1         1        11\n"
-       "   0.0D+00   0.0D+00   0.0D+00\n         2         1         1        11\n"
-       "   1.0D+00   0.0D+00   0.0D+00\n         3         1         1        11\n"
-       "   0.0D+00   1.0D+00   0.0D+00\n         4         1         1        11\n"
+       "   0.0D+00   0.0D+00   0.0D+00\n         2         1         1        "
+       "11\n"
+       "   1.0D+00   0.0D+00   0.0D+00\n         3         1         1        "
+       "11\n"
+       "   0.0D+00   1.0D+00   0.0D+00\n         4         1         1        "
+       "11\n"
        "   0.0D+00   0.0D+00   1.0D+00\n    -1\n    -1\n  2412\n"
        "         1       111         1         1         7         4\n"
        "         1         2         3         4\n    -1\n"},
@@ -271,12 +284,15 @@ std::vector<Sample> small_files() {
        "LOOKUP_TABLE default\n3\n"},
       {"s.cdb",
        "/PREP7\nET,1,285\nNBLOCK,6,SOLID,4,4\n(3i9,6e21.13e3)\n"
-       "        1        0        0  0.0000000000000E+00  0.0000000000000E+00  0.0000000000000E+00\n"
+       "        1        0        0  0.0000000000000E+00  0.0000000000000E+00  "
+       "0.0000000000000E+00\n"
        "        2        0        0  1.0000000000000E+00\n"
        "        3        0        0  0.0000000000000E+00  1.0000000000000E+00\n"
-       "        4        0        0  0.0000000000000E+00  0.0000000000000E+00  1.0000000000000E+00\n"
+       "        4        0        0  0.0000000000000E+00  0.0000000000000E+00  "
+       "1.0000000000000E+00\n"
        "N,R5.3,LOC,       -1,\nEBLOCK,19,SOLID,1,1\n(19i9)\n"
-       "        5        1        1        1        0        0        0        0"
+       "        5        1        1        1        0        0        0        "
+       "0"
        "        4        0        1        1        2        3        4\n"
        "       -1\n"},
       {"s.ans",
@@ -368,7 +384,9 @@ TEST_F(Readers, MalformedUnv) {
   bad("         4         1         1        11",
       "         3         1         1        11", "duplicate node id 3");
   bad("        7         4\n", "        7         5\n", "nodes");
-  bad("  2412\n", "  2412\n         2       111         1         1         7         4\n", "");
+  bad("  2412\n",
+      "  2412\n         2       111         1         1         7         4\n",
+      "");
   expect_line_error(put("bad.unv", t.substr(0, t.size() - 7)), "no closing -1",
                     "");
 }
@@ -377,10 +395,12 @@ TEST_F(Readers, MalformedMeditVtkTetgenAnsys) {
   const auto f = small_files();
   expect_line_error(put("b.mesh", replace(f[2].text, "1 2 3 4 7", "1 2 3 5 7")),
                     "medit missing", "missing vertex 5");
-  expect_line_error(put("b.mesh", replace(f[2].text, "Vertices\n4", "Vertices\n99999999999")),
-                    "medit count", "exceeds");
-  expect_line_error(put("b.mesh", replace(f[2].text, "Tetrahedra\n1", "Tetrahedra\n2")),
-                    "medit wrong count", "");
+  expect_line_error(
+      put("b.mesh", replace(f[2].text, "Vertices\n4", "Vertices\n99999999999")),
+      "medit count", "exceeds");
+  expect_line_error(
+      put("b.mesh", replace(f[2].text, "Tetrahedra\n1", "Tetrahedra\n2")),
+      "medit wrong count", "");
   expect_line_error(put("b.mesh", replace(f[2].text, "0 1 0 1", "0 abc 0 1")),
                     "medit token", "expected y coordinate");
   expect_line_error(put("b.vtk", replace(f[3].text, "4 0 1 2 3", "4 0 1 2 4")),
@@ -393,7 +413,8 @@ TEST_F(Readers, MalformedMeditVtkTetgenAnsys) {
                     "cdb unterminated", "EBLOCK is not closed");
   expect_line_error(put("b.cdb", replace(f[4].text, "(19i9)", "(19x9)")),
                     "cdb format", "bad format item");
-  expect_line_error(put("b.cdb", replace(f[4].text, "        3        4\n", "        3        7\n")),
+  expect_line_error(put("b.cdb", replace(f[4].text, "        3        4\n",
+                                         "        3        7\n")),
                     "cdb missing", "missing node 7");
   expect_line_error(put("b.ans", replace(f[5].text, "N,4,0,0,1", "N,4,0,0,z")),
                     "ans token", "expected coordinate");
@@ -423,7 +444,8 @@ TEST_F(Readers, BinaryGarbage) {
     x = x * 1664525u + 1013904223u;
     g += static_cast<char>(x >> 24);
   }
-  for (const char* n : {"g.inp", "g.unv", "g.mesh", "g.vtk", "g.cdb", "g.ele"}) {
+  for (const char* n :
+       {"g.inp", "g.unv", "g.mesh", "g.vtk", "g.cdb", "g.ele"}) {
     if (std::string(n) == "g.ele") put("g.node", g);
     try {
       const TetFile f = read_tet_file(put(n, g));

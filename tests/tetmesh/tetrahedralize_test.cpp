@@ -300,9 +300,8 @@ double max_dihedral_deg(const TetMesh& m, TetId t) {
       u -= u.dot(e) * e;
       w -= w.dot(e) * e;
       const double cosang = u.normalized().dot(w.normalized());
-      worst = std::max(worst,
-                       std::acos(std::clamp(cosang, -1.0, 1.0)) * 180 /
-                           3.14159265358979323846);
+      worst = std::max(worst, std::acos(std::clamp(cosang, -1.0, 1.0)) * 180 /
+                                  3.14159265358979323846);
     }
   return worst;
 }
@@ -317,7 +316,8 @@ TEST(Tetrahedralize, MaxDihedralTargetRemovesLargeAngles) {
   const TetMesh def = tetrahedralize(s);
   const TetMesh opt = tetrahedralize(s, o);
   expect_valid(opt);
-  EXPECT_NEAR(opt.total_volume(), def.total_volume(), 1e-9 * def.total_volume());
+  EXPECT_NEAR(opt.total_volume(), def.total_volume(),
+              1e-9 * def.total_volume());
   auto over = [](const TetMesh& m, double deg) {
     std::size_t n = 0;
     for (std::size_t t = 0; t < m.num_tets(); ++t)
@@ -325,9 +325,10 @@ TEST(Tetrahedralize, MaxDihedralTargetRemovesLargeAngles) {
     return n;
   };
   const std::size_t d150 = over(def, 150), o150 = over(opt, 150);
-  std::printf("  tets with a dihedral angle > 150 deg: %zu of %zu (TetGen's "
-              "target), %zu of %zu (120)\n", d150, def.num_tets(), o150,
-              opt.num_tets());
+  std::printf(
+      "  tets with a dihedral angle > 150 deg: %zu of %zu (TetGen's "
+      "target), %zu of %zu (120)\n",
+      d150, def.num_tets(), o150, opt.num_tets());
   EXPECT_GT(d150, 0u);
   EXPECT_LE(o150 * 20, d150);
 }

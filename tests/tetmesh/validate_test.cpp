@@ -1,6 +1,6 @@
 // Tet validation and repair on procedural meshes with one defect each.
-#include "core/error.h"
 #include "tetmesh/validate.h"
+#include "core/error.h"
 
 #include <gtest/gtest.h>
 
@@ -67,7 +67,7 @@ TEST(Validate, FlatTetOnBoundaryRemoved) {
   TetMesh m = two_tets();
   // a flat tet lying on face (0,1,3) (y = 0) of tet 0, with a new node in
   // that plane: its upper faces are boundary, so removing it opens no hole
-  m.add_node({0.5, 0, 0.5 - 0.3});  // 5, inside triangle (0,1,3) in y = 0? 
+  m.add_node({0.5, 0, 0.5 - 0.3});  // 5, inside triangle (0,1,3) in y = 0?
   const NodeId a(0), b(1), c(3), d(5);
   // outward side: build it with the opposite orientation of tet 0's face
   m.add_tet({a, b, c, d}, 1);
@@ -101,7 +101,8 @@ TEST(Validate, InteriorFlatTetRefused) {
   // above: diagonal 1-2; below: diagonal 0-3 (the flat tet has both)
   auto add = [&](int a, int b, int c, int d) {
     TetCorners q{NodeId(a), NodeId(b), NodeId(c), NodeId(d)};
-    if (tet_volume(m.point(q[0]), m.point(q[1]), m.point(q[2]), m.point(q[3])) < 0)
+    if (tet_volume(m.point(q[0]), m.point(q[1]), m.point(q[2]), m.point(q[3])) <
+        0)
       std::swap(q[1], q[2]);
     m.add_tet(q, 1);
   };
@@ -116,7 +117,8 @@ TEST(Validate, InteriorFlatTetRefused) {
     repair_tet_mesh(m);
     ADD_FAILURE() << "repaired a flat interior tet";
   } catch (const TopologyError& e) {
-    EXPECT_NE(std::string(e.what()).find("zero-volume"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("zero-volume"), std::string::npos)
+        << e.what();
   }
   EXPECT_EQ(m.num_tets(), before.num_tets());  // unchanged
 }
@@ -132,9 +134,9 @@ TEST(Validate, OversharedFaceNonManifoldDisconnectedRefused) {
 
   // two tets sharing only a node
   TetMesh v;
-  for (const Point& q : {Point(0, 0, 0), Point(1, 0, 0), Point(0, 1, 0),
-                         Point(0, 0, 1), Point(-1, 0, 0), Point(0, -1, 0),
-                         Point(0, 0, -1)})
+  for (const Point& q :
+       {Point(0, 0, 0), Point(1, 0, 0), Point(0, 1, 0), Point(0, 0, 1),
+        Point(-1, 0, 0), Point(0, -1, 0), Point(0, 0, -1)})
     v.add_node(q);
   v.add_tet({NodeId(0), NodeId(1), NodeId(2), NodeId(3)});
   v.add_tet({NodeId(0), NodeId(5), NodeId(4), NodeId(6)});
