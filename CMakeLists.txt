@@ -68,6 +68,11 @@ tthex_module(core PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE CGAL::CGAL TBB::tbb)
 tthex_module(surface PUBLIC tthex::core PRIVATE CGAL::CGAL OpenMeshCore)
 tthex_module(tetmesh PUBLIC tthex::core tthex::surface PRIVATE TetGen::TetGen CGAL::CGAL)
+# Mesh_3's feature detection inlines Boost.Graph code that GCC 12 warns may
+# use an uninitialised edge (a false positive in a system header): the one
+# file that includes Mesh_3 compiles without that warning.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/tetmesh/mesh3_backend.cpp
+  PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 # hexmesh/'s rooms, then hexmesh/ itself (dicing, generators), which also
 # gathers the rooms so that tthex::hexmesh is the whole hex side.
 tthex_module(hexmesh_element DIR hexmesh/element PUBLIC tthex::core)

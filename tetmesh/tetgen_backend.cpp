@@ -41,6 +41,7 @@
 #include "core/parse.h"
 #include "core/predicates.h"
 #include "tetmesh/tetrahedralize.h"
+#include "tetmesh/validate.h"
 
 namespace tthex {
 
@@ -411,6 +412,48 @@ bool size_unsuitable(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL) {
   return v > h * h * h / (6.0 * std::sqrt(2.0));
 }
 
+// A tet is flat when its normalized volume (1 for a regular tet) is below
+// this.
+constexpr double kFlatTet = 1e-10;
+
+// How many of m's first nodes are the input's vertices: to_tet_mesh() keeps
+// TetGen's order (the input's points first) and drops unused points.
+std::size_t input_vertices(const TetMesh& m, const TriSurface& s) {
+  std::size_t k = 0;
+  for (const Point& p : s.points)
+    if (k < m.num_nodes() && m.point(NodeId(k)) == p) ++k;
+  return k;
+}
+
+// TetGen leaves, rarely, a flat tet against the boundary where two facets
+// are coplanar (joint at -a 1.5e-5: normalized volume 4e-16, two of its
+// faces on the boundary). Its 4 hexes are as flat, and its corners are
+// boundary nodes that smoothing may not move: the dicing check failed on
+// it, smoothed or not. Such a tet is removed as repair_tet_mesh() removes
+// one: the boundary then runs over its other two faces, within its
+// thickness of the old one. Every input vertex must stay (a Steiner point
+// that only the flat tet used goes with it). A flat tet inside the solid
+// stays: its nodes are interior, and smoothing moves them apart.
+std::size_t remove_flat_tets(TetMesh& m, std::size_t input_vertices) {
+  TetCheckOptions o;
+  o.sliver_threshold = kFlatTet;
+  o.keep_slivers = true;
+  const TetProblems p = check_tet_mesh(m, o);
+  if (p.slivers.empty() && p.zero_volume.empty()) return 0;
+  TetMesh w = m;
+  TetRepairReport rep;
+  try {
+    rep = repair_tet_mesh(w, o);
+  } catch (const TopologyError& e) {
+    throw BackendError(std::string("TetGen's tets: ") + e.what());
+  }
+  for (std::size_t v = 0; v < input_vertices; ++v)
+    if (v >= rep.new_to_old_node.size() || rep.new_to_old_node[v] != v)
+      return 0;  // the flat tets stay: the boundary keeps its vertices
+  m = std::move(w);
+  return rep.removed_tets;
+}
+
 }  // namespace
 
 SizeZone parse_size_zone(const std::string& spec, const std::string& option) {
@@ -456,7 +499,7 @@ std::string tetgen_switches(const TetOptions& opt) {
 }
 
 TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt,
-                       std::string* switches) {
+                       std::string* switches, std::size_t* flat_removed) {
   validate(s, opt);
   tetgenio in;
   fill_input(s, in);
@@ -471,9 +514,12 @@ TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt,
     const std::string sw = tetgen_switches(o);
     TetMesh m = to_tet_mesh(run_tetgen(in, sw, opt.verbose), sw);
     if (switches) *switches = sw;
-    if (bound <= 0) return m;
-    const double vmax = max_tet_volume(m);
-    if (vmax <= bound || o.optimize_level == 0) return m;
+    const double vmax = bound > 0 ? max_tet_volume(m) : 0;
+    if (bound <= 0 || vmax <= bound || o.optimize_level == 0) {
+      const std::size_t flat = remove_flat_tets(m, input_vertices(m, s));
+      if (flat_removed) *flat_removed = flat;
+      return m;
+    }
     if (attempt < 2) {
       o.max_volume *= std::min(0.95, 0.98 * bound / vmax);
     } else {

@@ -59,9 +59,15 @@ double target_edge_size(const TetOptions& opt, const Point& p);
 //! When a volume bound is not met after TetGen's optimisation, TetGen runs
 //! again with a tighter -a (at last without -O); `switches`, when given,
 //! receives the switches of the run whose tets are returned.
+//! A flat tet (normalized volume under 1e-10, flat to rounding) that TetGen
+//! leaves against the boundary is removed, as repair_tet_mesh() removes one
+//! (its 4 hexes could not be valid, and smoothing may not move its nodes);
+//! `flat_removed`, when given, receives how many. One inside the solid
+//! stays (smoothing moves its nodes apart).
 //! \throw BackendError naming TetGen's error
 TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt = {},
-                       std::string* switches = nullptr);
+                       std::string* switches = nullptr,
+                       std::size_t* flat_removed = nullptr);
 
 //! The TetGen switch string that tetrahedralize() uses, for logs.
 std::string tetgen_switches(const TetOptions& opt);

@@ -518,7 +518,8 @@ void require_repaired(const TetMesh& out, const TetCheckOptions& opt,
                                                            : v);
   o2.tet_ids = &tid;
   o2.node_ids = &vid;
-  const TetProblems after = check_tet_mesh(out, o2);
+  TetProblems after = check_tet_mesh(out, o2);
+  if (opt.keep_slivers) after.slivers.clear();
   if (!after.ok() || out.num_tets() == 0)
     throw TopologyError(
         "tet mesh cannot be repaired: " +

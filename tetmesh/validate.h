@@ -31,6 +31,10 @@ struct TetCheckOptions {
   double sliver_threshold = 1e-6;
   //! Nodes closer than this times the bounding-box diagonal are duplicates.
   double merge_tolerance = 1e-10;
+  //! repair_tet_mesh(): slivers it cannot remove without a hole stay, not
+  //! an error (their nodes are inside the solid, where smoothing moves
+  //! them); zero-volume tets are always an error.
+  bool keep_slivers = false;
   //! File ids for messages (TetFile::tet_ids / node_ids); when null, the
   //! position in file order counted from 1.
   const std::vector<std::int64_t>* tet_ids = nullptr;

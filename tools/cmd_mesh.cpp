@@ -8,6 +8,7 @@
 #include "hexmesh/smooth/smooth.h"
 #include "surface/remesh.h"
 #include "surface/surface.h"
+#include "tetmesh/mesh3.h"
 #include "tetmesh/tetrahedralize.h"
 #include "tetmesh/validate.h"
 #include "tools/cli.h"
@@ -221,7 +222,7 @@ constexpr double kTetsPerTriangle15 = 0.05;
 //! Refuses a request whose estimated hex count exceeds --max-hexes, before
 //! TetGen runs.
 void check_hex_estimate(const TriSurface& s, const TetOptions& topt,
-                        const Args& a, Summary& sum) {
+                        const Args& a, Summary& sum, bool kept_surface) {
   const double volume = std::abs(signed_volume(s));
   const double bound = topt.max_volume > 0 ? topt.max_volume
                        : topt.edge_size > 0
@@ -229,8 +230,9 @@ void check_hex_estimate(const TriSurface& s, const TetOptions& topt,
                            : 0;
   const double by_volume = bound > 0 ? kTetsPerBound * volume / bound : 0;
   const double by_surface =
-      kTetsPerTriangle15 *
-      std::pow(static_cast<double>(s.triangles.size()), 1.5);
+      kept_surface ? kTetsPerTriangle15 *
+                         std::pow(static_cast<double>(s.triangles.size()), 1.5)
+                   : 0;
   const double est = 4 * std::max(by_volume, by_surface);
   sum.json().add("hexes_estimate", est);
   const long long limit = a.integer("max-hexes");
@@ -268,6 +270,70 @@ void measure_fidelity(const HexMesh& hexes, const TriSurface& input,
                     f.hausdorff, a.real("max-deviation")));
 }
 
+//! The TetGen options that mean nothing to Mesh_3 are refused with it.
+void check_mesh3_options(const Args& a) {
+  if (a.has("remesh"))
+    throw UsageError(
+        "--mesher cgal meshes the solid's surface itself (Mesh_3's facets "
+        "follow the solid, not the input triangles): drop --remesh");
+  if (a.has("keep-surface"))
+    throw UsageError(
+        "--keep-surface needs --mesher tetgen: Mesh_3 does not keep the "
+        "input triangles");
+  for (const char* o : {"min-dihedral", "max-dihedral"})
+    if (a.has(o))
+      throw UsageError(std::string("--") + o +
+                       " is TetGen's: Mesh_3 has no dihedral criterion (its "
+                       "perturber and exuder remove slivers)");
+  if (a.has("radius-edge") && !(a.real("radius-edge") > 2))
+    throw UsageError(
+        "--radius-edge must be > 2 with --mesher cgal (Mesh_3 terminates "
+        "only above 2; its default here is 3)");
+}
+
+//! Tetrahedralizes s with the mesher asked for, and reports it.
+TetMesh make_tets(const TriSurface& s, const TetOptions& opt, const Args& a,
+                  Summary& sum) {
+  Timer tt;
+  sum.json().add("mesher", a.text("mesher"));
+  if (a.text("mesher") == "cgal") {
+    Mesh3Options mo;
+    mo.feature_angle_deg = a.real("feature-angle");
+    if (a.has("radius-edge")) mo.radius_edge = a.real("radius-edge");
+    Mesh3Report mr;
+    TetMesh tets = mesh3_tetrahedralize(s, opt, mo, &mr);
+    sum.stage(
+        "tetrahedralize", tt.seconds(),
+        count(tets.num_tets(), "tets") + ", " +
+            count(tets.num_nodes(), "nodes") +
+            format(" (CGAL Mesh_3: edge %.3g, facet distance %.3g; refine "
+                   "%.2f s, perturb + exude %.2f s; min dihedral %.2f deg)",
+                   mr.edge_size, mr.facet_distance, mr.refine_seconds,
+                   mr.optimise_seconds, mr.min_dihedral_deg));
+    sum.json()
+        .add("mesh3_edge_size", mr.edge_size)
+        .add("mesh3_facet_distance", mr.facet_distance)
+        .add("mesh3_refine_seconds", mr.refine_seconds)
+        .add("mesh3_optimise_seconds", mr.optimise_seconds)
+        .add("mesh3_min_dihedral", mr.min_dihedral_deg);
+    return tets;
+  }
+  std::string switches;
+  std::size_t flat = 0;
+  TetMesh tets = tetrahedralize(s, opt, &switches, &flat);
+  std::string what = count(tets.num_tets(), "tets") + ", " +
+                     count(tets.num_nodes(), "nodes") + " (tetgen -" +
+                     switches + ")";
+  if (flat)
+    what +=
+        ", " +
+        count(flat, flat == 1 ? "flat boundary tet" : "flat boundary tets") +
+        " removed";
+  sum.stage("tetrahedralize", tt.seconds(), what);
+  sum.json().add("tets_flat_removed", flat).add("tetgen_switches", switches);
+  return tets;
+}
+
 TetOptions tet_options(const Args& a) {
   TetOptions opt;
   opt.max_volume = a.has("max-volume") ? a.real("max-volume") : 0;
@@ -285,9 +351,12 @@ TetOptions tet_options(const Args& a) {
   if (!opt.zones.empty() && opt.radius_edge == 0)
     throw UsageError(
         "--size needs quality meshing, which --radius-edge 0 turns off");
+  const bool cgal = a.text("mesher") == "cgal";
   for (const char* o : {"feature-angle", "max-deviation"})
-    if (a.has(o) && !a.has("remesh"))
-      throw UsageError(std::string("--") + o + " is a step of --remesh");
+    if (a.has(o) && !a.has("remesh") && !cgal)
+      throw UsageError(std::string("--") + o +
+                       " is a step of --remesh or --mesher cgal");
+  if (cgal) check_mesh3_options(a);
   if (opt.radius_edge == 0 && opt.min_dihedral > 0)
     throw UsageError(
         "--min-dihedral is part of the quality bound, which "
@@ -314,15 +383,18 @@ int run_mesh(const Args& a) {
   require_solid(input, in);
   sum.stage("surface check", tc.seconds(),
             "closed, manifold, no self-intersections");
+  const bool cgal = a.text("mesher") == "cgal";
   const TriSurface s = prepare_surface(input, in, a, opt, sum);
-  check_hex_estimate(s, opt, a, sum);
-  Timer tt;
-  std::string switches;
-  TetMesh tets = tetrahedralize(s, opt, &switches);
-  sum.stage("tetrahedralize", tt.seconds(),
-            count(tets.num_tets(), "tets") + ", " +
-                count(tets.num_nodes(), "nodes") + " (tetgen -" + switches +
-                ")");
+  if (cgal) {
+    // Mesh_3's sizes do not follow the input triangles
+    TetOptions far = opt;
+    far.max_volume = 0;
+    far.edge_size = mesh3_edge_size(s, opt);
+    check_hex_estimate(s, far, a, sum, false);
+  } else {
+    check_hex_estimate(s, opt, a, sum, true);
+  }
+  TetMesh tets = make_tets(s, opt, a, sum);
   if (a.has("tets")) {
     Timer tw;
     files.write(a.text("tets"), [&](const std::string& tmp) {
@@ -334,7 +406,6 @@ int run_mesh(const Args& a) {
       .add("input", in)
       .add("surface_triangles", input.triangles.size())
       .add("feature_angle", a.real("feature-angle"))
-      .add("tetgen_switches", switches)
       .add("tets", tets.num_tets())
       .add("tet_volume", tets.total_volume());
   dice_and_write(tets, out, files, sum,
@@ -346,7 +417,8 @@ int run_mesh(const Args& a) {
                   .write = write_options(a),
                   .inspect = [&](const HexMesh& h) {
                     // the kept surface is the boundary by construction
-                    if (a.has("remesh")) measure_fidelity(h, input, in, a, sum);
+                    if (a.has("remesh") || a.text("mesher") == "cgal")
+                      measure_fidelity(h, input, in, a, sum);
                   }});
   if (a.has("json")) sum.write_json(files, a.text("json"));
   files.commit();
@@ -470,6 +542,15 @@ const Register reg_mesh(Command{
               ".stl|.off"}},
     .options =
         {kHexOut,
+         {.name = "mesher",
+          .type = Type::Choice,
+          .meta = "NAME",
+          .help = "the tetrahedralizer: tetgen keeps the input triangles (or "
+                  "the --remesh result); cgal is CGAL Mesh_3, whose boundary "
+                  "approximates the solid (within 1e-3 of its diagonal, "
+                  "creases kept) with its own facets (docs/meshing.md)",
+          .def = "tetgen",
+          .values = "tetgen|cgal"},
          {.name = "max-volume",
           .type = Type::Real,
           .meta = "V",
@@ -566,7 +647,7 @@ const Register reg_mesh(Command{
           .meta = "DEG",
           .help =
               "an edge whose triangles' normals differ by more than DEG is a "
-              "feature the remeshing keeps (and the fidelity counts)",
+              "feature the remeshing or Mesh_3 keeps (and the fidelity counts)",
           .def = "35",
           .min = 0,
           .max = 180,
@@ -616,7 +697,14 @@ const Register reg_mesh(Command{
         "leaves a tet above the volume bound, TetGen runs again with a smaller "
         "a<V>, at last without O2. The summary and the JSON key "
         "tetgen_switches "
-        "give the switches as passed.",
+        "give the switches as passed. With --mesher cgal, CGAL Mesh_3 "
+        "tetrahedralizes the solid instead (docs/meshing.md): the far edge "
+        "is --edge-size, --max-volume's regular edge or the input's mean "
+        "edge, --size zones as for TetGen; facets within 1e-3 of the "
+        "diagonal, creases at --feature-angle protected, slivers perturbed "
+        "and exuded (20 s each at most); --remesh, --keep-surface, "
+        "--min-dihedral and --max-dihedral are TetGen's and refused, "
+        "--radius-edge must be > 2 (default 3).",
     .run = run_mesh});
 
 const Register reg_dice(Command{

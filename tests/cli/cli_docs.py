@@ -129,6 +129,7 @@ def json_runs(tmp):
     cube = os.path.join(DATA, "cube.off")
     add("mesh", [cube, "-o", j("m.vtu"), "--tets", j("t.vtu"), "--quality", "--remesh", "--json", j("m1.json")], j("m1.json"))
     add("mesh", [cube, "-o", j("m.tth"), "--no-smooth", "--json", j("m2.json")], j("m2.json"))
+    add("mesh", [cube, "-o", j("m3.tth"), "--no-smooth", "--mesher", "cgal", "--edge-size", "0.5", "--json", j("m3.json")], j("m3.json"))
     add("dice", [j("t.vtu"), "-o", j("d.tth"), "--check", "--json", j("d1.json")], j("d1.json"))
     # one tet and a node no tet uses: repairable
     with open(j("u.node"), "w") as f:

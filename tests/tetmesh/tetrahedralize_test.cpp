@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/predicates.h"
 #include "surface/surface.h"
+#include "tetmesh/mesh3.h"
 
 using namespace tthex;
 
@@ -331,4 +332,54 @@ TEST(Tetrahedralize, MaxDihedralTargetRemovesLargeAngles) {
       d150, def.num_tets(), o150, opt.num_tets());
   EXPECT_GT(d150, 0u);
   EXPECT_LE(o150 * 20, d150);
+}
+
+// CGAL Mesh_3: the cube's creases are protected, so its faces stay planar
+// and the volume is the cube's; a zone refines where it is.
+TEST(Mesh3, CubeKeepsItsVolumeAndEveryTetPositive) {
+  const TriSurface s = solid("cube.off");
+  TetOptions o;
+  o.edge_size = 0.4;
+  Mesh3Report r;
+  const TetMesh m = mesh3_tetrahedralize(s, o, {}, &r);
+  expect_valid(m);
+  EXPECT_GT(m.num_tets(), 100u);
+  EXPECT_NEAR(m.total_volume(), 8.0, 8e-3);
+  EXPECT_DOUBLE_EQ(r.edge_size, 0.4);
+  EXPECT_GT(r.min_dihedral_deg, 5.0);
+  // every node inside the cube (or on it, to rounding)
+  for (std::size_t v = 0; v < m.num_nodes(); ++v)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_LE(std::abs(m.point(NodeId(v))[k]), 1 + 1e-9);
+  // the same mesh again (the random generator is reseeded per run)
+  const TetMesh again = mesh3_tetrahedralize(s, o);
+  ASSERT_EQ(again.num_tets(), m.num_tets());
+  EXPECT_EQ(again.points(), m.points());
+  // a finer zone in one corner: more tets, all of the extra ones there
+  TetOptions z = o;
+  z.zones.push_back(parse_size_zone("sphere:1,1,1,0.5:0.1"));
+  const TetMesh fine = mesh3_tetrahedralize(s, z);
+  expect_valid(fine);
+  EXPECT_GT(fine.num_tets(), 2 * m.num_tets());
+  std::size_t near = 0;
+  for (std::size_t t = 0; t < fine.num_tets(); ++t) {
+    Point c = Point::Zero();
+    for (NodeId v : fine.tet(TetId(t))) c += 0.25 * fine.point(v);
+    near += (c - Point(1, 1, 1)).norm() < 1.0;
+  }
+  EXPECT_GT(near, fine.num_tets() / 2);
+}
+
+TEST(Mesh3, BadOptionsAreInvalidInput) {
+  const TriSurface s = solid("cube.off");
+  Mesh3Options bad;
+  bad.radius_edge = 1.5;  // Mesh_3 terminates only above 2
+  EXPECT_THROW(mesh3_tetrahedralize(s, {}, bad), InvalidInput);
+  bad = {};
+  bad.facet_angle = 40;
+  EXPECT_THROW(mesh3_tetrahedralize(s, {}, bad), InvalidInput);
+  bad = {};
+  bad.feature_angle_deg = 0;
+  EXPECT_THROW(mesh3_tetrahedralize(s, {}, bad), InvalidInput);
+  EXPECT_THROW(mesh3_tetrahedralize(TriSurface{}, {}), InvalidInput);
 }
