@@ -124,6 +124,14 @@ if(TTHEX_BUILD_TOOLS)
   install(TARGETS tthex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 
+# The Python module (python/, docs/python.md): on when pybind11 and Debian's
+# python3 are found; ./run.sh builds only the tthex target, so it needs
+# neither.
+option(TTHEX_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
+if(TTHEX_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/tthexConfig.cmake.in
   ${PROJECT_BINARY_DIR}/tthexConfig.cmake

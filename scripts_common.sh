@@ -12,10 +12,12 @@ TTHEX_RUN_PACKAGES=(cmake ninja-build g++ pkg-config libcgal-dev libgmp-dev libm
 # What only the tests, benchmarks and fuzzers need (./test.sh adds them):
 # GoogleTest and Google Benchmark, the independent software the results are
 # checked against (TetGen's program, gmsh, VTK, CalculiX) with Python to
-# drive it, GNU time for the memory figures, clang for the fuzzers.
+# drive it, GNU time for the memory figures, clang for the fuzzers, and the
+# Python module's build (pybind11-dev, python3-dev) and tests (pytest,
+# meshio).
 TTHEX_TEST_PACKAGES=(libgtest-dev libgmock-dev libbenchmark-dev tetgen python3 python3-numpy
   python3-vtk9 gmsh python3-gmsh time calculix-ccx clang libclang-rt-14-dev
-  clang-format-14)
+  clang-format-14 pybind11-dev python3-dev python3-pytest python3-meshio)
 
 # tthex_install_deps PACKAGE...: installs those of them that are missing.
 tthex_install_deps() {

@@ -47,3 +47,13 @@ if(TARGET tthex_view)
     set_tests_properties(view/browser PROPERTIES ENVIRONMENT "${view_env}" TIMEOUT 900)
   endif()
 endif()
+
+# The Python module (python/, docs/python.md) with Debian's pytest, when it
+# was built (pybind11 found).
+if(TARGET tthex_python)
+  add_test(NAME python/pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python/pytest PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${TTHEX_PYTHON_DIR};TTHEX=$<TARGET_FILE:tthex>;TTHEX_SRC=${PROJECT_SOURCE_DIR};TTHEX_PROGRESS=0"
+    TIMEOUT 900)
+endif()

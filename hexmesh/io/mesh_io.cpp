@@ -151,6 +151,88 @@ TetMesh to_tet_mesh(MeshContents&& c) {
 
 HexMesh io::hex_mesh_of(const MeshContents& c) { return to_hex_mesh(c); }
 
+namespace {
+
+// The checks of make_hex_mesh() and make_tet_mesh() that both share.
+void check_points(const MeshContents& c, const std::string& what) {
+  for (std::size_t i = 0; i < c.points.size(); ++i)
+    if (!c.points[i].allFinite())
+      throw InvalidInput(what + ": point " + std::to_string(i) +
+                         " has a NaN or infinite coordinate");
+}
+
+template <std::size_t N>
+void check_elements(const std::vector<std::array<std::uint32_t, N>>& e,
+                    const std::vector<int>& materials, std::size_t points,
+                    const char* kind, const char* kinds,
+                    const std::string& what) {
+  for (std::size_t i = 0; i < e.size(); ++i)
+    for (std::size_t k = 0; k < N; ++k)
+      if (e[i][k] >= points)
+        throw InvalidInput(what + ": " + kind + " " + std::to_string(i) +
+                           " corner " + std::to_string(k) + " names point " +
+                           std::to_string(e[i][k]) + ", but there are " +
+                           std::to_string(points) + " points");
+  if (materials.size() != e.size())
+    throw InvalidInput(what + ": " + std::to_string(materials.size()) +
+                       " materials for " + std::to_string(e.size()) + " " +
+                       kinds);
+}
+
+void check_node_ids(const MeshContents& c, const std::string& what) {
+  if (c.node_ids.empty()) return;
+  if (c.node_ids.size() != c.points.size())
+    throw InvalidInput(what + ": " + std::to_string(c.node_ids.size()) +
+                       " node ids for " + std::to_string(c.points.size()) +
+                       " points");
+  std::vector<std::int64_t> sorted = c.node_ids;
+  std::sort(sorted.begin(), sorted.end());
+  if (sorted.front() < 0)
+    throw InvalidInput(what + ": negative node id " +
+                       std::to_string(sorted.front()));
+  const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
+  if (dup != sorted.end())
+    throw InvalidInput(what + ": node id " + std::to_string(*dup) +
+                       " given to two points");
+}
+
+}  // namespace
+
+HexMesh make_hex_mesh(const MeshContents& c, const std::string& what) {
+  if (!c.tets.empty()) throw InvalidInput(what + ": tets given for a hex mesh");
+  check_points(c, what);
+  check_elements(c.hexes, c.hex_materials, c.points.size(), "hex", "hexes",
+                 what);
+  check_node_ids(c, what);
+  std::vector<std::uint8_t> has_row(c.hexes.size(), 0);
+  for (const auto& [h, e] : c.extra) {
+    const std::string cell = "transition slots of hex " + std::to_string(h);
+    if (h >= c.hexes.size())
+      throw InvalidInput(what + ": " + cell + ", but there are " +
+                         std::to_string(c.hexes.size()) + " hexes");
+    if (has_row[h]) throw InvalidInput(what + ": " + cell + " given twice");
+    has_row[h] = 1;
+    for (int s = 0; s < 18; ++s)
+      if (e[s] != MeshContents::kNoPoint && e[s] >= c.points.size())
+        throw InvalidInput(what + ": " + cell + ": slot " +
+                           std::to_string(s + 8) + " names point " +
+                           std::to_string(e[s]) + ", but there are " +
+                           std::to_string(c.points.size()) + " points");
+    const std::string err = io::check_slot_row(c.hexes[h], e);
+    if (!err.empty())
+      throw InvalidInput(what + ": hex " + std::to_string(h) + ": " + err);
+  }
+  return to_hex_mesh(c);
+}
+
+TetMesh make_tet_mesh(MeshContents c, const std::string& what) {
+  if (!c.hexes.empty())
+    throw InvalidInput(what + ": hexes given for a tet mesh");
+  check_points(c, what);
+  check_elements(c.tets, c.tet_materials, c.points.size(), "tet", "tets", what);
+  return to_tet_mesh(std::move(c));
+}
+
 MeshContents read_mesh_contents(const std::string& path) {
   const Format f = format_of(path);
   if (f == Format::kTet) return contents_of(read_tet_file(path), path);

@@ -82,6 +82,21 @@ struct MeshContents {
   static constexpr std::uint32_t kNoPoint = 0xffffffffu;
 };
 
+//! The hex mesh of contents built in memory (arrays from a script, the
+//! Python module's HexMesh(points, hexes)), checked as a reader checks a
+//! file: finite coordinates, every corner and slot naming an existing
+//! point, one material per hex (or none: all 0), node_ids (when given: one
+//! per point, none negative or repeated) kept as the nodes' ids as
+//! read_mesh() keeps a file's, and slot rows as the readers take them
+//! (check_slot_row: no corner in a slot, no node in two). Numbers in the
+//! messages are 0-based positions in the arrays. Tets, if any, are refused.
+//! \throw InvalidInput "<what>: <problem>"
+HexMesh make_hex_mesh(const MeshContents& c, const std::string& what);
+//! The tet mesh of contents built in memory, checked likewise (finite
+//! coordinates, corners naming points, one material per tet or none).
+//! \throw InvalidInput "<what>: <problem>"
+TetMesh make_tet_mesh(MeshContents c, const std::string& what);
+
 //! Reads a file's contents without requiring one element kind.
 //! \throw InvalidInput naming file, line, problem; IoError if unreadable
 MeshContents read_mesh_contents(const std::string& path);

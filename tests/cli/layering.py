@@ -22,6 +22,8 @@ ALLOWED = {
 ALLOWED["hexmesh"] = {"core", "surface", "tetmesh"} | {r for r in ALLOWED if r.startswith("hexmesh/")}
 # tthex view's server: a front end over every library room, as tools/ is.
 ALLOWED["view"] = set(ALLOWED) - {"view"}
+# The Python module: a front end over every library room too, not over view.
+ALLOWED["python"] = set(ALLOWED) - {"view"}
 PRIVATE_EXTRA = {"core/hex_jacobian_detail.h": {"hexmesh/quality"}}
 
 

@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# What calling a stage from Python costs over the command line (issue 19's
+# target: at most 5 %), on the same ~1M-hex mesh, the same stage, the same
+# library call:
+#
+#   bench/python_overhead.sh [EDGE]   (data/joint.off meshed with --edge-size
+#                                      EDGE, default 1.6: ~1.0M hexes, raw dicing)
+#
+# For two stages, best of REPS (default 3) runs each:
+#   smooth:  `tthex smooth raw.vtu -o out.vtu --iterations 5` vs a script that
+#            does the same: tthex.read, tthex.smooth(iterations=5), tthex.write
+#            (whole processes: start-up, import, read, smooth, write), and the
+#            smooth() call alone against the CLI's own figure for it;
+#   quality: `tthex quality raw.vtu --cells cells.csv` vs tthex.read +
+#            tthex.quality + np.savetxt of nothing (whole processes; the CLI
+#            also writes the CSV, which Python does not need: its arrays are
+#            the result), and quality() alone.
+# Prints seconds for each and the ratio Python / CLI.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+build="${TTHEX_BUILD:-$root/build}"
+tthex="${TTHEX:-$build/tthex}"
+edge="${1:-1.6}"
+reps="${REPS:-3}"
+work="${WORK:-$(mktemp -d)}"
+export PYTHONPATH="$build/python${PYTHONPATH:+:$PYTHONPATH}" TTHEX_PROGRESS=0
+/usr/bin/python3 -c "import tthex" || { echo "no tthex module in $build/python (build tthex_python)"; exit 1; }
+
+raw="$work/raw.vtu"
+echo "# meshing data/joint.off --edge-size $edge --no-smooth -> $raw"
+"$tthex" mesh "$root/data/joint.off" -o "$raw" --edge-size "$edge" --no-smooth >/dev/null
+/usr/bin/python3 -c "import tthex,sys; m=tthex.read(sys.argv[1]); print('#', m)" "$raw"
+
+# best N: runs "$@" reps times, prints the smallest wall time in seconds
+best() {
+  local b="" t
+  for _ in $(seq "$reps"); do
+    t=$( { /usr/bin/time -f %e "$@" >/dev/null 2>/dev/null; } 2>&1 | tail -1)
+    if [ -z "$b" ] || awk "BEGIN{exit !($t < $b)}"; then b=$t; fi
+  done
+  echo "$b"
+}
+ratio() { awk "BEGIN{printf \"%.3f\", $1 / $2}"; }
+
+py_smooth="$work/smooth.py"
+cat >"$py_smooth" <<'PY'
+import sys, time, json
+import tthex
+m = tthex.read(sys.argv[1])
+t = time.perf_counter()
+r = tthex.smooth(m, iterations=5)
+call = time.perf_counter() - t
+tthex.write(m, sys.argv[2])
+json.dump({"call": call, "seconds": r["seconds"]}, open(sys.argv[3], "w"))
+PY
+py_quality="$work/quality.py"
+cat >"$py_quality" <<'PY'
+import sys, time, json
+import tthex
+m = tthex.read(sys.argv[1])
+t = time.perf_counter()
+q = tthex.quality(m)
+call = time.perf_counter() - t
+json.dump({"call": call, "rows": int(q["volume"].size)}, open(sys.argv[2], "w"))
+PY
+
+echo "# smooth (opt, 5 sweeps), best of $reps, wall seconds"
+cli=$(best "$tthex" smooth "$raw" -o "$work/cli.vtu" --iterations 5)
+py=$(best /usr/bin/python3 "$py_smooth" "$raw" "$work/py.vtu" "$work/py.json")
+echo "smooth  process  CLI $cli  Python $py  ratio $(ratio "$py" "$cli")"
+# the stage alone: the library's smoothing time in both, and the Python call
+"$tthex" smooth "$raw" -o "$work/cli.vtu" --iterations 5 --json "$work/cli.json" >/dev/null
+/usr/bin/python3 "$py_smooth" "$raw" "$work/py.vtu" "$work/py.json"
+/usr/bin/python3 - "$work/cli.json" "$work/py.json" <<'PY'
+import json, sys
+c, p = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+print(f"smooth  stage    CLI smoothing {c['seconds']:.3f}  Python smoothing {p['seconds']:.3f}"
+      f"  (Python call {p['call']:.3f}, with the before/after quality figures)"
+      f"  ratio {p['seconds'] / c['seconds']:.3f}")
+PY
+cmp -s "$work/cli.vtu" "$work/py.vtu" && echo "smooth  outputs identical (cmp)" || echo "smooth  outputs DIFFER"
+
+echo "# quality (21 metrics, all threads), best of $reps, wall seconds"
+cli=$(best "$tthex" quality "$raw" --cells "$work/cells.csv")
+py=$(best /usr/bin/python3 "$py_quality" "$raw" "$work/q.json")
+echo "quality process  CLI $cli  Python $py  ratio $(ratio "$py" "$cli")"
+"$tthex" quality "$raw" --json "$work/qcli.json" >/dev/null
+/usr/bin/python3 "$py_quality" "$raw" "$work/q.json"
+/usr/bin/python3 - "$work/qcli.json" "$work/q.json" <<'PY'
+import json, sys
+c, p = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+print(f"quality stage    CLI metrics+summary {c['seconds']:.3f}  Python quality() {p['call']:.3f}"
+      f"  ratio {p['call'] / c['seconds']:.3f}")
+PY
