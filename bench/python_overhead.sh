@@ -4,23 +4,27 @@
 # library call:
 #
 #   bench/python_overhead.sh [EDGE]   (data/joint.off meshed with --edge-size
-#                                      EDGE, default 1.6: ~1.0M hexes, raw dicing)
+#                                      EDGE, default 0.048: ~1M hexes, raw dicing)
 #
 # For two stages, best of REPS (default 3) runs each:
-#   smooth:  `tthex smooth raw.vtu -o out.vtu --iterations 5` vs a script that
-#            does the same: tthex.read, tthex.smooth(iterations=5), tthex.write
+#   smooth:  `tthex smooth raw.vtu -o out.vtu --iterations 3 --polish 0
+#            --joint 0` (the sweeps alone, so that a run takes a minute, not
+#            ten) vs a script that does the same: tthex.read,
+#            tthex.smooth(iterations=3, polish_sweeps=0, joint_patches=0),
+#            tthex.write
 #            (whole processes: start-up, import, read, smooth, write), and the
 #            smooth() call alone against the CLI's own figure for it;
 #   quality: `tthex quality raw.vtu --cells cells.csv` vs tthex.read +
-#            tthex.quality + np.savetxt of nothing (whole processes; the CLI
-#            also writes the CSV, which Python does not need: its arrays are
-#            the result), and quality() alone.
+#            tthex.quality (whole processes; the CLI also summarizes and
+#            writes the CSV, which Python does not need: its arrays are the
+#            result), and quality() alone against the CLI's figure for
+#            metrics + summary.
 # Prints seconds for each and the ratio Python / CLI.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${TTHEX_BUILD:-$root/build}"
 tthex="${TTHEX:-$build/tthex}"
-edge="${1:-1.6}"
+edge="${1:-0.048}"
 reps="${REPS:-3}"
 work="${WORK:-$(mktemp -d)}"
 export PYTHONPATH="$build/python${PYTHONPATH:+:$PYTHONPATH}" TTHEX_PROGRESS=0
@@ -35,7 +39,8 @@ echo "# meshing data/joint.off --edge-size $edge --no-smooth -> $raw"
 best() {
   local b="" t
   for _ in $(seq "$reps"); do
-    t=$( { /usr/bin/time -f %e "$@" >/dev/null 2>/dev/null; } 2>&1 | tail -1)
+    /usr/bin/time -f %e -o "$work/time.txt" "$@" >/dev/null 2>&1
+    t=$(tail -1 "$work/time.txt")
     if [ -z "$b" ] || awk "BEGIN{exit !($t < $b)}"; then b=$t; fi
   done
   echo "$b"
@@ -48,7 +53,7 @@ import sys, time, json
 import tthex
 m = tthex.read(sys.argv[1])
 t = time.perf_counter()
-r = tthex.smooth(m, iterations=5)
+r = tthex.smooth(m, iterations=3, polish_sweeps=0, joint_patches=0)
 call = time.perf_counter() - t
 tthex.write(m, sys.argv[2])
 json.dump({"call": call, "seconds": r["seconds"]}, open(sys.argv[3], "w"))
@@ -64,12 +69,12 @@ call = time.perf_counter() - t
 json.dump({"call": call, "rows": int(q["volume"].size)}, open(sys.argv[2], "w"))
 PY
 
-echo "# smooth (opt, 5 sweeps), best of $reps, wall seconds"
-cli=$(best "$tthex" smooth "$raw" -o "$work/cli.vtu" --iterations 5)
+echo "# smooth (opt, 3 sweeps, no polish), best of $reps, wall seconds"
+cli=$(best "$tthex" smooth "$raw" -o "$work/cli.vtu" --iterations 3 --polish 0 --joint 0)
 py=$(best /usr/bin/python3 "$py_smooth" "$raw" "$work/py.vtu" "$work/py.json")
 echo "smooth  process  CLI $cli  Python $py  ratio $(ratio "$py" "$cli")"
 # the stage alone: the library's smoothing time in both, and the Python call
-"$tthex" smooth "$raw" -o "$work/cli.vtu" --iterations 5 --json "$work/cli.json" >/dev/null
+"$tthex" smooth "$raw" -o "$work/cli.vtu" --iterations 3 --polish 0 --joint 0 --json "$work/cli.json" >/dev/null
 /usr/bin/python3 "$py_smooth" "$raw" "$work/py.vtu" "$work/py.json"
 /usr/bin/python3 - "$work/cli.json" "$work/py.json" <<'PY'
 import json, sys

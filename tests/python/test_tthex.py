@@ -199,6 +199,10 @@ GOOD_H = np.arange(8).reshape(1, 8)
     (GOOD_P, GOOD_H, {"slots": [[3, 8, 1]]}, "there are 1 hexes"),
     (GOOD_P, GOOD_H, {"node_ids": [0, 1, 2, 3, 4, 5, 6, 6]}, "node id 6 given to two points"),
     (None, GOOD_H, {}, "points: None is no array"),
+    ([[0, 0, 0], [1, 0]], GOOD_H, {}, "points: not convertible to a NumPy array"),
+    (GOOD_P, [[2**70] * 8], {}, "hexes: dtype object, expected integers"),
+    (GOOD_P, np.full((1, 8), 2**63, dtype=np.uint64), {}, "out of range"),
+    (GOOD_P, GOOD_H.astype(bool), {}, "hexes: dtype bool, expected integers"),
 ])
 def test_malformed_hex_arrays_raise(points, hexes, kw, message):
     with pytest.raises(tthex.InvalidInput, match=message):
