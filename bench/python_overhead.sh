@@ -4,7 +4,7 @@
 # library call:
 #
 #   bench/python_overhead.sh [EDGE]   (data/joint.off meshed with --edge-size
-#                                      EDGE, default 0.048: ~1M hexes, raw dicing)
+#                                      EDGE, default 0.0425: ~1M hexes, raw dicing)
 #
 # For two stages, best of REPS (default 3) runs each:
 #   smooth:  `tthex smooth raw.vtu -o out.vtu --iterations 3 --polish 0
@@ -19,12 +19,14 @@
 #            writes the CSV, which Python does not need: its arrays are the
 #            result), and quality() alone against the CLI's figure for
 #            metrics + summary.
-# Prints seconds for each and the ratio Python / CLI.
+# Prints wall and CPU seconds (the best of the runs, which alternate) for
+# each and the ratios Python / CLI; on a loaded machine the CPU times are
+# the steadier figure.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${TTHEX_BUILD:-$root/build}"
 tthex="${TTHEX:-$build/tthex}"
-edge="${1:-0.048}"
+edge="${1:-0.0425}"
 reps="${REPS:-3}"
 work="${WORK:-$(mktemp -d)}"
 export PYTHONPATH="$build/python${PYTHONPATH:+:$PYTHONPATH}" TTHEX_PROGRESS=0
@@ -35,17 +37,35 @@ echo "# meshing data/joint.off --edge-size $edge --no-smooth -> $raw"
 "$tthex" mesh "$root/data/joint.off" -o "$raw" --edge-size "$edge" --no-smooth >/dev/null
 /usr/bin/python3 -c "import tthex,sys; m=tthex.read(sys.argv[1]); print('#', m)" "$raw"
 
-# best N: runs "$@" reps times, prints the smallest wall time in seconds
-best() {
-  local b="" t
+# pair NAME CLI-CMD... -- PY-CMD...: runs the two commands alternately,
+# reps times each (so that the load of the shared machine falls on both
+# alike), and prints the best wall time and the best CPU time (user + sys)
+# of each and their ratios Python / CLI.
+pair() {
+  local name="$1"; shift
+  local cli=() py=()
+  while [ "$1" != "--" ]; do cli+=("$1"); shift; done
+  shift; py=("$@")
+  local cw="" cc="" pw="" pc=""
   for _ in $(seq "$reps"); do
-    /usr/bin/time -f %e -o "$work/time.txt" "$@" >/dev/null 2>&1
-    t=$(tail -1 "$work/time.txt")
-    if [ -z "$b" ] || awk "BEGIN{exit !($t < $b)}"; then b=$t; fi
+    for side in cli py; do
+      if [ $side = cli ]; then set -- "${cli[@]}"; else set -- "${py[@]}"; fi
+      /usr/bin/time -f "%e %U %S" -o "$work/time.txt" "$@" >/dev/null 2>&1
+      read -r w u s < <(tail -1 "$work/time.txt")
+      local c; c=$(awk "BEGIN{print $u + $s}")
+      if [ $side = cli ]; then
+        { [ -z "$cw" ] || awk "BEGIN{exit !($w < $cw)}"; } && cw=$w
+        { [ -z "$cc" ] || awk "BEGIN{exit !($c < $cc)}"; } && cc=$c
+      else
+        { [ -z "$pw" ] || awk "BEGIN{exit !($w < $pw)}"; } && pw=$w
+        { [ -z "$pc" ] || awk "BEGIN{exit !($c < $pc)}"; } && pc=$c
+      fi
+    done
   done
-  echo "$b"
+  awk -v n="$name" -v cw="$cw" -v pw="$pw" -v cc="$cc" -v pc="$pc" 'BEGIN{
+    printf "%-8s process  wall: CLI %.2f s, Python %.2f s, ratio %.3f;  CPU: CLI %.2f s, Python %.2f s, ratio %.3f\n",
+      n, cw, pw, pw / cw, cc, pc, pc / cc}'
 }
-ratio() { awk "BEGIN{printf \"%.3f\", $1 / $2}"; }
 
 py_smooth="$work/smooth.py"
 cat >"$py_smooth" <<'PY'
@@ -69,10 +89,9 @@ call = time.perf_counter() - t
 json.dump({"call": call, "rows": int(q["volume"].size)}, open(sys.argv[2], "w"))
 PY
 
-echo "# smooth (opt, 3 sweeps, no polish), best of $reps, wall seconds"
-cli=$(best "$tthex" smooth "$raw" -o "$work/cli.vtu" --iterations 3 --polish 0 --joint 0)
-py=$(best /usr/bin/python3 "$py_smooth" "$raw" "$work/py.vtu" "$work/py.json")
-echo "smooth  process  CLI $cli  Python $py  ratio $(ratio "$py" "$cli")"
+echo "# smooth (opt, 3 sweeps, no polish), best of $reps"
+pair smooth "$tthex" smooth "$raw" -o "$work/cli.vtu" --iterations 3 --polish 0 --joint 0 -- \
+  /usr/bin/python3 "$py_smooth" "$raw" "$work/py.vtu" "$work/py.json"
 # the stage alone: the library's smoothing time in both, and the Python call
 "$tthex" smooth "$raw" -o "$work/cli.vtu" --iterations 3 --polish 0 --joint 0 --json "$work/cli.json" >/dev/null
 /usr/bin/python3 "$py_smooth" "$raw" "$work/py.vtu" "$work/py.json"
@@ -85,10 +104,9 @@ print(f"smooth  stage    CLI smoothing {c['seconds']:.3f}  Python smoothing {p['
 PY
 cmp -s "$work/cli.vtu" "$work/py.vtu" && echo "smooth  outputs identical (cmp)" || echo "smooth  outputs DIFFER"
 
-echo "# quality (21 metrics, all threads), best of $reps, wall seconds"
-cli=$(best "$tthex" quality "$raw" --cells "$work/cells.csv")
-py=$(best /usr/bin/python3 "$py_quality" "$raw" "$work/q.json")
-echo "quality process  CLI $cli  Python $py  ratio $(ratio "$py" "$cli")"
+echo "# quality (21 metrics, all threads), best of $reps"
+pair quality "$tthex" quality "$raw" --cells "$work/cells.csv" -- \
+  /usr/bin/python3 "$py_quality" "$raw" "$work/q.json"
 "$tthex" quality "$raw" --json "$work/qcli.json" >/dev/null
 /usr/bin/python3 "$py_quality" "$raw" "$work/q.json"
 /usr/bin/python3 - "$work/qcli.json" "$work/q.json" <<'PY'

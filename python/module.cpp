@@ -93,6 +93,8 @@ py::array_t<double> float_rows(const py::handle& h, py::ssize_t cols,
     throw InvalidInput(what + ": dtype " +
                        py::str(a.dtype()).cast<std::string>() +
                        ", expected real numbers");
+  if (a.size() == 0 && a.ndim() == 1)  // [] : no rows
+    return py::array_t<double>(Shape{0, cols});
   check_shape(a, -1, cols, what);
   return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(
       a);

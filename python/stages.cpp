@@ -525,6 +525,14 @@ void bind_verify(py::module_& m) {
           if (!h.has_adjacency()) h.build_adjacency();
           return verify_patch(h, o);
         });
+        // as tthex verify: with every node fixed nothing was tested, which
+        // is no pass
+        if (r.heat.free_dofs + r.elasticity.free_dofs == 0)
+          throw InvalidInput(
+              "verify: every node is fixed by the imposed field, so the patch "
+              "test has nothing to solve (a plate one element thick? "
+              "free_z=True "
+              "frees its +-z faces)");
         py::dict d;
         d["passed"] = r.worst() <= tol;
         d["worst"] = r.worst();

@@ -42,6 +42,11 @@ from ._tthex import (  # noqa: F401  (the package's API)
     write,
 )
 
+# shown as tthex.InvalidInput, tthex.HexMesh, ... (not tthex._tthex.*)
+for _cls in (BackendError, Error, HexMesh, InvalidInput, IoError, Surface,
+             TetMesh, TopologyError):
+    _cls.__module__ = "tthex"
+
 __all__ = [
     "BackendError", "Error", "HexMesh", "InvalidInput", "IoError", "Surface",
     "TetMesh", "TopologyError", "check_solid", "check_tets", "coarsen", "dice",

@@ -249,6 +249,8 @@ def test_malformed_files_and_options_raise(tmp_path):
         tthex.coarsen(m, region=["box:5,5,5,6,6,6"])
     with pytest.raises(tthex.InvalidInput, match="node 99 does not exist"):
         tthex.coarsen(m, nodes=[99])
+    with pytest.raises(tthex.InvalidInput, match="nothing to solve"):
+        tthex.verify(tthex.generate_box(1, 1, 1))
     for cls in (tthex.InvalidInput, tthex.IoError, tthex.TopologyError, tthex.BackendError):
         assert issubclass(cls, tthex.Error) and issubclass(cls, RuntimeError)
 
