@@ -377,13 +377,9 @@ std::vector<NodeId> coarsen_selection(const HexMesh& h,
                          std::to_string(h.num_nodes()) + " nodes)");
     sel.emplace_back(v);
   }
-  for (std::size_t i = 0; i < regions.size(); ++i) {
-    const std::vector<NodeId> in = nodes_in(h, regions[i]);
-    if (in.empty())
-      throw InvalidInput("region " + specs[i] +
-                         ": no node of the mesh is inside");
-    sel.insert(sel.end(), in.begin(), in.end());
-  }
+  const std::vector<NodeId> in =
+      nodes_in_regions(h, regions, specs, "region", "the mesh");
+  sel.insert(sel.end(), in.begin(), in.end());
   if (all)
     for (std::size_t v = 0; v < h.num_node_slots(); ++v)
       if (h.is_alive(NodeId(v))) sel.emplace_back(v);
@@ -455,21 +451,8 @@ void bind_coarsen(py::module_& m) {
             lines.push_back(to_json(a));
           };
         const CoarsenRun run = run_stage(cb, [&] {
-          if (!h.has_adjacency()) h.build_adjacency();
-          // as tthex coarsen: faces matched on one side only would pass
-          // for boundary
-          if (const NonConformity nc = find_nonconforming_faces(h); nc.faces)
-            throw TopologyError("coarsen: non-conforming (" +
-                                std::to_string(nc.faces) +
-                                " faces): " + nc.first +
-                                "; coarsening needs a conforming mesh");
           const auto sel = coarsen_selection(h, ids, regions, region, all);
-          CoarsenRun r = coarsen_nodes(h, sel, ro);
-          const TopologyReport t = check_topology(h);
-          if (!t.ok())
-            throw TopologyError("coarsened mesh failed its check: " +
-                                t.problems[0]);
-          return r;
+          return coarsen_checked(h, sel, ro, "coarsen");
         });
         return coarsen_dict(run, std::move(lines));
       },

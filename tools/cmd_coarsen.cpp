@@ -32,19 +32,6 @@ NodeId parse_node(const std::string& s, const std::string& where,
   return NodeId(id - 1);
 }
 
-std::string bounding_box(const HexMesh& m) {
-  Point lo = Point::Constant(kInf), hi = Point::Constant(-kInf);
-  for (std::size_t v = 0; v < m.num_node_slots(); ++v)
-    if (m.is_alive(NodeId(v))) {
-      lo = lo.cwiseMin(m.point(NodeId(v)));
-      hi = hi.cwiseMax(m.point(NodeId(v)));
-    }
-  char b[200];
-  std::snprintf(b, sizeof b, "(%g, %g, %g) - (%g, %g, %g)", lo.x(), lo.y(),
-                lo.z(), hi.x(), hi.y(), hi.z());
-  return b;
-}
-
 //! The nodes to try, in order. A region that selects no node is refused: it
 //! is a mistake in the region, and "0 merged" would hide it.
 std::vector<NodeId> select_nodes(const Args& a,
@@ -70,15 +57,9 @@ std::vector<NodeId> select_nodes(const Args& a,
     }
     if (nodes.size() == before) throw InvalidInput(path + ": lists no node");
   }
-  const auto specs = a.all("region");
-  for (std::size_t i = 0; i < regions.size(); ++i) {
-    const std::vector<NodeId> in = nodes_in(m, regions[i]);
-    if (in.empty())
-      throw InvalidInput("--region " + specs[i] + ": no node of " +
-                         a.positional[0] + " is inside (its nodes span " +
-                         bounding_box(m) + ")");
-    nodes.insert(nodes.end(), in.begin(), in.end());
-  }
+  const std::vector<NodeId> in = nodes_in_regions(m, regions, a.all("region"),
+                                                  "--region", a.positional[0]);
+  nodes.insert(nodes.end(), in.begin(), in.end());
   if (a.has("all"))
     for (std::size_t v = 0; v < m.num_node_slots(); ++v)
       if (m.is_alive(NodeId(v))) nodes.emplace_back(v);
@@ -119,12 +100,6 @@ int run(const Args& a) {
     ro.target_hexes = static_cast<std::size_t>(a.integer("target-hexes"));
   for (const auto& k : a.all("keep"))
     ro.keep.push_back(tthex::parse_region(k, "--keep"));
-  if (!m.has_adjacency()) m.build_adjacency();
-  // faces matched on one side only would pass for boundary
-  if (const NonConformity nc = find_nonconforming_faces(m); nc.faces)
-    throw TopologyError(in + ": non-conforming (" + std::to_string(nc.faces) +
-                        " faces): " + nc.first +
-                        "; coarsening needs a conforming mesh");
   std::unique_ptr<AtomicWriter> log;
   if (a.has("log"))
     log = std::make_unique<AtomicWriter>(files.stage(a.text("log")));
@@ -133,15 +108,13 @@ int run(const Args& a) {
       *log << to_json(at) << '\n';
     };
   Timer tc;
-  const CoarsenRun run = coarsen_nodes(m, nodes, ro);
+  TopologyReport r;  // the result's check_topology()
+  const CoarsenRun run = coarsen_checked(m, nodes, ro, in, &r);
   const std::size_t merged = run.merged, refused = run.refused;
   const auto& rules = run.refused_by;
   sum.stage("coarsen", tc.seconds(),
             std::to_string(merged) + " merged, " + std::to_string(refused) +
                 " refused");
-  const TopologyReport r = check_topology(m);
-  if (!r.ok())
-    throw TopologyError("coarsened mesh failed its check: " + r.problems[0]);
   Timer tw;
   const WriteOptions wo = write_options(a);
   files.write(out, [&](const std::string& tmp) { write_hex_mesh(m, tmp, wo); });

@@ -1,9 +1,12 @@
 #include "hexmesh/coarsen/driver.h"
 
+#include "core/error.h"
 #include "core/hex_jacobian.h"
 #include "core/progress.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <limits>
 #include <utility>
 
 namespace tthex {
@@ -267,6 +270,57 @@ CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
   run.goal_hexes_after = goal.count();
   run.boundary_area = co.boundary_area();
   run.region = region_quality(input, sj0, st.merged_cells, m, st.parents);
+  return run;
+}
+
+namespace {
+
+std::string bounding_box(const HexMesh& m) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  Point lo = Point::Constant(kInf), hi = Point::Constant(-kInf);
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+    if (m.is_alive(NodeId(v))) {
+      lo = lo.cwiseMin(m.point(NodeId(v)));
+      hi = hi.cwiseMax(m.point(NodeId(v)));
+    }
+  char b[200];
+  std::snprintf(b, sizeof b, "(%g, %g, %g) - (%g, %g, %g)", lo.x(), lo.y(),
+                lo.z(), hi.x(), hi.y(), hi.z());
+  return b;
+}
+
+}  // namespace
+
+std::vector<NodeId> nodes_in_regions(const HexMesh& m,
+                                     const std::vector<Region>& regions,
+                                     const std::vector<std::string>& specs,
+                                     const std::string& option,
+                                     const std::string& name) {
+  std::vector<NodeId> nodes;
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    const std::vector<NodeId> in = nodes_in(m, regions[i]);
+    if (in.empty())
+      throw InvalidInput(option + " " + (i < specs.size() ? specs[i] : "") +
+                         ": no node of " + name +
+                         " is inside (its nodes span " + bounding_box(m) + ")");
+    nodes.insert(nodes.end(), in.begin(), in.end());
+  }
+  return nodes;
+}
+
+CoarsenRun coarsen_checked(HexMesh& m, const std::vector<NodeId>& nodes,
+                           const CoarsenRunOptions& opt,
+                           const std::string& name, TopologyReport* check) {
+  if (!m.has_adjacency()) m.build_adjacency();
+  if (const NonConformity nc = find_nonconforming_faces(m); nc.faces)
+    throw TopologyError(name + ": non-conforming (" + std::to_string(nc.faces) +
+                        " faces): " + nc.first +
+                        "; coarsening needs a conforming mesh");
+  CoarsenRun run = coarsen_nodes(m, nodes, opt);
+  TopologyReport r = check_topology(m);
+  if (!r.ok())
+    throw TopologyError("coarsened mesh failed its check: " + r.problems[0]);
+  if (check) *check = std::move(r);
   return run;
 }
 

@@ -65,6 +65,16 @@ struct CoarsenRun {
 //! The live nodes inside r, in id order.
 std::vector<NodeId> nodes_in(const HexMesh& m, const Region& r);
 
+//! The live nodes inside each region in turn (nodes_in()), for the nodes a
+//! run tries. A region with no node inside is a mistake in the region, and
+//! "0 merged" would hide it. \throw InvalidInput "<option> <specs[i]>: no
+//! node of <name> is inside (its nodes span (x, y, z) - (x, y, z))"
+std::vector<NodeId> nodes_in_regions(const HexMesh& m,
+                                     const std::vector<Region>& regions,
+                                     const std::vector<std::string>& specs,
+                                     const std::string& option,
+                                     const std::string& name);
+
 //! Coarsens m at each node in turn (nodes removed by an earlier merge are
 //! skipped, and so are nodes inside opt.keep), pass after pass until the
 //! goal, no progress or opt.passes, reporting progress. Builds the
@@ -72,5 +82,16 @@ std::vector<NodeId> nodes_in(const HexMesh& m, const Region& r);
 //! \throw TopologyError as Coarsener's constructor
 CoarsenRun coarsen_nodes(HexMesh& m, const std::vector<NodeId>& nodes,
                          const CoarsenRunOptions& opt = {});
+
+//! coarsen_nodes() as the front ends run it (tthex coarsen, the Python
+//! module): a mesh with faces matched on one side only is refused first
+//! (they would pass for boundary), and the result must pass
+//! check_topology(), whose report goes to *check when given.
+//! \throw TopologyError "<name>: non-conforming (N faces): ...; coarsening
+//! needs a conforming mesh" or "coarsened mesh failed its check: ..."
+CoarsenRun coarsen_checked(HexMesh& m, const std::vector<NodeId>& nodes,
+                           const CoarsenRunOptions& opt,
+                           const std::string& name,
+                           TopologyReport* check = nullptr);
 
 }  // namespace tthex

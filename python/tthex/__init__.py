@@ -81,6 +81,9 @@ def mesh(path, *, smooth_method="opt", iterations=15, remesh=False,
                                         iterations=iterations,
                                         progress=progress)
     hexes.report["tetgen_switches"] = tets.report["tetgen_switches"]
+    topology = hexes.check_topology()  # as tthex mesh checks its result
+    if not topology["ok"]:
+        raise TopologyError("diced mesh failed its check: " + topology["problems"][0])
     return hexes
 
 
