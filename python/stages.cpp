@@ -17,6 +17,7 @@
 #include "python/module_detail.h"
 #include "surface/remesh.h"
 #include "surface/surface.h"
+#include "tetmesh/mesh3.h"
 #include "tetmesh/tet_io.h"
 #include "tetmesh/tetrahedralize.h"
 #include "tetmesh/validate.h"
@@ -144,10 +145,12 @@ void bind_tet_stages(py::module_& m) {
         for (const auto& z : sizes)
           o.zones.push_back(parse_size_zone(z, "sizes"));
         std::string switches;
-        py::object out = py::cast(
-            run_stage(cb, [&] { return tetrahedralize(s, o, &switches); }));
+        std::size_t flat = 0;
+        py::object out = py::cast(run_stage(
+            cb, [&] { return tetrahedralize(s, o, &switches, &flat); }));
         py::dict d;
         d["tetgen_switches"] = switches;
+        d["tets_flat_removed"] = flat;
         out.attr("report") = d;
         return out;
       },
@@ -160,6 +163,46 @@ void bind_tet_stages(py::module_& m) {
       "TetGen's tets of a surface that passed require_solid(); defaults as "
       "tthex mesh's (max_dihedral 140); sizes: 'box:...:H' or "
       "'sphere:...:H' strings (--size). The switches in .report.");
+  m.def(
+      "mesh3_tetrahedralize",
+      [](const TriSurface& s, double max_volume, double edge_size,
+         const std::vector<std::string>& sizes, double grading,
+         double feature_angle, double facet_distance, double facet_angle,
+         double radius_edge, double perturb_seconds, double exude_seconds,
+         const py::object& cb) {
+        TetOptions o{.max_volume = max_volume,
+                     .edge_size = edge_size,
+                     .grading = grading};
+        for (const auto& z : sizes)
+          o.zones.push_back(parse_size_zone(z, "sizes"));
+        const Mesh3Options mo{.feature_angle_deg = feature_angle,
+                              .facet_distance = facet_distance,
+                              .facet_angle = facet_angle,
+                              .radius_edge = radius_edge,
+                              .perturb_seconds = perturb_seconds,
+                              .exude_seconds = exude_seconds};
+        Mesh3Report r;
+        py::object out = py::cast(
+            run_stage(cb, [&] { return mesh3_tetrahedralize(s, o, mo, &r); }));
+        py::dict d;
+        d["edge_size"] = r.edge_size;
+        d["facet_distance"] = r.facet_distance;
+        d["refine_seconds"] = r.refine_seconds;
+        d["optimise_seconds"] = r.optimise_seconds;
+        d["min_dihedral"] = r.min_dihedral_deg;
+        out.attr("report") = d;
+        return out;
+      },
+      arg("surface"), py::kw_only(), arg("max_volume") = 0.0,
+      arg("edge_size") = 0.0, arg("sizes") = std::vector<std::string>{},
+      arg("grading") = 1.3, arg("feature_angle") = 35.0,
+      arg("facet_distance") = 0.0, arg("facet_angle") = 25.0,
+      arg("radius_edge") = 3.0, arg("perturb_seconds") = 20.0,
+      arg("exude_seconds") = 20.0, arg("progress") = py::none(),
+      "CGAL Mesh_3's tets of a surface that passed require_solid() (tthex "
+      "mesh --mesher cgal): the boundary approximates the surface, creases "
+      "kept. Sizes as tetrahedralize()'s; the rest Mesh3Options' fields. "
+      "Its figures in .report.");
   m.def(
       "read_tets",
       [](const std::string& path) {

@@ -95,6 +95,20 @@ def test_stages_one_by_one(tmp_path):
     assert np.array_equal(again.tets, tets.tets)
 
 
+
+def test_mesh3_tetrahedralize():
+    """CGAL Mesh_3 from Python: the cube's volume, valid tets, its report;
+    a bad option is InvalidInput."""
+    s = tthex.read_surface(os.path.join(DATA, "cube.off"))
+    tthex.require_solid(s)
+    tets = tthex.mesh3_tetrahedralize(s, edge_size=0.5)
+    assert tets.report["edge_size"] == 0.5 and tets.report["min_dihedral"] > 5
+    assert abs(tets.total_volume() - 8.0) < 8e-3
+    assert tthex.check_tets(tets)["ok"]
+    assert tthex.dice(tets).num_cells == 4 * tets.num_tets
+    with pytest.raises(tthex.InvalidInput, match="radius-edge"):
+        tthex.mesh3_tetrahedralize(s, radius_edge=1.5)
+
 # ---- arrays --------------------------------------------------------------------
 
 def test_arrays_are_views_and_round_trip():
