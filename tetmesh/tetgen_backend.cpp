@@ -413,34 +413,6 @@ bool size_unsuitable(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL) {
 
 }  // namespace
 
-SizeZone parse_size_zone(const std::string& spec, const std::string& option) {
-  const auto colon = spec.rfind(':');
-  if (std::count(spec.begin(), spec.end(), ':') < 2 ||
-      spec.compare(0, 5, "near:") == 0)
-    throw InvalidInput(
-        option +
-        ": expected box:x0,y0,z0,x1,y1,z1:H or sphere:x,y,z,r:H, got '" + spec +
-        "'" +
-        (spec.compare(0, 5, "near:") == 0
-             ? " (near:FILE zones are not built yet)"
-             : ""));
-  SizeZone z;
-  z.region = parse_region(spec.substr(0, colon), option);
-  z.size =
-      parse_real(spec.substr(colon + 1), option + " " + spec + ": the size");
-  if (!(z.size > 0))
-    throw InvalidInput(option + " " + spec + ": the size must be > 0");
-  return z;
-}
-
-double target_edge_size(const TetOptions& opt, const Point& p) {
-  double h = opt.edge_size > 0 ? opt.edge_size
-                               : std::numeric_limits<double>::infinity();
-  for (const SizeZone& z : opt.zones)
-    h = std::min(h, z.size + (opt.grading - 1) * z.region.distance(p));
-  return h;
-}
-
 std::string tetgen_switches(const TetOptions& opt) {
   std::string sw = "pz";  // PLC input, zero-based numbering
   if (opt.radius_edge > 0) {

@@ -5,15 +5,29 @@
 #include "core/tet_mesh.h"
 #include "surface/surface.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace tthex {
 
-//! A size zone: inside the region the tets' target edge length is `size`.
+class PatchDistance;
+
+//! A size zone: inside the region (or on the patch) the tets' target edge
+//! length is `size`.
 struct SizeZone {
+  //! A box or sphere; for a near: zone, the patch's bounding box.
   Region region;
   double size = 0;
+  //! A near: zone's patch; null for a box or sphere.
+  std::shared_ptr<const PatchDistance> patch;
+  std::string spec;  //!< as given, for messages
+  //! Distance from p to the zone (0 inside a box or sphere, or on the
+  //! patch).
+  [[nodiscard]] double distance(const Point& p) const;
+  //! The zone proper, where the mesh is fine: inside a box or sphere, or
+  //! within `size` of a near: zone's patch (one element's band).
+  [[nodiscard]] bool contains(const Point& p) const;
 };
 
 struct TetOptions {
@@ -45,13 +59,24 @@ struct TetOptions {
   double grading = 1.3;  //!< > 1
 };
 
-//! Parses "box:x0,y0,z0,x1,y1,z1:H" or "sphere:x,y,z,r:H" (a region and
-//! its edge length H > 0). \throw InvalidInput naming the spec
+//! Parses "box:x0,y0,z0,x1,y1,z1:H", "sphere:x,y,z,r:H" or
+//! "near:FILE:H" (FILE an .off or .stl patch, read here) with its edge
+//! length H > 0. \throw InvalidInput naming the spec
 SizeZone parse_size_zone(const std::string& spec,
                          const std::string& option = "--size");
 
 //! The target tet edge length at p under opt (inf where nothing bounds it).
 double target_edge_size(const TetOptions& opt, const Point& p);
+
+//! The number of tets the zones add to a uniform mesh of edge `far` (inf:
+//! no far size; the growth is then cut at distance `reach`), at
+//! `tets_per_volume` tets per volume of a regular tet of the local edge:
+//! the integral over the space around each zone of the difference in tet
+//! density, the zone's volume at distance d taken from Steiner's formula
+//! (exact for a box or sphere, the two sides of the patch for near:). A
+//! zone outside the solid counts in full, so this is an upper estimate.
+double zone_tets_estimate(const TetOptions& opt, double far, double reach,
+                          double tets_per_volume);
 
 //! Tetrahedralizes the solid bounded by s, which must be closed and
 //! non-self-intersecting (check with require_solid()). Every tet is

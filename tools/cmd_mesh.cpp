@@ -208,6 +208,38 @@ TriSurface prepare_surface(const TriSurface& input, const std::string& in,
   return out;
 }
 
+Point bounds_lo(const TriSurface& s) {
+  Point lo = Point::Constant(kInf);
+  for (const Point& p : s.points) lo = lo.cwiseMin(p);
+  return lo;
+}
+
+Point bounds_hi(const TriSurface& s) {
+  Point hi = Point::Constant(-kInf);
+  for (const Point& p : s.points) hi = hi.cwiseMax(p);
+  return hi;
+}
+
+//! Refuses a --size zone that does not reach the solid's bounding box: it
+//! would refine nothing, which is a mistake in the spec.
+void check_zones_reach(const TriSurface& s, const TetOptions& topt) {
+  const Point lo = bounds_lo(s), hi = bounds_hi(s);
+  Region box;
+  box.lo = lo;
+  box.hi = hi;
+  for (const SizeZone& z : topt.zones) {
+    const bool misses = z.region.kind == Region::Kind::kSphere
+                            ? box.distance(z.region.centre) > z.region.radius
+                            : (z.region.hi.array() < lo.array()).any() ||
+                                  (z.region.lo.array() > hi.array()).any();
+    if (misses)
+      throw UsageError(format(
+          "--size %s: the zone lies outside the solid's bounding box (%g, %g, "
+          "%g) - (%g, %g, %g)",
+          z.spec.c_str(), lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()));
+  }
+}
+
 // The hex-count estimate, 4 hexes per tet, with the tets from two rules
 // measured on the samples (docs/meshing.md): with a volume bound, about
 // 3.5 tets per volume of a regular tet of the bound's edge (TetGen's
@@ -231,16 +263,25 @@ void check_hex_estimate(const TriSurface& s, const TetOptions& topt,
   const double by_surface =
       kTetsPerTriangle15 *
       std::pow(static_cast<double>(s.triangles.size()), 1.5);
-  const double est = 4 * std::max(by_volume, by_surface);
+  // the zones' extra tets, their growth cut at the solid's diagonal
+  const Point lo = bounds_lo(s), hi = bounds_hi(s);
+  const double far = topt.edge_size > 0 ? topt.edge_size
+                     : bound > 0        ? std::cbrt(6 * std::sqrt(2.0) * bound)
+                                        : kInf;
+  const double by_zones =
+      zone_tets_estimate(topt, far, (hi - lo).norm(), kTetsPerBound);
+  const double est = 4 * (std::max(by_volume, by_surface) + by_zones);
   sum.json().add("hexes_estimate", est);
   const long long limit = a.integer("max-hexes");
   if (est > static_cast<double>(limit))
     throw InvalidInput(format(
         "about %.3g hexes estimated (4 per tet; tets: %.3g from the volume "
         "%.4g "
-        "over the bound's regular tet, %.3g from %zu surface triangles), more "
-        "than --max-hexes %lld: give a larger --edge-size",
-        est, by_volume, volume, by_surface, s.triangles.size(), limit));
+        "over the bound's regular tet, %.3g from %zu surface triangles, %.3g "
+        "more in the --size zones), more than --max-hexes %lld: give a larger "
+        "--edge-size or zone size",
+        est, by_volume, volume, by_surface, s.triangles.size(), by_zones,
+        limit));
 }
 
 //! The fidelity of the hexes' boundary to the input surface; refuses above
@@ -315,6 +356,7 @@ int run_mesh(const Args& a) {
   sum.stage("surface check", tc.seconds(),
             "closed, manifold, no self-intersections");
   const TriSurface s = prepare_surface(input, in, a, opt, sum);
+  check_zones_reach(s, opt);
   check_hex_estimate(s, opt, a, sum);
   Timer tt;
   std::string switches;
@@ -488,9 +530,10 @@ const Register reg_mesh(Command{
          {.name = "size",
           .type = Type::Text,
           .meta = "SPEC",
-          .help = "a finer zone: box:x0,y0,z0,x1,y1,z1:H or sphere:x,y,z,r:H, "
-                  "tets of edge H "
-                  "inside, growing by --grading per layer away from it",
+          .help = "a finer zone: box:x0,y0,z0,x1,y1,z1:H, sphere:x,y,z,r:H or "
+                  "near:FILE:H (FILE a .off/.stl patch: fine near its "
+                  "triangles), tets of edge H in it, growing by --grading per "
+                  "layer away from it",
           .repeat = true},
          {.name = "grading",
           .type = Type::Real,

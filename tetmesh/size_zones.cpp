@@ -1,0 +1,121 @@
+// Size zones of the tet stage: their specs, the target edge length they set,
+// and the tets they add (for the hex-count estimate before TetGen runs).
+#include "core/error.h"
+#include "core/parse.h"
+#include "tetmesh/patch_distance.h"
+#include "tetmesh/tetrahedralize.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace tthex {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// A near: zone: the patch's file read and its distance tree built.
+SizeZone parse_near_zone(const std::string& spec, const std::string& option,
+                         const std::string& file) {
+  SizeZone z;
+  TriSurface patch;
+  try {
+    patch = read_surface(file);
+    z.patch = std::make_shared<const PatchDistance>(patch);
+  } catch (const Error& e) {
+    throw InvalidInput(option + " " + spec + ": " + e.what());
+  }
+  z.region.lo = z.patch->lo();
+  z.region.hi = z.patch->hi();
+  return z;
+}
+
+// The zone's volume grows by surface(d) dd at distance d (Steiner's formula
+// for a convex body; both sides of a patch, its rim left out).
+double shell_area(const SizeZone& z, double d) {
+  if (z.patch) return 2 * z.patch->area() + 4 * kPi * d * d;
+  if (z.region.kind == Region::Kind::kSphere)
+    return 4 * kPi * std::pow(z.region.radius + d, 2);
+  const Point e = z.region.hi - z.region.lo;
+  return 2 * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x()) +
+         2 * kPi * (e.x() + e.y() + e.z()) * d + 4 * kPi * d * d;
+}
+
+double zone_volume(const SizeZone& z) {
+  if (z.patch) return 0;
+  if (z.region.kind == Region::Kind::kSphere)
+    return 4.0 / 3 * kPi * std::pow(z.region.radius, 3);
+  return (z.region.hi - z.region.lo).prod();
+}
+
+}  // namespace
+
+double SizeZone::distance(const Point& p) const {
+  return patch ? (*patch)(p) : region.distance(p);
+}
+
+bool SizeZone::contains(const Point& p) const {
+  return patch ? (*patch)(p) <= size : region.contains(p);
+}
+
+SizeZone parse_size_zone(const std::string& spec, const std::string& option) {
+  const auto colon = spec.rfind(':');
+  const bool near = spec.compare(0, 5, "near:") == 0;
+  if (std::count(spec.begin(), spec.end(), ':') < 2 || (near && colon <= 5))
+    throw InvalidInput(option +
+                       ": expected box:x0,y0,z0,x1,y1,z1:H, sphere:x,y,z,r:H "
+                       "or near:FILE:H, got '" +
+                       spec + "'");
+  // the size first: a malformed number is named before a file is read
+  const double size =
+      parse_real(spec.substr(colon + 1), option + " " + spec + ": the size");
+  if (!(size > 0))
+    throw InvalidInput(option + " " + spec + ": the size must be > 0");
+  SizeZone z;
+  if (near)
+    z = parse_near_zone(spec, option, spec.substr(5, colon - 5));
+  else
+    z.region = parse_region(spec.substr(0, colon), option);
+  z.size = size;
+  z.spec = spec;
+  return z;
+}
+
+double target_edge_size(const TetOptions& opt, const Point& p) {
+  double h = opt.edge_size > 0 ? opt.edge_size
+                               : std::numeric_limits<double>::infinity();
+  for (const SizeZone& z : opt.zones)
+    h = std::min(h, z.size + (opt.grading - 1) * z.distance(p));
+  return h;
+}
+
+double zone_tets_estimate(const TetOptions& opt, double far, double reach,
+                          double tets_per_volume) {
+  // tets per unit volume where the edge is h
+  const double c = tets_per_volume * 6 * std::sqrt(2.0);
+  auto density = [&](double h) {
+    return c / (h * h * h) - (std::isfinite(far) ? c / (far * far * far) : 0);
+  };
+  const double g = opt.grading - 1;
+  double total = 0;
+  for (const SizeZone& z : opt.zones) {
+    if (!(z.size < far)) continue;  // no finer than the rest
+    total += zone_volume(z) * density(z.size);
+    // midpoint rule over steps of h in geometric progression: the density
+    // falls as 1/h^3, so equal ratios of h carry comparable shares
+    const double d_end = std::min(reach, (far - z.size) / g);
+    if (!(d_end > 0)) continue;
+    const int n = 200;
+    const double q = std::pow((z.size + g * d_end) / z.size, 1.0 / n);
+    for (int i = 0; i < n; ++i) {
+      const double h0 = z.size * std::pow(q, i), h1 = h0 * q;
+      const double hm = std::sqrt(h0 * h1), dm = (hm - z.size) / g;
+      total += shell_area(z, dm) * density(hm) * (h1 - h0) / g;
+    }
+  }
+  return total;
+}
+
+}  // namespace tthex
