@@ -3,7 +3,10 @@
 #include "core/file_io.h"
 #include "core/progress.h"
 #include "hexmesh/dice.h"
+#include "hexmesh/fem/solver_io.h"
+#include "hexmesh/grade.h"
 #include "hexmesh/io/mesh_io.h"
+#include "hexmesh/quality/metrics.h"
 #include "hexmesh/quality/report.h"
 #include "hexmesh/smooth/smooth.h"
 #include "surface/remesh.h"
@@ -28,6 +31,31 @@ std::string count(std::size_t n, const char* what) {
   return std::to_string(n) + " " + what;
 }
 
+//! The scaled Jacobian's minimum and mean over a mesh.
+struct SjStats {
+  double min = 0, mean = 0, max = 0;
+};
+
+SjStats sj_stats(const std::vector<double>& sj) {
+  SjStats q;
+  if (sj.empty()) return q;
+  q.min = q.max = sj[0];
+  for (double x : sj) {
+    q.min = std::min(q.min, x);
+    q.max = std::max(q.max, x);
+    q.mean += x;
+  }
+  q.mean /= static_cast<double>(sj.size());
+  return q;
+}
+
+SjStats sj_stats(const HexMesh& m) {
+  return sj_stats(compute_scaled_jacobian(m, {.threads = 0}));
+}
+
+//! The mesh's quality after each stage (--grade's summary).
+using StageQuality = std::vector<std::pair<std::string, SjStats>>;
+
 //! Dices, checks and writes; shared by `mesh` and `dice`.
 struct Output {
   bool full_quality = false;  //!< every metric even when not written
@@ -42,6 +70,11 @@ struct Output {
   //! Called with the checked hexes before quality and output (`mesh`
   //! measures the boundary's fidelity here and may refuse).
   std::function<void(const HexMesh&)> inspect = [](const HexMesh&) {};
+  //! When set, runs after smoothing (`mesh --grade` coarsens here), with
+  //! the quality after dicing and smoothing in `stages`.
+  std::function<void(HexMesh&, StageQuality&)> grade = nullptr;
+  //! When set, runs after the mesh is written (--export).
+  std::function<void(const HexMesh&)> finish = nullptr;
 };
 
 void dice_and_write(const TetMesh& tets, const std::string& out, Outputs& files,
@@ -59,6 +92,8 @@ void dice_and_write(const TetMesh& tets, const std::string& out, Outputs& files,
   sum.stage("dice", t.seconds(),
             count(hexes.num_cells(), "hexes") + ", " +
                 count(hexes.num_nodes(), "nodes"));
+  StageQuality stages;
+  if (opt.grade) stages.emplace_back("dice", sj_stats(hexes));
   if (!opt.smooth.empty()) {
     if (!hexes.has_adjacency()) hexes.build_adjacency();
     SmoothOptions so;
@@ -89,7 +124,11 @@ void dice_and_write(const TetMesh& tets, const std::string& out, Outputs& files,
         .add("smooth_node_visits", sr.sweep_visits + sr.polish_nodes)
         .add("smooth_movable_nodes",
              sr.interior_nodes + sr.plane_nodes + sr.line_nodes);
+    if (opt.grade)
+      stages.emplace_back("smooth", SjStats{sr.after.min_scaled_jacobian,
+                                            sr.after.mean_scaled_jacobian, 0});
   }
+  if (opt.grade) opt.grade(hexes, stages);
   TopologyReport r;
   if (opt.check) {
     Timer tc;
@@ -129,13 +168,8 @@ void dice_and_write(const TetMesh& tets, const std::string& out, Outputs& files,
   } else {
     const std::vector<double> sjv =
         compute_scaled_jacobian(hexes, {.threads = 0});
-    double mn = sjv.empty() ? 0 : sjv[0], mx = mn, me = 0;
-    for (double x : sjv) {
-      mn = std::min(mn, x);
-      mx = std::max(mx, x);
-      me += x;
-    }
-    if (!sjv.empty()) me /= static_cast<double>(sjv.size());
+    const SjStats q = sj_stats(sjv);
+    const double mn = q.min, me = q.mean, mx = q.max;
     sum.stage("quality", tq.seconds(),
               "scaled Jacobian (--quality for all metrics)");
     std::printf("quality: %zu hexes, scaled Jacobian min %g mean %g max %g\n",
@@ -150,6 +184,7 @@ void dice_and_write(const TetMesh& tets, const std::string& out, Outputs& files,
   files.write(out,
               [&](const std::string& tmp) { write_hex_mesh(hexes, tmp, wo); });
   sum.stage("write", tw.seconds(), out);
+  if (opt.finish) opt.finish(hexes);
   sum.json().add_raw("quality", jq.str(2));
   sum.json()
       .add("hexes", hexes.num_cells())
@@ -309,6 +344,79 @@ void measure_fidelity(const HexMesh& hexes, const TriSurface& input,
                     f.hausdorff, a.real("max-deviation")));
 }
 
+//! --grade's stage: the coarse zone coarsened towards --coarsen-ratio, the
+//! hexes per zone and the quality per stage reported.
+void grade_stage(HexMesh& hexes, StageQuality& stages, const TetOptions& topt,
+                 const Args& a, Summary& sum) {
+  GradeOptions go;
+  go.sizing = topt;
+  go.coarsen_ratio = a.real("coarsen-ratio");
+  if (a.has("min-quality")) go.min_scaled_jacobian = a.real("min-quality");
+  Timer t;
+  const GradeReport g = coarsen_coarse_zone(hexes, go);
+  stages.emplace_back("coarsen", sj_stats(hexes));
+  const double ratio = g.before.rest ? static_cast<double>(g.after.rest) /
+                                           static_cast<double>(g.before.rest)
+                                     : 1;
+  sum.stage(
+      "coarsen", t.seconds(),
+      format("rest %zu -> %zu hexes (%.3f of them, goal %.3g, stopped "
+             "by %s), fine zone %zu -> %zu (%zu kept as they were); %zu "
+             "merged, %zu refused, quality floor %.3g",
+             g.before.rest, g.after.rest, ratio, go.coarsen_ratio,
+             g.run.stopped.c_str(), g.before.fine, g.after.fine, g.fine_kept,
+             g.run.merged, g.run.refused, g.run.quality_floor));
+  std::string line = "  quality per stage (scaled Jacobian min / mean):";
+  Json jq;
+  for (const auto& [name, q] : stages) {
+    line += format(" %s %.3f / %.3f;", name.c_str(), q.min, q.mean);
+    Json j;
+    j.add("min", q.min).add("mean", q.mean);
+    jq.add_raw(name, j.str(4));
+  }
+  line.back() = '\n';
+  std::printf("%s", line.c_str());
+  Json jg;
+  jg.add("fine_hexes_before", g.before.fine)
+      .add("fine_hexes", g.after.fine)
+      .add("fine_hexes_kept", g.fine_kept)
+      .add("rest_hexes_before", g.before.rest)
+      .add("rest_hexes", g.after.rest)
+      .add("coarsen_ratio", go.coarsen_ratio)
+      .add("ratio_reached", ratio)
+      .add("nodes_tried", g.nodes_tried)
+      .add("merged", g.run.merged)
+      .add("refused", g.run.refused)
+      .add("passes", static_cast<long long>(g.run.passes))
+      .add("stopped", g.run.stopped)
+      .add("quality_floor", g.run.quality_floor)
+      .add("boundary_area", g.run.boundary_area);
+  sum.json().add_raw("grade", jg.str(2)).add_raw("stage_quality", jq.str(2));
+}
+
+//! --export: the CalculiX/Abaqus deck of the final mesh (tthex export's).
+void export_deck(const HexMesh& hexes, const Args& a, Outputs& files,
+                 Summary& sum) {
+  const std::string path = a.text("export"), tr = a.text("transition");
+  SolverWriteOptions so;
+  so.transition =
+      tr == "exact" ? TransitionExport::Exact : TransitionExport::Constraints;
+  Timer t;
+  const SolverMesh sm = make_solver_mesh(hexes, so.transition);
+  files.write(path, [&](const std::string& tmp) { write_inp(sm, tmp, so); });
+  sum.stage(
+      "export", t.seconds(),
+      format("%zu hexes, %zu nodes, %zu tied nodes (%s) -> %s", sm.hexes.size(),
+             sm.points.size(), sm.equations.size(), tr.c_str(), path.c_str()));
+  Json j;
+  j.add("output", path)
+      .add("transition", tr)
+      .add("hexes", sm.hexes.size())
+      .add("nodes", sm.points.size())
+      .add("tied_nodes", sm.equations.size());
+  sum.json().add_raw("export", j.str(2));
+}
+
 TetOptions tet_options(const Args& a) {
   TetOptions opt;
   opt.max_volume = a.has("max-volume") ? a.real("max-volume") : 0;
@@ -326,6 +434,14 @@ TetOptions tet_options(const Args& a) {
   if (!opt.zones.empty() && opt.radius_edge == 0)
     throw UsageError(
         "--size needs quality meshing, which --radius-edge 0 turns off");
+  if (a.has("grade") && opt.zones.empty())
+    throw UsageError(
+        "--grade coarsens outside the fine zones: give at least one --size");
+  for (const char* o : {"coarsen-ratio", "min-quality"})
+    if (a.has(o) && !a.has("grade"))
+      throw UsageError(std::string("--") + o + " is a step of --grade");
+  if (a.has("transition") && !a.has("export"))
+    throw UsageError("--transition is a choice of --export");
   for (const char* o : {"feature-angle", "max-deviation"})
     if (a.has(o) && !a.has("remesh"))
       throw UsageError(std::string("--") + o + " is a step of --remesh");
@@ -379,17 +495,28 @@ int run_mesh(const Args& a) {
       .add("tetgen_switches", switches)
       .add("tets", tets.num_tets())
       .add("tet_volume", tets.total_volume());
-  dice_and_write(tets, out, files, sum,
-                 {.full_quality = a.has("quality"),
-                  .check = true,
-                  .smooth = a.has("no-smooth") ? "" : a.text("smooth"),
-                  .iterations = static_cast<int>(a.integer("iterations")),
-                  .centroid = centroid,
-                  .write = write_options(a),
-                  .inspect = [&](const HexMesh& h) {
-                    // the kept surface is the boundary by construction
-                    if (a.has("remesh")) measure_fidelity(h, input, in, a, sum);
-                  }});
+  dice_and_write(
+      tets, out, files, sum,
+      {.full_quality = a.has("quality"),
+       .check = true,
+       .smooth = a.has("no-smooth") ? "" : a.text("smooth"),
+       .iterations = static_cast<int>(a.integer("iterations")),
+       .centroid = centroid,
+       .write = write_options(a),
+       .inspect =
+           [&](const HexMesh& h) {
+             // the kept surface is the boundary by construction
+             if (a.has("remesh")) measure_fidelity(h, input, in, a, sum);
+           },
+       .grade = a.has("grade")
+                    ? std::function([&](HexMesh& h, StageQuality& q) {
+                        grade_stage(h, q, opt, a, sum);
+                      })
+                    : nullptr,
+       .finish = a.has("export") ? std::function([&](const HexMesh& h) {
+         export_deck(h, a, files, sum);
+       })
+                                 : nullptr});
   if (a.has("json")) sum.write_json(files, a.text("json"));
   files.commit();
   return kExitOk;
@@ -629,6 +756,41 @@ const Register reg_mesh(Command{
                   "exceeds N",
           .def = "20000000",
           .min = 1},
+         {.name = "grade",
+          .help = "after smoothing, coarsen the rest (the hexes outside every "
+                  "--size zone) towards --coarsen-ratio by 2-, 4- and 8-hex "
+                  "merges into transition elements, the zones kept fine"},
+         {.name = "coarsen-ratio",
+          .type = Type::Real,
+          .meta = "R",
+          .help = "--grade's goal: the rest's hexes after / before",
+          .def = "0.5",
+          .min = 0,
+          .max = 1,
+          .min_open = true,
+          .max_open = true},
+         {.name = "min-quality",
+          .type = Type::Real,
+          .meta = "SJ",
+          .help = "--grade's quality floor: no merge may leave a scaled "
+                  "Jacobian below SJ (default: the worse of 0.2 and the "
+                  "smoothed mesh's minimum)",
+          .min = 0,
+          .max = 1},
+         {.name = "export",
+          .type = Type::Output,
+          .meta = "DECK",
+          .help = "also write the final mesh as a CalculiX/Abaqus deck (as "
+                  "tthex export does, E = 210000, nu = 0.3)",
+          .values = ".inp"},
+         {.name = "transition",
+          .type = Type::Choice,
+          .meta = "HOW",
+          .help = "--export's transition elements: constraints = 8-node hexes "
+                  "with the hanging nodes tied by equations; exact = 8 "
+                  "sub-hexes each",
+          .def = "constraints",
+          .values = "constraints|exact"},
          kJson,
          kQuality,
          kDropTransitionsOption,

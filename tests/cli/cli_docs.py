@@ -29,7 +29,8 @@ SRC = os.environ.get("TTHEX_SRC", os.path.join(os.path.dirname(__file__), "..", 
 DOC = os.path.join(SRC, "docs", "cli.md")
 DATA = os.path.join(SRC, "data")
 # objects whose keys are names (stages, metrics, rules, material ids)
-NAMED = {"seconds", "metrics", "refused_by", "block_refused_by", "materials"}
+NAMED = {"seconds", "metrics", "refused_by", "block_refused_by", "materials",
+         "stage_quality"}
 passed = 0
 failed = 0
 
@@ -129,6 +130,9 @@ def json_runs(tmp):
     cube = os.path.join(DATA, "cube.off")
     add("mesh", [cube, "-o", j("m.vtu"), "--tets", j("t.vtu"), "--quality", "--remesh", "--json", j("m1.json")], j("m1.json"))
     add("mesh", [cube, "-o", j("m.tth"), "--no-smooth", "--json", j("m2.json")], j("m2.json"))
+    add("mesh", [cube, "-o", j("g.tth"), "--edge-size", "0.6", "--size", "sphere:0,0,0,0.3:0.2",
+                 "--iterations", "1", "--grade", "--export", j("g.inp"), "--json", j("m3.json")],
+        j("m3.json"))
     add("dice", [j("t.vtu"), "-o", j("d.tth"), "--check", "--json", j("d1.json")], j("d1.json"))
     # one tet and a node no tet uses: repairable
     with open(j("u.node"), "w") as f:
