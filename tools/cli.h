@@ -97,6 +97,18 @@ inline constexpr Option kAsciiOption{
         "write .vtu arrays as ASCII text (default: binary, appended and "
         "zlib-compressed, as ParaView writes)"};
 
+//! --transition, for every command that writes a solver deck: how the
+//! transition elements go into it (hexmesh/fem/solver_io.h).
+inline constexpr Option kTransitionOption{
+    .name = "transition",
+    .type = Type::Choice,
+    .meta = "HOW",
+    .help =
+        "constraints = plain 8-node hexes with the hanging nodes tied by "
+        "equations; exact = each transition element as 8 sub-hexes",
+    .def = "constraints",
+    .values = "constraints|exact"};
+
 struct Positional {
   std::string_view name = {};  //!< "INPUT"
   Type type = Type::Input;     //!< Input, Output, Text or Choice

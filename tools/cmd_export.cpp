@@ -98,14 +98,7 @@ const Register reg(Command{
           .help = "the deck to write",
           .values = ".inp|.k|.key|.exo|.e|.mesh",
           .required = true},
-         {.name = "transition",
-          .type = Type::Choice,
-          .meta = "HOW",
-          .help =
-              "constraints = plain 8-node hexes with the hanging nodes tied by "
-              "equations; exact = each transition element as 8 sub-hexes",
-          .def = "constraints",
-          .values = "constraints|exact"},
+         kTransitionOption,
          {.name = "young",
           .type = Type::Real,
           .meta = "E",

@@ -783,14 +783,7 @@ const Register reg_mesh(Command{
           .help = "also write the final mesh as a CalculiX/Abaqus deck (as "
                   "tthex export does, E = 210000, nu = 0.3)",
           .values = ".inp"},
-         {.name = "transition",
-          .type = Type::Choice,
-          .meta = "HOW",
-          .help = "--export's transition elements: constraints = 8-node hexes "
-                  "with the hanging nodes tied by equations; exact = 8 "
-                  "sub-hexes each",
-          .def = "constraints",
-          .values = "constraints|exact"},
+         kTransitionOption,
          kJson,
          kQuality,
          kDropTransitionsOption,
