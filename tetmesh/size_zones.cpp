@@ -50,7 +50,38 @@ double zone_volume(const SizeZone& z) {
   return (z.region.hi - z.region.lo).prod();
 }
 
+// The winding number of the closed surface s around p (solid angles of
+// its triangles, Van Oosterom and Strackee's formula, over 4 pi).
+double winding_number(const TriSurface& s, const Point& p) {
+  double total = 0;
+  for (const auto& t : s.triangles) {
+    const Point a = s.points[t[0]] - p, b = s.points[t[1]] - p,
+                c = s.points[t[2]] - p;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    const double num = a.dot(b.cross(c));
+    const double den =
+        la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb;
+    total += 2 * std::atan2(num, den);
+  }
+  return total / (4 * kPi);
+}
+
 }  // namespace
+
+bool zone_reaches_solid(const SizeZone& z, const TriSurface& solid,
+                        const PatchDistance& surface_distance) {
+  Point centre;
+  double radius;
+  if (z.patch || z.region.kind == Region::Kind::kBox) {
+    centre = 0.5 * (z.region.lo + z.region.hi);
+    radius = 0.5 * (z.region.hi - z.region.lo).norm() + (z.patch ? z.size : 0);
+  } else {
+    centre = z.region.centre;
+    radius = z.region.radius;
+  }
+  return surface_distance(centre) <= radius ||
+         winding_number(solid, centre) > 0.5;
+}
 
 double SizeZone::distance(const Point& p) const {
   return patch ? (*patch)(p) : region.distance(p);

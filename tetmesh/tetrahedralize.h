@@ -68,6 +68,16 @@ SizeZone parse_size_zone(const std::string& spec,
 //! The target tet edge length at p under opt (inf where nothing bounds it).
 double target_edge_size(const TetOptions& opt, const Point& p);
 
+//! Whether zone z can reach the solid bounded by `solid` (closed, oriented
+//! outward), given the distance to its surface: the zone's centre lies
+//! inside (winding number above 1/2), or the surface comes within the
+//! zone's circumscribed radius of that centre (a sphere's radius; a box's
+//! or a patch's bounding box's half diagonal, plus H for a patch). Never
+//! false for a zone that overlaps the solid; may be true for a box whose
+//! corner region misses it.
+bool zone_reaches_solid(const SizeZone& z, const TriSurface& solid,
+                        const PatchDistance& surface_distance);
+
 //! The number of tets the zones add to a uniform mesh of edge `far` (inf:
 //! no far size; the growth is then cut at distance `reach`), at
 //! `tets_per_volume` tets per volume of a regular tet of the local edge:

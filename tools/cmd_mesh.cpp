@@ -11,6 +11,7 @@
 #include "hexmesh/smooth/smooth.h"
 #include "surface/remesh.h"
 #include "surface/surface.h"
+#include "tetmesh/patch_distance.h"
 #include "tetmesh/tetrahedralize.h"
 #include "tetmesh/validate.h"
 #include "tools/cli.h"
@@ -255,9 +256,11 @@ Point bounds_hi(const TriSurface& s) {
   return hi;
 }
 
-//! Refuses a --size zone that does not reach the solid's bounding box: it
-//! would refine nothing, which is a mistake in the spec.
+//! Refuses a --size zone that does not reach the solid (its bounding box,
+//! then the solid itself): it would refine nothing, which is a mistake in
+//! the spec.
 void check_zones_reach(const TriSurface& s, const TetOptions& topt) {
+  if (topt.zones.empty()) return;
   const Point lo = bounds_lo(s), hi = bounds_hi(s);
   Region box;
   box.lo = lo;
@@ -273,6 +276,12 @@ void check_zones_reach(const TriSurface& s, const TetOptions& topt) {
           "%g) - (%g, %g, %g)",
           z.spec.c_str(), lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()));
   }
+  const PatchDistance surface(s);
+  for (const SizeZone& z : topt.zones)
+    if (!zone_reaches_solid(z, s, surface))
+      throw UsageError("--size " + z.spec +
+                       ": the zone lies outside the solid (in its bounding "
+                       "box, but in no part of it)");
 }
 
 // The hex-count estimate, 4 hexes per tet, with the tets from two rules

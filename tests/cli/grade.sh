@@ -62,6 +62,14 @@ check "near: graded, conforming, 0 inverted, volume 8, every hex of the band kep
 import json; d=json.load(open('$WORK/ni.json')); g=json.load(open('$WORK/n.json'))['grade']; print(g)
 assert d['topology_ok'] and d['inverted']==0 and abs(d['volume']-8)<1e-9
 assert g['fine_hexes_kept']==g['fine_hexes_before'] and g['merged']>0 and g['coarsen_ratio']==0.8"
+# a second sample: the cross (a plus-shaped plate, volume 0.072), fine at its centre
+"$TTHEX" mesh "$DATA/cross.off" -o "$WORK/x.tth" --edge-size 0.1 --size sphere:0,0,0,0.1:0.03 --iterations 3 \
+  --grade --json "$WORK/x.json" >"$WORK/x.log" 2>&1 || bad "cross: graded: $(tail -1 "$WORK/x.log")"
+"$TTHEX" info "$WORK/x.tth" --json "$WORK/xi.json" >/dev/null 2>&1
+check "cross: graded, conforming, 0 inverted, volume 0.072, the zone's hexes kept" /usr/bin/python3 -c "
+import json; d=json.load(open('$WORK/xi.json')); g=json.load(open('$WORK/x.json'))['grade']; print(d['hexes'], d['transition'], g)
+assert d['topology_ok'] and d['inverted']==0 and d['transition']>0 and abs(d['volume']-0.072)<1e-12
+assert g['fine_hexes_kept']==g['fine_hexes_before']>0 and g['rest_hexes']<g['rest_hexes_before']"
 O="$WORK/none.vtu"
 expect_exit 2 "--grade without a --size zone" "$O" "give at least one --size" -- "$TTHEX" mesh "$CUBE" -o "$O" --grade
 expect_exit 2 "--coarsen-ratio without --grade" "$O" "step of --grade" -- \

@@ -67,6 +67,8 @@ expect_exit 2 "near: a missing patch file" "$O" "near:.*nofile.off.*cannot open"
 expect_exit 2 "near: a patch without its size" "$O" "expected box" -- "$TTHEX" mesh "$CUBE" -o "$O" --size "near:$WORK/patch.off"
 expect_exit 2 "a zone outside the solid's bounding box" "$O" "outside the solid's bounding box" -- \
   "$TTHEX" mesh "$CUBE" -o "$O" --size sphere:5,5,5,1:0.05
+expect_exit 2 "a zone in the bounding box but outside the solid (between the cross's arms)" "$O" \
+  "outside the solid \(in its bounding box" -- "$TTHEX" mesh "$DATA/cross.off" -o "$O" --size sphere:0.4,0.4,0,0.05:0.02
 expect_exit 1 "a zone too fine for --max-hexes (refused before TetGen)" "$O" "more in the --size zones.*max-hexes" -- \
   "$TTHEX" mesh "$CUBE" -o "$O" --edge-size 0.25 --size "near:$WORK/patch.off:0.0005"
 finish

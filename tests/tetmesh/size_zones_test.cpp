@@ -64,6 +64,29 @@ TEST(SizeZones, NearZoneFromAFile) {
   EXPECT_THROW(parse_size_zone("near::0.1"), InvalidInput);
 }
 
+// Inside (winding number), touching, containing and missing the cube
+// [-1, 1]^3; the cavity between the cross's arms is no part of it.
+TEST(SizeZones, ReachesTheSolid) {
+  const TriSurface cube =
+      read_surface(std::string(TTHEX_DATA_DIR) + "/cube.off");
+  const PatchDistance d(cube);
+  EXPECT_TRUE(
+      zone_reaches_solid(parse_size_zone("sphere:0,0,0,0.1:0.1"), cube, d));
+  EXPECT_TRUE(
+      zone_reaches_solid(parse_size_zone("sphere:1.5,0,0,0.6:0.1"), cube, d));
+  EXPECT_TRUE(
+      zone_reaches_solid(parse_size_zone("box:-5,-5,-5,5,5,5:0.1"), cube, d));
+  EXPECT_FALSE(
+      zone_reaches_solid(parse_size_zone("sphere:1.5,0,0,0.4:0.1"), cube, d));
+  const TriSurface cross =
+      read_surface(std::string(TTHEX_DATA_DIR) + "/cross.off");
+  const PatchDistance dc(cross);
+  EXPECT_FALSE(zone_reaches_solid(parse_size_zone("sphere:0.4,0.4,0,0.05:0.02"),
+                                  cross, dc));
+  EXPECT_TRUE(zone_reaches_solid(parse_size_zone("sphere:0.4,0,0,0.05:0.02"),
+                                 cross, dc));
+}
+
 // A sphere zone's added tets against the integral done by hand: the zone's
 // ball at density c/H^3 plus the shells out to where h reaches `far`.
 TEST(SizeZones, EstimateMatchesTheClosedForm) {
