@@ -77,7 +77,8 @@ tthex_module(hexmesh_io DIR hexmesh/io PUBLIC tthex::core tthex::tetmesh
 tthex_module(hexmesh_smooth DIR hexmesh/smooth PUBLIC tthex::core
   PRIVATE tthex::hexmesh_element tthex::hexmesh_quality)
 tthex_module(hexmesh_coarsen DIR hexmesh/coarsen PUBLIC tthex::core
-  PRIVATE tthex::hexmesh_element tthex::hexmesh_quality tthex::surface)
+  PRIVATE tthex::hexmesh_element tthex::hexmesh_quality tthex::surface
+  tthex::hexmesh_smooth)
 tthex_module(hexmesh_fem DIR hexmesh/fem PUBLIC tthex::core
   PRIVATE tthex::hexmesh_element)
 tthex_module(hexmesh PUBLIC tthex::core tthex::tetmesh tthex::hexmesh_element

@@ -1,12 +1,15 @@
-// What the mesh file tests share: a fresh folder per test, and the checks of
-// a graded mesh read back from a file.
+// What the mesh tests share: a fresh folder per test, the checks of a graded
+// mesh read back from a file, and the coarsening tests' exact comparison
+// and volume.
 #pragma once
 
 #include "core/hex_mesh.h"
+#include "hexmesh/element/transition.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -67,6 +70,41 @@ inline void expect_same_mesh(const HexMesh& a, const HexMesh& b,
     for (int s = 0; s < 26; ++s)
       EXPECT_EQ(a.slot(c, s), b.slot(d, s)) << i << " slot " << s;
   }
+}
+
+//! Every field of two meshes alike (positions, cells, slots, links,
+//! incidence): a refusal must leave the mesh exactly as it was.
+inline bool same_mesh(const HexMesh& x, const HexMesh& y) {
+  if (x.points() != y.points() || x.num_cells() != y.num_cells() ||
+      x.num_nodes() != y.num_nodes())
+    return false;
+  for (std::size_t c = 0; c < x.num_cell_slots(); ++c) {
+    const CellId id(c);
+    if (x.is_alive(id) != y.is_alive(id)) return false;
+    for (int s = 0; s < 26; ++s)
+      if (x.slot(id, s) != y.slot(id, s)) return false;
+    for (int lf = 0; lf < 6; ++lf)
+      if (x.opposite(half_face(id, lf)) != y.opposite(half_face(id, lf)) ||
+          x.is_master(half_face(id, lf)) != y.is_master(half_face(id, lf)))
+        return false;
+  }
+  for (std::size_t v = 0; v < x.num_node_slots(); ++v) {
+    if (x.is_alive(NodeId(v)) != y.is_alive(NodeId(v))) return false;
+    auto a = x.cells_of(NodeId(v));
+    auto b = y.cells_of(NodeId(v));
+    if (!std::equal(a.begin(), a.end(), b.begin(), b.end())) return false;
+  }
+  return true;
+}
+
+//! The volume of m: its cells' octants (a transition element's pieces).
+inline double mesh_volume(const HexMesh& m) {
+  double v = 0;
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
+    if (m.is_alive(CellId(c)))
+      for (const auto& o : transition_octants(m, CellId(c)))
+        v += trilinear_volume(o);
+  return v;
 }
 
 }  // namespace tthex::test

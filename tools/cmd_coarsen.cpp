@@ -110,6 +110,9 @@ int run(const Args& a) {
   ro.coarsen.max_cells = std::stoi(a.text("n"));
   if (a.has("min-quality"))
     ro.coarsen.min_scaled_jacobian = a.real("min-quality");
+  if (a.has("repair-margin"))
+    ro.coarsen.repair_margin = a.real("repair-margin");
+  if (a.has("no-repair")) ro.coarsen.repair_margin = 0;
   ro.passes = passes;
   if (a.has("target-ratio")) {
     ro.target_ratio = a.real("target-ratio");
@@ -136,7 +139,8 @@ int run(const Args& a) {
   const CoarsenRun run = coarsen_nodes(m, nodes, ro);
   const std::size_t merged = run.merged, refused = run.refused;
   const auto& rules = run.refused_by;
-  sum.stage("coarsen", tc.seconds(),
+  const double tc_seconds = tc.seconds();
+  sum.stage("coarsen", tc_seconds,
             std::to_string(merged) + " merged, " + std::to_string(refused) +
                 " refused");
   const TopologyReport r = check_topology(m);
@@ -177,6 +181,17 @@ int run(const Args& a) {
       "  scaled Jacobian min %.4g mean %.4g, inverted %zu (quality floor "
       "%.4g)\n",
       mn, mean, r.inverted, run.quality_floor);
+  // the repairs' share of the coarsen stage, and the cost per attempt
+  // without them (every node's attempt, with the block sweeps' refusals)
+  std::size_t attempts = merged + refused;
+  for (const auto& [rule, n] : run.block_refused_by) attempts += n;
+  const double us = attempts ? 1e6 * (tc_seconds - run.repair_seconds) /
+                                   static_cast<double>(attempts)
+                             : 0.0;
+  std::printf(
+      "  repair smoothing: %zu near misses smoothed, %zu merged, %.3g s of "
+      "the %.3g s; %.3g us per attempt without it\n",
+      run.repairs_tried, run.repaired, run.repair_seconds, tc_seconds, us);
   const RegionQuality& rq = run.region;
   if (merged)
     std::printf(
@@ -216,6 +231,11 @@ int run(const Args& a) {
         .add("inverted", r.inverted)
         .add("boundary_area", run.boundary_area)
         .add("quality_floor", run.quality_floor)
+        .add("repair_margin", ro.coarsen.repair_margin)
+        .add("repairs_tried", run.repairs_tried)
+        .add("repaired", run.repaired)
+        .add("repair_seconds", run.repair_seconds)
+        .add("us_per_attempt", us)
         .add("passes", static_cast<long long>(run.passes))
         .add("stopped", run.stopped)
         .add("output", out);
@@ -301,6 +321,17 @@ const Register reg(Command{
           .min = 0,
           .max = 1,
           .max_open = true},
+         {.name = "repair-margin",
+          .type = Type::Real,
+          .meta = "SJ",
+          .help = "repair smoothing: a merge that fails its verification by "
+                  "less than SJ in scaled Jacobian is tried again with the "
+                  "interior nodes around it smoothed, and rolled back if it "
+                  "still fails (default 0.1)",
+          .min = 0,
+          .max = 1},
+         {.name = "no-repair",
+          .help = "no repair smoothing (as --repair-margin 0)"},
          {.name = "n",
           .type = Type::Choice,
           .meta = "CELLS",
@@ -331,7 +362,8 @@ const Register reg(Command{
     .exclusive = {{"all", "node"},
                   {"all", "nodes"},
                   {"all", "region"},
-                  {"target-ratio", "target-hexes"}},
+                  {"target-ratio", "target-hexes"},
+                  {"repair-margin", "no-repair"}},
     .one_of = {"node", "nodes", "region", "all"},
     .run = run});
 

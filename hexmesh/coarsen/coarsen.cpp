@@ -74,13 +74,18 @@ Stage Coarsener::Impl::judge_parent(Plan& p) {
   HexPoints x;
   for (int k = 0; k < 8; ++k) x[k] = m.point(p.corners[k]);
   p.parent_sj = hex_scaled_jacobian(x);
+  p.near = kNone;
   // the parent's own verification, before any edit (its corners do not
-  // move)
-  if (!(p.parent_sj > 0) && is_wedge(x)) return kWedge;
-  if (!(p.parent_sj > opt.min_scaled_jacobian) || p.parent_sj > 1.0)
-    return kDistorted;  // > 1 only for degenerate (Verdict's 1e30)
-  if (!(min_detj_centroid_gauss(x) > 0)) return kInverted;
-  return kNone;
+  // move but by a repair)
+  const double sj = p.parent_sj;
+  Stage s = kNone;
+  if (sj > 1.0) return kDistorted;  // only for degenerate (Verdict's 1e30)
+  if (!(sj > 0) && is_wedge(x)) s = fail(p, kWedge, sj);
+  if (s == kNone && !(sj > opt.min_scaled_jacobian))
+    s = fail(p, kDistorted, sj);
+  if (s == kNone && !(min_detj_centroid_gauss(x) > 0))
+    s = fail(p, kInverted, sj);
+  return s;
 }
 
 // The candidates of one size (8, 4 or 2 cells), ranked and searched.
@@ -206,6 +211,7 @@ const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
   // mesh, when it left the boundary surface as it was: committing it then
   // is exactly rolling it back and applying it again.
   bool pending = false;
+  near_.clear();
   while (Plan* next = next_candidate(n)) {
     Plan& p = *next;
     if (best &&
@@ -224,6 +230,11 @@ const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
       continue;
     }
     p.out = true;
+    if (p.near != kNone) {  // refused, unless repaired after the search
+      why.note_ranked(p.near, p);
+      if (moves_keep_hanging_nodes(p)) near_.push_back(&p);
+      continue;
+    }
     if (!moves_keep_hanging_nodes(p)) {  // apply() would refuse
       why.note_ranked(kGrading, p);
       continue;
@@ -252,8 +263,10 @@ const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
     }
     undo_trial();
     if (s != kNone) why.note_ranked(s, p);
+    if (smoother_ && (s == kDistorted || s == kWedge || s == kInverted))
+      near_.push_back(&p);  // a cell beyond those preverified failed
   }
-  if (!best) return nullptr;
+  if (!best) return near_.empty() ? nullptr : repair_near_misses(at);
   if (pending) {
     m.commit_edit();
     return best;
@@ -320,6 +333,9 @@ std::string to_json(const CoarsenAttempt& a) {
     s += ", \"elements\": [" + id(a.a) + ", " + id(a.b) + "]";
   }
   s += ", \"pairs_tried\": " + std::to_string(a.pairs_tried);
+  if (a.repairs_tried > 0)
+    s += ", \"repairs_tried\": " + std::to_string(a.repairs_tried);
+  if (a.repaired) s += ", \"repaired\": true";
   if (a.merged) s += std::string(", \"parent_scaled_jacobian\": ") + q;
   return s + "}";
 }

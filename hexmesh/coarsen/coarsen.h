@@ -43,6 +43,20 @@ struct CoarsenOptions {
   //! The fewest: 8 or 4 leave pairs (and 2x2 blocks) out, e.g. for a sweep
   //! of 2x2x2 blocks alone (coarsen_nodes() does, block size by size).
   int min_cells = 2;
+  //! Repair smoothing (beyond the thesis, its future work): a merge that
+  //! fails its verification by less than this in scaled Jacobian (the
+  //! floor's refusal, or a wedge or inverted cell when the floor is below
+  //! the margin) is made, the interior nodes around it are smoothed
+  //! (LocalSmoother: the corners of the parent and of every cell the merge
+  //! reshaped; boundary and hanging nodes stay), and it is judged again
+  //! with everything smoothing changed; it is rolled back exactly when it
+  //! still fails. 0: no repair (the mesh is the same as before repairs
+  //! existed, bit for bit).
+  double repair_margin = 0.1;
+  //! The repair's sweeps over the nodes (SmoothOptions::iterations).
+  int repair_sweeps = 4;
+  //! Near misses repaired per attempt at most, the best first.
+  int repair_candidates = 1;
   //! When set, only pairs (a, b) for which it returns true may merge (the
   //! others are not candidates: they leave no refusal). For tools that
   //! restrict merging to chosen elements, and for tests.
@@ -69,6 +83,9 @@ struct CoarsenAttempt {
   double parent_scaled_jacobian = 0;
   double min_scaled_jacobian = 0;  //!< over the parent and its neighbours
   int pairs_tried = 0;
+  int repairs_tried = 0;      //!< near misses smoothed and judged again
+  bool repaired = false;      //!< the merge passed after a repair
+  double repair_seconds = 0;  //!< spent in the repairs (merge to rollback)
 };
 
 //! Coarsens a hex mesh in place, one node at a time. Keeps the adjacency,

@@ -8,6 +8,7 @@
 //                (apply), the boundary surface's update
 //   coarsen.cpp  one attempt at a node: candidates, best-pair search,
 //                commit or rollback
+//   repair.cpp   repair smoothing of a near miss (LocalSmoother)
 #pragma once
 
 #include "hexmesh/coarsen/coarsen.h"
@@ -16,6 +17,7 @@
 #include "core/hex_jacobian.h"
 #include "core/predicates.h"
 #include "hexmesh/element/transition.h"
+#include "hexmesh/smooth/smooth.h"
 #include "surface/boundary_surface.h"
 
 #include <algorithm>
@@ -199,6 +201,9 @@ struct Plan {
   std::size_t pv_next = 0;
   bool cascade = false;
   bool out = false;  // refused or tried
+  // a near miss (repair smoothing): the stage that would have refused it
+  // (kNone: none); its cells are judged on to the margin below the floor
+  Stage near = kNone;
   [[nodiscard]] bool preverified() const { return pv_next == pv_cells.size(); }
   // An upper bound of the worst quality the merge would leave: the estimate
   // so far, or +inf when a move can cascade (it reshapes cells beyond those
@@ -266,6 +271,12 @@ struct Coarsener::Impl {
   std::vector<CellId> rc_cells_;                   // recentre()
   std::vector<Point> star_pts_;                    // on_plane_of_star()
   IdList<NodeId> ring_;                            // prefetch_neighbourhood()
+  // repair smoothing: its smoother (when opt.repair_margin > 0), the near
+  // misses of an attempt, the floor verify_cells() judges by, the nodes
+  std::unique_ptr<LocalSmoother> smoother_;
+  std::vector<Plan*> near_;      // search()
+  double verify_floor_ = 0;      // verify_cells(): the floor, or lowered
+  IdList<NodeId> repair_nodes_;  // repair()
   // C1's siblings: per cell slot, how many times its volume doubled by
   // merges in this coarsener (0 for every input cell). Two cells merge only
   // when equal: a parent of 4 cells and one of 2 would put the shift's
@@ -284,7 +295,32 @@ struct Coarsener::Impl {
         opt(o),
         surf(mesh),
         cos_edge(std::cos(o.edge_angle_deg * kDeg)),
-        cos_wedge(std::cos(o.wedge_angle_deg * kDeg)) {}
+        cos_wedge(std::cos(o.wedge_angle_deg * kDeg)),
+        verify_floor_(o.min_scaled_jacobian) {
+    if (o.repair_margin > 0) {
+      SmoothOptions so;
+      so.iterations = o.repair_sweeps;
+      smoother_ = std::make_unique<LocalSmoother>(mesh, so);
+    }
+  }
+
+  // Repair smoothing: whether a cell of scaled Jacobian sj that fails the
+  // floor is a near miss; the lowest floor a near miss may reach.
+  [[nodiscard]] double near_floor() const {
+    return opt.min_scaled_jacobian - opt.repair_margin;
+  }
+  [[nodiscard]] bool near_miss(double sj) const {
+    return smoother_ && sj > near_floor();
+  }
+  // A cell of scaled Jacobian sj failing p by stage s: a near miss marks p
+  // (with the first failure's stage) and is judged on (kNone); otherwise
+  // the stage that refuses p: the first near miss's, if any, which is what
+  // refused p before repairs existed.
+  Stage fail(Plan& p, Stage s, double sj) const {
+    if (!near_miss(sj)) return p.near != kNone ? p.near : s;
+    if (p.near == kNone) p.near = s;
+    return kNone;
+  }
 
   [[nodiscard]] int free_face_count(CellId c) const;
 
@@ -361,6 +397,8 @@ struct Coarsener::Impl {
   bool parent_edges_carry_midedges(const Plan& p);
   Stage verify_cells(const Plan& p, const std::vector<CellId>& touched,
                      double& parent_sj, double& min_sj);
+  // verify_cells()'s judgement of the cells in check_, by verify_floor_.
+  Stage judge_checked(const Plan& p, double& parent_sj, double& min_sj);
   void check_scaled_jacobians(const Plan& p);
 
   // Re-centres the hanging nodes of transition elements having a moved node
@@ -412,6 +450,11 @@ struct Coarsener::Impl {
   const Plan* search_size(NodeId v, int size, CoarsenAttempt& at, Refusal& why);
   Stage trial(const Plan& p, double& psj, double& msj, bool& surf_changed);
   void undo_trial();
+  // Repair smoothing (repair.cpp): the near misses of search(), the best
+  // first, merged with the floor lowered by the margin, smoothed, judged
+  // again by the floor; the one that passes (committed), or nullptr.
+  const Plan* repair_near_misses(CoarsenAttempt& at);
+  Stage repair(const Plan& p, double& psj, double& msj);
 };
 
 }  // namespace tthex

@@ -176,6 +176,9 @@ struct RunState {
   // A block sweep's refusal is no attempt of the node's yet (the pair
   // sweep tries it next): counted apart, not logged.
   void record(const CoarsenAttempt& at, bool last_size) {
+    run.repairs_tried += static_cast<std::size_t>(at.repairs_tried);
+    run.repaired += at.repaired ? 1 : 0;
+    run.repair_seconds += at.repair_seconds;
     if (!at.merged && !last_size) {
       ++run.block_refused_by[at.rule];
       return;

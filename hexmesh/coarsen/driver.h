@@ -57,6 +57,12 @@ struct CoarsenRun {
   std::map<std::string, std::size_t> refused_by;
   //! rule -> refusals of the sweeps of blocks (8 or 4 cells) before it.
   std::map<std::string, std::size_t> block_refused_by;
+  //! Repair smoothing (CoarsenOptions::repair_margin): near misses
+  //! smoothed and judged again, how many of them merged, and the seconds
+  //! they took (part of the run's time; apart, the cost per attempt
+  //! without them).
+  std::size_t repairs_tried = 0, repaired = 0;
+  double repair_seconds = 0;
   double boundary_area = 0;  //!< after the run (the C5 invariant)
   double quality_floor = 0;  //!< the min scaled Jacobian merges had to keep
   RegionQuality region;

@@ -68,8 +68,10 @@ Stage Coarsener::Impl::preverify_step(Plan& p) {
     // scaled Jacobian first: when it is positive every corner det J is,
     // and the wedge test (det J <= 0 at a corner) cannot fire
     const double sj = p.pv_sj[i];
-    if (!(sj > 0) && is_wedge(p.pv_pts[i])) return kWedge;
-    if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
+    if (!(sj > 0) && is_wedge(p.pv_pts[i]))
+      if (const Stage s = fail(p, kWedge, sj); s != kNone) return s;
+    if (!(sj > opt.min_scaled_jacobian))
+      if (const Stage s = fail(p, kDistorted, sj); s != kNone) return s;
     // (det J at the Gauss points is checked by apply(), for survivors)
     p.estimate = std::min(p.estimate, sj);
   }
@@ -306,14 +308,24 @@ bool Coarsener::Impl::parent_edges_carry_midedges(const Plan& p) {
 Stage Coarsener::Impl::verify_cells(const Plan& p,
                                     const std::vector<CellId>& touched,
                                     double& parent_sj, double& min_sj) {
-  const CellId a = p.a;
   check_.clear();
-  check_.insert(a);
+  check_.insert(p.a);
   for (NodeId v : moved_)
     for (CellId d : m.cells_of(v)) check_.insert(d);
   for (CellId d : touched)
     if (m.is_alive(d)) check_.insert(d);
+  return judge_checked(p, parent_sj, min_sj);
+}
+
+// The cells of check_ judged by verify_floor_: the floor, or in a repair's
+// merge the floor lowered by the margin, where a wedge or an inverted cell
+// above it is let through too (the smoothing may lift it; the repair
+// judges again by the floor).
+Stage Coarsener::Impl::judge_checked(const Plan& p, double& parent_sj,
+                                     double& min_sj) {
+  const CellId a = p.a;
   const std::vector<CellId>& check = check_.items();
+  const bool lenient = verify_floor_ < opt.min_scaled_jacobian;
   min_sj = 1;
   parent_sj = 1;
   check_scaled_jacobians(p);
@@ -333,11 +345,13 @@ Stage Coarsener::Impl::verify_cells(const Plan& p,
     const CellId d = check[i];
     const HexPoints& x = ck_pts_[i];
     const double sj = ck_sj_[i];
-    if (!(sj > 0) && is_wedge(x)) return kWedge;  // see preverify()
-    if (!(sj > opt.min_scaled_jacobian)) return kDistorted;
+    const bool let_through = lenient && sj > verify_floor_;
+    if (!(sj > 0) && !let_through && is_wedge(x))
+      return kWedge;  // see preverify()
+    if (!(sj > verify_floor_)) return kDistorted;
     double dj = ck_dj_[i];
     if (m.is_transition(d)) dj = std::min(dj, transition_min_detj(m, d));
-    if (!(dj > 0)) return kInverted;
+    if (!(dj > 0) && !let_through) return kInverted;
     min_sj = std::min(min_sj, sj);
     if (d == a) parent_sj = sj;
   }

@@ -13,6 +13,14 @@
 
 namespace tthex::smooth_detail {
 
+namespace {
+
+bool contains(const std::array<NodeId, 4>& f, NodeId v) {
+  return std::find(f.begin(), f.end(), v) != f.end();
+}
+
+}  // namespace
+
 const CornerTables& corner_tables() {
   static const CornerTables t = [] {
     CornerTables r{};
@@ -77,6 +85,110 @@ Engine::Engine(HexMesh& m, const SmoothOptions& opt) : m_(m), opt_(opt) {
   cell_ok_.assign(m.num_cell_slots(), 0);
   for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
     if (m.is_alive(CellId(c))) cell_ok_[c] = cell_valid(CellId(c));
+}
+
+Engine::Engine(HexMesh& m, const SmoothOptions& opt, Local) : m_(m), opt_(opt) {
+  kind_.assign(m.num_node_slots(), Kind::fixed);
+  cell_ok_.assign(m.num_cell_slots(), 0);
+}
+
+void Engine::unlocalize() {
+  for (NodeId v : local_) kind_[v.idx()] = Kind::fixed;
+  local_.clear();
+  parents_.clear();
+  depth_.clear();
+  deps_.clear();
+}
+
+void Engine::localize(const std::vector<NodeId>& nodes,
+                      std::vector<NodeId>& movable,
+                      std::vector<CellId>& cells) {
+  unlocalize();
+  movable.clear();
+  cells.clear();
+  if (kind_.size() < m_.num_node_slots())
+    kind_.resize(m_.num_node_slots(), Kind::fixed);
+  if (cell_ok_.size() < m_.num_cell_slots())
+    cell_ok_.resize(m_.num_cell_slots(), 0);
+  for (NodeId v : nodes) {
+    if (!m_.is_alive(v) || m_.cells_of(v).empty() ||
+        kind_[v.idx()] != Kind::fixed)
+      continue;  // dead, or given twice
+    bool free = true;
+    for (CellId c : m_.cells_of(v)) {
+      const auto& q = m_.corners(c);
+      if (std::find(q.begin(), q.end(), v) == q.end()) free = false;  // hangs
+      for (int lf = 0; lf < 6 && free; ++lf)
+        if (m_.is_boundary(half_face(c, lf)) &&
+            contains(m_.face_corners(c, lf), v))
+          free = false;
+      if (!free) break;
+    }
+    if (!free) continue;
+    kind_[v.idx()] = Kind::interior;
+    local_.push_back(v);
+    movable.push_back(v);
+  }
+  if (!local_dependents(movable) || !local_depths()) {
+    unlocalize();  // a cycle of hanging nodes: move nothing
+    movable.clear();
+    return;
+  }
+  for (NodeId v : local_)
+    for (CellId c : m_.cells_of(v)) cells.push_back(c);
+  std::sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  for (CellId c : cells) cell_ok_[c.idx()] = cell_valid(c);
+}
+
+// The optional nodes of the transition elements that a movable (or
+// following) node is a corner of, whose parents it is: they follow it.
+bool Engine::local_dependents(const std::vector<NodeId>& movable) {
+  std::vector<NodeId> queue(movable.begin(), movable.end());
+  for (std::size_t i = 0; i < queue.size(); ++i) {
+    const NodeId u = queue[i];
+    for (CellId c : m_.cells_of(u)) {
+      if (!m_.is_transition(c)) continue;
+      const auto& q = m_.corners(c);
+      if (std::find(q.begin(), q.end(), u) == q.end()) continue;
+      for (int s = 8; s < ref::kSlots; ++s) {
+        const NodeId h = m_.slot(c, s);
+        if (!h.is_valid()) continue;
+        const SlotParents p = slot_parents(q, s);
+        if (std::find(p.node.begin(), p.node.begin() + p.count, u) ==
+            p.node.begin() + p.count)
+          continue;
+        if (kind_[h.idx()] == Kind::interior) return false;  // cannot be
+        auto& d = deps_[u.idx()];
+        if (std::find(d.begin(), d.end(), h) == d.end()) d.push_back(h);
+        if (parents_.try_emplace(h.idx(), p).second) {
+          kind_[h.idx()] = Kind::hanging;
+          local_.push_back(h);
+          queue.push_back(h);
+        }
+      }
+    }
+  }
+  for (auto& [v, d] : deps_) std::sort(d.begin(), d.end());
+  return true;
+}
+
+// A hanging node's depth: 1 + its deepest hanging parent's (as classify());
+// false when it does not settle (a cycle).
+bool Engine::local_depths() {
+  for (const auto& [u, p] : parents_) depth_[u] = 1;
+  for (std::size_t round = 0; round <= parents_.size() + 1; ++round) {
+    bool changed = false;
+    for (const auto& [u, p] : parents_)
+      for (int i = 0; i < p.count; ++i)
+        if (auto it = depth_.find(p.node[i].idx());
+            it != depth_.end() && depth_[u] < it->second + 1) {
+          depth_[u] = it->second + 1;
+          changed = true;
+        }
+    if (!changed) return true;
+  }
+  return false;
 }
 
 bool Engine::cell_valid(CellId c) const {
@@ -181,10 +293,6 @@ void Engine::classify() {
 }
 
 namespace {
-
-bool contains(const std::array<NodeId, 4>& f, NodeId v) {
-  return std::find(f.begin(), f.end(), v) != f.end();
-}
 
 // Three non-collinear points among pts (indices), or false.
 bool base_triple(const std::vector<Point>& pts, std::array<Point, 3>& out) {

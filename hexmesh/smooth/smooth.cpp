@@ -715,6 +715,63 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
   return r;
 }
 
+struct LocalSmoother::Impl {
+  Impl(HexMesh& m, const SmoothOptions& o)
+      : opt(o), e(m, opt, Engine::Local{}) {}
+  SmoothOptions opt;  // before e, which keeps a reference to it
+  Engine e;
+  Scratch scratch;
+  Counters counters;
+  Patch patch;
+  std::vector<NodeId> movable;
+  std::vector<float> step;
+  std::vector<double> ref_len;
+};
+
+LocalSmoother::LocalSmoother(HexMesh& m, const SmoothOptions& opt) {
+  if (!m.has_adjacency()) m.build_adjacency();
+  impl_ = std::make_unique<Impl>(m, opt);
+}
+
+LocalSmoother::~LocalSmoother() = default;
+
+LocalSmoother::Result LocalSmoother::smooth(const std::vector<NodeId>& nodes) {
+  Impl& d = *impl_;
+  Result r;
+  d.e.localize(nodes, d.movable, r.cells);
+  r.movable = d.movable.size();
+  if (d.movable.empty()) return r;
+  const HexMesh& m = d.e.mesh_view();
+  // the worst corner around never gets worse (as opt's sweeps, locally)
+  double worst = 1;
+  for (CellId c : r.cells) worst = std::min(worst, cell_min_corner_sj(m, c));
+  const SmoothOptions& opt = d.opt;
+  const SjParams sp{opt.sj_sharpness, opt.sj_barrier, opt.sj_floor,
+                    opt.sj_keep_worst ? worst : -2.0};
+  d.e.set_dependent_floor(sp.floor);
+  const auto obj = [&sp](const Patch& pa, const Point& p, Point* g) {
+    const double f = -sj_objective(pa, p, g, sp);
+    if (g) *g = -*g;
+    return f;
+  };
+  const std::size_t n = d.movable.size();
+  d.step.assign(n, 0.0f);
+  d.ref_len.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    d.ref_len[i] = shortest_edge_at(m, d.movable[i]);
+  const std::size_t start = d.counters.accepted;
+  for (int it = 0; it < opt.iterations; ++it) {
+    const std::size_t before = d.counters.accepted;
+    for (std::size_t i = 0; i < n; ++i)
+      opt_node(d.e, d.movable[i], opt.inner_steps, d.scratch, d.counters,
+               d.patch, d.step[i], d.ref_len[i], sp.beta, obj);
+    ++r.sweeps;
+    if (d.counters.accepted == before) break;
+  }
+  r.accepted = d.counters.accepted - start;
+  return r;
+}
+
 std::string format_smooth_report(const SmoothReport& r) {
   char b[2048];
   auto line = [](const char* what, const SmoothQuality& q) {

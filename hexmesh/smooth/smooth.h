@@ -27,8 +27,10 @@
 #include "core/hex_mesh.h"
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace tthex {
 
@@ -171,6 +173,43 @@ SmoothQuality smooth_quality(const HexMesh& m, unsigned threads = 0);
 //! \throw InvalidInput for a bad option (iterations < 0, weight outside
 //! [0, 1], joint_target outside (-1, 1])
 SmoothReport smooth(HexMesh& m, const SmoothOptions& opt = {});
+
+//! Smooths chosen nodes of a mesh, call after call, at the cost of their
+//! neighbourhood (after one allocation the size of the mesh, when built):
+//! the coarsener's repair of the neighbourhood a merge reshaped. Only the
+//! interior nodes among those given move (a node on a boundary face, or
+//! hanging in a transition element, stays where it is), by SmoothMethod::
+//! opt's node step: its objective (opt's sj_* parameters), its untangling
+//! and its guarded move (no cell that was valid becomes invalid by the
+//! quality report's own check, the hanging nodes that follow a moved node
+//! are re-placed at their parents' midpoint or centre, no edge shorter
+//! than kMinEdgeRatio of the shortest before), and no corner of the cells
+//! around ends below the smallest they had (sj_keep_worst). At most
+//! opt.iterations sweeps over the nodes in the order given, opt.inner_steps
+//! steps per node, serial; a sweep that moves nothing ends it. The topology
+//! is unchanged: an edit (HexMesh::begin_edit()) undoes every move.
+class LocalSmoother {
+ public:
+  //! Builds the adjacency when m has none.
+  explicit LocalSmoother(HexMesh& m, const SmoothOptions& opt = {});
+  ~LocalSmoother();
+  LocalSmoother(const LocalSmoother&) = delete;
+  LocalSmoother& operator=(const LocalSmoother&) = delete;
+
+  struct Result {
+    std::size_t movable = 0;   //!< of the nodes given, those free to move
+    std::size_t accepted = 0;  //!< moves kept
+    int sweeps = 0;
+    //! every cell a move could change: those of the movable nodes and of
+    //! the hanging nodes that follow them (sorted)
+    std::vector<CellId> cells;
+  };
+  Result smooth(const std::vector<NodeId>& nodes);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 //! One-line-per-figure text of a report (the CLI prints it).
 std::string format_smooth_report(const SmoothReport& r);

@@ -81,6 +81,18 @@ struct Scratch {
 class Engine {
  public:
   Engine(HexMesh& m, const SmoothOptions& opt);
+  //! A local engine (LocalSmoother): every node fixed, nothing classified;
+  //! localize() frees chosen nodes at the cost of their neighbourhood.
+  struct Local {};
+  Engine(HexMesh& m, const SmoothOptions& opt, Local);
+  //! Local engine: makes the interior nodes among `nodes` movable (not on
+  //! a boundary face, hanging in no cell) and finds the hanging nodes that
+  //! follow them (through the transition elements they are corners of,
+  //! and on); the cells of both are judged valid or not. The movable nodes
+  //! go to `movable`, in the order given, the cells into `cells`. The
+  //! previous localize()'s nodes are fixed again first.
+  void localize(const std::vector<NodeId>& nodes, std::vector<NodeId>& movable,
+                std::vector<CellId>& cells);
 
   HexMesh& mesh() { return m_; }
   [[nodiscard]] const HexMesh& mesh_view() const { return m_; }
@@ -141,7 +153,14 @@ class Engine {
   std::vector<std::uint8_t> cell_ok_;
   double dep_floor_ = -2;
 
+  std::vector<NodeId> local_;  // localize()'s movable and hanging nodes
+
   void classify();
+  void unlocalize();
+  // localize()'s steps: the hanging nodes that follow the movable ones
+  // (false when they do not resolve: a cycle), and their depth.
+  bool local_dependents(const std::vector<NodeId>& movable);
+  bool local_depths();
   void classify_boundary(NodeId v);
   bool snap(const Constraint& k, bool plane, Point& q) const;
   void collect_deps(NodeId v, std::vector<NodeId>& out) const;

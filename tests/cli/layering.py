@@ -16,7 +16,7 @@ ALLOWED = {
     "hexmesh/quality": {"core"},
     "hexmesh/io": {"core", "tetmesh", "hexmesh/element", "hexmesh/fem"},
     "hexmesh/smooth": {"core", "hexmesh/element", "hexmesh/quality"},
-    "hexmesh/coarsen": {"core", "hexmesh/element", "hexmesh/quality", "surface"},
+    "hexmesh/coarsen": {"core", "hexmesh/element", "hexmesh/quality", "hexmesh/smooth", "surface"},
     "hexmesh/fem": {"core", "hexmesh/element"},
 }
 ALLOWED["hexmesh"] = {"core", "surface", "tetmesh"} | {r for r in ALLOWED if r.startswith("hexmesh/")}

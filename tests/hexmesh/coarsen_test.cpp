@@ -7,6 +7,7 @@
 #include "hexmesh/element/transition.h"
 #include "hexmesh/generate.h"
 #include "hexmesh/quality/metrics.h"
+#include "mesh_test_support.h"
 #include "surface/boundary_surface.h"
 
 #include <gtest/gtest.h>
@@ -17,6 +18,8 @@
 #include <random>
 
 using namespace tthex;
+using tthex::test::mesh_volume;
+using tthex::test::same_mesh;
 
 namespace {
 
@@ -56,15 +59,6 @@ void expect_invariants(const HexMesh& m0, HexMesh& m, double area0,
   }
 }
 
-double mesh_volume(const HexMesh& m) {
-  double v = 0;
-  for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
-    if (m.is_alive(CellId(c)))
-      for (const auto& o : transition_octants(m, CellId(c)))
-        v += trilinear_volume(o);
-  return v;
-}
-
 // A box grid with its nodes and hexes in a shuffled order, each hex's
 // corners rotated about its t axis: the same mesh as box_mesh() in another
 // numbering, which changes the order --all meets nodes and pairs in.
@@ -94,31 +88,6 @@ HexMesh shuffled_box(int nx, int ny, int nz, unsigned seed) {
   }
   m.build_adjacency();
   return m;
-}
-
-// Every field of two meshes alike (positions, cells, slots, links,
-// incidence): a refusal must leave the mesh exactly as it was.
-bool same_mesh(const HexMesh& x, const HexMesh& y) {
-  if (x.points() != y.points() || x.num_cells() != y.num_cells() ||
-      x.num_nodes() != y.num_nodes())
-    return false;
-  for (std::size_t c = 0; c < x.num_cell_slots(); ++c) {
-    const CellId id(c);
-    if (x.is_alive(id) != y.is_alive(id)) return false;
-    for (int s = 0; s < 26; ++s)
-      if (x.slot(id, s) != y.slot(id, s)) return false;
-    for (int lf = 0; lf < 6; ++lf)
-      if (x.opposite(half_face(id, lf)) != y.opposite(half_face(id, lf)) ||
-          x.is_master(half_face(id, lf)) != y.is_master(half_face(id, lf)))
-        return false;
-  }
-  for (std::size_t v = 0; v < x.num_node_slots(); ++v) {
-    if (x.is_alive(NodeId(v)) != y.is_alive(NodeId(v))) return false;
-    auto a = x.cells_of(NodeId(v));
-    auto b = y.cells_of(NodeId(v));
-    if (!std::equal(a.begin(), a.end(), b.begin(), b.end())) return false;
-  }
-  return true;
 }
 
 // Coarsens at every node, `passes` times; returns the merges.
@@ -524,11 +493,14 @@ TEST(CoarsenBlock, EightCellsAroundANode) {
   for (int lf = 0; lf < 6; ++lf) graded += m.is_master(half_face(at.a, lf));
   EXPECT_EQ(graded, 5);
   expect_invariants(m0, m, area0, co, true);
-  // refused by the floor (a jittered block, SJ floor 0.999): exact rollback
+  // refused by the floor (a jittered block, SJ floor 0.999, no repair
+  // smoothing: with it, CoarsenRepair.JitteredBlock merges): exact rollback
   HexMesh j = box_mesh(6, 6, 6, 6, 6, 6);
   j.set_point(grid_node(3, 3, 3, 6, 6), Point(3.2, 2.9, 3.1));
-  Coarsener coj(j,
-                {.min_scaled_jacobian = 0.999, .max_cells = 8, .min_cells = 8});
+  Coarsener coj(j, {.min_scaled_jacobian = 0.999,
+                    .max_cells = 8,
+                    .min_cells = 8,
+                    .repair_margin = 0});
   const HexMesh j0 = j;
   const auto r = coj.coarsen_at(grid_node(2, 2, 2, 6, 6));
   EXPECT_FALSE(r.merged);
@@ -802,8 +774,8 @@ TEST(CoarsenRule, VerificationDistorted) {
     if (x.minCoeff() > 0.5 && x.maxCoeff() < 3.5)
       m.set_point(NodeId(v), x + Point(d(jit), d(jit), d(jit)));
   }
-  expect_refused(m, {.min_scaled_jacobian = 0.999}, 4, {2, 2, 2},
-                 "verification: distorted");
+  expect_refused(m, {.min_scaled_jacobian = 0.999, .repair_margin = 0}, 4,
+                 {2, 2, 2}, "verification: distorted");
 }
 
 // The rules that need a graded or diced mesh to arise (grading, the wedge

@@ -7,6 +7,7 @@
 #include "hexmesh/dice.h"
 #include "hexmesh/element/transition.h"
 #include "hexmesh/generate.h"
+#include "hexmesh/quality/metrics.h"
 #include "hexmesh/quality/report.h"
 #include "surface/surface.h"
 #include "tetmesh/tetrahedralize.h"
@@ -695,4 +696,95 @@ TEST(Smooth, SurfaceCapOfAShearedBox) {
   EXPECT_GE(r.joint_capped, 1u);
   EXPECT_LE(r.after.min_scaled_jacobian, r.surface_cap + 1e-9);
   EXPECT_EQ(r.after.inverted, 0u);
+}
+
+// ---- LocalSmoother: chosen nodes only ---------------------------------------
+
+namespace {
+
+// Every cell valid by the smoother's own check (the quality report's corner
+// hex, the octants of a transition element).
+bool all_valid(const HexMesh& m) {
+  for (std::size_t c = 0; c < m.num_cell_slots(); ++c)
+    if (m.is_alive(CellId(c)) &&
+        !(hex_valid_reported(m.cell_points(CellId(c))) &&
+          transition_min_detj(m, CellId(c)) > 0))
+      return false;
+  return true;
+}
+
+}  // namespace
+
+// Only the interior nodes given move (a boundary node given stays), the
+// worst corner around them rises, and an edit undoes every move exactly.
+TEST(LocalSmoother, MovesOnlyTheInteriorNodesGiven) {
+  const int n = 4;
+  HexMesh m = box_mesh(n, n, n, n, n, n);
+  const NodeId inner((2 * 5 + 2) * 5 + 2), corner(0), side(2);  // (2,2,2)
+  m.set_point(inner, Point(2.35, 2.3, 1.75));
+  const HexMesh before = m;
+  const double worst0 = min_corner_sj(m);
+  LocalSmoother ls(m);
+  m.begin_edit();
+  const auto r = ls.smooth({inner, corner, side});
+  EXPECT_EQ(r.movable, 1u);
+  EXPECT_GT(r.accepted, 0u);
+  EXPECT_EQ(r.cells.size(), 8u);  // the inner node's
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+    if (NodeId(v) != inner) {
+      EXPECT_EQ(m.point(NodeId(v)), before.point(NodeId(v))) << v;
+    }
+  EXPECT_GT(min_corner_sj(m), worst0 + 0.2);
+  EXPECT_TRUE(all_valid(m));
+  m.rollback_edit();
+  EXPECT_EQ(m.points(), before.points());
+  // again after the rollback: the smoother's state follows the mesh
+  EXPECT_GT(ls.smooth({inner}).accepted, 0u);
+  EXPECT_GT(min_corner_sj(m), worst0 + 0.2);
+}
+
+// On a graded mesh: the corners of a 2x2x2 parent move, the hanging nodes
+// that follow them stay exactly at their edges' midpoints and faces'
+// centres (the one rule, hanging_position()), no cell becomes invalid, and
+// the boundary does not move.
+TEST(LocalSmoother, GradedMeshKeepsHangingNodesAtTheirParents) {
+  const int n = 6;
+  HexMesh m = box_mesh(n, n, n, n, n, n);
+  {
+    Coarsener co(m, {.repair_margin = 0});
+    ASSERT_TRUE(co.coarsen_at(NodeId((3 * 7 + 3) * 7 + 3)).merged);
+  }
+  // the parent's corners (2 or 4 in each axis) jittered, its hanging nodes
+  // re-placed
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  std::vector<NodeId> nodes;
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
+    const Point p = m.point(NodeId(v));
+    if (!m.is_alive(NodeId(v)) || on_grid_boundary(p, n)) continue;
+    nodes.push_back(NodeId(v));
+    if ((p.array() == 2 || p.array() == 4).all())
+      m.set_point(NodeId(v), p + Point(u(rng), u(rng), u(rng)));
+  }
+  const HangingNodes hn(m);
+  ASSERT_GT(hn.nodes().size(), 0u);
+  for (NodeId h : hn.nodes())
+    m.set_point(h, hanging_position(m, hn.parents(h)));
+  ASSERT_TRUE(all_valid(m));
+  const HexMesh before = m;
+  const double worst0 = min_corner_sj(m);
+  LocalSmoother ls(m);
+  const auto r = ls.smooth(nodes);
+  EXPECT_GT(r.accepted, 0u);
+  EXPECT_GE(min_corner_sj(m), worst0);
+  EXPECT_TRUE(all_valid(m));
+  for (NodeId h : hn.nodes())
+    EXPECT_EQ(m.point(h), hanging_position(m, hn.parents(h))) << h.idx();
+  std::size_t moved_hanging = 0;
+  for (NodeId h : hn.nodes()) moved_hanging += m.point(h) != before.point(h);
+  EXPECT_GT(moved_hanging, 0u);
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+    if (on_grid_boundary(before.point(NodeId(v)), n)) {
+      EXPECT_EQ(m.point(NodeId(v)), before.point(NodeId(v))) << v;
+    }
 }
