@@ -323,11 +323,12 @@ const Register reg(Command{
           .max_open = true},
          {.name = "repair-margin",
           .type = Type::Real,
-          .meta = "SJ",
-          .help = "repair smoothing: a merge that fails its verification by "
-                  "less than SJ in scaled Jacobian is tried again with the "
-                  "interior nodes around it smoothed, and rolled back if it "
-                  "still fails (default 0.1)",
+          .meta = "F",
+          .help = "repair smoothing: a merge whose worst scaled Jacobian "
+                  "misses the quality floor by less than F times the floor "
+                  "(and is positive) is tried again with the interior nodes "
+                  "around it smoothed, and rolled back if it still fails "
+                  "(default 0.5; 0: no repair)",
           .min = 0,
           .max = 1},
          {.name = "no-repair",

@@ -75,6 +75,7 @@ Stage Coarsener::Impl::judge_parent(Plan& p) {
   for (int k = 0; k < 8; ++k) x[k] = m.point(p.corners[k]);
   p.parent_sj = hex_scaled_jacobian(x);
   p.near = kNone;
+  p.cascade = false;  // known in preverify_begin()
   // the parent's own verification, before any edit (its corners do not
   // move but by a repair)
   const double sj = p.parent_sj;
@@ -222,6 +223,11 @@ const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
       pending = false;
     }
     if (!p.preverified()) {
+      if (p.near != kNone && near_beaten(p)) {  // refused: repaired or not
+        p.out = true;
+        why.note_ranked(p.near, p);
+        continue;
+      }
       const Stage s = preverify_step(p);
       if (s != kNone) {
         p.out = true;
@@ -232,7 +238,7 @@ const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
     p.out = true;
     if (p.near != kNone) {  // refused, unless repaired after the search
       why.note_ranked(p.near, p);
-      if (moves_keep_hanging_nodes(p)) near_.push_back(&p);
+      if (!p.cascade && moves_keep_hanging_nodes(p)) near_.push_back(&p);
       continue;
     }
     if (!moves_keep_hanging_nodes(p)) {  // apply() would refuse
@@ -263,8 +269,6 @@ const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
     }
     undo_trial();
     if (s != kNone) why.note_ranked(s, p);
-    if (smoother_ && (s == kDistorted || s == kWedge || s == kInverted))
-      near_.push_back(&p);  // a cell beyond those preverified failed
   }
   if (!best) return near_.empty() ? nullptr : repair_near_misses(at);
   if (pending) {
@@ -333,8 +337,13 @@ std::string to_json(const CoarsenAttempt& a) {
     s += ", \"elements\": [" + id(a.a) + ", " + id(a.b) + "]";
   }
   s += ", \"pairs_tried\": " + std::to_string(a.pairs_tried);
-  if (a.repairs_tried > 0)
-    s += ", \"repairs_tried\": " + std::to_string(a.repairs_tried);
+  if (a.repairs_tried > 0) {
+    char r[96];
+    std::snprintf(r, sizeof r,
+                  ", \"repair_before\": %.6g, \"repair_after\": %.6g",
+                  a.repair_before, a.repair_after);
+    s += ", \"repairs_tried\": " + std::to_string(a.repairs_tried) + r;
+  }
   if (a.repaired) s += ", \"repaired\": true";
   if (a.merged) s += std::string(", \"parent_scaled_jacobian\": ") + q;
   return s + "}";

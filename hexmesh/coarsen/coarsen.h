@@ -44,15 +44,18 @@ struct CoarsenOptions {
   //! of 2x2x2 blocks alone (coarsen_nodes() does, block size by size).
   int min_cells = 2;
   //! Repair smoothing (beyond the thesis, its future work): a merge that
-  //! fails its verification by less than this in scaled Jacobian (the
-  //! floor's refusal, or a wedge or inverted cell when the floor is below
-  //! the margin) is made, the interior nodes around it are smoothed
-  //! (LocalSmoother: the corners of the parent and of every cell the merge
-  //! reshaped; boundary and hanging nodes stay), and it is judged again
-  //! with everything smoothing changed; it is rolled back exactly when it
-  //! still fails. 0: no repair (the mesh is the same as before repairs
-  //! existed, bit for bit).
-  double repair_margin = 0.1;
+  //! fails its quality floor by less than this fraction of it (its worst
+  //! scaled Jacobian in the cells preverification judges is above (1 -
+  //! repair_margin) times the floor, and positive) is made, the interior
+  //! nodes around it are smoothed (LocalSmoother: the corners of the parent
+  //! and of every cell the merge reshaped; boundary and hanging nodes
+  //! stay), and it is judged again with everything the smoothing changed;
+  //! it is rolled back exactly when it still fails. A wedge (scaled
+  //! Jacobian <= 0) is no near miss: on diced meshes its flat corner is a
+  //! hanging node held at its parents' midpoint, and of 12,458 such repairs
+  //! on platen fine 20 merged. 0: no repair (the mesh is the same as before
+  //! repairs existed, bit for bit).
+  double repair_margin = 0.5;
   //! The repair's sweeps over the nodes (SmoothOptions::iterations).
   int repair_sweeps = 4;
   //! Near misses repaired per attempt at most, the best first.
@@ -86,6 +89,9 @@ struct CoarsenAttempt {
   int repairs_tried = 0;      //!< near misses smoothed and judged again
   bool repaired = false;      //!< the merge passed after a repair
   double repair_seconds = 0;  //!< spent in the repairs (merge to rollback)
+  //! The last repair's worst scaled Jacobian (parent and reshaped cells)
+  //! merged, before smoothing and after (-2: it got no further).
+  double repair_before = -2, repair_after = -2;
 };
 
 //! Coarsens a hex mesh in place, one node at a time. Keeps the adjacency,

@@ -304,20 +304,35 @@ struct Coarsener::Impl {
     }
   }
 
-  // Repair smoothing: whether a cell of scaled Jacobian sj that fails the
-  // floor is a near miss; the lowest floor a near miss may reach.
+  // Repair smoothing: the lowest scaled Jacobian a near miss may reach
+  // (the floor less its margin, a fraction of it: never 0 or below, where
+  // a wedge's flat corner is held flat by a hanging node), and whether a
+  // cell of scaled Jacobian sj that fails the floor is a near miss.
   [[nodiscard]] double near_floor() const {
-    return opt.min_scaled_jacobian - opt.repair_margin;
+    return opt.min_scaled_jacobian * (1 - opt.repair_margin);
   }
   [[nodiscard]] bool near_miss(double sj) const {
-    return smoother_ && sj > near_floor();
+    return smoother_ && sj > near_floor() && sj > 0;
+  }
+  // Whether near miss p can be left unjudged: it cannot beat the near
+  // misses that will be repaired (their bounds are final).
+  [[nodiscard]] bool near_beaten(const Plan& p) const {
+    if (near_.size() < static_cast<std::size_t>(opt.repair_candidates))
+      return false;
+    for (const Plan* q : near_)
+      if (p.bound() > q->bound() ||
+          (p.bound() == q->bound() && p.rank < q->rank))
+        return false;
+    return true;
   }
   // A cell of scaled Jacobian sj failing p by stage s: a near miss marks p
   // (with the first failure's stage) and is judged on (kNone); otherwise
   // the stage that refuses p: the first near miss's, if any, which is what
   // refused p before repairs existed.
   Stage fail(Plan& p, Stage s, double sj) const {
-    if (!near_miss(sj)) return p.near != kNone ? p.near : s;
+    // (a cascade's near miss is no candidate: on the smoothed hinge 20k of
+    // them were repaired for 13 merges, the others refused by grading)
+    if (!near_miss(sj) || p.cascade) return p.near != kNone ? p.near : s;
     if (p.near == kNone) p.near = s;
     return kNone;
   }
@@ -454,7 +469,7 @@ struct Coarsener::Impl {
   // first, merged with the floor lowered by the margin, smoothed, judged
   // again by the floor; the one that passes (committed), or nullptr.
   const Plan* repair_near_misses(CoarsenAttempt& at);
-  Stage repair(const Plan& p, double& psj, double& msj);
+  Stage repair(const Plan& p, double& psj, double& msj, double& after);
 };
 
 }  // namespace tthex

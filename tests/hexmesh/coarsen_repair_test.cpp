@@ -153,8 +153,8 @@ TEST(CoarsenRepair, NearMissesMergeAfterRepair) {
 // A sweep with repairs: every attempt whose repair failed leaves the mesh
 // exactly as it was (positions, cells, links, incidence).
 TEST(CoarsenRepair, FailedRepairRollsBackExactly) {
-  HexMesh m = diced(3, 0.25, 9);
-  Coarsener co(m, kRepair);
+  HexMesh m = diced(3, 0.2, 5);
+  Coarsener co(m, {.repair_margin = 1});  // every positive near miss
   int failed = 0, repaired = 0;
   for (int pass = 0; pass < 2; ++pass)
     for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
