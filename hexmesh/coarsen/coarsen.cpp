@@ -197,6 +197,18 @@ void Coarsener::Impl::undo_trial() {
   surf_update(touched_, changed);
 }
 
+// A near miss is not tried in the search: it is refused unless repaired
+// after it (repair_near_misses()), and one that cannot beat the near
+// misses kept is judged no further. Whether p was set aside so.
+bool Coarsener::Impl::set_aside_near_miss(Plan& p, Refusal& why) {
+  if (p.near == kNone || (!p.preverified() && !near_beaten(p))) return false;
+  p.out = true;
+  why.note_ranked(p.near, p);
+  if (p.preverified() && !p.cascade && moves_keep_hanging_nodes(p))
+    near_.push_back(&p);
+  return true;
+}
+
 // Branch and bound over the candidates: the one with the highest upper bound
 // (the lowest rank among equals; in the thesis's order simply the lowest
 // rank) is preverified a batch further, or tried once preverified. A trial
@@ -222,12 +234,8 @@ const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
       m.rollback_edit();
       pending = false;
     }
+    if (set_aside_near_miss(p, why)) continue;
     if (!p.preverified()) {
-      if (p.near != kNone && near_beaten(p)) {  // refused: repaired or not
-        p.out = true;
-        why.note_ranked(p.near, p);
-        continue;
-      }
       const Stage s = preverify_step(p);
       if (s != kNone) {
         p.out = true;
@@ -236,11 +244,6 @@ const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
       continue;
     }
     p.out = true;
-    if (p.near != kNone) {  // refused, unless repaired after the search
-      why.note_ranked(p.near, p);
-      if (!p.cascade && moves_keep_hanging_nodes(p)) near_.push_back(&p);
-      continue;
-    }
     if (!moves_keep_hanging_nodes(p)) {  // apply() would refuse
       why.note_ranked(kGrading, p);
       continue;

@@ -469,6 +469,7 @@ struct Coarsener::Impl {
   // first, merged with the floor lowered by the margin, smoothed, judged
   // again by the floor; the one that passes (committed), or nullptr.
   const Plan* repair_near_misses(CoarsenAttempt& at);
+  bool set_aside_near_miss(Plan& p, Refusal& why);
   Stage repair(const Plan& p, double& psj, double& msj, double& after);
 };
 

@@ -126,6 +126,7 @@ TEST(CoarsenRepair, NearMissesMergeAfterRepair) {
     const CoarsenAttempt bt = cb.coarsen_at(NodeId(v));
     if (!bt.merged) {
       EXPECT_TRUE(same_mesh(b, m0)) << v;  // the repair rolled back
+      EXPECT_EQ(bt.rule, at.rule) << v;    // and says what refused before
       continue;
     }
     EXPECT_TRUE(bt.repaired) << v;
