@@ -20,10 +20,10 @@ there removes on average (k - 1 for k cells), and the top refusals. The
 bound is sum over kinds of (nodes of the kind) x (hexes removed per node)
 / hexes: what one pass could remove if every node merged as in the sample
 (merges at neighbouring nodes take the same cells, so a pass removes
-less). The vertex bound: a pair's shared face is a tet face (the
-hexes at vertex a of two tets: the shift moves a to the midpoint of their
-edges a-d, and a hangs there after) or inside a tet (below: always a
-wedge), so every merge moves a tet vertex, once. For the pairs refused by
+less). The vertex bound (vertex_bound()): a pair's shared face is a tet
+face (the hexes at vertex a of two tets: the shift moves a to the midpoint
+of their edges a-d, and a hangs there after) or inside a tet (below:
+always a wedge), so every merge moves a tet vertex, once. For the pairs refused by
 the wedge test it counts how many are
 the two hexes of one tet (the two hexes at a and b of tet abcd share the
 face (m_ab, f_abc, f_abd, centre); the shift puts f_abc at the midpoint of
@@ -145,13 +145,30 @@ def main():
         across = [a for a in pairs if (a["elements"][0] - 1) // 4 != (a["elements"][1] - 1) // 4
                   and hexes[a["elements"][0] - 1][0] == hexes[a["elements"][1] - 1][0]]
         print(f"    merged pairs: {len(pairs)}, of two tets' hexes at one tet vertex {len(across)}")
-    # Every merge moves a tet vertex, which then hangs (a later move of it is
-    # refused): a pair removes 1 hex per vertex, a 2x2 block 3 per 2, a
-    # 2x2x2 block 7 per 2.
-    nv = per_kind["vertex"]
-    print(f"  vertex bound: {nv} tet vertices; a pass of pairs removes at most "
-          f"{100 * nv / len(hexes):.1f} % of the hexes, of 2x2 blocks "
-          f"{150 * nv / len(hexes):.1f} %, of 2x2x2 blocks {350 * nv / len(hexes):.1f} %")
+    vertex_bound(hexes, per_kind["vertex"])
+
+
+def vertex_bound(hexes, nv):
+    """Every merge of input hexes is of hexes at one tet vertex a (a pair of
+    two tets across a face at a, a 2x2 block of the 4 tets around an edge at
+    a, a 2x2x2 block of 8 tets around a), and moves a, which then hangs: a
+    later move of it is refused. So a vertex gives at most one merge: 7 hexes
+    if 8 tets meet at it with 4 around each of its edges, 3 if 4 tets meet
+    around one of its edges, else 1."""
+    tets = collections.Counter(q[0] for q in hexes)
+    around = collections.Counter((q[0], q[k]) for q in hexes for k in (1, 3, 4))
+    four = collections.defaultdict(int)
+    for (a, _), n in around.items():
+        four[a] += n == 4
+    best = collections.Counter()
+    for a, n in tets.items():
+        edges = sum(1 for (b, _) in around if b == a) if n == 8 else 0
+        best[7 if n == 8 and four[a] == edges == 6 else 3 if four[a] else 1 if n >= 2 else 0] += 1
+    total = sum(k * n for k, n in best.items())
+    print(f"  vertex bound: {nv} tet vertices, of which {best[7]} could take a 2x2x2 "
+          f"block, {best[3]} a 2x2 block, {best[1]} a pair: merges of the input's "
+          f"hexes remove at most {total} hexes, {100 * total / len(hexes):.1f} % "
+          f"(pairs alone {100 * (best[7] + best[3] + best[1]) / len(hexes):.1f} %)")
 
 
 if __name__ == "__main__":
