@@ -74,13 +74,19 @@ Stage Coarsener::Impl::judge_parent(Plan& p) {
   HexPoints x;
   for (int k = 0; k < 8; ++k) x[k] = m.point(p.corners[k]);
   p.parent_sj = hex_scaled_jacobian(x);
+  p.near = kNone;
+  p.cascade = false;  // known in preverify_begin()
   // the parent's own verification, before any edit (its corners do not
-  // move)
-  if (!(p.parent_sj > 0) && is_wedge(x)) return kWedge;
-  if (!(p.parent_sj > opt.min_scaled_jacobian) || p.parent_sj > 1.0)
-    return kDistorted;  // > 1 only for degenerate (Verdict's 1e30)
-  if (!(min_detj_centroid_gauss(x) > 0)) return kInverted;
-  return kNone;
+  // move but by a repair)
+  const double sj = p.parent_sj;
+  Stage s = kNone;
+  if (sj > 1.0) return kDistorted;  // only for degenerate (Verdict's 1e30)
+  if (!(sj > 0) && is_wedge(x)) s = fail(p, kWedge, sj);
+  if (s == kNone && !(sj > opt.min_scaled_jacobian))
+    s = fail(p, kDistorted, sj);
+  if (s == kNone && !(min_detj_centroid_gauss(x) > 0))
+    s = fail(p, kInverted, sj);
+  return s;
 }
 
 // The candidates of one size (8, 4 or 2 cells), ranked and searched.
@@ -191,6 +197,18 @@ void Coarsener::Impl::undo_trial() {
   surf_update(touched_, changed);
 }
 
+// A near miss is not tried in the search: it is refused unless repaired
+// after it (repair_near_misses()), and one that cannot beat the near
+// misses kept is judged no further. Whether p was set aside so.
+bool Coarsener::Impl::set_aside_near_miss(Plan& p, Refusal& why) {
+  if (p.near == kNone || (!p.preverified() && !near_beaten(p))) return false;
+  p.out = true;
+  why.note_ranked(p.near, p);
+  if (p.preverified() && !p.cascade && moves_keep_hanging_nodes(p))
+    near_.push_back(&p);
+  return true;
+}
+
 // Branch and bound over the candidates: the one with the highest upper bound
 // (the lowest rank among equals; in the thesis's order simply the lowest
 // rank) is preverified a batch further, or tried once preverified. A trial
@@ -206,6 +224,7 @@ const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
   // mesh, when it left the boundary surface as it was: committing it then
   // is exactly rolling it back and applying it again.
   bool pending = false;
+  near_.clear();
   while (Plan* next = next_candidate(n)) {
     Plan& p = *next;
     if (best &&
@@ -215,6 +234,7 @@ const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
       m.rollback_edit();
       pending = false;
     }
+    if (set_aside_near_miss(p, why)) continue;
     if (!p.preverified()) {
       const Stage s = preverify_step(p);
       if (s != kNone) {
@@ -253,7 +273,7 @@ const Plan* Coarsener::Impl::search(std::size_t n, CoarsenAttempt& at,
     undo_trial();
     if (s != kNone) why.note_ranked(s, p);
   }
-  if (!best) return nullptr;
+  if (!best) return near_.empty() ? nullptr : repair_near_misses(at);
   if (pending) {
     m.commit_edit();
     return best;
@@ -320,6 +340,14 @@ std::string to_json(const CoarsenAttempt& a) {
     s += ", \"elements\": [" + id(a.a) + ", " + id(a.b) + "]";
   }
   s += ", \"pairs_tried\": " + std::to_string(a.pairs_tried);
+  if (a.repairs_tried > 0) {
+    char r[96];
+    std::snprintf(r, sizeof r,
+                  ", \"repair_before\": %.6g, \"repair_after\": %.6g",
+                  a.repair_before, a.repair_after);
+    s += ", \"repairs_tried\": " + std::to_string(a.repairs_tried) + r;
+  }
+  if (a.repaired) s += ", \"repaired\": true";
   if (a.merged) s += std::string(", \"parent_scaled_jacobian\": ") + q;
   return s + "}";
 }

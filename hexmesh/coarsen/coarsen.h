@@ -43,6 +43,23 @@ struct CoarsenOptions {
   //! The fewest: 8 or 4 leave pairs (and 2x2 blocks) out, e.g. for a sweep
   //! of 2x2x2 blocks alone (coarsen_nodes() does, block size by size).
   int min_cells = 2;
+  //! Repair smoothing (beyond the thesis, its future work): a merge that
+  //! fails its quality floor by less than this fraction of it (its worst
+  //! scaled Jacobian in the cells preverification judges is above (1 -
+  //! repair_margin) times the floor, and positive) is made, the interior
+  //! nodes around it are smoothed (LocalSmoother: the corners of the parent
+  //! and of every cell the merge reshaped; boundary and hanging nodes
+  //! stay), and it is judged again with everything the smoothing changed;
+  //! it is rolled back exactly when it still fails. A wedge (scaled
+  //! Jacobian <= 0) is no near miss: on diced meshes its flat corner is a
+  //! hanging node held at its parents' midpoint, and of 12,458 such repairs
+  //! on platen fine 20 merged. 0: no repair (the mesh is the same as before
+  //! repairs existed, bit for bit).
+  double repair_margin = 0.5;
+  //! The repair's sweeps over the nodes (SmoothOptions::iterations).
+  int repair_sweeps = 4;
+  //! Near misses repaired per attempt at most, the best first.
+  int repair_candidates = 1;
   //! When set, only pairs (a, b) for which it returns true may merge (the
   //! others are not candidates: they leave no refusal). For tools that
   //! restrict merging to chosen elements, and for tests.
@@ -69,6 +86,12 @@ struct CoarsenAttempt {
   double parent_scaled_jacobian = 0;
   double min_scaled_jacobian = 0;  //!< over the parent and its neighbours
   int pairs_tried = 0;
+  int repairs_tried = 0;      //!< near misses smoothed and judged again
+  bool repaired = false;      //!< the merge passed after a repair
+  double repair_seconds = 0;  //!< spent in the repairs (merge to rollback)
+  //! The last repair's worst scaled Jacobian (parent and reshaped cells)
+  //! merged, before smoothing and after (-2: it got no further).
+  double repair_before = -2, repair_after = -2;
 };
 
 //! Coarsens a hex mesh in place, one node at a time. Keeps the adjacency,
