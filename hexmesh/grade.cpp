@@ -58,6 +58,10 @@ GradeReport coarsen_coarse_zone(HexMesh& m, const GradeOptions& opt) {
   rep.nodes_tried = nodes.size();
   CoarsenRunOptions ro;
   ro.coarsen.min_scaled_jacobian = opt.min_scaled_jacobian;
+  // No repair smoothing here: it moves the interior corners around a merge,
+  // and those may be corners of the fine zone's hexes, which --grade keeps
+  // exactly as the ungraded mesh has them (tests/cli/grade.sh).
+  ro.coarsen.repair_margin = 0;
   ro.passes = opt.passes;
   const double keep_rest =
       opt.coarsen_ratio * static_cast<double>(rep.before.rest);
