@@ -51,9 +51,17 @@ endif()
 # The Python module (python/, docs/python.md) with Debian's pytest, when it
 # was built (pybind11 found).
 if(TARGET tthex_python)
+  set(python_env "PYTHONPATH=${TTHEX_PYTHON_DIR};TTHEX=$<TARGET_FILE:tthex>;TTHEX_SRC=${PROJECT_SOURCE_DIR};TTHEX_PROGRESS=0")
+  if(TTHEX_SANITIZE)
+    # An instrumented extension in an uninstrumented interpreter: the ASan
+    # runtime must be loaded first, and the interpreter's own never-freed
+    # allocations are not ours to report.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+      OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND python_env "LD_PRELOAD=${asan_runtime}"
+      "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
   add_test(NAME python/pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
     ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python/pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${TTHEX_PYTHON_DIR};TTHEX=$<TARGET_FILE:tthex>;TTHEX_SRC=${PROJECT_SOURCE_DIR};TTHEX_PROGRESS=0"
-    TIMEOUT 900)
+  set_tests_properties(python/pytest PROPERTIES ENVIRONMENT "${python_env}" TIMEOUT 900)
 endif()

@@ -57,6 +57,9 @@ inline constexpr std::string_view kTetFormats =
     ".vtu|.msh|.node|.ele|.unv|.inp|.cdb|.ans|.mesh|.vtk";
 inline constexpr std::string_view kMeshFormats =
     ".vtu|.msh|.tth|.node|.ele|.unv|.inp|.k|.cdb|.ans|.mesh|.vtk";
+//! kMeshFormats and the surfaces (tthex info reads either).
+inline constexpr std::string_view kAnyFormats =
+    ".stl|.off|.vtu|.msh|.tth|.node|.ele|.unv|.inp|.k|.cdb|.ans|.mesh|.vtk";
 
 //! One row of a command's option table. The parser, `--help` and the
 //! docs/cli.md test all read this row, so they cannot disagree.

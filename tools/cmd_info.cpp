@@ -241,9 +241,7 @@ const Register reg(Command{
         "what a surface or mesh file holds: counts, materials, bounding box, "
         "volume, problems",
     .args = {{"FILE", Type::Input,
-              "a surface (.stl, .off), a tet mesh or a hex mesh",
-              ".stl|.off|.vtu|.msh|.tth|.node|.ele|.unv|.inp|.cdb|.ans|.mesh|."
-              "vtk"}},
+              "a surface (.stl, .off), a tet mesh or a hex mesh", kAnyFormats}},
     .options = {{.name = "json",
                  .type = Type::Output,
                  .meta = "FILE",

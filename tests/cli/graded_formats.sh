@@ -76,6 +76,9 @@ for mode in constraints exact; do
     "$TTHEX" verify "$D" --json "$D.verify.json" >/dev/null
     check "deck $mode .$ext: same verify result" same_keys "$WORK/box_c.verify.json" "$D.verify.json" \
       hexes transition_elements nodes boundary_nodes fixed_nodes slot_nodes passed
+    "$TTHEX" info "$D" --json "$D.info.json" >/dev/null
+    check "deck $mode .$ext: info reads it, same topology" same_keys "$WORK/box_c.info.json" \
+      "$D.info.json" hexes transition nodes interior_faces boundary_faces graded_faces topology_ok
   done
 done
 sed 's/^\*\* TTHEX PARENTS/** parents/' "$WORK/box_c.exact.inp" > "$WORK/nopar.inp"
