@@ -267,11 +267,13 @@ HexQuality hex_quality(const HexPoints& x) {
   return q;
 }
 
-bool hex_valid_reported(const HexPoints& x) {
+bool hex_valid_reported(const HexPoints& x, double* min_detj) {
   // not inverted: hex_min_detj_reported() is is_inverted()'s test (and > 0
   // implies det J > 0 at the centroid); then DP > 0 as hex_quality()
   // computes dp
-  if (!(hex_min_detj_reported(x) > 0)) return false;
+  const double d = hex_min_detj_reported(x);
+  if (min_detj) *min_detj = d;
+  if (!(d > 0)) return false;
   const Efg e = principal_axes(x);
   const double dc = det3(e.e1, e.e2, e.e3) * (1.0 / 512.0);
   double cmin_prop = corner_frame(x, 0).det * 0.125;

@@ -123,8 +123,9 @@ inline bool is_dp_nonpositive(const HexQuality& q) { return !(q.dp > 0); }
 //! The report's verdict on a hex without the other metrics: equals
 //! !is_inverted(q) && !is_dp_nonpositive(q) for q = hex_quality(x), to the
 //! bit (the same expressions). A hex that passes has det J > 0 at its
-//! centroid, its 8 Gauss points and its 8 corners.
-bool hex_valid_reported(const HexPoints& x);
+//! centroid, its 8 Gauss points and its 8 corners. min_detj, when given,
+//! gets hex_min_detj_reported(x) (computed on the way).
+bool hex_valid_reported(const HexPoints& x, double* min_detj = nullptr);
 
 //! Metrics of one tet (a,b,c,d), Verdict's definitions.
 struct TetQuality {

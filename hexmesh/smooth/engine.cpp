@@ -1,6 +1,7 @@
 // tthex -- smoothing engine: node classes (interior, exact plane, exact
 // line, fixed, hanging), the guarded move, the colouring.
 #include "core/hex_jacobian.h"
+#include "core/hex_jacobian_detail.h"
 #include "core/predicates.h"
 #include "core/reference_hex.h"
 #include "hexmesh/element/transition.h"
@@ -17,6 +18,21 @@ namespace {
 
 bool contains(const std::array<NodeId, 4>& f, NodeId v) {
   return std::find(f.begin(), f.end(), v) != f.end();
+}
+
+// True when d, the report's smallest det J of hex x, is so far above 0 that
+// hex_geometry's summation of the same determinants is positive too. Both
+// round their Jacobian columns with an error of a few ulps of the
+// coordinates (M, the largest magnitude) and of the edges (L, the longest),
+// so their determinants differ by under ~1e-14 (M + L) L^2; the margin here
+// is 1e4 times that, and the hexes under it get the second summation.
+bool clearly_positive(const HexPoints& x, double d) {
+  double m = 0, l2 = 0;
+  for (int a = 0; a < 8; ++a) m = std::max(m, x[a].cwiseAbs().maxCoeff());
+  for (const auto& e : detail::kEdges)
+    l2 = std::max(l2, (x[e[0]] - x[e[1]]).squaredNorm());
+  const double l = std::sqrt(l2);
+  return d > 1e-10 * (m + l) * l2;
 }
 
 }  // namespace
@@ -198,13 +214,14 @@ bool Engine::cell_valid(CellId c) const {
   // objective, and a corner of it could fold with every Gauss point still
   // positive. The report judges a transition element by its corners too.
   const HexPoints x = m_.cell_points(c);
-  if (!hex_valid_reported(x)) return false;
+  double d = 0;
+  if (!hex_valid_reported(x, &d)) return false;
   // and the element's own geometry: the octants of a transition element;
   // hex_geometry's summation of det J for a plain hex (near 0 it can differ
   // in sign from the report's, and a move that only one of them accepted
   // left one femur hex reported inverted)
   if (m_.is_transition(c)) return transition_min_detj(m_, c) > 0;
-  return min_detj_centroid_gauss(x) > 0;
+  return clearly_positive(x, d) || min_detj_centroid_gauss(x) > 0;
 }
 
 // The hexes with a hanging node of s.nodes[first..] as a corner.
@@ -564,6 +581,8 @@ bool Engine::try_move(const NodeId* nodes, const Point* targets, int n,
   }
   for (std::size_t i = 0; i < s.cells.size(); ++i)
     cell_ok_[s.cells[i].idx()] = s.ok[i];
+  if (!corner_w_ok_.empty())
+    for (CellId c : s.cells) corner_w_ok_[c.idx()] = 0;
   ++k.accepted;
   return true;
 }

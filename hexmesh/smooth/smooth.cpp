@@ -111,9 +111,16 @@ namespace {
 struct PatchCell {
   HexPoints x;
   int a;  // the node's corner
+  CellId c;
   // opt: sum of exp(-beta sj) over the 4 corners that do not depend on the
   // node (they are constant while it moves)
   double fixed_exp = 0;
+  // opt: exp(-beta sj) of the 4 corners that do depend on it (the node's
+  // own, then its edge neighbours along r, s, t): at the node's position
+  // (cur, when the patch's weights_ok) and at the last point evaluated
+  // without a gradient (trial)
+  std::array<double, 4> cur{};
+  mutable std::array<double, 4> trial{};
 };
 
 struct Patch {
@@ -121,6 +128,7 @@ struct Patch {
   double len = 0;       // shortest edge at the node
   double min_len2 = 0;  // opt: no edge at the node may get shorter (squared)
   bool tangled = false;
+  bool weights_ok = false;  // every cell's cur is exact (the engine's cache)
 };
 
 // kappa^2/9 of corner b and, if g, the gradient w.r.t. the corner matrix.
@@ -181,20 +189,56 @@ Mat3 corner_matrix_at(const HexPoints& x, int a, const Point& p, int b) {
   return A;
 }
 
-// The 4 corners of pc that do not depend on its node.
-void fixed_corners(PatchCell& pc, double beta) {
+// The 4 corners of pc that do not depend on its node, from the engine's
+// cache when it has the cell (filled first when its entry is stale): the
+// cached weights are computed exactly as here, so the sums are the same to
+// the bit. Returns true when pc.cur came from the cache.
+bool fixed_corners(Engine& e, PatchCell& pc, double beta) {
   const CornerTables& t = corner_tables();
   const int a = pc.a;
+  const auto dep = [&](int b) {
+    return b == a || b == t.nbr[a][0] || b == t.nbr[a][1] || b == t.nbr[a][2];
+  };
+  const auto weight = [&](int b) {
+    return std::exp(-beta * sj_corner(corner_matrix(pc.x, b), nullptr));
+  };
   pc.fixed_exp = 0;
+  std::array<double, 8>* w = e.corner_weights(pc.c);
+  if (!w) {
+    for (int b = 0; b < 8; ++b)
+      if (!dep(b)) pc.fixed_exp += weight(b);
+    return false;
+  }
+  if (!e.corner_weights_ok(pc.c)) {
+    for (int b = 0; b < 8; ++b) (*w)[b] = weight(b);
+    e.set_corner_weights_ok(pc.c);
+  }
   for (int b = 0; b < 8; ++b)
-    if (b != a && b != t.nbr[a][0] && b != t.nbr[a][1] && b != t.nbr[a][2])
-      pc.fixed_exp +=
-          std::exp(-beta * sj_corner(corner_matrix(pc.x, b), nullptr));
+    if (!dep(b)) pc.fixed_exp += (*w)[b];
+  pc.cur = {(*w)[a], (*w)[t.nbr[a][0]], (*w)[t.nbr[a][1]], (*w)[t.nbr[a][2]]};
+  return true;
+}
+
+// After a kept move of the patch's node alone to exactly the point last
+// evaluated: the dependent corners' weights are that evaluation's, so the
+// engine's cache (cleared for these cells by the move) is exact again.
+void keep_trial_weights(Engine& e, Patch& pa) {
+  const CornerTables& t = corner_tables();
+  for (PatchCell& pc : pa.cells) {
+    std::array<double, 8>& w = *e.corner_weights(pc.c);
+    const int a = pc.a;
+    w[a] = pc.trial[0];
+    for (int k = 0; k < 3; ++k) w[t.nbr[a][k]] = pc.trial[k + 1];
+    pc.cur = pc.trial;
+    e.set_corner_weights_ok(pc.c);
+  }
 }
 
 // sj in [-1, 1] and beta <= ~300 keep exp(-beta sj) finite, so the soft-min
 // S = -log(sum_c exp(-beta sj_c)) / beta needs no shift. -inf when a corner
 // that depends on the node falls below sp.floor (the keep-the-worst rule).
+// With a gradient, p is the node's position (its weights are pa's cur when
+// known); without one, the weights go to each cell's trial.
 double sj_objective(const Patch& pa, const Point& p, Point* grad,
                     const SjParams& sp) {
   const CornerTables& t = corner_tables();
@@ -214,7 +258,12 @@ double sj_objective(const Patch& pa, const Point& p, Point* grad,
         return -std::numeric_limits<double>::infinity();
       const double sj = sj_corner(A, grad ? &g[i] : nullptr);
       if (sj < sp.floor) return -std::numeric_limits<double>::infinity();
-      sum += (w[i] = std::exp(-sp.beta * sj));
+      if (grad && pa.weights_ok)
+        w[i] = pc.cur[i];
+      else
+        w[i] = std::exp(-sp.beta * sj);
+      if (!grad) pc.trial[i] = w[i];
+      sum += w[i];
     }
     const double S = -std::log(sum) / sp.beta;
     const double ex = sp.k > 0 ? std::exp(-sp.k * (S - sp.s0)) : 0.0;
@@ -250,10 +299,10 @@ double untangle_objective(const Patch& pa, const Point& p) {
   return u;
 }
 
-void gather(const HexMesh& m, const Engine& e, NodeId v, Patch& pa,
-            double beta) {
+void gather(const HexMesh& m, Engine& e, NodeId v, Patch& pa, double beta) {
   pa.cells.clear();
   pa.tangled = false;
+  pa.weights_ok = beta > 0;
   pa.len = std::numeric_limits<double>::infinity();
   const CornerTables& t = corner_tables();
   const Point& p = m.point(v);
@@ -263,8 +312,9 @@ void gather(const HexMesh& m, const Engine& e, NodeId v, Patch& pa,
     int a = 0;
     while (a < 8 && q[a] != v) ++a;
     if (a == 8) continue;
-    pa.cells.push_back({m.cell_points(c), a});
-    if (beta > 0) fixed_corners(pa.cells.back(), beta);
+    pa.cells.push_back({m.cell_points(c), a, c});
+    if (beta > 0 && !fixed_corners(e, pa.cells.back(), beta))
+      pa.weights_ok = false;
     for (int k = 0; k < 3; ++k)
       pa.len = std::min(pa.len, (m.point(q[t.nbr[a][k]]) - p).norm());
   }
@@ -345,6 +395,11 @@ void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
           moved = true;
           step_memory = static_cast<float>(2 * step);
           for (PatchCell& pc : pa.cells) pc.x[pc.a] = m.point(v);
+          // snapped onto a plane, or hanging nodes followed: recompute
+          if (pa.weights_ok && s.nodes.size() == 1 && m.point(v) == q)
+            keep_trial_weights(e, pa);
+          else
+            pa.weights_ok = false;
         }
         break;
       }
@@ -674,6 +729,8 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
   o.counters.resize(nt);
   o.patches.resize(nt);
   o.sp = {opt.sj_sharpness, opt.sj_barrier, opt.sj_floor};
+  if (opt.method == SmoothMethod::opt && o.sp.beta > 0)
+    e.enable_corner_weights();
   if (optimiser) {
     o.ref_len.assign(m.num_node_slots(), 0.0);
     o.step_memory.assign(m.num_node_slots(), 0.0f);

@@ -122,6 +122,23 @@ class Engine {
   //! node as a corner may end below sj (-2: no such rule, the default).
   void set_dependent_floor(double sj) { dep_floor_ = sj; }
 
+  //! opt's cache of exp(-beta sj) of every corner of every cell (the
+  //! soft-min's weights; beta fixed for the run). A cell's entry is exact
+  //! while its flag is set: a kept move clears the flags of the cells it
+  //! touched, and the optimiser sets them again from what it evaluated. Off
+  //! (nullptr) until enabled; 65 bytes per cell.
+  void enable_corner_weights() {
+    corner_w_.assign(m_.num_cell_slots(), {});
+    corner_w_ok_.assign(m_.num_cell_slots(), 0);
+  }
+  [[nodiscard]] std::array<double, 8>* corner_weights(CellId c) {
+    return corner_w_.empty() ? nullptr : &corner_w_[c.idx()];
+  }
+  [[nodiscard]] bool corner_weights_ok(CellId c) const {
+    return !corner_w_ok_.empty() && corner_w_ok_[c.idx()];
+  }
+  void set_corner_weights_ok(CellId c) { corner_w_ok_[c.idx()] = 1; }
+
   //! Projects a direction onto the node's freedom (plane / line).
   [[nodiscard]] Point project_dir(NodeId v, const Point& d) const;
   //! Projects a position onto the node's plane / line (not exact).
@@ -151,6 +168,8 @@ class Engine {
   std::unordered_map<std::uint32_t, std::uint32_t> depth_;  // hanging nodes
   std::unordered_map<std::uint32_t, std::vector<NodeId>> deps_;
   std::vector<std::uint8_t> cell_ok_;
+  std::vector<std::array<double, 8>> corner_w_;
+  std::vector<std::uint8_t> corner_w_ok_;
   double dep_floor_ = -2;
 
   std::vector<NodeId> local_;  // localize()'s movable and hanging nodes
