@@ -1,4 +1,4 @@
-// tthex mesh / dice: solid -> tets -> diced hexes -> file.
+// tthex mesh: solid -> tets -> diced hexes -> file.
 #include "core/error.h"
 #include "core/file_io.h"
 #include "core/progress.h"
@@ -16,6 +16,7 @@
 #include "tetmesh/tetrahedralize.h"
 #include "tetmesh/validate.h"
 #include "tools/cli.h"
+#include "tools/dice_write.h"
 #include "tools/summary.h"
 
 #include <algorithm>
@@ -28,176 +29,6 @@
 namespace tthex::cli {
 
 namespace {
-
-std::string count(std::size_t n, const char* what) {
-  return std::to_string(n) + " " + what;
-}
-
-//! The scaled Jacobian's minimum and mean over a mesh.
-struct SjStats {
-  double min = 0, mean = 0, max = 0;
-};
-
-SjStats sj_stats(const std::vector<double>& sj) {
-  SjStats q;
-  if (sj.empty()) return q;
-  q.min = q.max = sj[0];
-  for (double x : sj) {
-    q.min = std::min(q.min, x);
-    q.max = std::max(q.max, x);
-    q.mean += x;
-  }
-  q.mean /= static_cast<double>(sj.size());
-  return q;
-}
-
-SjStats sj_stats(const HexMesh& m) {
-  return sj_stats(compute_scaled_jacobian(m, {.threads = 0}));
-}
-
-//! The mesh's quality after each stage (--grade's summary).
-using StageQuality = std::vector<std::pair<std::string, SjStats>>;
-
-//! Dices, checks and writes; shared by `mesh` and `dice`.
-struct Output {
-  bool full_quality = false;  //!< every metric even when not written
-  bool check = true;          //!< adjacency and check_topology()
-  std::string smooth;         //!< smoothing method, empty = none
-  int iterations = 15;
-  CentroidPlacement centroid = CentroidPlacement::volume;
-  //! Called before anything is written, and before a dicing error is
-  //! reported: `dice` validates the tets concurrently and throws from here.
-  std::function<void()> gate = [] {};
-  WriteOptions write;  //!< --drop-transitions, --ascii
-  //! Called with the checked hexes before quality and output (`mesh`
-  //! measures the boundary's fidelity here and may refuse).
-  std::function<void(const HexMesh&)> inspect = [](const HexMesh&) {};
-  //! When set, runs after smoothing (`mesh --grade` coarsens here), with
-  //! the quality after dicing and smoothing in `stages`.
-  std::function<void(HexMesh&, StageQuality&)> grade = nullptr;
-  //! When set, runs after the mesh is written (--export).
-  std::function<void(const HexMesh&)> finish = nullptr;
-};
-
-void dice_and_write(const TetMesh& tets, const std::string& out, Outputs& files,
-                    Summary& sum, const Output& opt) {
-  Timer t;
-  DiceStats st;
-  HexMesh hexes;
-  try {
-    hexes = dice(tets, {.build_adjacency = opt.check, .centroid = opt.centroid},
-                 &st);
-  } catch (const Error&) {
-    opt.gate();  // the validation's full report wins over dice's first error
-    throw;
-  }
-  sum.stage("dice", t.seconds(),
-            count(hexes.num_cells(), "hexes") + ", " +
-                count(hexes.num_nodes(), "nodes"));
-  StageQuality stages;
-  if (opt.grade) stages.emplace_back("dice", sj_stats(hexes));
-  if (!opt.smooth.empty()) {
-    if (!hexes.has_adjacency()) hexes.build_adjacency();
-    SmoothOptions so;
-    so.method = parse_smooth_method(opt.smooth);
-    so.iterations = opt.iterations;
-    const SmoothReport sr = smooth(hexes, so);
-    char what[200];
-    std::snprintf(what, sizeof what,
-                  "%s: scaled Jacobian min %.3g -> %.3g, mean %.3g -> %.3g",
-                  opt.smooth.c_str(), sr.before.min_scaled_jacobian,
-                  sr.after.min_scaled_jacobian, sr.before.mean_scaled_jacobian,
-                  sr.after.mean_scaled_jacobian);
-    sum.stage("smooth", sr.seconds, what);
-    sum.json()
-        .add("smooth_method", opt.smooth)
-        .add("smooth_sweeps", sr.sweeps)
-        .add("smooth_min_scaled_jacobian_before", sr.before.min_scaled_jacobian)
-        .add("smooth_mean_scaled_jacobian_before",
-             sr.before.mean_scaled_jacobian)
-        .add("smooth_volume_change_rel", sr.volume_change_rel)
-        .add("smooth_classify_seconds", sr.classify_seconds)
-        .add("smooth_sweeps_seconds", sr.iterate_seconds)
-        .add("smooth_polish_seconds", sr.polish_seconds)
-        .add("smooth_joint_seconds", sr.joint_seconds)
-        .add("smooth_polish_passes", sr.polish_sweeps)
-        .add("smooth_joint_patches", sr.joint_patches)
-        .add("smooth_surface_cap", sr.surface_cap)
-        .add("smooth_node_visits", sr.sweep_visits + sr.polish_nodes)
-        .add("smooth_movable_nodes",
-             sr.interior_nodes + sr.plane_nodes + sr.line_nodes);
-    if (opt.grade)
-      stages.emplace_back("smooth", SjStats{sr.after.min_scaled_jacobian,
-                                            sr.after.mean_scaled_jacobian, 0});
-  }
-  if (opt.grade) opt.grade(hexes, stages);
-  TopologyReport r;
-  if (opt.check) {
-    Timer tc;
-    r = check_topology(hexes);
-    if (!r.ok())
-      throw TopologyError("diced mesh failed its check: " + r.problems[0]);
-    sum.stage("check", tc.seconds(),
-              count(r.interior_faces, "interior faces") + ", " +
-                  count(r.boundary_faces, "boundary faces") + ", " +
-                  count(r.inverted, "inverted"));
-  }
-  opt.inspect(hexes);
-  // Every metric when asked (and then as .vtu cell data); otherwise the
-  // scaled Jacobian alone (the fast path, and the one cell array of a .vtu:
-  // 21 arrays made a 6M-hex file several GB) and the check's inverted count.
-  Timer tq;
-  const bool full = opt.full_quality;
-  WriteOptions wo = opt.write;
-  Json jq;
-  if (full) {
-    const std::vector<HexQuality> q = compute_quality(hexes, {.threads = 0});
-    const QualitySummary qs = summarize(hexes, q);
-    sum.stage("quality", tq.seconds(), "21 metrics per hex");
-    if (extension(out) == ".vtu") wo.cell_fields = quality_cell_fields(q);
-    std::printf("%s", format_summary_short(qs).c_str());
-    MetricStats sj;
-    for (const auto& ms : qs.metrics)
-      if (ms.name == "scaled_jacobian") sj = ms;
-    jq.add("scaled_jacobian_min", sj.min)
-        .add("scaled_jacobian_mean", sj.mean)
-        .add("scaled_jacobian_max", sj.max)
-        .add("inverted", qs.inverted)
-        .add("dp_nonpositive", qs.dp_nonpositive)
-        .add("dp_nonpositive_pct", qs.dp_nonpositive_pct)
-        .add("aspect_out", qs.aspect_out)
-        .add("skew_out", qs.skew_out);
-  } else {
-    const std::vector<double> sjv =
-        compute_scaled_jacobian(hexes, {.threads = 0});
-    const SjStats q = sj_stats(sjv);
-    const double mn = q.min, me = q.mean, mx = q.max;
-    sum.stage("quality", tq.seconds(),
-              "scaled Jacobian (--quality for all metrics)");
-    std::printf("quality: %zu hexes, scaled Jacobian min %g mean %g max %g\n",
-                sjv.size(), mn, me, mx);
-    jq.add("scaled_jacobian_min", mn)
-        .add("scaled_jacobian_mean", me)
-        .add("scaled_jacobian_max", mx);
-    if (extension(out) == ".vtu") wo.cell_fields = {{"scaled_jacobian", sjv}};
-  }
-  opt.gate();
-  Timer tw;
-  files.write(out,
-              [&](const std::string& tmp) { write_hex_mesh(hexes, tmp, wo); });
-  sum.stage("write", tw.seconds(), out);
-  if (opt.finish) opt.finish(hexes);
-  sum.json().add_raw("quality", jq.str(2));
-  sum.json()
-      .add("hexes", hexes.num_cells())
-      .add("nodes", hexes.num_nodes())
-      .add("output", out);
-  if (opt.check)
-    sum.json()
-        .add("boundary_faces", r.boundary_faces)
-        .add("inverted", r.inverted)
-        .add("checked", true);
-}
 
 std::string format(const char* fmt, auto... v) {
   char buf[320];
@@ -603,113 +434,6 @@ int run_mesh(const Args& a) {
   return kExitOk;
 }
 
-int run_dice(const Args& a) {
-  const std::string in = a.positional[0];
-  const std::string out = a.text("output");
-  const CentroidPlacement centroid =
-      parse_centroid_placement(a.text("centroid"));
-  Outputs files;
-  Summary sum;
-  std::printf("tthex dice %s -> %s\n", in.c_str(), out.c_str());
-  Timer t;
-  // the file's ids, for messages (docs/formats.md, "Numbering")
-  const TetFile file = read_tet_contents(in);
-  TetMesh tets = to_tet_mesh(file);
-  TetCheckOptions ids;
-  ids.tet_ids = &file.tet_ids;
-  ids.node_ids = &file.node_ids;
-  sum.stage(
-      "read", t.seconds(),
-      count(tets.num_tets(), "tets") + ", " + count(tets.num_nodes(), "nodes"));
-  // Validate the tets (issue 4): refuse with every problem named, or repair
-  // what can be repaired without changing the domain (--repair). Without
-  // --repair the check runs on the second core while the tets are diced
-  // (dice() itself refuses what it cannot dice), and nothing is written
-  // until it has passed.
-  if (a.has("repair")) {
-    Timer tv;
-    const TetProblems pr = check_tet_mesh(tets, ids);
-    if (!pr.ok()) {
-      const TetRepairReport rep = repair_tet_mesh(tets, ids);
-      sum.stage("repair", tv.seconds(), rep.describe());
-      sum.json().add("repaired", rep.describe());
-    } else {
-      sum.stage("validate", tv.seconds(), "ok");
-    }
-    sum.json().add("input", in).add("tets", tets.num_tets());
-    dice_and_write(tets, out, files, sum,
-                   {.full_quality = a.has("quality"),
-                    .check = a.has("check"),
-                    .smooth = "",
-                    .iterations = 0,
-                    .centroid = centroid,
-                    .gate = [] {},
-                    .write = write_options(a)});
-  } else {
-    Timer tv;
-    auto pending = std::async(std::launch::async, [&tets, &ids] {
-      return check_tet_mesh(tets, ids);
-    });
-    bool checked = false;
-    auto gate = [&] {
-      if (checked) return;
-      checked = true;
-      const TetProblems pr = pending.get();
-      if (!pr.ok())
-        throw InvalidInput(in + ": " + pr.describe(ids) +
-                           (pr.unrepairable() ? "" : " (--repair fixes this)"));
-      sum.stage("validate", tv.seconds(), "ok (alongside dicing)");
-    };
-    sum.json().add("input", in).add("tets", tets.num_tets());
-    try {
-      dice_and_write(tets, out, files, sum,
-                     {.full_quality = a.has("quality"),
-                      .check = a.has("check"),
-                      .smooth = "",
-                      .iterations = 0,
-                      .centroid = centroid,
-                      .gate = gate,
-                      .write = write_options(a)});
-    } catch (...) {
-      if (pending.valid()) pending.wait();  // never leave the thread running
-      throw;
-    }
-  }
-  if (a.has("json")) sum.write_json(files, a.text("json"));
-  files.commit();
-  return kExitOk;
-}
-
-// The options both commands share, in --help order.
-const Option kCentroid{
-    .name = "centroid",
-    .type = Type::Choice,
-    .meta = "WHERE",
-    .help =
-        "where each tet's centroid node goes: volume = its centre of volume "
-        "(every hex convex with planar faces), shape = moved from there to "
-        "raise "
-        "the worst scaled Jacobian of the tet's 4 hexes",
-    .def = "volume",
-    .values = "volume|shape"};
-const Option kQuality{
-    .name = "quality",
-    .help =
-        "compute every quality metric (a .vtu output then holds them all as "
-        "cell "
-        "data); otherwise the scaled Jacobian alone (a .vtu holds that one)"};
-const Option kJson{
-    .name = "json",
-    .type = Type::Output,
-    .meta = "FILE",
-    .help = "also write the summary as JSON (keys in docs/cli.md)"};
-const Option kHexOut{.name = "output",
-                     .type = Type::Output,
-                     .meta = "OUT",
-                     .help = "the hex mesh to write",
-                     .values = ".vtu|.msh|.tth",
-                     .required = true};
-
 const Register reg_mesh(Command{
     .name = "mesh",
     .summary = "a closed surface -> remeshed -> TetGen tets -> 4 hexes per "
@@ -913,30 +637,6 @@ const Register reg_mesh(Command{
         "--min-dihedral and --max-dihedral are TetGen's and refused, "
         "--radius-edge must be > 2 (default 3).",
     .run = run_mesh});
-
-const Register reg_dice(Command{
-    .name = "dice",
-    .summary = "a tet mesh made elsewhere -> 4 hexes per tet (no smoothing)",
-    .args = {{"TETS", Type::Input,
-              "the tets (every one positive and non-flat; .node/.ele: either "
-              "file of "
-              "the pair)",
-              kTetFormats}},
-    .options = {kHexOut,
-                kCentroid,
-                {.name = "repair",
-                 .help =
-                     "fix what can be fixed without changing the domain "
-                     "(duplicate or unused nodes, inverted tets, ...) instead "
-                     "of refusing it"},
-                {.name = "check",
-                 .help = "also build the half-face adjacency and run the "
-                         "topology check (as mesh always does)"},
-                kQuality,
-                kDropTransitionsOption,
-                kAsciiOption,
-                kJson},
-    .run = run_dice});
 
 }  // namespace
 

@@ -31,6 +31,68 @@ inline constexpr const char* kMshMidfaceGroup = "tthex:midface";
 
 //! True when a live cell of m is a transition element.
 bool has_transitions(const HexMesh& m);
+
+//! The writers' uniform view of the two mesh kinds (.msh, .vtu): slots,
+//! liveness, corners, materials and, for hexes, the transition slots. Each
+//! writer adds its own element type code (kType).
+template <class Mesh>
+struct MeshAccess;
+
+template <>
+struct MeshAccess<HexMesh> {
+  const HexMesh& m;
+  static constexpr int kNodes = 8;
+  [[nodiscard]] std::size_t node_slots() const { return m.num_node_slots(); }
+  [[nodiscard]] bool node_alive(std::size_t v) const {
+    return m.is_alive(NodeId(v));
+  }
+  [[nodiscard]] std::size_t cell_slots() const { return m.num_cell_slots(); }
+  [[nodiscard]] bool cell_alive(std::size_t c) const {
+    return m.is_alive(CellId(c));
+  }
+  [[nodiscard]] int material(std::size_t c) const {
+    return m.material(CellId(c));
+  }
+  [[nodiscard]] const HexCorners& corners(std::size_t c) const {
+    return m.corners(CellId(c));
+  }
+  [[nodiscard]] const Point& point(std::size_t v) const {
+    return m.point(NodeId(v));
+  }
+  [[nodiscard]] std::size_t live_cells() const { return m.num_cells(); }
+  [[nodiscard]] std::size_t live_nodes() const { return m.num_nodes(); }
+  [[nodiscard]] bool graded() const { return has_transitions(m); }
+  [[nodiscard]] bool is_transition(std::size_t c) const {
+    return m.is_transition(CellId(c));
+  }
+  [[nodiscard]] NodeId slot(std::size_t c, int s) const {
+    return m.slot(CellId(c), s);
+  }
+};
+
+template <>
+struct MeshAccess<TetMesh> {
+  const TetMesh& m;
+  static constexpr int kNodes = 4;
+  [[nodiscard]] std::size_t node_slots() const { return m.num_nodes(); }
+  [[nodiscard]] bool node_alive(std::size_t) const { return true; }
+  [[nodiscard]] std::size_t cell_slots() const { return m.num_tets(); }
+  [[nodiscard]] bool cell_alive(std::size_t) const { return true; }
+  [[nodiscard]] int material(std::size_t c) const {
+    return m.material(TetId(c));
+  }
+  [[nodiscard]] const TetCorners& corners(std::size_t c) const {
+    return m.tet(TetId(c));
+  }
+  [[nodiscard]] const Point& point(std::size_t v) const {
+    return m.point(NodeId(v));
+  }
+  [[nodiscard]] std::size_t live_cells() const { return m.num_tets(); }
+  [[nodiscard]] std::size_t live_nodes() const { return m.num_nodes(); }
+  [[nodiscard]] bool graded() const { return false; }
+  [[nodiscard]] bool is_transition(std::size_t) const { return false; }
+  [[nodiscard]] NodeId slot(std::size_t, int) const { return NodeId(); }
+};
 //! Why the optional slots e (point indices, kNoPoint = empty) of a hex with
 //! corners q cannot be, or "" when they can: a slot holds a corner, or two
 //! slots hold the same node.

@@ -31,41 +31,12 @@ int material_of(int tag) { return tag == kMaterial0Tag ? 0 : tag; }
 
 // ---- writing --------------------------------------------------------------
 
-// Uniform access to the two mesh kinds for the writer.
-struct HexAccess {
-  const HexMesh& m;
-  [[maybe_unused]] static constexpr int kNodes = 8;
+// The writer's view of the two mesh kinds, with gmsh's element types.
+struct HexAccess : io::MeshAccess<HexMesh> {
   static constexpr int kType = kMshHex;
-  [[nodiscard]] std::size_t node_slots() const { return m.num_node_slots(); }
-  [[nodiscard]] bool node_alive(std::size_t v) const {
-    return m.is_alive(NodeId(v));
-  }
-  [[nodiscard]] std::size_t cell_slots() const { return m.num_cell_slots(); }
-  [[nodiscard]] bool cell_alive(std::size_t c) const {
-    return m.is_alive(CellId(c));
-  }
-  [[nodiscard]] int material(std::size_t c) const {
-    return m.material(CellId(c));
-  }
-  [[nodiscard]] const HexCorners& corners(std::size_t c) const {
-    return m.corners(CellId(c));
-  }
 };
-
-struct TetAccess {
-  const TetMesh& m;
-  [[maybe_unused]] static constexpr int kNodes = 4;
+struct TetAccess : io::MeshAccess<TetMesh> {
   static constexpr int kType = kMshTet;
-  [[nodiscard]] std::size_t node_slots() const { return m.num_nodes(); }
-  [[nodiscard]] bool node_alive(std::size_t) const { return true; }
-  [[nodiscard]] std::size_t cell_slots() const { return m.num_tets(); }
-  [[nodiscard]] bool cell_alive(std::size_t) const { return true; }
-  [[nodiscard]] int material(std::size_t c) const {
-    return m.material(TetId(c));
-  }
-  [[nodiscard]] const TetCorners& corners(std::size_t c) const {
-    return m.tet(TetId(c));
-  }
 };
 
 std::string quoted_name(const std::string& s) {
@@ -915,13 +886,13 @@ void write_msh(const HexMesh& m, const std::string& path,
           "); write .tth or .vtu, or a solver deck with tthex export, or drop "
           "them (--drop-transitions)");
   }
-  write_msh_impl(HexAccess{m}, m.points(), m.material_names(), path, g);
+  write_msh_impl(HexAccess{{m}}, m.points(), m.material_names(), path, g);
 }
 
 namespace io {
 
 void write_msh_tets(const TetMesh& m, const std::string& path) {
-  write_msh_impl(TetAccess{m}, m.points(), m.material_names(), path);
+  write_msh_impl(TetAccess{{m}}, m.points(), m.material_names(), path);
 }
 
 MeshContents read_msh(const std::string& path, std::string_view text) {

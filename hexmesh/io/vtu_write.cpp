@@ -45,64 +45,16 @@ std::string xml_escape(const std::string& s) {
   return r;
 }
 
-// Writes one cell type's mesh; Cells(c) gives the corners of live cell c.
+// The writer's view of the two mesh kinds, with VTK's cell types.
 template <class Mesh>
 struct VtuSource;
-
 template <>
-struct VtuSource<HexMesh> {
-  const HexMesh& m;
-  static constexpr int kNodes = 8, kType = kVtkHexahedron;
-  [[nodiscard]] std::size_t node_slots() const { return m.num_node_slots(); }
-  [[nodiscard]] bool node_alive(std::size_t v) const {
-    return m.is_alive(NodeId(v));
-  }
-  [[nodiscard]] std::size_t cell_slots() const { return m.num_cell_slots(); }
-  [[nodiscard]] bool cell_alive(std::size_t c) const {
-    return m.is_alive(CellId(c));
-  }
-  [[nodiscard]] int material(std::size_t c) const {
-    return m.material(CellId(c));
-  }
-  [[nodiscard]] const HexCorners& corners(std::size_t c) const {
-    return m.corners(CellId(c));
-  }
-  [[nodiscard]] const Point& point(std::size_t v) const {
-    return m.point(NodeId(v));
-  }
-  [[nodiscard]] std::size_t live_cells() const { return m.num_cells(); }
-  [[nodiscard]] std::size_t live_nodes() const { return m.num_nodes(); }
-  [[nodiscard]] bool graded() const { return io::has_transitions(m); }
-  [[nodiscard]] bool is_transition(std::size_t c) const {
-    return m.is_transition(CellId(c));
-  }
-  [[nodiscard]] NodeId slot(std::size_t c, int s) const {
-    return m.slot(CellId(c), s);
-  }
+struct VtuSource<HexMesh> : io::MeshAccess<HexMesh> {
+  static constexpr int kType = kVtkHexahedron;
 };
-
 template <>
-struct VtuSource<TetMesh> {
-  const TetMesh& m;
-  static constexpr int kNodes = 4, kType = kVtkTetra;
-  [[nodiscard]] std::size_t node_slots() const { return m.num_nodes(); }
-  [[nodiscard]] bool node_alive(std::size_t) const { return true; }
-  [[nodiscard]] std::size_t cell_slots() const { return m.num_tets(); }
-  [[nodiscard]] bool cell_alive(std::size_t) const { return true; }
-  [[nodiscard]] int material(std::size_t c) const {
-    return m.material(TetId(c));
-  }
-  [[nodiscard]] const TetCorners& corners(std::size_t c) const {
-    return m.tet(TetId(c));
-  }
-  [[nodiscard]] const Point& point(std::size_t v) const {
-    return m.point(NodeId(v));
-  }
-  [[nodiscard]] std::size_t live_cells() const { return m.num_tets(); }
-  [[nodiscard]] std::size_t live_nodes() const { return m.num_nodes(); }
-  [[nodiscard]] bool graded() const { return false; }
-  [[nodiscard]] bool is_transition(std::size_t) const { return false; }
-  [[nodiscard]] NodeId slot(std::size_t, int) const { return NodeId(); }
+struct VtuSource<TetMesh> : io::MeshAccess<TetMesh> {
+  static constexpr int kType = kVtkTetra;
 };
 
 // ---- the two encodings ------------------------------------------------------
@@ -366,7 +318,7 @@ void write_vtu_impl(const VtuSource<Mesh>& a, const std::string& path,
 
 void write_vtu(const HexMesh& m, const std::string& path,
                const WriteOptions& opt) {
-  write_vtu_impl(VtuSource<HexMesh>{m}, path, opt);
+  write_vtu_impl(VtuSource<HexMesh>{{m}}, path, opt);
 }
 
 namespace io {
@@ -374,7 +326,7 @@ namespace io {
 void write_vtu_tets(const TetMesh& m, const std::string& path, bool ascii) {
   WriteOptions opt;
   opt.vtu_ascii = ascii;
-  write_vtu_impl(VtuSource<TetMesh>{m}, path, opt);
+  write_vtu_impl(VtuSource<TetMesh>{{m}}, path, opt);
 }
 
 }  // namespace io
