@@ -242,10 +242,7 @@ void bind_tet_stages(py::module_& m) {
           // repair a copy of them (repair=True, --repair)
           const TetProblems p = check_tet_mesh(t);
           if (p.ok()) return dice(t, o, &st);
-          if (!repair)
-            throw InvalidInput(
-                "dice: " + p.describe() +
-                (p.unrepairable() ? "" : " (repair=True fixes this)"));
+          if (!repair) throw InvalidInput("dice: " + p.refusal("repair=True"));
           TetMesh fixed = t;
           repaired = repair_tet_mesh(fixed).describe();
           return dice(fixed, o, &st);
@@ -551,14 +548,9 @@ void bind_verify(py::module_& m) {
           if (!h.has_adjacency()) h.build_adjacency();
           return verify_patch(h, o);
         });
-        // as tthex verify: with every node fixed nothing was tested, which
-        // is no pass
-        if (r.heat.free_dofs + r.elasticity.free_dofs == 0)
-          throw InvalidInput(
-              "verify: every node is fixed by the imposed field, so the patch "
-              "test has nothing to solve (a plate one element thick? "
-              "free_z=True "
-              "frees its +-z faces)");
+        if (const std::string why = nothing_solved(r, o, "free_z=True");
+            !why.empty())
+          throw InvalidInput("verify: " + why);
         py::dict d;
         d["passed"] = r.worst() <= tol;
         d["worst"] = r.worst();

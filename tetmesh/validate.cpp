@@ -179,6 +179,12 @@ bool TetProblems::unrepairable() const {
          !nonmanifold_edges.empty() || components > 1;
 }
 
+std::string TetProblems::refusal(std::string_view repair,
+                                 const TetCheckOptions& o) const {
+  return describe(o) +
+         (unrepairable() ? "" : " (" + std::string(repair) + " fixes this)");
+}
+
 std::string TetProblems::describe(const TetCheckOptions& o,
                                   std::size_t max_ids) const {
   std::string s;

@@ -19,6 +19,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace tthex {
@@ -67,6 +68,11 @@ struct TetProblems {
   //! (nodes 1 2 3), ...", or "ok"; at most max_ids ids per kind.
   [[nodiscard]] std::string describe(const TetCheckOptions& opt = {},
                                      std::size_t max_ids = 8) const;
+  //! Why tets that are not ok() are refused: describe(), and, when
+  //! repair_tet_mesh() can fix them, that `repair` (the caller's name of
+  //! the repair option, "--repair") does.
+  [[nodiscard]] std::string refusal(std::string_view repair,
+                                    const TetCheckOptions& opt = {}) const;
 };
 
 //! \pre nothing: any TetMesh, however broken, is reported on.

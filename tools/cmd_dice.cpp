@@ -67,9 +67,7 @@ int run_dice(const Args& a) {
       if (checked) return;
       checked = true;
       const TetProblems pr = pending.get();
-      if (!pr.ok())
-        throw InvalidInput(in + ": " + pr.describe(ids) +
-                           (pr.unrepairable() ? "" : " (--repair fixes this)"));
+      if (!pr.ok()) throw InvalidInput(in + ": " + pr.refusal("--repair", ids));
       sum.stage("validate", tv.seconds(), "ok (alongside dicing)");
     };
     sum.json().add("input", in).add("tets", tets.num_tets());

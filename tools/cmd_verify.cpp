@@ -78,18 +78,8 @@ int run(const Args& a) {
   };
   line("heat", r.heat);
   line("elasticity", r.elasticity);
-  // Every node fixed (a plate one element thick: all its nodes are on the
-  // boundary) leaves nothing to solve: that is no pass and no failure of
-  // the elements, but a test that could not be run.
-  if (r.heat.free_dofs + r.elasticity.free_dofs == 0)
-    throw InvalidInput(
-        in +
-        ": every node is fixed by the imposed field, so the patch "
-        "test has nothing to solve" +
-        (opt.free_z ? std::string(" (even with --free-z: the mesh has no "
-                                  "node off its side faces)")
-                    : std::string(" (a plate one element thick? --free-z "
-                                  "frees its +-z faces)")));
+  if (const std::string why = nothing_solved(r, opt, "--free-z"); !why.empty())
+    throw InvalidInput(in + ": " + why);
   const bool pass = r.worst() <= tol;
   std::printf("  patch test %s (tolerance %.1e)\n", pass ? "PASSED" : "FAILED",
               tol);

@@ -342,4 +342,16 @@ VerifyReport verify_patch(const HexMesh& m, const VerifyOptions& opt) {
   return rep;
 }
 
+std::string nothing_solved(const VerifyReport& r, const VerifyOptions& opt,
+                           std::string_view free_z) {
+  if (r.heat.free_dofs + r.elasticity.free_dofs != 0) return "";
+  const std::string fz(free_z);
+  return "every node is fixed by the imposed field, so the patch test has "
+         "nothing to solve" +
+         (opt.free_z
+              ? " (even with " + fz +
+                    ": the mesh has no node off its side faces)"
+              : " (a plate one element thick? " + fz + " frees its +-z faces)");
+}
+
 }  // namespace tthex

@@ -10,6 +10,7 @@
 #include "core/hex_mesh.h"
 
 #include <string>
+#include <string_view>
 
 namespace tthex {
 
@@ -60,5 +61,13 @@ struct VerifyReport {
 //! broken grading), BackendError when the solver fails, InvalidInput
 //! without adjacency (require_adjacency())
 VerifyReport verify_patch(const HexMesh& m, const VerifyOptions& opt = {});
+
+//! Every node fixed by the imposed field (a plate one element thick: all
+//! its nodes are on the boundary) leaves nothing to solve: that is no pass
+//! and no failure of the elements, but a test that could not run. Returns
+//! the refusal for that case ("" when something was solved); free_z names
+//! VerifyOptions::free_z as the caller spells it ("--free-z").
+std::string nothing_solved(const VerifyReport& r, const VerifyOptions& opt,
+                           std::string_view free_z);
 
 }  // namespace tthex
