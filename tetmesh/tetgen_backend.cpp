@@ -435,6 +435,8 @@ std::size_t input_vertices(const TetMesh& m, const TriSurface& s) {
 // that only the flat tet used goes with it). A flat tet inside the solid
 // stays: its nodes are interior, and smoothing moves them apart.
 std::size_t remove_flat_tets(TetMesh& m, std::size_t input_vertices) {
+  // one pass over the tets first: the whole check builds the face table
+  if (!has_flat_tets(m, kFlatTet)) return 0;
   TetCheckOptions o;
   o.sliver_threshold = kFlatTet;
   o.keep_slivers = true;

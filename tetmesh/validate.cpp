@@ -374,6 +374,19 @@ void nonmanifold_fans(const TetMesh& m, const std::vector<std::uint8_t>& live,
 
 }  // namespace
 
+bool has_flat_tets(const TetMesh& m, double threshold) {
+  for (std::size_t t = 0; t < m.num_tets(); ++t) {
+    const TetCorners& c = m.tet(TetId(t));
+    if (repeated(c)) return true;
+    const Point &a = m.point(c[0]), &b = m.point(c[1]), &cc = m.point(c[2]),
+                &d = m.point(c[3]);
+    if (orient3d(a, b, cc, d) == 0 ||
+        normalized_volume(a, b, cc, d) < threshold)
+      return true;
+  }
+  return false;
+}
+
 TetProblems check_tet_mesh(const TetMesh& m, const TetCheckOptions& opt) {
   TetProblems r;
   std::vector<std::uint8_t> finite, live;

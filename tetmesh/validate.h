@@ -78,6 +78,12 @@ struct TetProblems {
 //! \pre nothing: any TetMesh, however broken, is reported on.
 TetProblems check_tet_mesh(const TetMesh& m, const TetCheckOptions& opt = {});
 
+//! True when a tet of m has repeated corners, zero volume or a normalized
+//! volume under threshold (what check_tet_mesh() reports as zero_volume or
+//! slivers), by one pass over the tets: the cheap test before the check.
+//! \pre every node id of m valid
+bool has_flat_tets(const TetMesh& m, double threshold);
+
 struct TetRepairReport {
   std::size_t flipped = 0;        //!< inverted tets turned positive
   std::size_t merged_nodes = 0;   //!< duplicates merged into an earlier node

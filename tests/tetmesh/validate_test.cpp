@@ -32,6 +32,32 @@ TEST(Validate, CleanMeshIsOk) {
   EXPECT_EQ(p.describe(), "ok");
 }
 
+// has_flat_tets() agrees with the check's zero_volume and slivers: a clean
+// mesh has none; a flattened apex, a repeated corner and a thin tet under
+// the threshold are each found; the threshold is the check's.
+TEST(Validate, FlatTetPrescanAgreesWithTheCheck) {
+  EXPECT_FALSE(has_flat_tets(two_tets(), 1e-10));
+  TetMesh flat = two_tets();
+  flat.set_point(NodeId(4), {0.5, 0.5, 0});  // on the line of 1 and 2
+  EXPECT_TRUE(has_flat_tets(flat, 1e-10));
+  TetMesh rep = two_tets();
+  rep.set_tet(TetId(1), {NodeId(1), NodeId(1), NodeId(2), NodeId(3)});
+  EXPECT_TRUE(has_flat_tets(rep, 1e-10));
+  TetMesh thin = two_tets();
+  // just off the plane x + y + z = 1 of nodes 1, 2, 3: normalized volume
+  // about 1.8e-3, a sliver at 1e-2, none at 1e-12
+  thin.set_point(NodeId(4), {0.334, 0.334, 0.334});
+  for (double th : {1e-2, 1e-12}) {
+    TetCheckOptions o;
+    o.sliver_threshold = th;
+    const TetProblems p = check_tet_mesh(thin, o);
+    EXPECT_EQ(has_flat_tets(thin, th),
+              !p.slivers.empty() || !p.zero_volume.empty())
+        << th << ": " << p.describe();
+    EXPECT_EQ(has_flat_tets(thin, th), th > 1e-3);
+  }
+}
+
 TEST(Validate, InvertedFlipped) {
   TetMesh m = two_tets();
   m.set_tet(TetId(1), {NodeId(4), NodeId(1), NodeId(2), NodeId(3)});
