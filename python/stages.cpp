@@ -114,6 +114,7 @@ void bind_surface_stages(py::module_& m) {
         d["max_length"] = r.max_length;
         d["mean_edge"] = r.mean_edge;
         d["volume_change_rel"] = r.volume_change_rel;
+        d["crossings_repaired"] = r.crossings_repaired;
         d["seconds"] = r.seconds;
         out.attr("report") = d;
         return out;

@@ -25,6 +25,10 @@
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
+#include <CGAL/Polygon_mesh_processing/repair_self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/shape_predicates.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
@@ -374,6 +378,17 @@ void remesh_patches(Mesh& m, const Features& f,
     for (FI t : m.faces())
       if (selected[f.patch[t]]) faces.push_back(t);
     if (faces.empty()) return;
+    // the degenerate triangles an earlier iteration left go first: CGAL
+    // 5.5's tangential relaxation reads out of range at a vertex whose
+    // triangles are all degenerate (the femur crashed there)
+    if (std::any_of(faces.begin(), faces.end(), [&](FI t) {
+          return PMP::is_degenerate_triangle_face(t, m);
+        })) {
+      PMP::remove_degenerate_faces(m);
+      faces.clear();
+      for (FI t : m.faces())
+        if (selected[f.patch[t]]) faces.push_back(t);
+    }
     PMP::isotropic_remeshing(
         faces, length, m,
         CGAL::parameters::number_of_iterations(1)
@@ -428,6 +443,22 @@ void run_remeshing(Mesh& m, const Features& f,
   progress.finish();
 }
 
+// CGAL 5.5's isotropic remeshing can leave a few triangles that cross each
+// other. PMP's (experimental) repair removes them with a ring around them
+// and refills the holes, constrained to stay within 1e-3 of the diagonal of
+// the surface (its polyhedral envelope, the fidelity bound docs/meshing.md
+// states). Returns the crossing pairs found before the repair.
+std::size_t repair_crossings(Mesh& m, double diagonal) {
+  std::vector<std::pair<FI, FI>> pairs;
+  PMP::self_intersections(m, std::back_inserter(pairs));
+  if (pairs.empty()) return 0;
+  PMP::experimental::remove_self_intersections(
+      m, CGAL::parameters::polyhedral_envelope_epsilon(1e-3 * diagonal)
+             .preserve_genus(true));
+  m.collect_garbage();
+  return pairs.size();
+}
+
 }  // namespace
 
 double bbox_diagonal(const TriSurface& s) {
@@ -465,6 +496,7 @@ TriSurface remesh_surface(const TriSurface& s, const RemeshOptions& opt,
                          "); give a larger edge size");
     run_remeshing(m, f, corner, sz, opt.iterations);
     m.collect_garbage();
+    r.crossings_repaired = repair_crossings(m, r.diagonal);
     out = from_mesh(m);
   } catch (const CGAL::Failure_exception& e) {
     throw BackendError(std::string("remesh: CGAL failed: ") + e.what());

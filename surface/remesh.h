@@ -44,6 +44,9 @@ struct RemeshReport {
   double mean_edge = 0;                   //!< mean edge length of the result
   double diagonal = 0;                    //!< of the input's bounding box
   double volume_change_rel = 0;           //!< (V_out - V_in) / V_in
+  //! pairs of crossing triangles the remeshing left, which the repair
+  //! removed (their neighbourhood refilled within 1e-3 of the diagonal)
+  std::size_t crossings_repaired = 0;
   double seconds = 0;
 };
 

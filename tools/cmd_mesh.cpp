@@ -62,17 +62,22 @@ TriSurface prepare_surface(const TriSurface& input, const std::string& in,
       "remesh", rr.seconds,
       format(
           "%zu -> %zu triangles, %zu patches, %zu feature edges, %zu corners, "
-          "target edge %.3g-%.3g, volume %+.3f%%",
+          "target edge %.3g-%.3g, volume %+.3f%%%s",
           rr.triangles_in, rr.triangles_out, rr.patches, rr.feature_edges,
-          rr.corners, rr.min_length, rr.max_length,
-          100 * rr.volume_change_rel));
+          rr.corners, rr.min_length, rr.max_length, 100 * rr.volume_change_rel,
+          rr.crossings_repaired
+              ? format(", %zu crossing triangle pairs repaired",
+                       rr.crossings_repaired)
+                    .c_str()
+              : ""));
   sum.json()
       .add("remesh_triangles", rr.triangles_out)
       .add("remesh_patches", rr.patches)
       .add("remesh_corners", rr.corners)
       .add("remesh_edge_min", rr.min_length)
       .add("remesh_edge_max", rr.max_length)
-      .add("remesh_edge_mean", rr.mean_edge);
+      .add("remesh_edge_mean", rr.mean_edge)
+      .add("remesh_crossings_repaired", rr.crossings_repaired);
   return out;
 }
 
@@ -539,8 +544,8 @@ const Register reg_mesh(Command{
          {.name = "remesh",
           .help =
               "remesh the surface first (docs/meshing.md; not the default yet: "
-              "some remeshed samples self-intersect and are refused, and the "
-              "element count grows several times on coarsely faceted inputs)"},
+              "the element count grows several times on coarsely faceted "
+              "inputs, and the surface cap did not rise on the samples)"},
          {.name = "keep-surface",
           .help =
               "mesh the input triangles exactly as they are (the default: the "

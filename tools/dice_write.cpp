@@ -3,8 +3,8 @@
 #include "tools/dice_write.h"
 
 #include "core/error.h"
-#include "core/progress.h"
 #include "core/file_io.h"
+#include "core/progress.h"
 #include "hexmesh/quality/metrics.h"
 #include "hexmesh/quality/report.h"
 #include "hexmesh/smooth/smooth.h"

@@ -60,6 +60,24 @@ TEST(Remesh, FandiskStaysASolidCloseToTheInput) {
   EXPECT_LT(r.min_length, 0.5 * r.max_length);
 }
 
+// CGAL's remeshing leaves 6 pairs of crossing triangles on part1 (it was
+// refused for them); the repair removes them, and the result is a solid
+// with every crease, the volume kept. (Its Hausdorff distance, 3.7e-3 of
+// the diagonal, is the remeshing's own: it does not change with the
+// repair's envelope, docs/meshing.md.)
+TEST(Remesh, Part1CrossingsRepairedIntoASolid) {
+  const TriSurface in = solid("part1.stl");
+  RemeshReport r;
+  const TriSurface out = remesh_surface(in, {}, &r);
+  EXPECT_GT(r.crossings_repaired, 0u);
+  const SurfaceReport c = check_solid(out);
+  EXPECT_TRUE(c.ok()) << c.describe();
+  const SurfaceFidelity f = compare_surfaces(in, out);
+  EXPECT_EQ(f.feature_edges_kept, f.feature_edges);
+  EXPECT_LE(std::abs(f.volume_change_rel), 1e-3);
+  EXPECT_LE(f.hausdorff_rel, 5e-3);
+}
+
 TEST(Remesh, RefusesBadOptionsAndTooManyTriangles) {
   const TriSurface in = solid("cube.off");
   EXPECT_THROW(remesh_surface(in, {.feature_angle_deg = 0}), InvalidInput);
