@@ -43,8 +43,9 @@ expect_exit 2 "--grading 1 (no growth)" "$O" "grading" -- "$TTHEX" mesh "$CUBE" 
 printf 'OFF\n4 2 0\n-0.5 -0.5 1\n0.5 -0.5 1\n0.5 0.5 1\n-0.5 0.5 1\n3 0 1 2\n3 0 2 3\n' >"$WORK/patch.off"
 "$TTHEX" mesh "$CUBE" -o "$WORK/n.tth" --edge-size 0.25 --size "near:$WORK/patch.off:0.05" --no-smooth \
   --tets "$WORK/n.vtu" --json "$WORK/n.json" >"$WORK/n.log" 2>&1 || bad "near: mesh: $(tail -1 "$WORK/n.log")"
-check "near: edge lengths follow the distance to the patch (<= 1.25 H on it, growing, far as uniform)" \
-  /usr/bin/python3 - "$WORK/n.vtu" "$WORK/u.vtu" <<'PY'
+# the edge lengths by distance to the square, against the uniform mesh:
+# <= 1.25 H on it, growing away from it, far as uniform
+cat >"$WORK/near.py" <<'PY'
 import sys, meshio, numpy as np
 def stats(f):
     m = meshio.read(f); p = m.points; t = m.cells_dict["tetra"]; c = p[t].mean(axis=1)
@@ -57,12 +58,22 @@ g, u = stats(sys.argv[1]), stats(sys.argv[2])
 print("near", [round(x, 3) for x in g], "uniform", [round(x, 3) for x in u])
 sys.exit(0 if g[0] <= 1.25 * 0.05 and g[0] < g[1] < g[2] < g[3] and g[3] > 0.8 * u[3] else 1)
 PY
+check "near: edge lengths follow the distance to the patch (<= 1.25 H on it, growing, far as uniform)" \
+  /usr/bin/python3 "$WORK/near.py" "$WORK/n.vtu" "$WORK/u.vtu"
 "$TTHEX" info "$WORK/n.tth" --json "$WORK/ni.json" >/dev/null 2>&1
 check "near: hexes conforming, none inverted" /usr/bin/python3 -c "
 import json; d=json.load(open('$WORK/ni.json')); assert d['topology_ok'] and d['inverted']==0, d"
 check "near: the hex estimate bounds the count from above, within 3x" /usr/bin/python3 -c "
 import json; e=json.load(open('$WORK/n.json'))['hexes_estimate']; n=json.load(open('$WORK/ni.json'))['hexes']
 print(e, n); assert n <= e <= 3 * n"
+# the same zone through CGAL Mesh_3 (its sizing field): fine on the patch,
+# growing away from it, as Mesh_3's uniform mesh far from it
+"$TTHEX" mesh "$CUBE" -o "$WORK/n3.tth" --mesher cgal --edge-size 0.25 --size "near:$WORK/patch.off:0.05" \
+  --no-smooth --tets "$WORK/n3.vtu" >"$WORK/n3.log" 2>&1 || bad "near, Mesh_3: $(tail -1 "$WORK/n3.log")"
+"$TTHEX" mesh "$CUBE" -o "$WORK/u3.tth" --mesher cgal --edge-size 0.25 --no-smooth --tets "$WORK/u3.vtu" \
+  >"$WORK/u3.log" 2>&1 || bad "uniform, Mesh_3: $(tail -1 "$WORK/u3.log")"
+check "near, Mesh_3: edge lengths follow the distance to the patch" \
+  /usr/bin/python3 "$WORK/near.py" "$WORK/n3.vtu" "$WORK/u3.vtu"
 expect_exit 2 "near: a missing patch file" "$O" "near:.*nofile.off.*cannot open" -- "$TTHEX" mesh "$CUBE" -o "$O" --size near:$WORK/nofile.off:0.1
 expect_exit 2 "near: a patch without its size" "$O" "expected box" -- "$TTHEX" mesh "$CUBE" -o "$O" --size "near:$WORK/patch.off"
 expect_exit 2 "a zone outside the solid's bounding box" "$O" "outside the solid's bounding box" -- \
