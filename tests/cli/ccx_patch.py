@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """CalculiX proof that tthex's graded meshes are valid FE meshes (issue 7).
 
-For coarsened samples (the thesis's plate, 60 -> 36 hexes, and a diced,
-coarsened cube) and both transition exports (constraints, exact):
+For coarsened samples (the thesis's plate, 60 -> 36 hexes, diced and
+coarsened cubes, with and without the shift of the hanging nodes) and both
+transition exports (constraints, exact):
   tthex export -> .inp, append a step with a linear displacement on the
   BOUNDARY node set, run ccx, read the .dat: every node must reproduce the
   field to 1e-6 of the largest displacement (ccx prints 7 digits) and the
@@ -162,6 +163,13 @@ def main():
         run(TTHEX, "mesh", os.path.join(SRC, "data", "cube.off"), "-o", cube, "--edge-size", "0.7")
         run(TTHEX, "coarsen", cube, "-o", os.path.join(work, "cube_c.tth"), "--all")
         samples.append(("diced cube --all", os.path.join(work, "cube_c.tth"), False))
+        # --no-shift: the hanging nodes stay where dicing put them, off their
+        # edges' midpoints; the decks must still pass (docs/coarsening.md)
+        cube5 = os.path.join(work, "cube5.tth")
+        run(TTHEX, "mesh", os.path.join(SRC, "data", "cube.off"), "-o", cube5, "--edge-size", "0.5")
+        run(TTHEX, "coarsen", cube5, "-o", os.path.join(work, "cube5_ns.tth"), "--all",
+            "--passes", "3", "--no-shift")
+        samples.append(("diced cube --all --no-shift", os.path.join(work, "cube5_ns.tth"), False))
         cross = os.path.join(work, "cross.tth")   # a diced CAD-like part (24k hexes)
         run(TTHEX, "mesh", os.path.join(SRC, "data", "cross.off"), "-o", cross, "--edge-size", "0.08")
         run(TTHEX, "coarsen", cross, "-o", os.path.join(work, "cross_c.tth"), "--all")
