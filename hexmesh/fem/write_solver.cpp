@@ -448,8 +448,43 @@ class SolverMeshBuilder {
 
 }  // namespace
 
+namespace {
+
+// An equation u_h = mean of the parents' u reproduces a linear field only
+// when node h is at its parents' mean. A --no-shift coarsening leaves the
+// hanging nodes where dicing put them: tied there, CalculiX's patch test
+// on such a cube was off by 12 % (tests/cli/ccx_patch.py). The exact export
+// models those elements as they are.
+void require_nodes_at_their_parents(const HexMesh& m) {
+  for (std::size_t ci = 0; ci < m.num_cell_slots(); ++ci) {
+    const CellId c(ci);
+    if (!m.is_alive(c) || !m.is_transition(c)) continue;
+    for (int s = ref::kFirstMidEdge; s < ref::kSlots; ++s) {
+      const NodeId h = m.slot(c, s);
+      if (!h.is_valid()) continue;
+      const SlotParents p = slot_parents(m.corners(c), s);
+      const Point at = hanging_position(m, p);
+      double size = 0;
+      for (int i = 0; i < p.count; ++i)
+        size = std::max(size, (m.point(p.node[i]) - at).norm());
+      const double off = (m.point(h) - at).norm();
+      if (off > 1e-9 * size)
+        throw InvalidInput(
+            "solver export (constraints): " + node_name(h) + " of " +
+            hex_name(c) + " lies " + std::to_string(off / size) +
+            " of its parents' spread off their midpoint (a --no-shift "
+            "coarsening leaves hanging nodes where dicing put them); tied "
+            "there by equations, not even a linear field is reproduced: use "
+            "--transition exact");
+    }
+  }
+}
+
+}  // namespace
+
 SolverMesh make_solver_mesh(const HexMesh& m, TransitionExport mode) {
   require_adjacency(m, "make_solver_mesh");
+  if (mode == TransitionExport::Constraints) require_nodes_at_their_parents(m);
   require_solver_mesh(
       m,
       std::string("solver export (") +

@@ -1,7 +1,6 @@
 // tthex -- smoothing engine: node classes (interior, exact plane, exact
 // line, fixed, hanging), the guarded move, the colouring.
 #include "core/hex_jacobian.h"
-#include "core/hex_jacobian_detail.h"
 #include "core/predicates.h"
 #include "core/reference_hex.h"
 #include "hexmesh/element/transition.h"
@@ -29,7 +28,7 @@ bool contains(const std::array<NodeId, 4>& f, NodeId v) {
 bool clearly_positive(const HexPoints& x, double d) {
   double m = 0, l2 = 0;
   for (int a = 0; a < 8; ++a) m = std::max(m, x[a].cwiseAbs().maxCoeff());
-  for (const auto& e : detail::kEdges)
+  for (const auto& e : ref::kEdge)
     l2 = std::max(l2, (x[e[0]] - x[e[1]]).squaredNorm());
   const double l = std::sqrt(l2);
   return d > 1e-10 * (m + l) * l2;

@@ -164,12 +164,19 @@ def main():
         run(TTHEX, "coarsen", cube, "-o", os.path.join(work, "cube_c.tth"), "--all")
         samples.append(("diced cube --all", os.path.join(work, "cube_c.tth"), False))
         # --no-shift: the hanging nodes stay where dicing put them, off their
-        # edges' midpoints; the decks must still pass (docs/coarsening.md)
+        # parents' midpoints. Tied to the midpoints by equations they would
+        # not reproduce a linear field (12 % off when that deck was written),
+        # so the constraints export refuses it; the exact export must pass.
         cube5 = os.path.join(work, "cube5.tth")
         run(TTHEX, "mesh", os.path.join(SRC, "data", "cube.off"), "-o", cube5, "--edge-size", "0.5")
-        run(TTHEX, "coarsen", cube5, "-o", os.path.join(work, "cube5_ns.tth"), "--all",
-            "--passes", "3", "--no-shift")
-        samples.append(("diced cube --all --no-shift", os.path.join(work, "cube5_ns.tth"), False))
+        noshift = os.path.join(work, "cube5_ns.tth")
+        run(TTHEX, "coarsen", cube5, "-o", noshift, "--all", "--passes", "3", "--no-shift")
+        samples.append(("diced cube --all --no-shift", noshift, False, ("exact",)))
+        deck = os.path.join(work, "noshift_constraints.inp")
+        r = subprocess.run([TTHEX, "export", noshift, "-o", deck], capture_output=True, text=True)
+        check("--no-shift mesh: the constraints export refuses it, no file",
+              r.returncode == 1 and "use --transition exact" in r.stderr and not os.path.exists(deck),
+              f"(rc {r.returncode}: {r.stderr.strip()[-160:]})")
         cross = os.path.join(work, "cross.tth")   # a diced CAD-like part (24k hexes)
         run(TTHEX, "mesh", os.path.join(SRC, "data", "cross.off"), "-o", cross, "--edge-size", "0.08")
         run(TTHEX, "coarsen", cross, "-o", os.path.join(work, "cross_c.tth"), "--all")
@@ -202,11 +209,11 @@ def main():
             check("Exodus II file opens in VTK with every hex", cells == n, f"({cells} of {n})")
         except ImportError:
             check("Exodus II file opens in VTK (python3-vtk9)", False, "(no vtk module)")
-        for name, mesh, ps in samples:
+        for name, mesh, ps, *modes in samples:
             out = run(TTHEX, "verify", mesh, *(["--free-z"] if ps else []))
             rel = max(float(x) for x in re.findall(r"= ([0-9.e+-]+) relative", out))
             check(f"{name}: tthex verify <= 1e-9", rel <= 1e-9 and "PASSED" in out, f"({rel:.2e})")
-            for mode in ("constraints", "exact"):
+            for mode in (modes[0] if modes else ("constraints", "exact")):
                 deck = os.path.join(work, f"{re.sub('[^a-z]', '_', name)}_{mode}.inp")
                 info = run(TTHEX, "export", mesh, "-o", deck, "--transition", mode)
                 eu, es, nfix, nn = patch(deck, ps)
