@@ -38,6 +38,12 @@ int run_dice(const Args& a) {
   // --repair the check runs on the second core while the tets are diced
   // (dice() itself refuses what it cannot dice), and nothing is written
   // until it has passed.
+  Output o{.full_quality = a.has("quality"),
+           .check = a.has("check"),
+           .smooth = "",
+           .iterations = 0,
+           .centroid = centroid,
+           .write = write_options(a)};
   if (a.has("repair")) {
     Timer tv;
     const TetProblems pr = check_tet_mesh(tets, ids);
@@ -49,21 +55,14 @@ int run_dice(const Args& a) {
       sum.stage("validate", tv.seconds(), "ok");
     }
     sum.json().add("input", in).add("tets", tets.num_tets());
-    dice_and_write(tets, out, files, sum,
-                   {.full_quality = a.has("quality"),
-                    .check = a.has("check"),
-                    .smooth = "",
-                    .iterations = 0,
-                    .centroid = centroid,
-                    .gate = [] {},
-                    .write = write_options(a)});
+    dice_and_write(tets, out, files, sum, o);
   } else {
     Timer tv;
     auto pending = std::async(std::launch::async, [&tets, &ids] {
       return check_tet_mesh(tets, ids);
     });
     bool checked = false;
-    auto gate = [&] {
+    o.gate = [&] {
       if (checked) return;
       checked = true;
       const TetProblems pr = pending.get();
@@ -72,14 +71,7 @@ int run_dice(const Args& a) {
     };
     sum.json().add("input", in).add("tets", tets.num_tets());
     try {
-      dice_and_write(tets, out, files, sum,
-                     {.full_quality = a.has("quality"),
-                      .check = a.has("check"),
-                      .smooth = "",
-                      .iterations = 0,
-                      .centroid = centroid,
-                      .gate = gate,
-                      .write = write_options(a)});
+      dice_and_write(tets, out, files, sum, o);
     } catch (...) {
       if (pending.valid()) pending.wait();  // never leave the thread running
       throw;
