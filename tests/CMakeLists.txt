@@ -54,11 +54,17 @@ if(TARGET tthex_python)
   set(python_env "PYTHONPATH=${TTHEX_PYTHON_DIR};TTHEX=$<TARGET_FILE:tthex>;TTHEX_SRC=${PROJECT_SOURCE_DIR};TTHEX_PROGRESS=0")
   if(TTHEX_SANITIZE)
     # An instrumented extension in an uninstrumented interpreter: the ASan
-    # runtime must be loaded first, and the interpreter's own never-freed
-    # allocations are not ours to report.
-    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
-      OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
-    list(APPEND python_env "LD_PRELOAD=${asan_runtime}"
+    # runtime must be loaded first, and libstdc++ with it (python3 does not
+    # link it, and ASan's __cxa_throw interceptor then finds no real one: the
+    # first C++ exception, inside CGAL's filtered predicates, aborted); the
+    # interpreter's own never-freed allocations are not ours to report.
+    foreach(lib libasan.so libstdc++.so)
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${lib}
+        OUTPUT_VARIABLE path OUTPUT_STRIP_TRAILING_WHITESPACE)
+      list(APPEND preload ${path})
+    endforeach()
+    string(REPLACE ";" " " preload "${preload}")
+    list(APPEND python_env "LD_PRELOAD=${preload}"
       "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   endif()
   add_test(NAME python/pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
