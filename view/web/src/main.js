@@ -180,7 +180,9 @@ async function selectNode(id, announce = true) {
       `${info.transition_elements ? ` (${info.transition_elements} transition)` : ''}, ` +
       `${info.on_boundary ? 'on the boundary' : 'interior'}`;
     $('node-info').classList.remove('dim');
-    $('node-input').value = info.id;
+    // a refresh (announce false) leaves the field alone: the user may be
+    // typing the next id into it
+    if (announce) $('node-input').value = info.id;
     view.showMarker(state.node.local);
     if (announce) message('');
   } catch (e) {
