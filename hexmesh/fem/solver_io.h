@@ -83,7 +83,9 @@ struct SolverMesh {
 };
 
 //! \throw TopologyError when check_solver_mesh fails, InvalidInput without
-//! adjacency (require_adjacency())
+//! adjacency (require_adjacency()) and, for Constraints, when a hanging node
+//! lies off its parents' midpoint (beyond 1e-9 of their spread: tied there,
+//! the equations would not reproduce a linear field; Exact models it)
 SolverMesh make_solver_mesh(const HexMesh& m, TransitionExport mode);
 
 struct SolverWriteOptions {

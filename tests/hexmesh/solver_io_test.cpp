@@ -59,6 +59,32 @@ TEST(SolverIo, ConstraintsTieEveryHangingNodeToFreeNodes) {
   EXPECT_EQ(s.hanging.size(), s.equations.size());
 }
 
+// A hanging node moved off its parents' midpoint (as --no-shift leaves
+// them): the constraints export refuses it, naming the node; a move within
+// rounding is accepted; the exact export takes the moved node as it is.
+TEST(SolverIo, ConstraintsRefuseHangingNodesOffTheirMidpoint) {
+  HexMesh m = coarsened_block();
+  NodeId h;
+  for (std::size_t c = 0; c < m.num_cell_slots() && !h.is_valid(); ++c)
+    if (m.is_alive(CellId(c)) && m.is_transition(CellId(c)))
+      for (int s = 8; s < 20 && !h.is_valid(); ++s) h = m.slot(CellId(c), s);
+  ASSERT_TRUE(h.is_valid());
+  const Point at = m.point(h);
+  m.set_point(h, at + Point(1e-12, 0, 0));  // rounding: accepted
+  EXPECT_NO_THROW(make_solver_mesh(m, TransitionExport::Constraints));
+  m.set_point(h, at + Point(0.05, 0.02, 0));
+  try {
+    make_solver_mesh(m, TransitionExport::Constraints);
+    ADD_FAILURE() << "no refusal";
+  } catch (const InvalidInput& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("node " + std::to_string(h.idx() + 1)), std::string::npos)
+        << w;
+    EXPECT_NE(w.find("--transition exact"), std::string::npos) << w;
+  }
+  EXPECT_NO_THROW(make_solver_mesh(m, TransitionExport::Exact));
+}
+
 TEST(SolverIo, ExactSplitsTransitionElementsIntoEightHexes) {
   HexMesh m = coarsened_block();
   const SolverMesh s = make_solver_mesh(m, TransitionExport::Exact);
