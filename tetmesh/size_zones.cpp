@@ -114,6 +114,14 @@ SizeZone parse_size_zone(const std::string& spec, const std::string& option) {
   return z;
 }
 
+double edge_volume_bound(double h) {
+  return kRegularTetsPerBound * h * h * h / (6.0 * std::sqrt(2.0));
+}
+
+double bound_edge_size(double v) {
+  return std::cbrt(6.0 * std::sqrt(2.0) * v / kRegularTetsPerBound);
+}
+
 double target_edge_size(const TetOptions& opt, const Point& p) {
   double h = opt.edge_size > 0 ? opt.edge_size
                                : std::numeric_limits<double>::infinity();
@@ -123,11 +131,11 @@ double target_edge_size(const TetOptions& opt, const Point& p) {
 }
 
 double zone_tets_estimate(const TetOptions& opt, double far, double reach,
-                          double tets_per_volume) {
+                          double tets_per_bound) {
   // tets per unit volume where the edge is h
-  const double c = tets_per_volume * 6 * std::sqrt(2.0);
   auto density = [&](double h) {
-    return c / (h * h * h) - (std::isfinite(far) ? c / (far * far * far) : 0);
+    return tets_per_bound / edge_volume_bound(h) -
+           (std::isfinite(far) ? tets_per_bound / edge_volume_bound(far) : 0);
   };
   const double g = opt.grading - 1;
   double total = 0;

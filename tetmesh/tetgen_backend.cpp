@@ -310,8 +310,7 @@ void validate(const TriSurface& s, const TetOptions& opt) {
 
 double volume_bound(const TetOptions& opt) {
   if (opt.max_volume > 0) return opt.max_volume;
-  if (opt.edge_size > 0)
-    return std::pow(opt.edge_size, 3) / (6.0 * std::sqrt(2.0));
+  if (opt.edge_size > 0) return edge_volume_bound(opt.edge_size);
   return 0;
 }
 
@@ -400,16 +399,16 @@ double max_tet_volume(const TetMesh& m) {
 // Set before the fork, so the TetGen child reads its own copy.
 const TetOptions* g_sizing = nullptr;
 
-// TetGen's tetunsuitable callback: split a tet whose volume exceeds a
-// regular tet's of the target edge length at its centroid (the -a bound's
-// rule, applied pointwise).
+// TetGen's tetunsuitable callback: split a tet whose volume exceeds the
+// bound of the target edge length at its centroid (the -a bound's rule,
+// applied pointwise).
 bool size_unsuitable(REAL* a, REAL* b, REAL* c, REAL* d, REAL*, REAL) {
   const Point pa(a[0], a[1], a[2]), pb(b[0], b[1], b[2]), pc(c[0], c[1], c[2]),
       pd(d[0], d[1], d[2]);
   const double h = target_edge_size(*g_sizing, 0.25 * (pa + pb + pc + pd));
   if (!std::isfinite(h)) return false;
   const double v = std::abs((pb - pa).dot((pc - pa).cross(pd - pa))) / 6.0;
-  return v > h * h * h / (6.0 * std::sqrt(2.0));
+  return v > edge_volume_bound(h);
 }
 
 // A tet is flat when its normalized volume (1 for a regular tet) is below

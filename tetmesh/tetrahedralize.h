@@ -33,8 +33,8 @@ struct SizeZone {
 struct TetOptions {
   //! Maximum tet volume (TetGen -a); 0 = no bound.
   double max_volume = 0;
-  //! Target edge length h; sets max_volume = h^3 / (6 sqrt 2) (a regular
-  //! tet's volume) when max_volume is 0; 0 = none.
+  //! Target edge length h; sets max_volume = edge_volume_bound(h) when
+  //! max_volume is 0; 0 = none.
   double edge_size = 0;
   //! Radius-edge ratio bound (TetGen -q); 0 disables quality meshing.
   double radius_edge = 1.2;
@@ -65,6 +65,21 @@ struct TetOptions {
 SizeZone parse_size_zone(const std::string& spec,
                          const std::string& option = "--size");
 
+//! TetGen's refinement splits a tet whose volume exceeds its bound, and
+//! leaves most tets far below it: with the bound at a regular tet's volume
+//! of edge h, h^3 / (6 sqrt 2), the tets' mean edge came out 0.6-0.7 h, so
+//! the mesh had 3-4 times the tets asked for. The bound is therefore this
+//! many regular tets' volumes; on the cube it gives mean edges of 0.95-1.03
+//! h for h from 0.08 to 0.25 of its side 2 (docs/meshing.md).
+inline constexpr double kRegularTetsPerBound = 3.0;
+
+//! The volume bound (TetGen -a, and the size zones' pointwise rule) whose
+//! tets come out with mean edge about h.
+double edge_volume_bound(double h);
+
+//! The inverse: the target edge a volume bound v stands for.
+double bound_edge_size(double v);
+
 //! The target tet edge length at p under opt (inf where nothing bounds it).
 double target_edge_size(const TetOptions& opt, const Point& p);
 
@@ -80,13 +95,13 @@ bool zone_reaches_solid(const SizeZone& z, const TriSurface& solid,
 
 //! The number of tets the zones add to a uniform mesh of edge `far` (inf:
 //! no far size; the growth is then cut at distance `reach`), at
-//! `tets_per_volume` tets per volume of a regular tet of the local edge:
+//! `tets_per_bound` tets per edge_volume_bound() of the local edge:
 //! the integral over the space around each zone of the difference in tet
 //! density, the zone's volume at distance d taken from Steiner's formula
 //! (exact for a box or sphere, the two sides of the patch for near:). A
 //! zone outside the solid counts in full, so this is an upper estimate.
 double zone_tets_estimate(const TetOptions& opt, double far, double reach,
-                          double tets_per_volume);
+                          double tets_per_bound);
 
 //! Tetrahedralizes the solid bounded by s, which must be closed and
 //! non-self-intersecting (check with require_solid()). Every tet is

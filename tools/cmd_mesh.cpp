@@ -44,11 +44,10 @@ TriSurface prepare_surface(const TriSurface& input, const std::string& in,
   if (!a.has("remesh")) return input;
   RemeshOptions ro;
   ro.feature_angle_deg = a.real("feature-angle");
-  // the cap is --edge-size, or the edge of a regular tet of --max-volume
-  ro.max_edge = topt.edge_size > 0 ? topt.edge_size
-                : topt.max_volume > 0
-                    ? std::cbrt(6 * std::sqrt(2.0) * topt.max_volume)
-                    : 0;
+  // the cap is --edge-size, or the edge TetGen's tets have at --max-volume
+  ro.max_edge = topt.edge_size > 0    ? topt.edge_size
+                : topt.max_volume > 0 ? bound_edge_size(topt.max_volume)
+                                      : 0;
   RemeshReport rr;
   TriSurface out;
   try {
@@ -123,8 +122,8 @@ void check_zones_reach(const TriSurface& s, const TetOptions& topt) {
 
 // The hex-count estimate, 4 hexes per tet, with the tets from two rules
 // measured on the samples (docs/meshing.md): with a volume bound, about
-// 3.5 tets per volume of a regular tet of the bound's edge (TetGen's
-// refinement leaves most tets well below the bound); from the surface
+// 3.5 tets per bound volume (TetGen's refinement leaves most tets well
+// below the bound, whatever the bound); from the surface
 // alone, about 0.05 n^1.5 tets for n triangles (cube and joint, remeshed:
 // 0.044 and 0.038). The larger one counts. A kept surface with poor
 // triangles can refine far beyond it.
@@ -136,10 +135,9 @@ constexpr double kTetsPerTriangle15 = 0.05;
 void check_hex_estimate(const TriSurface& s, const TetOptions& topt,
                         const Args& a, Summary& sum, bool kept_surface) {
   const double volume = std::abs(signed_volume(s));
-  const double bound = topt.max_volume > 0 ? topt.max_volume
-                       : topt.edge_size > 0
-                           ? std::pow(topt.edge_size, 3) / (6 * std::sqrt(2.0))
-                           : 0;
+  const double bound = topt.max_volume > 0  ? topt.max_volume
+                       : topt.edge_size > 0 ? edge_volume_bound(topt.edge_size)
+                                            : 0;
   const double by_volume = bound > 0 ? kTetsPerBound * volume / bound : 0;
   const double by_surface =
       kept_surface ? kTetsPerTriangle15 *
@@ -148,7 +146,7 @@ void check_hex_estimate(const TriSurface& s, const TetOptions& topt,
   // the zones' extra tets, their growth cut at the solid's diagonal
   const Point lo = bounds_lo(s), hi = bounds_hi(s);
   const double far = topt.edge_size > 0 ? topt.edge_size
-                     : bound > 0        ? std::cbrt(6 * std::sqrt(2.0) * bound)
+                     : bound > 0        ? bound_edge_size(bound)
                                         : kInf;
   const double by_zones =
       zone_tets_estimate(topt, far, (hi - lo).norm(), kTetsPerBound);
@@ -159,7 +157,7 @@ void check_hex_estimate(const TriSurface& s, const TetOptions& topt,
     throw InvalidInput(format(
         "about %.3g hexes estimated (4 per tet; tets: %.3g from the volume "
         "%.4g "
-        "over the bound's regular tet, %.3g from %zu surface triangles, %.3g "
+        "over the volume bound, %.3g from %zu surface triangles, %.3g "
         "more in the --size zones), more than --max-hexes %lld: give a larger "
         "--edge-size or zone size",
         est, by_volume, volume, by_surface, s.triangles.size(), by_zones,
@@ -468,9 +466,10 @@ const Register reg_mesh(Command{
          {.name = "edge-size",
           .type = Type::Real,
           .meta = "H",
-          .help =
-              "target tet edge length: the volume bound H^3/(6 sqrt 2) of a "
-              "regular tet of edge H",
+          .help = "target tet edge length: TetGen's volume bound is 3 regular "
+                  "tets of edge H, 3 H^3/(6 sqrt 2), as its refinement leaves "
+                  "tets about a third of the bound: their mean edge comes out "
+                  "near H",
           .min = 0,
           .min_open = true},
          {.name = "size",
@@ -616,13 +615,13 @@ const Register reg_mesh(Command{
         "With --remesh the surface is remeshed first (docs/meshing.md): "
         "features kept as "
         "polylines, each patch between features with its own edge length from "
-        "its curvature, at most --edge-size (or --max-volume's regular edge, "
+        "its curvature, at most --edge-size (or the edge --max-volume stands "
+        "for, cbrt(6 sqrt 2 V / 3), "
         "or "
         "the diagonal / 30), and the fidelity to the input is measured. The "
         "hex count is estimated "
         "before TetGen as 4 hexes per tet, the tets the larger of 3.5 per "
-        "volume "
-        "of a regular tet of the volume bound and 0.05 n^1.5 for n surface "
+        "volume bound and 0.05 n^1.5 for n surface "
         "triangles. TetGen's switches: -pz[q<Q>[/<MIN>]][a<V>]O2[o/<MAX>]Q "
         "with Q = "
         "--radius-edge (no q when 0), MIN = --min-dihedral (when > 0), V = the "

@@ -63,7 +63,7 @@ check "--max-deviation: no file at all" empty "$N"
 expect_exit 1 "--max-hexes exceeded" "$N/x.tth" "about .* hexes estimated .* more than --max-hexes 1000" -- \
   "$TTHEX" mesh "$DATA/cube.off" -o "$N/x.tth" --remesh --max-hexes 1000 --json "$N/x.json"
 check "--max-hexes: no file at all" empty "$N"
-expect_exit 1 "--max-hexes with --edge-size" "$N/x.tth" "from the volume 8 over the bound" -- \
+expect_exit 1 "--max-hexes with --edge-size" "$N/x.tth" "from the volume 8 over the volume bound" -- \
   "$TTHEX" mesh "$DATA/cube.off" -o "$N/x.tth" --keep-surface --edge-size 0.001 --json "$N/x.json"
 check "--max-hexes (edge size): no file at all" empty "$N"
 for v in 0 180 -5 abc; do

@@ -93,7 +93,7 @@ TEST(SizeZones, EstimateMatchesTheClosedForm) {
   TetOptions opt;
   opt.grading = 1.5;
   opt.zones.push_back(parse_size_zone("sphere:0,0,0,1:0.1"));
-  const double far = 1.1, k = 3.5, c = k * 6 * std::sqrt(2.0);
+  const double far = 1.1, k = 3.5, c = k / edge_volume_bound(1);
   const double g = 0.5, H = 0.1, R = 1, D = (far - H) / g;
   // integral of 4 pi (R + d)^2 (c / (H + g d)^3 - c / far^3), d in [0, D]
   double shells = 0;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
+#include <utility>
 
 #include "core/error.h"
 #include "core/predicates.h"
@@ -57,9 +59,9 @@ TEST(TetgenSwitches, FromOptions) {
   EXPECT_EQ(tetgen_switches(o), "pzq1.5/15a0.001O5V");
   TetOptions h;
   h.radius_edge = 0;
-  h.edge_size = 1;  // a = 1 / (6 sqrt 2)
+  h.edge_size = 1;  // a = 3 / (6 sqrt 2): three regular tets of edge 1
   const std::string sw = tetgen_switches(h);
-  EXPECT_EQ(sw.rfind("pza0.11785113019775", 0), 0u) << sw;
+  EXPECT_EQ(sw.rfind("pza0.35355339059327", 0), 0u) << sw;
   TetOptions tiny;
   tiny.max_volume = 1e-12;  // fixed notation, never "1e-12" ('e' is a switch)
   EXPECT_EQ(tetgen_switches(tiny), "pzq1.2a0.000000000001O2Q");
@@ -158,10 +160,37 @@ TEST(Tetrahedralize, EdgeSizeSetsVolumeBound) {
   TetOptions o;
   o.edge_size = 0.05;
   const TetMesh m = tetrahedralize(s, o);
-  const double a = std::pow(0.05, 3) / (6 * std::sqrt(2.0));
+  const double a = 3 * std::pow(0.05, 3) / (6 * std::sqrt(2.0));
+  EXPECT_DOUBLE_EQ(edge_volume_bound(0.05), a);
+  EXPECT_DOUBLE_EQ(bound_edge_size(a), 0.05);
   for (std::size_t t = 0; t < m.num_tets(); ++t)
     ASSERT_LE(m.volume(TetId(t)), a * (1 + 1e-9));
   EXPECT_GT(m.num_tets(), tetrahedralize(s).num_tets());
+}
+
+// The calibration's point: asked for edge h, the tets' mean edge is about
+// h (it was 0.6-0.7 h with the bound at one regular tet's volume).
+TEST(Tetrahedralize, EdgeSizeIsTheMeanEdge) {
+  const TriSurface s = solid("cube.off");  // [-1, 1]^3
+  for (const double h : {0.12, 0.2}) {
+    TetOptions o;
+    o.edge_size = h;
+    const TetMesh m = tetrahedralize(s, o);
+    std::set<std::pair<std::size_t, std::size_t>> edges;
+    for (std::size_t t = 0; t < m.num_tets(); ++t) {
+      const auto& n = m.tet(TetId(t));
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j)
+          edges.emplace(std::min(n[i].idx(), n[j].idx()),
+                        std::max(n[i].idx(), n[j].idx()));
+    }
+    double sum = 0;
+    for (const auto& [u, v] : edges)
+      sum += (m.point(NodeId(u)) - m.point(NodeId(v))).norm();
+    const double mean = sum / static_cast<double>(edges.size());
+    EXPECT_GT(mean, 0.85 * h) << "h " << h;
+    EXPECT_LT(mean, 1.15 * h) << "h " << h;
+  }
 }
 
 TEST(Tetrahedralize, NoQualityMeshingKeepsInputPoints) {
