@@ -4,7 +4,7 @@
 # library call:
 #
 #   bench/python_overhead.sh [EDGE]   (data/joint.off meshed with --edge-size
-#                                      EDGE, default 0.0425: ~1M hexes, raw dicing)
+#                                      EDGE, default 0.029: ~1M hexes, raw dicing)
 #
 # For two stages, best of REPS (default 3) runs each:
 #   smooth:  `tthex smooth raw.vtu -o out.vtu --iterations 3 --polish 0
@@ -26,7 +26,7 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${TTHEX_BUILD:-$root/build}"
 tthex="${TTHEX:-$build/tthex}"
-edge="${1:-0.0425}"
+edge="${1:-0.029}"
 reps="${REPS:-3}"
 work="${WORK:-$(mktemp -d)}"
 export PYTHONPATH="$build/python${PYTHONPATH:+:$PYTHONPATH}" TTHEX_PROGRESS=0
