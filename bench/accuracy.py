@@ -396,39 +396,40 @@ def run_case(tthex, work, case, plan, verify):
         print(f"  {case} {kind:10s} {label:28s} hexes {hexes:7d} nodes {nodes_n:7d} "
               f"ccx {dt:6.1f} s  value {m['value']:.4f} err {m['err']:.2f} %", flush=True)
 
-    for h in plan["uniform"]:
-        name = f"{case}_u{h:g}"
-        out, inp, info = tthex_mesh(tthex, work, name, case, h, None, False)
-        row("uniform", f"--edge-size {h:g}", inp, info["hexes"], info["export"]["nodes"],
-            quality(info, tthex, out, verify))
-    for h_far, h_fine in plan["graded"]:
-        label = f"{h_fine:g} -> {h_far:g}"
-        name = f"{case}_g{h_fine:g}"
-        out, inp, info = tthex_mesh(tthex, work, name, case, h_far, h_fine, False)
-        row("graded", label, inp, info["hexes"], info["export"]["nodes"],
-            quality(info, tthex, out, verify))
-        name = f"{case}_c{h_fine:g}"
-        out, inp, info = tthex_mesh(tthex, work, name, case, h_far, h_fine, True)
-        q = quality(info, tthex, out, verify)
-        q["grade"] = info["grade"]
-        row("coarsened", label + " (constraints)", inp, info["hexes"],
-            info["export"]["nodes"], q)
-        exact = os.path.join(work, name + "_x.inp")
-        subprocess.run([tthex, "export", out, "-o", exact, "--transition", "exact"],
-                       check=True, capture_output=True)
-        n_sub = sum(1 for _ in open(exact) if re.match(r"^\d+, (\d+, ){7}\d+$", _.strip()))
-        row("coarsened", label + " (exact)", exact, info["hexes"],
-            len(read_deck(exact)[0]) - 2, dict(q, deck_hexes=n_sub))
-        if (h_far, h_fine) == plan["graded"][-1]:
-            # why tthex makes more hexes than gmsh: TetGen's quality bound
-            name = f"{case}_q{h_fine:g}"
-            out, inp, info = tthex_mesh(tthex, work, name, case, h_far, h_fine, False,
-                                        ("--radius-edge", "2"))
-            row("graded q2", label + " --radius-edge 2", inp, info["hexes"],
+    # each tthex kind twice: TetGen's default quality bound (-q1.2) and -q2,
+    # which in the thin plate makes far fewer tets (the bound, not the size
+    # field, sets the tets there)
+    for suffix, extra in (("", ()), (" q2", ("--radius-edge", "2"))):
+        tag = "q" if suffix else ""
+        for h in plan["uniform"]:
+            name = f"{case}_u{tag}{h:g}"
+            out, inp, info = tthex_mesh(tthex, work, name, case, h, None, False, extra)
+            row("uniform" + suffix, f"--edge-size {h:g}", inp, info["hexes"],
                 info["export"]["nodes"], quality(info, tthex, out, verify))
+        for h_far, h_fine in plan["graded"]:
+            label = f"{h_fine:g} -> {h_far:g}"
+            name = f"{case}_g{tag}{h_fine:g}"
+            out, inp, info = tthex_mesh(tthex, work, name, case, h_far, h_fine, False, extra)
+            row("graded" + suffix, label, inp, info["hexes"], info["export"]["nodes"],
+                quality(info, tthex, out, verify))
+            name = f"{case}_c{tag}{h_fine:g}"
+            out, inp, info = tthex_mesh(tthex, work, name, case, h_far, h_fine, True, extra)
+            q = quality(info, tthex, out, verify)
+            q["grade"] = info["grade"]
+            row("coarsened" + suffix, label + " (constraints)", inp, info["hexes"],
+                info["export"]["nodes"], q)
+            exact = os.path.join(work, name + "_x.inp")
+            subprocess.run([tthex, "export", out, "-o", exact, "--transition", "exact"],
+                           check=True, capture_output=True)
+            n_sub = sum(1 for _ in open(exact)
+                        if re.match(r"^\d+, (\d+, ){7}\d+$", _.strip()))
+            row("coarsened" + suffix, label + " (exact)", exact, info["hexes"],
+                len(read_deck(exact)[0]) - 2, dict(q, deck_hexes=n_sub))
+    for h_far, h_fine in plan["graded"]:
         inp = os.path.join(work, f"{case}_gmsh{h_fine:g}.inp")
         hexes, nn, _ = gmsh_deck(case, h_far, h_fine, inp)
-        row("gmsh", label, inp, hexes, nn, {})
+        row("gmsh", f"{h_fine:g} -> {h_far:g}", inp, hexes, nn,
+            deck_quality(tthex, inp, verify))
     return rows
 
 
@@ -442,6 +443,20 @@ def quality(info, tthex, mesh, verify):
     return q
 
 
+def deck_quality(tthex, inp, verify):
+    """gmsh's hexes measured as tthex's are: tthex quality and verify read
+    the deck (an independent mesher's output through the same metrics)."""
+    js = inp + ".quality.json"
+    subprocess.run([tthex, "quality", inp, "--json", js], check=True, capture_output=True)
+    d = json.load(open(js))
+    q = dict(sj_min=d["metrics"]["scaled_jacobian"]["min"], inverted=d["inverted"])
+    if verify:
+        r = subprocess.run([tthex, "verify", inp, "--elasticity-only"],
+                           capture_output=True, text=True)
+        q["patch_test"] = "pass" if r.returncode == 0 else f"FAIL ({r.returncode})"
+    return q
+
+
 def main():
     tthex, work, out = sys.argv[1:4]
     quick = "--quick" in sys.argv
@@ -449,7 +464,7 @@ def main():
     gmsh.initialize()
     gmsh.option.setNumber("General.Terminal", 0)
     plans = {
-        "plate": dict(uniform=[1.0] if quick else [1.0, 0.6],
+        "plate": dict(uniform=[1.0] if quick else [1.0, 0.6, 0.4, 0.25],
                       graded=[(1.0, 0.25)] if quick else [(1.0, 0.25), (1.0, 0.15)]),
         "cylinder": dict(uniform=[0.5] if quick else [0.5, 0.35, 0.25],
                          graded=[(0.5, 0.15)] if quick else [(0.5, 0.15), (0.5, 0.08)]),

@@ -12,7 +12,9 @@ KINDS = [("uniform", "tthex uniform", "#1f77b4", "circle"),
          ("graded", "tthex graded tets (--size)", "#2ca02c", "square"),
          ("coarsened", "tthex --grade (constraints / exact)", "#d62728", "diamond"),
          ("gmsh", "gmsh 4.8, same size field, subdivided", "#7f7f7f", "triangle"),
-         ("graded q2", "tthex graded, --radius-edge 2", "#9467bd", "square")]
+         ("uniform q2", "tthex uniform, --radius-edge 2", "#17becf", "circle"),
+         ("graded q2", "tthex graded, --radius-edge 2", "#9467bd", "square"),
+         ("coarsened q2", "tthex --grade, --radius-edge 2", "#ff7f0e", "diamond")]
 TARGET = 3.0  # % error
 
 
@@ -47,12 +49,13 @@ def why(rows):
 
 
 def coarsening(rows):
-    out = ["| case | sizes | rest before | rest after | ratio reached (goal 0.5) | merged | "
-           "refused | stopped by | floor |", "|---|---|---|---|---|---|---|---|---|"]
+    out = ["| case | mesh | sizes | rest before | rest after | ratio reached (goal 0.5) | merged | "
+           "refused | stopped by | floor |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         g = r.get("grade")
         if g and "(exact)" not in r["label"]:
-            out.append(f"| {r['case']} | {r['label']} | {g['rest_hexes_before']} | {g['rest_hexes']} | "
+            out.append(f"| {r['case']} | {r['kind']} | {r['label']} | {g['rest_hexes_before']} | "
+                       f"{g['rest_hexes']} | "
                        f"{g['ratio_reached']:.3f} | {g['merged']} | {g['refused']} | {g['stopped']} | "
                        f"{g['quality_floor']:.2f} |")
     return "\n".join(out)
@@ -76,21 +79,30 @@ def hexes_at_target(rows, case, kind):
 
 
 def targets(rows):
-    out = ["| case | fewest hexes at <= 3 %: uniform | graded | --grade | gmsh | "
+    """Per case and TetGen quality bound: the fewest hexes at <= TARGET of
+    each kind, and the two ratios the issue sets targets on."""
+    out = ["| case | TetGen bound | fewest hexes at <= 3 %: uniform | graded | --grade | gmsh | "
            "uniform / best tthex graded (target >= 5) | best tthex graded / gmsh (target <= 0.70) |",
-           "|---|---|---|---|---|---|---|"]
+           "|---|---|---|---|---|---|---|---|"]
     for case in sorted(set(r["case"] for r in rows), reverse=True):
-        v = {k: hexes_at_target(rows, case, k) for k, *_ in KINDS}
+        for suffix, bound in (("", "-q1.2"), (" q2", "-q2")):
+            v = {k: hexes_at_target(rows, case, k + suffix)
+                 for k in ("uniform", "graded", "coarsened")}
+            v["gmsh"] = hexes_at_target(rows, case, "gmsh")
+            if suffix and not any(r["case"] == case and r["kind"].endswith(suffix)
+                                  for r in rows):
+                continue  # a study run without the -q2 rows
 
-        def fmt(x):
-            n, ext = x
-            return "not reached" if n is None else ("~%d (extrapolated)" % n if ext else str(n))
-        best = min((v[k][0] for k in ("graded", "coarsened") if v[k][0] is not None),
-                   default=None)
-        r1 = "%.2f" % (v["uniform"][0] / best) if best and v["uniform"][0] else "-"
-        r2 = "%.2f" % (best / v["gmsh"][0]) if best and v["gmsh"][0] else "-"
-        out.append(f"| {case} | {fmt(v['uniform'])} | {fmt(v['graded'])} | {fmt(v['coarsened'])} "
-                   f"| {fmt(v['gmsh'])} | {r1} | {r2} |")
+            def fmt(x):
+                n, ext = x
+                return ("not reached" if n is None else
+                        ("~%d (extrapolated)" % n if ext else str(n)))
+            best = min((v[k][0] for k in ("graded", "coarsened") if v[k][0] is not None),
+                       default=None)
+            r1 = "%.2f" % (v["uniform"][0] / best) if best and v["uniform"][0] else "-"
+            r2 = "%.2f" % (best / v["gmsh"][0]) if best and v["gmsh"][0] else "-"
+            out.append(f"| {case} | {bound} | {fmt(v['uniform'])} | {fmt(v['graded'])} | "
+                       f"{fmt(v['coarsened'])} | {fmt(v['gmsh'])} | {r1} | {r2} |")
     return "\n".join(out)
 
 
@@ -104,6 +116,11 @@ def marker(shape, x, y, c):
                 f'{x - 5:.1f},{y:.1f}" fill="{c}"/>')
     return (f'<polygon points="{x:.1f},{y - 5:.1f} {x + 5:.1f},{y + 4:.1f} {x - 5:.1f},{y + 4:.1f}" '
             f'fill="{c}"/>')
+
+
+def count(n):
+    """An axis label: 2000, 50k, 1M."""
+    return f"{n / 1e6:g}M" if n >= 1e6 else f"{n / 1e3:g}k" if n >= 1e4 else f"{n:g}"
 
 
 def panel(rows, case, x0, title):
@@ -129,7 +146,7 @@ def panel(rows, case, x0, title):
                 s.append(f'<line x1="{X(n):.1f}" y1="{top}" x2="{X(n):.1f}" y2="{top + h}" '
                          f'stroke="#ddd"/>')
                 s.append(f'<text x="{X(n):.1f}" y="{top + h + 16}" text-anchor="middle" '
-                         f'font-size="11">{n:g}</text>')
+                         f'font-size="11">{count(n)}</text>')
     for k in range(ly0, ly1 + 1):
         for m in (1, 2, 5):
             e = m * 10.0 ** k
@@ -160,8 +177,8 @@ def panel(rows, case, x0, title):
 
 
 def svg(rows, path):
-    s = ['<svg xmlns="http://www.w3.org/2000/svg" width="960" height="440" '
-         'font-family="sans-serif">', '<rect width="960" height="440" fill="#fff"/>']
+    s = ['<svg xmlns="http://www.w3.org/2000/svg" width="960" height="460" '
+         'font-family="sans-serif">', '<rect width="960" height="460" fill="#fff"/>']
     s += panel(rows, "plate", 0, "plate with a hole: Kt (thickness mean)")
     s += panel(rows, "cylinder", 480, "thick cylinder: bore hoop stress")
     for i, (kind, label, c, shape) in enumerate(KINDS):
