@@ -57,6 +57,9 @@ class TetMesh {
   std::map<int, std::string> material_names_;
 };
 
+//! The mesh's distinct edges, each as (smaller node, larger node), sorted.
+std::vector<std::array<NodeId, 2>> tet_edges(const TetMesh& m);
+
 //! Signed volume of the tet (a,b,c,d).
 inline Scalar tet_volume(const Point& a, const Point& b, const Point& c,
                          const Point& d) {

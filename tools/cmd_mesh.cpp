@@ -326,6 +326,41 @@ TetMesh make_tets(const TriSurface& s, const TetOptions& opt, const Args& a,
   return tets;
 }
 
+//! The tets' mean edge against what was asked (docs/meshing.md: TetGen's
+//! volume bound is calibrated to it): over the mesh, and per --size zone
+//! over the edges whose midpoint lies in the zone.
+void report_sizes(const TetMesh& tets, const TetOptions& opt, Summary& sum) {
+  Timer t;
+  const std::size_t nz = opt.zones.size();
+  std::vector<double> length(nz + 1, 0);
+  std::vector<std::size_t> n(nz + 1, 0);
+  for (const auto& [u, v] : tet_edges(tets)) {
+    const Point &a = tets.point(u), &b = tets.point(v);
+    const double l = (b - a).norm();
+    length[nz] += l;
+    ++n[nz];
+    for (std::size_t z = 0; z < nz; ++z)
+      if (opt.zones[z].contains(0.5 * (a + b))) {
+        length[z] += l;
+        ++n[z];
+      }
+  }
+  auto mean = [&](std::size_t z) {
+    return n[z] ? length[z] / static_cast<double>(n[z]) : 0.0;
+  };
+  std::string what = format("mean tet edge %.4g", mean(nz));
+  if (opt.edge_size > 0) what += format(" (--edge-size %g)", opt.edge_size);
+  std::string zones = "[";
+  for (std::size_t z = 0; z < nz; ++z) {
+    what += format("; %.4g in %s", mean(z), opt.zones[z].spec.c_str());
+    zones += format("%s%.17g", z ? ", " : "", mean(z));
+  }
+  sum.stage("sizes", t.seconds(), what);
+  sum.json()
+      .add("tet_mean_edge", mean(nz))
+      .add_raw("tet_mean_edge_zones", zones + "]");
+}
+
 TetOptions tet_options(const Args& a) {
   TetOptions opt;
   opt.max_volume = a.has("max-volume") ? a.real("max-volume") : 0;
@@ -396,6 +431,7 @@ int run_mesh(const Args& a) {
     check_hex_estimate(s, opt, a, sum, true);
   }
   TetMesh tets = make_tets(s, opt, a, sum);
+  report_sizes(tets, opt, sum);
   if (a.has("tets")) {
     Timer tw;
     files.write(a.text("tets"), [&](const std::string& tmp) {

@@ -26,6 +26,22 @@ print("graded", [round(x, 3) for x in g], ng, "uniform", [round(x, 3) for x in u
 ok = 0.75 * 0.04 <= g[0] <= 1.35 * 0.04 and g[0] < g[1] < g[2] < g[3] and g[3] > 0.8 * u[3] and ng > nu
 sys.exit(0 if ok else 1)
 PY
+# the sizes line: the mean of the distinct edges, over the mesh and over the
+# edges whose midpoint is in the sphere, recomputed from the tets written
+check "the sizes line's mean edges, recomputed from the tets (mesh, zone about H)" \
+  /usr/bin/python3 - "$WORK/g.vtu" "$WORK/g.json" <<'PY'
+import json, sys, meshio, numpy as np
+m = meshio.read(sys.argv[1]); p = m.points; t = m.cells_dict["tetra"]
+e = np.unique(np.sort(np.concatenate([t[:, [i, j]] for i, j in
+                                      [(0, 1), (0, 2), (0, 3), (1, 2), (1, 3), (2, 3)]]), axis=1), axis=0)
+l = np.linalg.norm(p[e[:, 0]] - p[e[:, 1]], axis=1)
+inside = np.linalg.norm(0.5 * (p[e[:, 0]] + p[e[:, 1]]), axis=1) <= 0.2
+d = json.load(open(sys.argv[2]))
+print(d["tet_mean_edge"], l.mean(), d["tet_mean_edge_zones"], l[inside].mean())
+assert abs(d["tet_mean_edge"] - l.mean()) < 1e-9 * l.mean()
+assert abs(d["tet_mean_edge_zones"][0] - l[inside].mean()) < 1e-9 * l.mean()
+assert 0.75 * 0.04 <= d["tet_mean_edge_zones"][0] <= 1.6 * 0.04
+PY
 "$TTHEX" info "$WORK/g.tth" --json "$WORK/gi.json" >/dev/null 2>&1
 check "graded hexes: conforming, none inverted" /usr/bin/python3 -c "
 import json; d=json.load(open('$WORK/gi.json')); assert d['topology_ok'] and d['inverted']==0 and d['transition']==0, d"
