@@ -187,33 +187,53 @@ void length_gradients(const HexMesh& m, const Engine& e, const Joint& j,
 // line search; Gilbert's algorithm): the steepest ascent direction of the
 // smallest of the linearised corners. Every g_i . d >= |d|^2 at the optimum,
 // so a short step along d raises every active corner.
-std::vector<double> min_norm_point(const std::vector<std::vector<double>>& g) {
-  auto dot = [](const std::vector<double>& a, const std::vector<double>& b) {
-    double s = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
-    return s;
-  };
-  std::vector<double> x = g[0];
-  for (int it = 0; it < 500; ++it) {
-    const double xx = dot(x, x);
-    std::size_t best = 0;
-    double bd = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      const double d = dot(x, g[i]);
-      if (d < bd) {
-        bd = d;
-        best = i;
-      }
+// A gradient moves at most the 8 nodes of one hex, out of the patch's n:
+// the iteration runs on the Gram matrix of the gradients' nonzeros and on
+// x's convex weights, so that an iteration costs O(g.size()), not
+// O(g.size() n) (the joint's Mesh_3 hexes: patches of hundreds of nodes took
+// 93 s in 140 patches). Returns the work done, in Gram entries.
+std::size_t min_norm_point(const std::vector<std::vector<double>>& g,
+                           std::vector<double>& x) {
+  const std::size_t m = g.size(), dim = g[0].size();
+  std::vector<std::vector<std::pair<std::size_t, double>>> nz(m);
+  for (std::size_t i = 0; i < m; ++i)
+    for (std::size_t k = 0; k < dim; ++k)
+      if (g[i][k] != 0) nz[i].emplace_back(k, g[i][k]);
+  std::vector<double> gram(m * m, 0.0), dense(dim, 0.0);
+  for (std::size_t i = 0; i < m; ++i) {
+    for (const auto& [k, v] : nz[i]) dense[k] = v;
+    for (std::size_t l = i; l < m; ++l) {
+      double d = 0;
+      for (const auto& [k, v] : nz[l]) d += dense[k] * v;
+      gram[i * m + l] = gram[l * m + i] = d;
     }
+    for (const auto& [k, v] : nz[i]) dense[k] = 0;
+  }
+  // x = sum w_i g_i; xg_i = x . g_i
+  std::vector<double> w(m, 0.0), xg(gram.begin(), gram.begin() + m);
+  w[0] = 1;
+  double xx = gram[0];
+  std::size_t work = m * m;
+  for (int it = 0; it < 500; ++it, work += m) {
+    const std::size_t best = static_cast<std::size_t>(
+        std::min_element(xg.begin(), xg.end()) - xg.begin());
+    const double bd = xg[best];
     if (xx - bd <= 1e-12 * xx) break;  // x . g_i >= |x|^2 for every i
-    double den = 0;
-    for (std::size_t k = 0; k < x.size(); ++k)
-      den += (x[k] - g[best][k]) * (x[k] - g[best][k]);
+    const double den = xx - 2 * bd + gram[best * m + best];  // |x - g_b|^2
     if (!(den > 0)) break;
     const double tt = std::clamp((xx - bd) / den, 0.0, 1.0);
-    for (std::size_t k = 0; k < x.size(); ++k) x[k] += tt * (g[best][k] - x[k]);
+    for (std::size_t i = 0; i < m; ++i) {
+      w[i] *= 1 - tt;
+      xg[i] = (1 - tt) * xg[i] + tt * gram[best * m + i];
+    }
+    w[best] += tt;
+    xx = (1 - tt) * (1 - tt) * xx + 2 * tt * (1 - tt) * bd +
+         tt * tt * gram[best * m + best];
   }
-  return x;
+  x.assign(dim, 0.0);
+  for (std::size_t i = 0; i < m; ++i)
+    for (const auto& [k, v] : nz[i]) x[k] += w[i] * v;
+  return work;
 }
 
 // Ascends the patch's smallest dependent corner by epsilon-steepest ascent:
@@ -236,12 +256,16 @@ bool optimise(Engine& e, Joint& j, const std::vector<double>& ref_len,
   double f = start, eps = kEps0, step = 0.05 * len;
   std::vector<Point> old(n), target(n);
   std::vector<std::vector<double>> grads;
+  std::vector<double> d;
   // work_end: the polish's budget ends inside a patch too
   for (int it = 0; it < kSteps && eps >= kEpsMin && k.work < work_end;) {
     active_gradients(m, e, j, f, eps, k, grads);
     if (grads.empty()) break;
     length_gradients(m, e, j, floor_len, 1.0 / len, grads);
-    const std::vector<double> d = min_norm_point(grads);
+    // a unit of work, a hex's terms, takes the time of about 256 Gram
+    // entries (measured: the joint's polish then runs as long per unit as
+    // the sweeps)
+    k.work += min_norm_point(grads, d) / 256;
     double dmax = 0;
     for (std::size_t i = 0; i < n; ++i)
       dmax = std::max(dmax, Point(d[3 * i], d[3 * i + 1], d[3 * i + 2]).norm());
