@@ -82,15 +82,13 @@ def tthex_row(tthex, work, sample, kind, flags):
     return row
 
 
-def surface(path):
-    """The input's points and triangles (OFF or STL, through gmsh for STL)."""
-    if path.endswith(".off"):
-        tok = open(path).read().split()
-        n, m = int(tok[1]), int(tok[2])
-        p = np.array(tok[4:4 + 3 * n], float).reshape(-1, 3)
-        t = np.array(tok[4 + 3 * n:4 + 3 * n + 4 * m], int).reshape(-1, 4)[:, 1:]
-        return p, t
-    return None, None
+def read_off(path):
+    """An OFF surface's points and triangles (gmsh reads STL, not OFF)."""
+    tok = open(path).read().split()
+    n, m = int(tok[1]), int(tok[2])
+    p = np.array(tok[4:4 + 3 * n], float).reshape(-1, 3)
+    t = np.array(tok[4 + 3 * n:4 + 3 * n + 4 * m], int).reshape(-1, 4)[:, 1:]
+    return p, t
 
 
 def write_stl(p, t, path):
@@ -110,9 +108,8 @@ def mean_edge(stl):
     import gmsh
     gmsh.clear()
     gmsh.merge(stl)
-    _, xyz, _ = gmsh.model.mesh.getNodes()
+    tags, xyz, _ = gmsh.model.mesh.getNodes()
     p = np.array(xyz).reshape(-1, 3)
-    tags, _, _ = gmsh.model.mesh.getNodes()
     idx = {int(t): i for i, t in enumerate(tags)}
     _, en = gmsh.model.mesh.getElementsByType(2)
     t = np.array([idx[int(v)] for v in en]).reshape(-1, 3)
@@ -127,7 +124,7 @@ def gmsh_row(tthex, work, sample):
     stl = src
     if sample.endswith(".off"):
         stl = stem + "_in.stl"
-        write_stl(*surface(src), stl)
+        write_stl(*read_off(src), stl)
     h = mean_edge(stl)
     gmsh.clear()
     t0 = time.time()

@@ -1,7 +1,9 @@
 #include "core/tet_mesh.h"
 
-#include <algorithm>
+#include "core/unique_keys.h"
+
 #include <cstdint>
+#include <utility>
 
 namespace tthex {
 
@@ -24,22 +26,18 @@ Scalar TetMesh::total_volume() const {
 }
 
 std::vector<std::array<NodeId, 2>> tet_edges(const TetMesh& m) {
-  // one 64-bit key per (tet, edge), sorted: no hash table for 6 keys a tet
-  std::vector<std::uint64_t> keys;
-  keys.reserve(6 * m.num_tets());
-  for (const TetCorners& c : m.tets())
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) {
-        const std::uint64_t a = c[i].idx(), b = c[j].idx();
-        keys.push_back(std::min(a, b) << 32 | std::max(a, b));
-      }
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-  std::vector<std::array<NodeId, 2>> edges;
-  edges.reserve(keys.size());
-  for (const std::uint64_t k : keys)
-    edges.push_back({NodeId(static_cast<std::size_t>(k >> 32)),
-                     NodeId(static_cast<std::size_t>(k & 0xffffffffu))});
+  const auto& tets = m.tets();
+  auto key = [&](std::size_t i) {
+    return tet_edge_key(tets[i / 6], static_cast<int>(i % 6));
+  };
+  std::vector<std::uint32_t> id;
+  const std::uint32_t n =
+      number_unique(6 * tets.size(), m.num_nodes(), key, id);
+  std::vector<std::array<NodeId, 2>> edges(n);
+  for (std::size_t i = 0; i < id.size(); ++i) {
+    const auto [a, b] = key(i);
+    edges[id[i]] = {NodeId(a), NodeId(b)};
+  }
   return edges;
 }
 

@@ -4,13 +4,28 @@
 #include "core/types.h"
 
 #include <array>
+#include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tthex {
 
 using TetCorners = std::array<NodeId, 4>;
+
+//! A tet's 6 edges as pairs of local corners (i < j).
+inline constexpr int kTetEdge[6][2] = {{0, 1}, {0, 2}, {0, 3},
+                                       {1, 2}, {1, 3}, {2, 3}};
+
+//! Local edge le of tet c as (smaller node, larger node), the key that
+//! number_unique() (core/unique_keys.h) takes.
+inline std::pair<std::uint32_t, std::uint64_t> tet_edge_key(const TetCorners& c,
+                                                            int le) {
+  std::uint32_t a = c[kTetEdge[le][0]].idx(), b = c[kTetEdge[le][1]].idx();
+  if (a > b) std::swap(a, b);
+  return {a, b};
+}
 
 //! A tet mesh. A tet (a,b,c,d) is positively oriented when
 //! det[b-a, c-a, d-a] > 0 (the convention of VTK, gmsh, Abaqus and TetGen).

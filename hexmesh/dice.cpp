@@ -4,6 +4,7 @@
 #include "core/hex_jacobian.h"
 #include "core/predicates.h"
 #include "core/progress.h"
+#include "core/unique_keys.h"
 
 #include <algorithm>
 #include <array>
@@ -22,8 +23,7 @@ namespace {
 constexpr int kNbr[8][3] = {{1, 3, 4}, {2, 0, 5}, {3, 1, 6}, {0, 2, 7},
                             {7, 5, 0}, {4, 6, 1}, {5, 7, 2}, {6, 4, 3}};
 
-// Local tet edges (i<j) and their index.
-constexpr int kTetEdge[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+// The index of local tet edge (i, j) in kTetEdge.
 constexpr int tet_edge(int i, int j) {
   if (i > j) std::swap(i, j);
   return i == 0 ? j - 1 : (i == 1 ? j + 1 : 5);
@@ -32,42 +32,6 @@ constexpr int tet_edge(int i, int j) {
 // Even permutations starting at each vertex.
 constexpr int kEven[4][4] = {
     {0, 1, 2, 3}, {1, 0, 3, 2}, {2, 3, 0, 1}, {3, 2, 1, 0}};
-
-//! Assigns ids to the distinct keys of a list of sorted vertex tuples,
-//! bucketed by their first vertex (counting sort): linear time, no hashing.
-//! key(i) returns {first, rest} with rest a 64-bit packing of the others.
-template <class KeyFn>
-std::uint32_t number_unique(std::size_t n_items, std::size_t n_vertices,
-                            KeyFn key, std::vector<std::uint32_t>& id_out) {
-  std::vector<std::uint32_t> offset(n_vertices + 1, 0);
-  for (std::size_t i = 0; i < n_items; ++i) ++offset[key(i).first + 1];
-  for (std::size_t v = 0; v < n_vertices; ++v) offset[v + 1] += offset[v];
-  struct Entry {
-    std::uint64_t rest;
-    std::uint32_t item;
-  };
-  std::vector<Entry> bucket(n_items);
-  {
-    std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
-    for (std::size_t i = 0; i < n_items; ++i) {
-      const auto k = key(i);
-      bucket[fill[k.first]++] = {k.second, static_cast<std::uint32_t>(i)};
-    }
-  }
-  id_out.assign(n_items, 0);
-  std::uint32_t next = 0;
-  for (std::size_t v = 0; v < n_vertices; ++v) {
-    Entry* b = bucket.data() + offset[v];
-    Entry* e = bucket.data() + offset[v + 1];
-    std::sort(b, e,
-              [](const Entry& x, const Entry& y) { return x.rest < y.rest; });
-    for (Entry* p = b; p != e; ++p) {
-      if (p == b || p->rest != (p - 1)->rest) ++next;
-      id_out[p->item] = next - 1;
-    }
-  }
-  return next;
-}
 
 // ---- centroid placement by shape (thesis footnote 5) ----------------------
 //
@@ -364,12 +328,7 @@ Numbering number_edges_and_faces(const TetMesh& tm) {
   n.ne = number_unique(
       nt * 6, nv,
       [&](std::size_t i) {
-        const auto& c = tets[i / 6];
-        const int le = static_cast<int>(i % 6);
-        std::uint32_t a = c[kTetEdge[le][0]].idx(),
-                      b = c[kTetEdge[le][1]].idx();
-        if (a > b) std::swap(a, b);
-        return std::pair<std::uint32_t, std::uint64_t>(a, b);
+        return tet_edge_key(tets[i / 6], static_cast<int>(i % 6));
       },
       n.edge_id);
   n.nf = number_unique(

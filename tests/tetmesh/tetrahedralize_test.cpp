@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <set>
-#include <utility>
 
 #include "core/error.h"
 #include "core/predicates.h"
@@ -176,17 +174,9 @@ TEST(Tetrahedralize, EdgeSizeIsTheMeanEdge) {
     TetOptions o;
     o.edge_size = h;
     const TetMesh m = tetrahedralize(s, o);
-    std::set<std::pair<std::size_t, std::size_t>> edges;
-    for (std::size_t t = 0; t < m.num_tets(); ++t) {
-      const auto& n = m.tet(TetId(t));
-      for (int i = 0; i < 4; ++i)
-        for (int j = i + 1; j < 4; ++j)
-          edges.emplace(std::min(n[i].idx(), n[j].idx()),
-                        std::max(n[i].idx(), n[j].idx()));
-    }
+    const auto edges = tet_edges(m);
     double sum = 0;
-    for (const auto& [u, v] : edges)
-      sum += (m.point(NodeId(u)) - m.point(NodeId(v))).norm();
+    for (const auto& [u, v] : edges) sum += (m.point(u) - m.point(v)).norm();
     const double mean = sum / static_cast<double>(edges.size());
     EXPECT_GT(mean, 0.85 * h) << "h " << h;
     EXPECT_LT(mean, 1.15 * h) << "h " << h;
