@@ -19,6 +19,13 @@ class InvalidInput : public Error {
   using Error::Error;
 };
 
+//! A bound the caller set would be exceeded (a point or element budget):
+//! the request is refused rather than run without end.
+class LimitExceeded : public InvalidInput {
+ public:
+  using InvalidInput::InvalidInput;
+};
+
 //! A file could not be opened, read or written.
 class IoError : public Error {
  public:

@@ -35,6 +35,7 @@
 #include <cstring>
 #include <limits>
 #include <new>
+#include <numbers>
 #include <sstream>
 
 #include "core/error.h"
@@ -54,6 +55,12 @@ std::string fmt(double v) {
   auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
   if (r.ec != std::errc()) return std::to_string(v);
   return std::string(buf, r.ptr);
+}
+
+std::string fmt_angle(double deg) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", deg);
+  return buf;
 }
 
 // An unnamed temporary file, closed on destruction.
@@ -455,6 +462,46 @@ std::size_t remove_flat_tets(TetMesh& m, std::size_t input_vertices) {
   return rep.removed_tets;
 }
 
+// The smallest angle of s's triangles, in degrees: what makes TetGen's
+// refinement cascade (each needle it must keep is a small input angle).
+double smallest_angle_deg(const TriSurface& s, std::size_t& where) {
+  double best = 180;
+  for (std::size_t t = 0; t < s.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const Point& p = s.points[s.triangles[t][k]];
+      const Point u = s.points[s.triangles[t][(k + 1) % 3]] - p;
+      const Point w = s.points[s.triangles[t][(k + 2) % 3]] - p;
+      const double a =
+          std::atan2(u.cross(w).norm(), u.dot(w)) * (180.0 / std::numbers::pi);
+      if (a < best) {
+        best = a;
+        where = t;
+      }
+    }
+  return best;
+}
+
+// A run that used all of -S's points stopped refining before its bounds
+// held: refused, with the surface's smallest angle, the usual cause.
+void check_point_budget(const RawMesh& raw, const TriSurface& s,
+                        const TetOptions& opt, const std::string& sw) {
+  if (opt.max_added_points == 0) return;
+  const auto added = static_cast<std::size_t>(std::max<std::int64_t>(
+      0, raw.np - static_cast<std::int64_t>(s.points.size())));
+  if (added < std::min<std::size_t>(opt.max_added_points,
+                                    std::numeric_limits<int>::max()))
+    return;
+  std::size_t where = 0;
+  const double angle = smallest_angle_deg(s, where);
+  throw LimitExceeded(
+      "TetGen (-" + sw + ") added its whole budget of " +
+      std::to_string(added) + " points to the " +
+      std::to_string(s.points.size()) + " of the surface before its bounds " +
+      "held (the surface's smallest angle is " + fmt_angle(angle) +
+      " deg, in triangle " + std::to_string(where) +
+      "; small angles make TetGen refine far past the sizes asked)");
+}
+
 }  // namespace
 
 std::string tetgen_switches(const TetOptions& opt) {
@@ -465,6 +512,9 @@ std::string tetgen_switches(const TetOptions& opt) {
   }
   if (const double a = volume_bound(opt); a > 0)
     sw.append(1, 'a').append(fmt(a));
+  if (opt.max_added_points > 0)  // TetGen's budget is an int
+    sw.append(1, 'S').append(std::to_string(std::min<std::size_t>(
+        opt.max_added_points, std::numeric_limits<int>::max())));
   sw.append(1, 'O').append(std::to_string(opt.optimize_level));
   if (opt.max_dihedral > 0) sw.append("o/").append(fmt(opt.max_dihedral));
   sw.append(1, opt.verbose ? 'V' : 'Q');
@@ -485,7 +535,9 @@ TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt,
   o.max_volume = bound;
   for (int attempt = 0;; ++attempt) {
     const std::string sw = tetgen_switches(o);
-    TetMesh m = to_tet_mesh(run_tetgen(in, sw, opt.verbose), sw);
+    RawMesh raw = run_tetgen(in, sw, opt.verbose);
+    check_point_budget(raw, s, opt, sw);
+    TetMesh m = to_tet_mesh(raw, sw);
     if (switches) *switches = sw;
     const double vmax = bound > 0 ? max_tet_volume(m) : 0;
     if (bound <= 0 || vmax <= bound || o.optimize_level == 0) {

@@ -47,6 +47,14 @@ struct TetOptions {
   //! larger one where they can. 0 = TetGen's own target
   //! (165 with a quality bound, 179 without).
   double max_dihedral = 0;
+  //! TetGen's -S: at most this many points added to the input's; 0 = no
+  //! bound. Near a surface's small angles (needle triangles, close facets)
+  //! TetGen's quality refinement can add points by the million before its
+  //! bound holds, and no estimate from the sizes foresees it: a run that
+  //! uses the whole budget has met neither its quality nor its size bound,
+  //! and tetrahedralize() refuses it (LimitExceeded) instead of returning
+  //! it.
+  std::size_t max_added_points = 0;
   //! Print TetGen's own output.
   bool verbose = false;
   //! Where the mesh must be finer than edge_size (or than no bound): the
@@ -114,7 +122,8 @@ double zone_tets_estimate(const TetOptions& opt, double far, double reach,
 //! (its 4 hexes could not be valid, and smoothing may not move its nodes);
 //! `flat_removed`, when given, receives how many. One inside the solid
 //! stays (smoothing moves its nodes apart).
-//! \throw BackendError naming TetGen's error
+//! \throw BackendError naming TetGen's error; LimitExceeded when TetGen
+//! used all of opt.max_added_points
 TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt = {},
                        std::string* switches = nullptr,
                        std::size_t* flat_removed = nullptr);

@@ -128,12 +128,19 @@ void check_zones_reach(const TriSurface& s, const TetOptions& topt) {
 // 0.044 and 0.038). The larger one counts. A kept surface with poor
 // triangles can refine far beyond it.
 constexpr double kTetsPerBound = 3.5;
+// TetGen's -S budget from --max-hexes: 4 hexes per tet and about 4.8 tets
+// per point (the double torus: 2,403,696 tets on 498,016 points), so one
+// added point per 16 hexes lets TetGen reach about 1.2 times --max-hexes
+// before it stops: the exact count after it decides below that.
+constexpr double kHexesPerAddedPoint = 16;
+// tets this many times the estimate get a note
+constexpr double kFarAboveEstimate = 20;
 constexpr double kTetsPerTriangle15 = 0.05;
 
 //! Refuses a request whose estimated hex count exceeds --max-hexes, before
-//! TetGen runs.
-void check_hex_estimate(const TriSurface& s, const TetOptions& topt,
-                        const Args& a, Summary& sum, bool kept_surface) {
+//! TetGen runs; returns the estimate.
+double check_hex_estimate(const TriSurface& s, const TetOptions& topt,
+                          const Args& a, Summary& sum, bool kept_surface) {
   const double volume = std::abs(signed_volume(s));
   const double bound = topt.max_volume > 0  ? topt.max_volume
                        : topt.edge_size > 0 ? edge_volume_bound(topt.edge_size)
@@ -162,6 +169,27 @@ void check_hex_estimate(const TriSurface& s, const TetOptions& topt,
         "--edge-size or zone size",
         est, by_volume, volume, by_surface, s.triangles.size(), by_zones,
         limit));
+  return est;
+}
+
+//! After the tets: the exact count against --max-hexes (the estimate
+//! cannot foresee a refinement that the surface's small angles drive), and
+//! a note when the tets came out far above the estimate.
+void check_hex_count(const TetMesh& tets, double est, const Args& a) {
+  const double hexes = 4.0 * static_cast<double>(tets.num_tets());
+  const long long limit = a.integer("max-hexes");
+  if (hexes > static_cast<double>(limit))
+    throw InvalidInput(format(
+        "the mesher made %zu tets, %.4g hexes, more than --max-hexes %lld "
+        "(estimated before: %.3g): give a larger --edge-size, remesh the "
+        "surface (--remesh) or raise --max-hexes",
+        tets.num_tets(), hexes, limit, est));
+  if (hexes > kFarAboveEstimate * est && hexes > 1e6)
+    std::printf(
+        "note: %.3g hexes, %.0f times the %.3g estimated from the sizes: the "
+        "input's small angles drive TetGen's refinement; the smoothing will "
+        "take long (--remesh, or --radius-edge 2, would make fewer)\n",
+        hexes, hexes / est, est);
 }
 
 //! The fidelity of the hexes' boundary to the input surface; refuses above
@@ -312,7 +340,16 @@ TetMesh make_tets(const TriSurface& s, const TetOptions& opt, const Args& a,
   }
   std::string switches;
   std::size_t flat = 0;
-  TetMesh tets = tetrahedralize(s, opt, &switches, &flat);
+  TetMesh tets;
+  try {
+    tets = tetrahedralize(s, opt, &switches, &flat);
+  } catch (const LimitExceeded& e) {
+    throw InvalidInput(format(
+        "%s: the budget of --max-hexes %lld (one added point per %g hexes); "
+        "remesh the surface (--remesh), relax the quality bound "
+        "(--radius-edge 2) or raise --max-hexes",
+        e.what(), a.integer("max-hexes"), kHexesPerAddedPoint));
+  }
   std::string what = count(tets.num_tets(), "tets") + ", " +
                      count(tets.num_nodes(), "nodes") + " (tetgen -" +
                      switches + ")";
@@ -369,6 +406,8 @@ TetOptions tet_options(const Args& a) {
   opt.min_dihedral = a.real("min-dihedral");
   opt.max_dihedral = a.real("max-dihedral");
   opt.verbose = a.has("verbose");
+  opt.max_added_points = static_cast<std::size_t>(std::max(
+      1.0, static_cast<double>(a.integer("max-hexes")) / kHexesPerAddedPoint));
   for (const auto& z : a.all("size")) try {
       opt.zones.push_back(parse_size_zone(z));
     } catch (const InvalidInput& e) {
@@ -421,16 +460,18 @@ int run_mesh(const Args& a) {
   const bool cgal = a.text("mesher") == "cgal";
   const TriSurface s = prepare_surface(input, in, a, opt, sum);
   check_zones_reach(s, opt);
+  double est = 0;
   if (cgal) {
     // Mesh_3's sizes do not follow the input triangles
     TetOptions far = opt;
     far.max_volume = 0;
     far.edge_size = mesh3_edge_size(s, opt);
-    check_hex_estimate(s, far, a, sum, false);
+    est = check_hex_estimate(s, far, a, sum, false);
   } else {
-    check_hex_estimate(s, opt, a, sum, true);
+    est = check_hex_estimate(s, opt, a, sum, true);
   }
   TetMesh tets = make_tets(s, opt, a, sum);
+  check_hex_count(tets, est, a);
   report_sizes(tets, opt, sum);
   if (a.has("tets")) {
     Timer tw;
@@ -606,8 +647,9 @@ const Register reg_mesh(Command{
          {.name = "max-hexes",
           .type = Type::Int,
           .meta = "N",
-          .help = "refuse before TetGen runs when the estimated hex count "
-                  "exceeds N",
+          .help = "refuse when the hex count would exceed N: estimated "
+                  "before meshing, TetGen's added points bounded by N/16 "
+                  "while it runs, the tets counted after it",
           .def = "20000000",
           .min = 1},
          {.name = "grade",
@@ -658,10 +700,12 @@ const Register reg_mesh(Command{
         "hex count is estimated "
         "before TetGen as 4 hexes per tet, the tets the larger of 3.5 per "
         "volume bound and 0.05 n^1.5 for n surface "
-        "triangles. TetGen's switches: -pz[q<Q>[/<MIN>]][a<V>]O2[o/<MAX>]Q "
+        "triangles. TetGen's switches: -pz[q<Q>[/<MIN>]][a<V>]S<P>O2[o/<MAX>]Q "
         "with Q = "
         "--radius-edge (no q when 0), MIN = --min-dihedral (when > 0), V = the "
-        "volume bound (--max-volume, or --edge-size's), MAX = --max-dihedral "
+        "volume bound (--max-volume, or --edge-size's), P = --max-hexes / 16 "
+        "(TetGen's budget of added points: a run that uses it all is "
+        "refused), MAX = --max-dihedral "
         "(when "
         "> 0); V instead of the last Q with --verbose. When TetGen's "
         "optimisation "

@@ -213,12 +213,14 @@ def check_switches(tmp):
         return
     template = m.group(1)
     cube = os.path.join(DATA, "cube.off")
+    p = "1250000"  # the default --max-hexes, 20,000,000, over 16
     cases = [
-        ([], {"Q": "1.2", "MAX": "140"}),
+        ([], {"Q": "1.2", "MAX": "140", "P": p}),
         (["--radius-edge", "1.5", "--min-dihedral", "12", "--max-dihedral", "0"],
-         {"Q": "1.5", "MIN": "12"}),
-        (["--radius-edge", "0", "--max-dihedral", "150"], {"MAX": "150"}),
-        (["--max-volume", "0.5"], {"Q": "1.2", "V": "0.5", "MAX": "140"}),
+         {"Q": "1.5", "MIN": "12", "P": p}),
+        (["--radius-edge", "0", "--max-dihedral", "150"], {"MAX": "150", "P": p}),
+        (["--max-volume", "0.5", "--max-hexes", "1600"],
+         {"Q": "1.2", "V": "0.5", "MAX": "140", "P": "100"}),
     ]
     for args, values in cases:
         js = os.path.join(tmp, "sw.json")

@@ -66,6 +66,16 @@ check "--max-hexes: no file at all" empty "$N"
 expect_exit 1 "--max-hexes with --edge-size" "$N/x.tth" "from the volume 8 over the volume bound" -- \
   "$TTHEX" mesh "$DATA/cube.off" -o "$N/x.tth" --keep-surface --edge-size 0.001 --json "$N/x.json"
 check "--max-hexes (edge size): no file at all" empty "$N"
+# the joint's kept triangles make TetGen add 5,140 points (22,900 tets), far
+# above the estimate from its 446 triangles: TetGen's budget of one point
+# per 16 hexes stops it, and past the budget the exact count refuses
+expect_exit 1 "--max-hexes: TetGen's point budget" "$N/x.tth" \
+  "added its whole budget of 1000 points .* smallest angle is .* --max-hexes 16000" -- \
+  "$TTHEX" mesh "$DATA/joint.off" -o "$N/x.tth" --max-hexes 16000 --json "$N/x.json"
+expect_exit 1 "--max-hexes: the exact count after TetGen" "$N/x.tth" \
+  "made 22900 tets, 9.16e\\+04 hexes, more than --max-hexes 88000" -- \
+  "$TTHEX" mesh "$DATA/joint.off" -o "$N/x.tth" --max-hexes 88000 --json "$N/x.json"
+check "--max-hexes after TetGen: no file at all" empty "$N"
 for v in 0 180 -5 abc; do
   expect_exit 2 "--feature-angle $v" "$N/x.tth" "feature-angle" -- \
     "$TTHEX" mesh "$DATA/cube.off" -o "$N/x.tth" --remesh --feature-angle "$v"

@@ -96,6 +96,20 @@ def test_stages_one_by_one(tmp_path):
 
 
 
+def test_tetgen_point_budget():
+    """TetGen's -S budget: the joint makes TetGen add 5,140 points; a budget
+    of 1,000 is refused as InvalidInput, one it does not reach changes
+    nothing."""
+    s = tthex.read_surface(os.path.join(DATA, "joint.off"))
+    tthex.require_solid(s)
+    with pytest.raises(tthex.InvalidInput, match="budget of 1000 points"):
+        tthex.tetrahedralize(s, max_added_points=1000)
+    free = tthex.tetrahedralize(s)
+    bounded = tthex.tetrahedralize(s, max_added_points=100000)
+    assert "S100000" in bounded.report["tetgen_switches"]
+    assert np.array_equal(bounded.tets, free.tets)
+
+
 def test_mesh3_tetrahedralize():
     """CGAL Mesh_3 from Python: the cube's volume, valid tets, its report;
     a bad option is InvalidInput."""

@@ -65,6 +65,31 @@ TEST(TetgenSwitches, FromOptions) {
   EXPECT_EQ(tetgen_switches(tiny), "pzq1.2a0.000000000001O2Q");
 }
 
+// TetGen's -S budget: the joint's kept triangles make TetGen add 5,140
+// points at -q1.2 (22,900 tets); a budget of 1,000 stops it short of its
+// bounds, and the run is refused, naming the surface's smallest angle; a
+// budget it does not reach changes nothing.
+TEST(Tetrahedralize, PointBudget) {
+  const TriSurface s = solid("joint.off");
+  TetOptions o;
+  o.max_added_points = 1000;
+  EXPECT_EQ(tetgen_switches(o), "pzq1.2S1000O2Q");
+  try {
+    (void)tetrahedralize(s, o);
+    ADD_FAILURE() << "no LimitExceeded";
+  } catch (const LimitExceeded& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("budget of 1000 points"), std::string::npos) << what;
+    EXPECT_NE(what.find("smallest angle"), std::string::npos) << what;
+  }
+  const TetMesh free_run = tetrahedralize(s, {});
+  o.max_added_points = 100000;
+  const TetMesh bounded = tetrahedralize(s, o);
+  EXPECT_EQ(bounded.num_tets(), free_run.num_tets());
+  EXPECT_EQ(bounded.num_nodes(), free_run.num_nodes());
+  expect_valid(bounded);
+}
+
 struct TetCase {
   const char* file;
   double radius_edge;  // TetGen -q (0: no quality refinement)
