@@ -134,8 +134,8 @@ void bind_tet_stages(py::module_& m) {
       [](const TriSurface& s, double max_volume, double edge_size,
          double radius_edge, double min_dihedral, double max_dihedral,
          int optimize_level, std::size_t max_added_points,
-         const std::vector<std::string>& sizes, double grading, bool verbose,
-         const py::object& cb) {
+         double time_limit_seconds, const std::vector<std::string>& sizes,
+         double grading, bool verbose, const py::object& cb) {
         TetOptions o{.max_volume = max_volume,
                      .edge_size = edge_size,
                      .radius_edge = radius_edge,
@@ -143,6 +143,7 @@ void bind_tet_stages(py::module_& m) {
                      .optimize_level = optimize_level,
                      .max_dihedral = max_dihedral,
                      .max_added_points = max_added_points,
+                     .time_limit_seconds = time_limit_seconds,
                      .verbose = verbose,
                      .grading = grading};
         for (const auto& z : sizes)
@@ -161,11 +162,13 @@ void bind_tet_stages(py::module_& m) {
       arg("edge_size") = 0.0, arg("radius_edge") = 1.2,
       arg("min_dihedral") = 0.0, arg("max_dihedral") = 140.0,
       arg("optimize_level") = 2, arg("max_added_points") = std::size_t{0},
+      arg("time_limit_seconds") = 0.0,
       arg("sizes") = std::vector<std::string>{}, arg("grading") = 1.3,
       arg("verbose") = false, arg("progress") = py::none(),
       "TetGen's tets of a surface that passed require_solid(); defaults as "
       "tthex mesh's (max_dihedral 140); max_added_points: TetGen's -S "
-      "budget (0: none; a run that uses it all raises InvalidInput); sizes: "
+      "budget and time_limit_seconds TetGen's time (0: none; a run that "
+      "reaches either raises InvalidInput); sizes: "
       "'box:...:H' or 'sphere:...:H' strings (--size). The switches in "
       ".report.");
   m.def(

@@ -23,6 +23,7 @@
 // is set and violated, we mesh again with a proportionally smaller bound,
 // and as a last resort with -O0, which keeps the bound exactly.
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <tetgen.h>
 #include <unistd.h>
@@ -41,6 +42,7 @@
 #include "core/error.h"
 #include "core/parse.h"
 #include "core/predicates.h"
+#include "core/progress.h"
 #include "tetmesh/tetrahedralize.h"
 #include "tetmesh/validate.h"
 
@@ -57,9 +59,9 @@ std::string fmt(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::string fmt_angle(double deg) {
+std::string fmt3(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", deg);
+  std::snprintf(buf, sizeof buf, "%.3g", v);
   return buf;
 }
 
@@ -199,9 +201,51 @@ RawMesh read_raw(const std::string& d, const std::string& sw) {
   return r;
 }
 
-// Runs TetGen on in with switches sw in a child process.
-// \throw BackendError when TetGen fails, crashes or exits
-RawMesh run_tetgen(tetgenio& in, std::string sw, bool verbose) {
+// Waits for the TetGen child: polls (1 ms at first, then up to 50 ms, so a
+// small run loses no time), reports the share of the time limit spent, and
+// kills the child at the limit (0: none).
+// \throw LimitExceeded at the limit, BackendError when waitpid fails
+int wait_tetgen(pid_t pid, double limit, const std::string& sw) {
+  const Timer clock;
+  // ticks of 4096 per poll: Progress reports at multiples of 4096
+  constexpr std::size_t kTick = 4096;
+  constexpr double kMaxPoll = 0.05;
+  const std::size_t polls =
+      limit > 0 ? static_cast<std::size_t>(limit / kMaxPoll) + 1 : 0;
+  Progress progress("tetrahedralize (TetGen, share of its time limit)",
+                    polls * kTick);
+  int status = 0;
+  double poll = 0.001;
+  for (;;) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid) break;
+    if (r < 0 && errno != EINTR)
+      throw BackendError(std::string("TetGen: waitpid failed: ") +
+                         std::strerror(errno));
+    const double t = clock.seconds();
+    if (limit > 0 && t > limit) {
+      ::kill(pid, SIGKILL);
+      while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+      }
+      throw LimitExceeded("TetGen (-" + sw + ") was stopped after " +
+                          fmt3(limit) +
+                          " s, its time limit, still refining: small angles "
+                          "in the surface can keep it splitting without end");
+    }
+    if (limit > 0)
+      progress.tick(static_cast<std::size_t>(t / kMaxPoll) * kTick);
+    ::usleep(static_cast<useconds_t>(poll * 1e6));
+    poll = std::min(kMaxPoll, 2 * poll);
+  }
+  progress.finish();
+  return status;
+}
+
+// Runs TetGen on in with switches sw in a child process, for at most
+// `limit` seconds (0: no limit).
+// \throw BackendError when TetGen fails, crashes or exits; LimitExceeded
+// at the time limit
+RawMesh run_tetgen(tetgenio& in, std::string sw, bool verbose, double limit) {
   TempFile result, log;
   std::fflush(nullptr);  // nothing buffered may be written twice
   const pid_t pid = ::fork();
@@ -235,11 +279,7 @@ RawMesh run_tetgen(tetgenio& in, std::string sw, bool verbose) {
     std::fflush(stderr);
     ::_exit(code);
   }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR)
-      throw BackendError(std::string("TetGen: waitpid failed: ") +
-                         std::strerror(errno));
+  const int status = wait_tetgen(pid, limit, sw);
   auto failure = [&](const std::string& what) {
     std::string msg = "TetGen (-" + sw + ") failed: " + what;
     if (const std::string t = tail(log.read_all()); !t.empty())
@@ -282,7 +322,7 @@ void validate(const TriSurface& s, const TetOptions& opt) {
     throw InvalidInput("tetrahedralize: surface too large for TetGen");
   auto bad = [](double x) { return !std::isfinite(x) || x < 0; };
   if (bad(opt.max_volume) || bad(opt.edge_size) || bad(opt.radius_edge) ||
-      bad(opt.min_dihedral))
+      bad(opt.min_dihedral) || bad(opt.time_limit_seconds))
     throw InvalidInput(
         "tetrahedralize: options must be finite and non-negative");
   if (opt.radius_edge > 0 && opt.radius_edge < 1.0)
@@ -497,7 +537,7 @@ void check_point_budget(const RawMesh& raw, const TriSurface& s,
       "TetGen (-" + sw + ") added its whole budget of " +
       std::to_string(added) + " points to the " +
       std::to_string(s.points.size()) + " of the surface before its bounds " +
-      "held (the surface's smallest angle is " + fmt_angle(angle) +
+      "held (the surface's smallest angle is " + fmt3(angle) +
       " deg, in triangle " + std::to_string(where) +
       "; small angles make TetGen refine far past the sizes asked)");
 }
@@ -535,7 +575,7 @@ TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt,
   o.max_volume = bound;
   for (int attempt = 0;; ++attempt) {
     const std::string sw = tetgen_switches(o);
-    RawMesh raw = run_tetgen(in, sw, opt.verbose);
+    RawMesh raw = run_tetgen(in, sw, opt.verbose, opt.time_limit_seconds);
     check_point_budget(raw, s, opt, sw);
     TetMesh m = to_tet_mesh(raw, sw);
     if (switches) *switches = sw;

@@ -55,6 +55,13 @@ struct TetOptions {
   //! and tetrahedralize() refuses it (LimitExceeded) instead of returning
   //! it.
   std::size_t max_added_points = 0;
+  //! Seconds each TetGen run may take; 0 = no limit. The point budget
+  //! bounds the points TetGen adds, not a loop that adds none: on a
+  //! remeshed double torus TetGen sat for 14 minutes in "splitting
+  //! encroached subfaces" with 628 points added. At the limit TetGen is
+  //! stopped (it runs in a child process) and tetrahedralize() throws
+  //! LimitExceeded.
+  double time_limit_seconds = 0;
   //! Print TetGen's own output.
   bool verbose = false;
   //! Where the mesh must be finer than edge_size (or than no bound): the
@@ -123,7 +130,7 @@ double zone_tets_estimate(const TetOptions& opt, double far, double reach,
 //! `flat_removed`, when given, receives how many. One inside the solid
 //! stays (smoothing moves its nodes apart).
 //! \throw BackendError naming TetGen's error; LimitExceeded when TetGen
-//! used all of opt.max_added_points
+//! used all of opt.max_added_points or ran out of opt.time_limit_seconds
 TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt = {},
                        std::string* switches = nullptr,
                        std::size_t* flat_removed = nullptr);

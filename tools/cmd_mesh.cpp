@@ -305,6 +305,10 @@ void check_mesh3_options(const Args& a) {
       throw UsageError(std::string("--") + o +
                        " is TetGen's: Mesh_3 has no dihedral criterion (its "
                        "perturber and exuder remove slivers)");
+  if (a.has("tetgen-time-limit"))
+    throw UsageError(
+        "--tetgen-time-limit is TetGen's: Mesh_3's optimisers have their own "
+        "limits (20 s each)");
   if (a.has("radius-edge") && !(a.real("radius-edge") > 2))
     throw UsageError(
         "--radius-edge must be > 2 with --mesher cgal (Mesh_3 terminates "
@@ -345,10 +349,11 @@ TetMesh make_tets(const TriSurface& s, const TetOptions& opt, const Args& a,
     tets = tetrahedralize(s, opt, &switches, &flat);
   } catch (const LimitExceeded& e) {
     throw InvalidInput(format(
-        "%s: the budget of --max-hexes %lld (one added point per %g hexes); "
-        "remesh the surface (--remesh), relax the quality bound "
-        "(--radius-edge 2) or raise --max-hexes",
-        e.what(), a.integer("max-hexes"), kHexesPerAddedPoint));
+        "%s; the bounds are --max-hexes %lld (one added point per %g "
+        "hexes) and --tetgen-time-limit %g s: remesh the surface (--remesh), "
+        "relax the quality bound (--radius-edge 2) or raise them",
+        e.what(), a.integer("max-hexes"), kHexesPerAddedPoint,
+        a.real("tetgen-time-limit")));
   }
   std::string what = count(tets.num_tets(), "tets") + ", " +
                      count(tets.num_nodes(), "nodes") + " (tetgen -" +
@@ -406,6 +411,7 @@ TetOptions tet_options(const Args& a) {
   opt.min_dihedral = a.real("min-dihedral");
   opt.max_dihedral = a.real("max-dihedral");
   opt.verbose = a.has("verbose");
+  opt.time_limit_seconds = a.real("tetgen-time-limit");
   opt.max_added_points = static_cast<std::size_t>(std::max(
       1.0, static_cast<double>(a.integer("max-hexes")) / kHexesPerAddedPoint));
   for (const auto& z : a.all("size")) try {
@@ -652,6 +658,14 @@ const Register reg_mesh(Command{
                   "while it runs, the tets counted after it",
           .def = "20000000",
           .min = 1},
+         {.name = "tetgen-time-limit",
+          .type = Type::Real,
+          .meta = "S",
+          .help = "stop TetGen after S seconds and refuse (0: no limit); "
+                  "its point budget bounds the points it adds, not a "
+                  "refinement loop that adds none",
+          .def = "600",
+          .min = 0},
          {.name = "grade",
           .help = "after smoothing, coarsen the rest (the hexes outside every "
                   "--size zone) towards --coarsen-ratio by 2-, 4- and 8-hex "

@@ -70,12 +70,20 @@ check "--max-hexes (edge size): no file at all" empty "$N"
 # above the estimate from its 446 triangles: TetGen's budget of one point
 # per 16 hexes stops it, and past the budget the exact count refuses
 expect_exit 1 "--max-hexes: TetGen's point budget" "$N/x.tth" \
-  "added its whole budget of 1000 points .* smallest angle is .* --max-hexes 16000" -- \
+  "added its whole budget of 1000 points .* smallest angle is .* --max-hexes 16000 " -- \
   "$TTHEX" mesh "$DATA/joint.off" -o "$N/x.tth" --max-hexes 16000 --json "$N/x.json"
 expect_exit 1 "--max-hexes: the exact count after TetGen" "$N/x.tth" \
   "made 22900 tets, 9.16e\\+04 hexes, more than --max-hexes 88000" -- \
   "$TTHEX" mesh "$DATA/joint.off" -o "$N/x.tth" --max-hexes 88000 --json "$N/x.json"
 check "--max-hexes after TetGen: no file at all" empty "$N"
+# TetGen's time limit: the fandisk takes TetGen 1.5-3 s
+expect_exit 1 "--tetgen-time-limit" "$N/x.tth" "stopped after 0.2 s, its time limit.*--tetgen-time-limit 0.2 s" -- \
+  "$TTHEX" mesh "$DATA/fandisk.off" -o "$N/x.tth" --tetgen-time-limit 0.2 --json "$N/x.json"
+check "--tetgen-time-limit: no file at all" empty "$N"
+expect_exit 2 "--tetgen-time-limit -1" "$N/x.tth" "tetgen-time-limit" -- \
+  "$TTHEX" mesh "$DATA/cube.off" -o "$N/x.tth" --tetgen-time-limit -1
+expect_exit 2 "--tetgen-time-limit with --mesher cgal" "$N/x.tth" "TetGen's" -- \
+  "$TTHEX" mesh "$DATA/cube.off" -o "$N/x.tth" --mesher cgal --tetgen-time-limit 10
 for v in 0 180 -5 abc; do
   expect_exit 2 "--feature-angle $v" "$N/x.tth" "feature-angle" -- \
     "$TTHEX" mesh "$DATA/cube.off" -o "$N/x.tth" --remesh --feature-angle "$v"

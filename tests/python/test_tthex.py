@@ -108,6 +108,8 @@ def test_tetgen_point_budget():
     bounded = tthex.tetrahedralize(s, max_added_points=100000)
     assert "S100000" in bounded.report["tetgen_switches"]
     assert np.array_equal(bounded.tets, free.tets)
+    with pytest.raises(tthex.InvalidInput, match="time limit"):
+        tthex.tetrahedralize(s, time_limit_seconds=0.005)
 
 
 def test_mesh3_tetrahedralize():

@@ -88,6 +88,12 @@ TEST(Tetrahedralize, PointBudget) {
   EXPECT_EQ(bounded.num_tets(), free_run.num_tets());
   EXPECT_EQ(bounded.num_nodes(), free_run.num_nodes());
   expect_valid(bounded);
+  // a time limit TetGen cannot meet stops it (the joint takes it ~0.2 s)
+  TetOptions t;
+  t.time_limit_seconds = 0.005;
+  EXPECT_THROW((void)tetrahedralize(s, t), LimitExceeded);
+  t.time_limit_seconds = -1;
+  EXPECT_THROW((void)tetrahedralize(s, t), InvalidInput);
 }
 
 struct TetCase {
