@@ -14,6 +14,14 @@ namespace tthex {
 struct TriSurface {
   std::vector<Point> points;
   std::vector<std::array<std::uint32_t, 3>> triangles;
+  //! An OFF file's faces as read, when one of them has more than 3
+  //! vertices (else empty); `triangles` is their fan split. TetGen meshes
+  //! each polygon as one facet and triangulates it itself: a fan-split
+  //! polygon's needles make TetGen's quality refinement cascade (the double
+  //! torus: 18,402 tets from its polygons, 2.4M from their fans). Their
+  //! orientation is not kept in step with the triangles' (TetGen needs
+  //! none); an operation that makes a new surface leaves them empty.
+  std::vector<std::vector<std::uint32_t>> polygons;
 };
 
 //! Reads .stl (ASCII or binary, decided by the size 84 + 50n) or .off

@@ -531,12 +531,16 @@ TriSurface read_off(const std::string& path) {
   for (std::uint64_t v = 0; v < nv; ++v)
     s.points.push_back(read_off_vertex(path, in, v, nv));
   std::vector<std::uint32_t> poly;
+  bool polygons = false;
   for (std::uint64_t f = 0; f < nf; ++f) {
     read_off_face(path, in, f, nf, nv, poly);
     // Fan split (exact for convex polygons, which OFF files hold in practice).
     for (std::size_t i = 1; i + 1 < poly.size(); ++i)
       s.triangles.push_back({poly[0], poly[i], poly[i + 1]});
+    polygons = polygons || poly.size() > 3;
+    s.polygons.push_back(poly);
   }
+  if (!polygons) s.polygons.clear();
   if (in.next())
     fail_line(path, in.line_no,
               "unexpected content after the last face (the header declares " +

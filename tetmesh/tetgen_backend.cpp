@@ -363,7 +363,8 @@ double volume_bound(const TetOptions& opt) {
 
 // The TetGen input: only the points that triangles use (TetGen would insert
 // any other point inside the solid as a node), facets numbered from 0.
-void fill_input(const TriSurface& s, tetgenio& in) {
+// One facet of `in` per polygon of s (polygons), else per triangle.
+void fill_input(const TriSurface& s, tetgenio& in, bool polygons) {
   std::vector<int> new_id(s.points.size(), -1);
   std::vector<std::uint32_t> old_id;
   for (const auto& t : s.triangles)
@@ -378,19 +379,23 @@ void fill_input(const TriSurface& s, tetgenio& in) {
   for (std::size_t i = 0; i < old_id.size(); ++i)
     for (int c = 0; c < 3; ++c)
       in.pointlist[3 * i + c] = s.points[old_id[i]][c];
-  in.numberoffacets = static_cast<int>(s.triangles.size());
-  in.facetlist = new tetgenio::facet[s.triangles.size()];
-  in.facetmarkerlist = new int[s.triangles.size()];
-  for (std::size_t f = 0; f < s.triangles.size(); ++f) {
+  const std::size_t nf = polygons ? s.polygons.size() : s.triangles.size();
+  in.numberoffacets = static_cast<int>(nf);
+  in.facetlist = new tetgenio::facet[nf];
+  in.facetmarkerlist = new int[nf];
+  for (std::size_t f = 0; f < nf; ++f) {
+    const std::uint32_t* v =
+        polygons ? s.polygons[f].data() : s.triangles[f].data();
+    const std::size_t n = polygons ? s.polygons[f].size() : 3;
     tetgenio::facet& fc = in.facetlist[f];
     tetgenio::init(&fc);
     fc.numberofpolygons = 1;
     fc.polygonlist = new tetgenio::polygon[1];
     tetgenio::init(&fc.polygonlist[0]);
-    fc.polygonlist[0].numberofvertices = 3;
-    fc.polygonlist[0].vertexlist = new int[3];
-    for (int k = 0; k < 3; ++k)
-      fc.polygonlist[0].vertexlist[k] = new_id[s.triangles[f][k]];
+    fc.polygonlist[0].numberofvertices = static_cast<int>(n);
+    fc.polygonlist[0].vertexlist = new int[n];
+    for (std::size_t k = 0; k < n; ++k)
+      fc.polygonlist[0].vertexlist[k] = new_id[v[k]];
     in.facetmarkerlist[f] = 1;
   }
 }
@@ -542,30 +547,28 @@ void check_point_budget(const RawMesh& raw, const TriSurface& s,
       "; small angles make TetGen refine far past the sizes asked)");
 }
 
-}  // namespace
-
-std::string tetgen_switches(const TetOptions& opt) {
-  std::string sw = "pz";  // PLC input, zero-based numbering
-  if (opt.radius_edge > 0) {
-    sw.append(1, 'q').append(fmt(opt.radius_edge));
-    if (opt.min_dihedral > 0) sw.append(1, '/').append(fmt(opt.min_dihedral));
+// Whether s's polygons can be TetGen's facets: each a loop of 3 or more
+// vertices of s, their fan split the triangles (the polygons of a surface
+// whose triangles were changed since are ignored).
+bool use_polygons(const TriSurface& s) {
+  if (s.polygons.empty()) return false;
+  std::size_t fan = 0;
+  for (const auto& p : s.polygons) {
+    if (p.size() < 3) return false;
+    for (std::uint32_t v : p)
+      if (v >= s.points.size()) return false;
+    fan += p.size() - 2;
   }
-  if (const double a = volume_bound(opt); a > 0)
-    sw.append(1, 'a').append(fmt(a));
-  if (opt.max_added_points > 0)  // TetGen's budget is an int
-    sw.append(1, 'S').append(std::to_string(std::min<std::size_t>(
-        opt.max_added_points, std::numeric_limits<int>::max())));
-  sw.append(1, 'O').append(std::to_string(opt.optimize_level));
-  if (opt.max_dihedral > 0) sw.append("o/").append(fmt(opt.max_dihedral));
-  sw.append(1, opt.verbose ? 'V' : 'Q');
-  return sw;
+  return fan == s.triangles.size();
 }
 
-TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt,
-                       std::string* switches, std::size_t* flat_removed) {
-  validate(s, opt);
+// tetrahedralize() with one facet per polygon of s (polygons) or per
+// triangle.
+TetMesh tetrahedralize_facets(const TriSurface& s, const TetOptions& opt,
+                              bool polygons, std::string* switches,
+                              std::size_t* flat_removed) {
   tetgenio in;
-  fill_input(s, in);
+  fill_input(s, in, polygons);
   if (!opt.zones.empty()) {
     g_sizing = &opt;
     in.tetunsuitable = &size_unsuitable;
@@ -592,6 +595,37 @@ TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt,
       o.optimize_level = 0;
     }
   }
+}
+
+}  // namespace
+
+std::string tetgen_switches(const TetOptions& opt) {
+  std::string sw = "pz";  // PLC input, zero-based numbering
+  if (opt.radius_edge > 0) {
+    sw.append(1, 'q').append(fmt(opt.radius_edge));
+    if (opt.min_dihedral > 0) sw.append(1, '/').append(fmt(opt.min_dihedral));
+  }
+  if (const double a = volume_bound(opt); a > 0)
+    sw.append(1, 'a').append(fmt(a));
+  if (opt.max_added_points > 0)  // TetGen's budget is an int
+    sw.append(1, 'S').append(std::to_string(std::min<std::size_t>(
+        opt.max_added_points, std::numeric_limits<int>::max())));
+  sw.append(1, 'O').append(std::to_string(opt.optimize_level));
+  if (opt.max_dihedral > 0) sw.append("o/").append(fmt(opt.max_dihedral));
+  sw.append(1, opt.verbose ? 'V' : 'Q');
+  return sw;
+}
+
+TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt,
+                       std::string* switches, std::size_t* flat_removed) {
+  validate(s, opt);
+  if (use_polygons(s)) try {
+      return tetrahedralize_facets(s, opt, true, switches, flat_removed);
+    } catch (const BackendError&) {
+      // TetGen refused the polygons as facets (too far from planar for its
+      // facet triangulation): their fan split, which passed the solid check
+    }
+  return tetrahedralize_facets(s, opt, false, switches, flat_removed);
 }
 
 }  // namespace tthex

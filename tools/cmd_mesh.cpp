@@ -631,7 +631,8 @@ const Register reg_mesh(Command{
          {.name = "keep-surface",
           .help =
               "mesh the input triangles exactly as they are (the default: the "
-              "boundary matches the input node for node)"},
+              "boundary matches the input node for node; an OFF's polygons "
+              "are TetGen's facets, which it triangulates itself)"},
          {.name = "feature-angle",
           .type = Type::Real,
           .meta = "DEG",

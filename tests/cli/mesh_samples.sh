@@ -4,14 +4,12 @@
 source "$(dirname "$0")/lib.sh"
 # The input triangles as they are (--keep-surface): this is about TetGen,
 # the dicing and the formats; remesh_cli.sh tests the remeshing.
-# the double torus's fan-split polygons are not planar: TetGen -q1.2 makes
-# 2.5M tets of it (90 s), so it is meshed with a looser quality bound here
+# (the double torus's polygons are TetGen's facets: their fan split made
+# TetGen -q1.2 refine to 2.4M tets)
 for f in "$DATA"/cube.off "$DATA"/cross.off "$DATA"/joint.off "$DATA"/fandisk.off \
          "$DATA"/double-torus-example.off "$DATA"/hinge.stl "$DATA"/part1.stl; do
   n=$(basename "$f"); n=${n%.*}
-  extra=()
-  [ "$n" = double-torus-example ] && extra=(--radius-edge 2)
-  if ! "$TTHEX" mesh "$f" -o "$WORK/$n.vtu" --tets "$WORK/${n}_tets.vtu" --json "$WORK/$n.json" --no-smooth --keep-surface "${extra[@]}" >"$WORK/$n.log" 2>&1; then
+  if ! "$TTHEX" mesh "$f" -o "$WORK/$n.vtu" --tets "$WORK/${n}_tets.vtu" --json "$WORK/$n.json" --no-smooth --keep-surface >"$WORK/$n.log" 2>&1; then
     bad "mesh $n: $(tail -1 "$WORK/$n.log")"; continue
   fi
   tets=$(json_get "$WORK/$n.json" tets); hexes=$(json_get "$WORK/$n.json" hexes)

@@ -140,6 +140,19 @@ TEST(ReadOff, QuadsAreFanSplit) {
   EXPECT_EQ(s.points.size(), 231u);
   EXPECT_EQ(s.triangles.size(),
             466u);  // 202 quads, 12 pentagons, 4 hexagons, 2 heptagons
+  // the polygons as read, for TetGen's facets; the fan is theirs
+  ASSERT_EQ(s.polygons.size(), 220u);
+  std::size_t fan = 0;
+  for (std::size_t f = 0, t = 0; f < s.polygons.size(); ++f) {
+    const auto& p = s.polygons[f];
+    fan += p.size() - 2;
+    for (std::size_t i = 1; i + 1 < p.size(); ++i, ++t)
+      EXPECT_EQ(s.triangles[t],
+                (std::array<std::uint32_t, 3>{p[0], p[i], p[i + 1]}));
+  }
+  EXPECT_EQ(fan, s.triangles.size());
+  // a surface of triangles alone keeps none
+  EXPECT_TRUE(read_off(data("cube.off")).polygons.empty());
 }
 
 TEST(ReadOff, VariantsCommentsAndCountsOnHeaderLine) {

@@ -96,6 +96,27 @@ TEST(Tetrahedralize, PointBudget) {
   EXPECT_THROW((void)tetrahedralize(s, t), InvalidInput);
 }
 
+// An OFF's polygons are TetGen's facets: the double torus's fan-split
+// polygons (needles of 0.08 deg) made TetGen add 498k points; its polygons
+// take a few thousand, for the same volume (the polygons are planar to
+// 4e-7 of the diagonal). A surface whose triangles no longer are the
+// polygons' fan gets the triangles: with a budget of 20,000 points, which
+// the fan needs far more than, that run is refused.
+TEST(Tetrahedralize, OffPolygonsAreFacets) {
+  const TriSurface s = solid("double-torus-example.off");
+  ASSERT_FALSE(s.polygons.empty());
+  TetOptions o;
+  o.max_added_points = 20000;
+  const TetMesh m = tetrahedralize(s, o);
+  expect_valid(m);
+  EXPECT_LT(m.num_nodes(), 10000u);
+  EXPECT_NEAR(m.total_volume(), std::abs(signed_volume(s)),
+              1e-6 * std::abs(signed_volume(s)));
+  TriSurface changed = s;
+  changed.polygons.pop_back();
+  EXPECT_THROW((void)tetrahedralize(changed, o), LimitExceeded);
+}
+
 struct TetCase {
   const char* file;
   double radius_edge;  // TetGen -q (0: no quality refinement)
