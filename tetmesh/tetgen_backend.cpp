@@ -552,14 +552,22 @@ void check_point_budget(const RawMesh& raw, const TriSurface& s,
 // whose triangles were changed since are ignored).
 bool use_polygons(const TriSurface& s) {
   if (s.polygons.empty()) return false;
-  std::size_t fan = 0;
+  const auto sorted = [](std::array<std::uint32_t, 3> t) {
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  std::size_t t = 0;
   for (const auto& p : s.polygons) {
     if (p.size() < 3) return false;
     for (std::uint32_t v : p)
       if (v >= s.points.size()) return false;
-    fan += p.size() - 2;
+    // the fan's triangles, in either orientation (the solid check may flip)
+    for (std::size_t i = 1; i + 1 < p.size(); ++i, ++t)
+      if (t >= s.triangles.size() ||
+          sorted(s.triangles[t]) != sorted({p[0], p[i], p[i + 1]}))
+        return false;
   }
-  return fan == s.triangles.size();
+  return t == s.triangles.size();
 }
 
 // tetrahedralize() with one facet per polygon of s (polygons) or per

@@ -115,6 +115,9 @@ TEST(Tetrahedralize, OffPolygonsAreFacets) {
   TriSurface changed = s;
   changed.polygons.pop_back();
   EXPECT_THROW((void)tetrahedralize(changed, o), LimitExceeded);
+  changed = s;  // the same count of triangles, but not the polygons' fan
+  std::swap(changed.triangles[0], changed.triangles[5]);
+  EXPECT_THROW((void)tetrahedralize(changed, o), LimitExceeded);
 }
 
 struct TetCase {
