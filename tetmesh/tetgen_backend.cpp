@@ -59,6 +59,12 @@ std::string fmt(double v) {
   return std::string(buf, r.ptr);
 }
 
+// TetGen's -S budget: its counter is an int.
+std::size_t point_budget(const TetOptions& opt) {
+  return std::min<std::size_t>(opt.max_added_points,
+                               std::numeric_limits<int>::max());
+}
+
 std::string fmt3(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", v);
@@ -528,20 +534,21 @@ double smallest_angle_deg(const TriSurface& s, std::size_t& where) {
 
 // A run that used all of -S's points stopped refining before its bounds
 // held: refused, with the surface's smallest angle, the usual cause.
-void check_point_budget(const RawMesh& raw, const TriSurface& s,
-                        const TetOptions& opt, const std::string& sw) {
+// `given`: the points TetGen was given (fill_input() passes only those the
+// triangles use).
+void check_point_budget(const RawMesh& raw, std::int64_t given,
+                        const TriSurface& s, const TetOptions& opt,
+                        const std::string& sw) {
   if (opt.max_added_points == 0) return;
-  const auto added = static_cast<std::size_t>(std::max<std::int64_t>(
-      0, raw.np - static_cast<std::int64_t>(s.points.size())));
-  if (added < std::min<std::size_t>(opt.max_added_points,
-                                    std::numeric_limits<int>::max()))
-    return;
+  const auto added =
+      static_cast<std::size_t>(std::max<std::int64_t>(0, raw.np - given));
+  if (added < point_budget(opt)) return;
   std::size_t where = 0;
   const double angle = smallest_angle_deg(s, where);
   throw LimitExceeded(
       "TetGen (-" + sw + ") added its whole budget of " +
-      std::to_string(added) + " points to the " +
-      std::to_string(s.points.size()) + " of the surface before its bounds " +
+      std::to_string(added) + " points to the " + std::to_string(given) +
+      " of the surface before its bounds " +
       "held (the surface's smallest angle is " + fmt3(angle) +
       " deg, in triangle " + std::to_string(where) +
       "; small angles make TetGen refine far past the sizes asked)");
@@ -587,7 +594,7 @@ TetMesh tetrahedralize_facets(const TriSurface& s, const TetOptions& opt,
   for (int attempt = 0;; ++attempt) {
     const std::string sw = tetgen_switches(o);
     RawMesh raw = run_tetgen(in, sw, opt.verbose, opt.time_limit_seconds);
-    check_point_budget(raw, s, opt, sw);
+    check_point_budget(raw, in.numberofpoints, s, opt, sw);
     TetMesh m = to_tet_mesh(raw, sw);
     if (switches) *switches = sw;
     const double vmax = bound > 0 ? max_tet_volume(m) : 0;
@@ -615,9 +622,8 @@ std::string tetgen_switches(const TetOptions& opt) {
   }
   if (const double a = volume_bound(opt); a > 0)
     sw.append(1, 'a').append(fmt(a));
-  if (opt.max_added_points > 0)  // TetGen's budget is an int
-    sw.append(1, 'S').append(std::to_string(std::min<std::size_t>(
-        opt.max_added_points, std::numeric_limits<int>::max())));
+  if (opt.max_added_points > 0)
+    sw.append(1, 'S').append(std::to_string(point_budget(opt)));
   sw.append(1, 'O').append(std::to_string(opt.optimize_level));
   if (opt.max_dihedral > 0) sw.append("o/").append(fmt(opt.max_dihedral));
   sw.append(1, opt.verbose ? 'V' : 'Q');
