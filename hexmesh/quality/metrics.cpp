@@ -411,6 +411,14 @@ std::vector<HexQuality> compute_quality(const HexMesh& m,
   return out;
 }
 
+void for_each_hex_quality(
+    const HexMesh& m, const QualityOptions& opt,
+    const std::function<void(std::size_t, const HexQuality&)>& f) {
+  for_live_cells(m, opt.threads, [&](std::size_t i, const HexPoints& x) {
+    f(i, hex_quality(x));
+  });
+}
+
 std::vector<double> compute_scaled_jacobian(const HexMesh& m,
                                             const QualityOptions& opt) {
   std::vector<double> out(m.num_cells());

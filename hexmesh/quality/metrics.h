@@ -28,6 +28,7 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -159,6 +160,13 @@ struct QualityOptions {
 //! Metrics of every live cell in cell-id order (row i = i-th live cell).
 std::vector<HexQuality> compute_quality(const HexMesh& m,
                                         const QualityOptions& opt = {});
+//! Calls f(row, metrics) for every live cell (row i = i-th live cell),
+//! from `opt.threads` threads at once (each row once; f must be safe to call
+//! concurrently for different rows): the metrics without the 168 bytes per
+//! cell that compute_quality() keeps, for callers that reduce them.
+void for_each_hex_quality(
+    const HexMesh& m, const QualityOptions& opt,
+    const std::function<void(std::size_t, const HexQuality&)>& f);
 //! Scaled Jacobian of every live cell in cell-id order.
 std::vector<double> compute_scaled_jacobian(const HexMesh& m,
                                             const QualityOptions& opt = {});

@@ -14,6 +14,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 
@@ -66,24 +67,38 @@ SmoothMethod parse_smooth_method(std::string_view n) {
 }
 
 SmoothQuality smooth_quality(const HexMesh& m, unsigned threads) {
-  const std::vector<HexQuality> q = compute_quality(m, {.threads = threads});
+  // Per cell only what the summary sums (17 bytes, not HexQuality's 168):
+  // the report after smoothing runs at the run's memory peak. The sums run
+  // in row order afterwards, so they do not depend on the thread count.
+  enum : std::uint8_t { kInverted = 1, kDp = 2, kOutside = 4 };
+  const std::size_t cells = m.num_cells();
+  std::vector<double> sj(cells), vol(cells);
+  std::vector<std::uint8_t> flag(cells);
+  for_each_hex_quality(
+      m, {.threads = threads}, [&](std::size_t i, const HexQuality& h) {
+        sj[i] = h.scaled_jacobian;
+        vol[i] = h.volume;
+        const bool dp = is_dp_nonpositive(h);
+        flag[i] = static_cast<std::uint8_t>(
+            (is_inverted(h) ? kInverted : 0) | (dp ? kDp : 0) |
+            (dp || outside_thesis_aspect(h) || outside_thesis_skew(h) ? kOutside
+                                                                      : 0));
+      });
   SmoothQuality r;
-  r.elements = q.size();
-  if (q.empty()) return r;
+  r.elements = cells;
+  if (cells == 0) return r;
   r.min_scaled_jacobian = std::numeric_limits<double>::infinity();
   double sum = 0;
-  for (const HexQuality& h : q) {
-    r.min_scaled_jacobian = std::min(r.min_scaled_jacobian, h.scaled_jacobian);
-    sum += h.scaled_jacobian;
-    if (is_inverted(h)) ++r.inverted;
-    const bool dp = is_dp_nonpositive(h);
-    if (dp) ++r.dp_nonpositive;
-    if (dp || outside_thesis_aspect(h) || outside_thesis_skew(h))
-      ++r.outside_tolerance;
-    if (h.scaled_jacobian < 0.2) ++r.scaled_jacobian_below_0_2;
-    r.volume += h.volume;
+  for (std::size_t i = 0; i < cells; ++i) {
+    r.min_scaled_jacobian = std::min(r.min_scaled_jacobian, sj[i]);
+    sum += sj[i];
+    if (flag[i] & kInverted) ++r.inverted;
+    if (flag[i] & kDp) ++r.dp_nonpositive;
+    if (flag[i] & kOutside) ++r.outside_tolerance;
+    if (sj[i] < 0.2) ++r.scaled_jacobian_below_0_2;
+    r.volume += vol[i];
   }
-  const double n = static_cast<double>(q.size());
+  const double n = static_cast<double>(cells);
   r.mean_scaled_jacobian = sum / n;
   r.dp_nonpositive_pct = 100.0 * static_cast<double>(r.dp_nonpositive) / n;
   r.outside_tolerance_pct =
@@ -695,18 +710,10 @@ void run_joint_polish(OptRun& o, SmoothReport& r) {
           .count();
 }
 
-}  // namespace
-
-SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
-  if (opt.iterations < 0) throw InvalidInput("smooth: iterations must be >= 0");
-  if (!(opt.weight >= 0 && opt.weight <= 1))
-    throw InvalidInput("smooth: weight must be in [0, 1]");
-  if (!(opt.joint_target > -1 && opt.joint_target <= 1))
-    throw InvalidInput("smooth: joint_target must be in (-1, 1]");
-  if (!m.has_adjacency()) m.build_adjacency();
-  SmoothReport r;
-  r.method = opt.method;
-  r.before = smooth_quality(m, opt.threads);
+// The smoothing itself, between the two quality reports: the engine and the
+// optimiser's arrays (about 150 bytes per hex) are freed when it returns,
+// before the report after smoothing allocates its own.
+void run_smoother(HexMesh& m, const SmoothOptions& opt, SmoothReport& r) {
   const auto t0 = std::chrono::steady_clock::now();
   Engine e(m, opt);
   const auto colours = e.colour();
@@ -765,6 +772,21 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
   const auto t2 = std::chrono::steady_clock::now();
   r.sweep_seconds = std::chrono::duration<double>(t2 - t1).count();
   r.seconds = std::chrono::duration<double>(t2 - t0).count();
+}
+
+}  // namespace
+
+SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
+  if (opt.iterations < 0) throw InvalidInput("smooth: iterations must be >= 0");
+  if (!(opt.weight >= 0 && opt.weight <= 1))
+    throw InvalidInput("smooth: weight must be in [0, 1]");
+  if (!(opt.joint_target > -1 && opt.joint_target <= 1))
+    throw InvalidInput("smooth: joint_target must be in (-1, 1]");
+  if (!m.has_adjacency()) m.build_adjacency();
+  SmoothReport r;
+  r.method = opt.method;
+  r.before = smooth_quality(m, opt.threads);
+  run_smoother(m, opt, r);
   r.after = smooth_quality(m, opt.threads);
   r.volume_change = r.after.volume - r.before.volume;
   r.volume_change_rel =

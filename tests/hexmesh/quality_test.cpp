@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -403,6 +404,22 @@ TEST(MeshQuality, ThreadsGiveIdenticalResults) {
     ASSERT_EQ(one.size(), many.size());
     EXPECT_EQ(
         std::memcmp(one.data(), many.data(), one.size() * sizeof(HexQuality)),
+        0)
+        << t;
+  }
+  // the visitor gives each row once, with compute_quality()'s metrics
+  for (unsigned t : {1u, 2u}) {
+    std::vector<HexQuality> seen(one.size());
+    std::vector<int> visits(one.size(), 0);
+    for_each_hex_quality(m, {.threads = t},
+                         [&](std::size_t i, const HexQuality& h) {
+                           seen[i] = h;
+                           ++visits[i];  // rows are distinct: no race
+                         });
+    EXPECT_EQ(std::count(visits.begin(), visits.end(), 1),
+              static_cast<std::ptrdiff_t>(one.size()));
+    EXPECT_EQ(
+        std::memcmp(one.data(), seen.data(), one.size() * sizeof(HexQuality)),
         0)
         << t;
   }

@@ -504,7 +504,8 @@ HexMesh coarsened_cross() {
 struct Reported {
   std::size_t inverted = 0, dp_nonpositive = 0;
   std::size_t corner_nonpositive = 0;  // detj_corner_min <= 0
-  double min_sj = 0;
+  std::size_t below_0_2 = 0, cells = 0;
+  double min_sj = 0, mean_sj = 0, volume = 0;
 };
 Reported reported(const HexMesh& m) {
   const std::vector<HexQuality> q = compute_quality(m);
@@ -516,7 +517,12 @@ Reported reported(const HexMesh& m) {
   for (const HexQuality& h : q) {
     if (!(h.detj_corner_min > 0)) ++r.corner_nonpositive;
     r.min_sj = std::min(r.min_sj, h.scaled_jacobian);
+    r.mean_sj += h.scaled_jacobian;
+    r.volume += h.volume;
+    if (h.scaled_jacobian < 0.2) ++r.below_0_2;
   }
+  r.cells = q.size();
+  r.mean_sj /= static_cast<double>(q.size());
   for (const MetricStats& ms : s.metrics) {
     if (ms.name != "scaled_jacobian") continue;
     EXPECT_EQ(ms.min, r.min_sj);
@@ -563,6 +569,11 @@ TEST(Smooth, CoarsenedDicedMeshKeepsEveryCorner) {
     EXPECT_EQ(r.after.inverted, after.inverted) << what;
     EXPECT_EQ(r.after.dp_nonpositive, after.dp_nonpositive) << what;
     EXPECT_EQ(r.after.min_scaled_jacobian, after.min_sj) << what;
+    // summed in the same order, so to the bit (the mesh has dead cells)
+    EXPECT_EQ(r.after.elements, after.cells) << what;
+    EXPECT_EQ(r.after.mean_scaled_jacobian, after.mean_sj) << what;
+    EXPECT_EQ(r.after.volume, after.volume) << what;
+    EXPECT_EQ(r.after.scaled_jacobian_below_0_2, after.below_0_2) << what;
     EXPECT_NEAR(r.volume_change_rel, 0, 1e-12) << what;
     // every hanging node still at its edge's midpoint / face's centre
     for (std::size_t c = 0; c < m.num_cell_slots(); ++c) {
