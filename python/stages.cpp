@@ -148,13 +148,13 @@ void bind_tet_stages(py::module_& m) {
                      .grading = grading};
         for (const auto& z : sizes)
           o.zones.push_back(parse_size_zone(z, "sizes"));
-        std::string switches;
-        std::size_t flat = 0;
-        py::object out = py::cast(run_stage(
-            cb, [&] { return tetrahedralize(s, o, &switches, &flat); }));
+        TetgenReport rep;
+        py::object out =
+            py::cast(run_stage(cb, [&] { return tetrahedralize(s, o, &rep); }));
         py::dict d;
-        d["tetgen_switches"] = switches;
-        d["tets_flat_removed"] = flat;
+        d["tetgen_switches"] = rep.switches;
+        d["tets_flat_removed"] = rep.flat_removed;
+        d["tets_oversized_bisected"] = rep.oversized;
         out.attr("report") = d;
         return out;
       },

@@ -19,9 +19,10 @@
 // address space lazily, so the cost is a few milliseconds.
 //
 // Volume bound: TetGen enforces -a during refinement, but its optimisation
-// (-O, flips and smoothing) then grows some tets by up to ~6 %. When a bound
-// is set and violated, we mesh again with a proportionally smaller bound,
-// and as a last resort with -O0, which keeps the bound exactly.
+// (-O, flips and smoothing) then grows a few tets past it (on the fandisk at
+// -a2e-6, 252 of 481,411, by up to 42 %). Those tets are bisected
+// (tetmesh/bisect.h); only if that does not meet the bound is the surface
+// meshed again with -O0, which keeps the bound exactly.
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -43,6 +44,7 @@
 #include "core/parse.h"
 #include "core/predicates.h"
 #include "core/progress.h"
+#include "tetmesh/bisect.h"
 #include "tetmesh/tetrahedralize.h"
 #include "tetmesh/validate.h"
 
@@ -483,7 +485,7 @@ std::size_t input_vertices(const TetMesh& m, const TriSurface& s) {
 }
 
 // TetGen leaves, rarely, a flat tet against the boundary where two facets
-// are coplanar (joint at -a 1.5e-5: normalized volume 4e-16, two of its
+// are coplanar (joint at -a 9.66e-6: normalized volume 4e-16, two of its
 // faces on the boundary). Its 4 hexes are as flat, and its corners are
 // boundary nodes that smoothing may not move: the dicing check failed on
 // it, smoothed or not. Such a tet is removed as repair_tet_mesh() removes
@@ -580,8 +582,7 @@ bool use_polygons(const TriSurface& s) {
 // tetrahedralize() with one facet per polygon of s (polygons) or per
 // triangle.
 TetMesh tetrahedralize_facets(const TriSurface& s, const TetOptions& opt,
-                              bool polygons, std::string* switches,
-                              std::size_t* flat_removed) {
+                              bool polygons, TetgenReport& rep) {
   tetgenio in;
   fill_input(s, in, polygons);
   if (!opt.zones.empty()) {
@@ -591,24 +592,25 @@ TetMesh tetrahedralize_facets(const TriSurface& s, const TetOptions& opt,
   const double bound = volume_bound(opt);
   TetOptions o = opt;
   o.max_volume = bound;
-  for (int attempt = 0;; ++attempt) {
+  for (;;) {
     const std::string sw = tetgen_switches(o);
     RawMesh raw = run_tetgen(in, sw, opt.verbose, opt.time_limit_seconds);
     check_point_budget(raw, in.numberofpoints, s, opt, sw);
     TetMesh m = to_tet_mesh(raw, sw);
-    if (switches) *switches = sw;
-    const double vmax = bound > 0 ? max_tet_volume(m) : 0;
-    if (bound <= 0 || vmax <= bound || o.optimize_level == 0) {
-      const std::size_t flat = remove_flat_tets(m, input_vertices(m, s));
-      if (flat_removed) *flat_removed = flat;
+    rep = {.switches = sw};
+    bool within =
+        bound <= 0 || o.optimize_level == 0 || max_tet_volume(m) <= bound;
+    if (!within) {
+      const BisectStats b = bisect_oversized(m, {.max_volume = bound});
+      rep.oversized = b.over;
+      rep.bisected_edges = b.edges;
+      within = b.met;
+    }
+    if (within) {
+      rep.flat_removed = remove_flat_tets(m, input_vertices(m, s));
       return m;
     }
-    if (attempt < 2) {
-      o.max_volume *= std::min(0.95, 0.98 * bound / vmax);
-    } else {
-      o.max_volume = bound;  // no optimisation: the bound holds exactly
-      o.optimize_level = 0;
-    }
+    o.optimize_level = 0;  // no optimisation: the bound holds exactly
   }
 }
 
@@ -631,15 +633,17 @@ std::string tetgen_switches(const TetOptions& opt) {
 }
 
 TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt,
-                       std::string* switches, std::size_t* flat_removed) {
+                       TetgenReport* report) {
   validate(s, opt);
+  TetgenReport scratch;
+  TetgenReport& rep = report ? *report : scratch;
   if (use_polygons(s)) try {
-      return tetrahedralize_facets(s, opt, true, switches, flat_removed);
+      return tetrahedralize_facets(s, opt, true, rep);
     } catch (const BackendError&) {
       // TetGen refused the polygons as facets (too far from planar for its
       // facet triangulation): their fan split, which passed the solid check
     }
-  return tetrahedralize_facets(s, opt, false, switches, flat_removed);
+  return tetrahedralize_facets(s, opt, false, rep);
 }
 
 }  // namespace tthex

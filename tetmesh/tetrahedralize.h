@@ -86,7 +86,7 @@ SizeZone parse_size_zone(const std::string& spec,
 //! the mesh had 3-4 times the tets asked for. The bound is therefore this
 //! many regular tets' volumes; on the cube it gives mean edges of 0.95-1.03
 //! h for h from 0.08 to 0.25 of its side 2 (docs/meshing.md).
-inline constexpr double kRegularTetsPerBound = 3.0;
+inline constexpr double kRegularTetsPerBound = 2.5;
 
 //! The volume bound (TetGen -a, and the size zones' pointwise rule) whose
 //! tets come out with mean edge about h.
@@ -118,22 +118,29 @@ bool zone_reaches_solid(const SizeZone& z, const TriSurface& solid,
 double zone_tets_estimate(const TetOptions& opt, double far, double reach,
                           double tets_per_bound);
 
+//! What tetrahedralize() did besides running TetGen once.
+struct TetgenReport {
+  std::string switches;  //!< TetGen's switches of the run kept
+  //! tets that TetGen's optimisation grew past the volume bound, and the
+  //! edges bisected to bring them under it (tetmesh/bisect.h)
+  std::size_t oversized = 0, bisected_edges = 0;
+  std::size_t flat_removed = 0;  //!< flat boundary tets removed
+};
+
 //! Tetrahedralizes the solid bounded by s, which must be closed and
 //! non-self-intersecting (check with require_solid()). Every tet is
 //! positively oriented. TetGen's failures become BackendError.
-//! When a volume bound is not met after TetGen's optimisation, TetGen runs
-//! again with a tighter -a (at last without -O); `switches`, when given,
-//! receives the switches of the run whose tets are returned.
+//! When a volume bound is not met after TetGen's optimisation, the tets
+//! over it are bisected (bisect_oversized()); only if that fails does TetGen
+//! run again, without -O.
 //! A flat tet (normalized volume under 1e-10, flat to rounding) that TetGen
 //! leaves against the boundary is removed, as repair_tet_mesh() removes one
-//! (its 4 hexes could not be valid, and smoothing may not move its nodes);
-//! `flat_removed`, when given, receives how many. One inside the solid
-//! stays (smoothing moves its nodes apart).
+//! (its 4 hexes could not be valid, and smoothing may not move its nodes).
+//! One inside the solid stays (smoothing moves its nodes apart).
 //! \throw BackendError naming TetGen's error; LimitExceeded when TetGen
 //! used all of opt.max_added_points or ran out of opt.time_limit_seconds
 TetMesh tetrahedralize(const TriSurface& s, const TetOptions& opt = {},
-                       std::string* switches = nullptr,
-                       std::size_t* flat_removed = nullptr);
+                       TetgenReport* report = nullptr);
 
 //! The TetGen switch string that tetrahedralize() uses, for logs.
 std::string tetgen_switches(const TetOptions& opt);

@@ -122,12 +122,12 @@ void check_zones_reach(const TriSurface& s, const TetOptions& topt) {
 
 // The hex-count estimate, 4 hexes per tet, with the tets from two rules
 // measured on the samples (docs/meshing.md): with a volume bound, about
-// 3.5 tets per bound volume (TetGen's refinement leaves most tets well
+// 2.5 tets per bound volume (TetGen's refinement leaves most tets well
 // below the bound, whatever the bound); from the surface
 // alone, about 0.05 n^1.5 tets for n triangles (cube and joint, remeshed:
 // 0.044 and 0.038). The larger one counts. A kept surface with poor
 // triangles can refine far beyond it.
-constexpr double kTetsPerBound = 3.5;
+constexpr double kTetsPerBound = 2.5;
 // TetGen's -S budget from --max-hexes: 4 hexes per tet and about 4.8 tets
 // per point (the double torus: 2,403,696 tets on 498,016 points), so one
 // added point per 16 hexes lets TetGen reach about 1.2 times --max-hexes
@@ -342,11 +342,10 @@ TetMesh make_tets(const TriSurface& s, const TetOptions& opt, const Args& a,
         .add("mesh3_min_dihedral", mr.min_dihedral_deg);
     return tets;
   }
-  std::string switches;
-  std::size_t flat = 0;
+  TetgenReport rep;
   TetMesh tets;
   try {
-    tets = tetrahedralize(s, opt, &switches, &flat);
+    tets = tetrahedralize(s, opt, &rep);
   } catch (const LimitExceeded& e) {
     throw InvalidInput(format(
         "%s; the bounds are --max-hexes %lld (one added point per %g "
@@ -357,14 +356,22 @@ TetMesh make_tets(const TriSurface& s, const TetOptions& opt, const Args& a,
   }
   std::string what = count(tets.num_tets(), "tets") + ", " +
                      count(tets.num_nodes(), "nodes") + " (tetgen -" +
-                     switches + ")";
-  if (flat)
+                     rep.switches + ")";
+  if (rep.oversized)
+    what += format(", %zu grown past the bound by TetGen's -O bisected",
+                   rep.oversized);
+  if (rep.flat_removed)
     what +=
         ", " +
-        count(flat, flat == 1 ? "flat boundary tet" : "flat boundary tets") +
+        count(rep.flat_removed, rep.flat_removed == 1 ? "flat boundary tet"
+                                                      : "flat boundary tets") +
         " removed";
   sum.stage("tetrahedralize", tt.seconds(), what);
-  sum.json().add("tets_flat_removed", flat).add("tetgen_switches", switches);
+  sum.json()
+      .add("tets_flat_removed", rep.flat_removed)
+      .add("tets_oversized_bisected", rep.oversized)
+      .add("tets_bisected_edges", rep.bisected_edges)
+      .add("tetgen_switches", rep.switches);
   return tets;
 }
 
@@ -549,10 +556,10 @@ const Register reg_mesh(Command{
          {.name = "edge-size",
           .type = Type::Real,
           .meta = "H",
-          .help = "target tet edge length: TetGen's volume bound is 3 regular "
-                  "tets of edge H, 3 H^3/(6 sqrt 2), as its refinement leaves "
-                  "tets about a third of the bound: their mean edge comes out "
-                  "near H",
+          .help = "target tet edge length: TetGen's volume bound is 2.5 "
+                  "regular tets of edge H, 2.5 H^3/(6 sqrt 2), as its "
+                  "refinement leaves tets well below the bound: their mean "
+                  "edge comes out near H",
           .min = 0,
           .min_open = true},
          {.name = "size",
@@ -709,11 +716,11 @@ const Register reg_mesh(Command{
         "features kept as "
         "polylines, each patch between features with its own edge length from "
         "its curvature, at most --edge-size (or the edge --max-volume stands "
-        "for, cbrt(6 sqrt 2 V / 3), "
+        "for, cbrt(6 sqrt 2 V / 2.5), "
         "or "
         "the diagonal / 30), and the fidelity to the input is measured. The "
         "hex count is estimated "
-        "before TetGen as 4 hexes per tet, the tets the larger of 3.5 per "
+        "before TetGen as 4 hexes per tet, the tets the larger of 2.5 per "
         "volume bound and 0.05 n^1.5 for n surface "
         "triangles. TetGen's switches: -pz[q<Q>[/<MIN>]][a<V>]S<P>O2[o/<MAX>]Q "
         "with Q = "

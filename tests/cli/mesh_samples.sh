@@ -44,21 +44,22 @@ assert rows==$hexes, rows
   done
 done
 # TetGen leaves a flat tet (normalized volume 4e-16) between coplanar
-# boundary facets of the joint at this bound: it is removed, or its hexes
-# fail the check (smoothed or not)
+# boundary facets of the joint at this bound (the last of the three tries
+# that `--max-volume 1.5e-5` made before the oversized tets were bisected):
+# it is removed, or its hexes fail the check (smoothed or not)
 n=joint_flat
-if "$TTHEX" mesh "$DATA/joint.off" --max-volume 1.5e-5 --no-smooth -o "$WORK/$n.tth" --json "$WORK/$n.json" >"$WORK/$n.log" 2>&1; then
-  check "mesh joint -a 1.5e-5: the flat boundary tet removed ($(grep -o '[0-9]* flat boundary tets\? removed' "$WORK/$n.log"))" \
+if "$TTHEX" mesh "$DATA/joint.off" --max-volume 9.659614715457405e-06 --no-smooth -o "$WORK/$n.tth" --json "$WORK/$n.json" >"$WORK/$n.log" 2>&1; then
+  check "mesh joint -a 9.66e-6: the flat boundary tet removed ($(grep -o '[0-9]* flat boundary tets\? removed' "$WORK/$n.log"))" \
     [ "$(json_get "$WORK/$n.json" tets_flat_removed)" -ge 1 ]
-  check "mesh joint -a 1.5e-5: no inverted hex" [ "$(json_get "$WORK/$n.json" inverted)" -eq 0 ]
+  check "mesh joint -a 9.66e-6: no inverted hex" [ "$(json_get "$WORK/$n.json" inverted)" -eq 0 ]
   "$TTHEX" info "$WORK/$n.tth" --json "$WORK/$n.info.json" >/dev/null
   "$TTHEX" info "$DATA/joint.off" --json "$WORK/$n.sinfo.json" >/dev/null
-  check "mesh joint -a 1.5e-5: topology ok" [ "$(json_get "$WORK/$n.info.json" topology_ok)" = True ]
-  check "mesh joint -a 1.5e-5: the solid's volume" /usr/bin/python3 -c "
+  check "mesh joint -a 9.66e-6: topology ok" [ "$(json_get "$WORK/$n.info.json" topology_ok)" = True ]
+  check "mesh joint -a 9.66e-6: the solid's volume" /usr/bin/python3 -c "
 import json,sys
 h=json.load(open('$WORK/$n.info.json'))['volume']; s=json.load(open('$WORK/$n.sinfo.json'))['volume']
 sys.exit(0 if abs(h-s) <= 1e-5*abs(s) else 1)"  # info prints 6 digits
-else bad "mesh joint -a 1.5e-5: $(tail -1 "$WORK/$n.log")"; fi
+else bad "mesh joint -a 9.66e-6: $(tail -1 "$WORK/$n.log")"; fi
 # the femur remeshed: CGAL 5.5's relaxation crashed (out-of-range read at a
 # vertex whose triangles were all degenerate); now its degenerate triangles
 # go before each pass, its crossing triangles are repaired, and the result

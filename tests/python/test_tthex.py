@@ -112,6 +112,21 @@ def test_tetgen_point_budget():
         tthex.tetrahedralize(s, time_limit_seconds=0.005)
 
 
+def test_oversized_tets_bisected():
+    """At max_volume 1.5e-5 TetGen's optimisation grows some of the joint's
+    tets past the bound; they are bisected in the one run: the report
+    counts them, and no tet is left over the bound."""
+    s = tthex.read_surface(os.path.join(DATA, "joint.off"))
+    tthex.require_solid(s)
+    tets = tthex.tetrahedralize(s, max_volume=1.5e-5)
+    assert tets.report["tets_oversized_bisected"] > 0
+    assert "a0.000015O2" in tets.report["tetgen_switches"]  # one run, -O2
+    p = tets.points[tets.tets]
+    vol = np.einsum("ij,ij->i", np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]),
+                    p[:, 3] - p[:, 0]) / 6
+    assert vol.min() > 0 and vol.max() <= 1.5e-5
+
+
 def test_mesh3_tetrahedralize():
     """CGAL Mesh_3 from Python: the cube's volume, valid tets, its report;
     a bad option is InvalidInput."""

@@ -57,9 +57,9 @@ TEST(TetgenSwitches, FromOptions) {
   EXPECT_EQ(tetgen_switches(o), "pzq1.5/15a0.001O5V");
   TetOptions h;
   h.radius_edge = 0;
-  h.edge_size = 1;  // a = 3 / (6 sqrt 2): three regular tets of edge 1
+  h.edge_size = 1;  // a = 2.5 / (6 sqrt 2): 2.5 regular tets of edge 1
   const std::string sw = tetgen_switches(h);
-  EXPECT_EQ(sw.rfind("pza0.35355339059327", 0), 0u) << sw;
+  EXPECT_EQ(sw.rfind("pza0.29462782549439", 0), 0u) << sw;
   TetOptions tiny;
   tiny.max_volume = 1e-12;  // fixed notation, never "1e-12" ('e' is a switch)
   EXPECT_EQ(tetgen_switches(tiny), "pzq1.2a0.000000000001O2Q");
@@ -192,13 +192,16 @@ TEST(Tetrahedralize, MaxVolumeIsRespected) {
 TEST(Tetrahedralize, ReportsTheSwitchesOfTheRunKept) {
   const TriSurface s = solid("cube.off");
   TetOptions o;
-  std::string sw;
-  (void)tetrahedralize(s, o, &sw);
-  EXPECT_EQ(sw, tetgen_switches(o));  // no bound: one run
+  TetgenReport rep;
+  (void)tetrahedralize(s, o, &rep);
+  EXPECT_EQ(rep.switches, tetgen_switches(o));  // no bound: one run
   o.max_volume = 0.01;
-  const TetMesh m = tetrahedralize(s, o, &sw);
-  // with a bound TetGen may have run again with a smaller -a (at last
-  // without -O): the switches name the bound of the run whose tets came back
+  const TetMesh m = tetrahedralize(s, o, &rep);
+  const std::string& sw = rep.switches;
+  EXPECT_EQ(sw, tetgen_switches(o));
+  // with a bound, the few tets that TetGen's optimisation grew past it are
+  // bisected, so the run keeps the bound asked for (only if that failed
+  // would it mesh again without -O): the switches name the run kept
   const std::size_t at = sw.find('a');
   ASSERT_NE(at, std::string::npos) << sw;
   EXPECT_EQ(sw.substr(0, at), "pzq1.2") << sw;
@@ -208,12 +211,34 @@ TEST(Tetrahedralize, ReportsTheSwitchesOfTheRunKept) {
     ASSERT_LE(m.volume(TetId(t)), o.max_volume * (1 + 1e-9)) << sw;
 }
 
+// At -a1.5e-5 TetGen's -O grows some of the joint's tets past the bound
+// (the largest to 1.4 times it). They are bisected: one TetGen run, the
+// bound asked for, every tet under it, the solid's volume; meshing again
+// under a smaller bound, as before, took 3 runs and made 165,445 tets
+// instead of about 87,000.
+TEST(Tetrahedralize, OversizedTetsAreBisectedNotRemeshed) {
+  const TriSurface s = solid("joint.off");
+  TetOptions o;
+  o.max_volume = 1.5e-5;
+  TetgenReport rep;
+  const TetMesh m = tetrahedralize(s, o, &rep);
+  expect_valid(m);
+  EXPECT_EQ(rep.switches, tetgen_switches(o));
+  EXPECT_GT(rep.oversized, 0u);
+  EXPECT_GE(rep.bisected_edges, rep.oversized / 2);
+  for (std::size_t t = 0; t < m.num_tets(); ++t)
+    ASSERT_LE(m.volume(TetId(t)), o.max_volume) << t;
+  EXPECT_LT(m.num_tets(), 100000u);
+  EXPECT_NEAR(m.total_volume(), std::abs(signed_volume(s)),
+              1e-9 * std::abs(signed_volume(s)));
+}
+
 TEST(Tetrahedralize, EdgeSizeSetsVolumeBound) {
   const TriSurface s = solid("joint.off");
   TetOptions o;
   o.edge_size = 0.05;
   const TetMesh m = tetrahedralize(s, o);
-  const double a = 3 * std::pow(0.05, 3) / (6 * std::sqrt(2.0));
+  const double a = 2.5 * std::pow(0.05, 3) / (6 * std::sqrt(2.0));
   EXPECT_DOUBLE_EQ(edge_volume_bound(0.05), a);
   EXPECT_DOUBLE_EQ(bound_edge_size(a), 0.05);
   for (std::size_t t = 0; t < m.num_tets(); ++t)
