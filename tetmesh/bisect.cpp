@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <numeric>
 #include <unordered_map>
 #include <vector>
 
@@ -13,10 +12,10 @@ namespace tthex {
 
 namespace {
 
-std::uint64_t edge_id(NodeId a, NodeId b) {
-  std::uint32_t x = a.idx(), y = b.idx();
-  if (x > y) std::swap(x, y);
-  return (std::uint64_t{x} << 32) | y;
+// tet_edge_key() packed into one word, for hashing.
+std::uint64_t edge_id(const TetCorners& c, int le) {
+  const auto [a, b] = tet_edge_key(c, le);
+  return (std::uint64_t{a} << 32) | b;
 }
 
 // The local edge of t that is longest (the first of equal ones).
@@ -35,10 +34,9 @@ int longest_edge(const TetMesh& m, const TetCorners& t) {
 }
 
 // The tets over the bound, largest first (ties by id).
-std::vector<std::uint32_t> oversized(const TetMesh& m, double bound,
-                                     std::vector<double>& vol) {
+std::vector<std::uint32_t> oversized(const TetMesh& m, double bound) {
   std::vector<std::uint32_t> over;
-  vol.assign(m.num_tets(), 0);
+  std::vector<double> vol(m.num_tets());
   for (std::size_t t = 0; t < m.num_tets(); ++t) {
     vol[t] = m.volume(TetId(t));
     if (vol[t] > bound) over.push_back(static_cast<std::uint32_t>(t));
@@ -58,15 +56,13 @@ std::size_t bisect_pass(TetMesh& m, const std::vector<std::uint32_t>& over,
   std::vector<std::uint64_t> want(over.size());
   for (std::size_t i = 0; i < over.size(); ++i) {
     const TetCorners& t = m.tet(TetId(over[i]));
-    const int e = longest_edge(m, t);
-    want[i] = edge_id(t[kTetEdge[e][0]], t[kTetEdge[e][1]]);
+    want[i] = edge_id(t, longest_edge(m, t));
     ring.try_emplace(want[i]);
   }
   for (std::size_t t = 0; t < m.num_tets(); ++t) {
     const TetCorners& c = m.tet(TetId(t));
     for (int e = 0; e < 6; ++e)
-      if (auto it = ring.find(edge_id(c[kTetEdge[e][0]], c[kTetEdge[e][1]]));
-          it != ring.end())
+      if (auto it = ring.find(edge_id(c, e)); it != ring.end())
         it->second.push_back(static_cast<std::uint32_t>(t));
   }
   std::vector<std::uint8_t> used(m.num_tets(), 0);
@@ -100,10 +96,11 @@ std::size_t bisect_pass(TetMesh& m, const std::vector<std::uint32_t>& over,
 BisectStats bisect_oversized(TetMesh& m, const BisectOptions& opt) {
   if (!(opt.max_volume > 0))
     throw InvalidInput("bisect_oversized: max_volume must be > 0");
+  if (opt.max_passes < 1)
+    throw InvalidInput("bisect_oversized: max_passes must be >= 1");
   BisectStats st;
-  std::vector<double> vol;
   for (;; ++st.passes) {
-    const std::vector<std::uint32_t> over = oversized(m, opt.max_volume, vol);
+    const std::vector<std::uint32_t> over = oversized(m, opt.max_volume);
     if (st.passes == 0) st.over = over.size();
     if (over.empty()) {
       st.met = true;

@@ -448,13 +448,6 @@ TetMesh to_tet_mesh(const RawMesh& r, const std::string& sw) {
   return m;
 }
 
-double max_tet_volume(const TetMesh& m) {
-  double v = 0;
-  for (std::size_t t = 0; t < m.num_tets(); ++t)
-    v = std::max(v, m.volume(TetId(t)));
-  return v;
-}
-
 // The zones of the run in progress: TetGen's callback takes no user data.
 // Set before the fork, so the TetGen child reads its own copy.
 const TetOptions* g_sizing = nullptr;
@@ -598,9 +591,8 @@ TetMesh tetrahedralize_facets(const TriSurface& s, const TetOptions& opt,
     check_point_budget(raw, in.numberofpoints, s, opt, sw);
     TetMesh m = to_tet_mesh(raw, sw);
     rep = {.switches = sw};
-    bool within =
-        bound <= 0 || o.optimize_level == 0 || max_tet_volume(m) <= bound;
-    if (!within) {
+    bool within = bound <= 0 || o.optimize_level == 0;
+    if (!within) {  // a mesh within the bound costs one pass over the tets
       const BisectStats b = bisect_oversized(m, {.max_volume = bound});
       rep.oversized = b.over;
       rep.bisected_edges = b.edges;

@@ -117,4 +117,8 @@ TEST(Bisect, PassLimitAndBadBound) {
   EXPECT_NEAR(m.total_volume(), 8.0, 1e-12);
   EXPECT_THROW(bisect_oversized(m, {.max_volume = 0}), InvalidInput);
   EXPECT_THROW(bisect_oversized(m, {.max_volume = std::nan("")}), InvalidInput);
+  EXPECT_THROW(bisect_oversized(m, {.max_volume = 1, .max_passes = 0}),
+               InvalidInput);
+  EXPECT_THROW(bisect_oversized(m, {.max_volume = 1, .max_passes = -3}),
+               InvalidInput);
 }
