@@ -5,6 +5,7 @@
 // validity (hex_valid_reported). docs/performance.md turns these figures
 // into a lower bound on the cost of a visit.
 //   build/bench/smooth_kernel_bench --benchmark_min_time=0.5
+#include "core/hex_jacobian.h"
 #include "hexmesh/quality/metrics.h"
 #include "hexmesh/smooth/smooth_detail.h"
 
@@ -91,6 +92,15 @@ void BM_HexValidReported(benchmark::State& st) {
     benchmark::DoNotOptimize(tthex::hex_valid_reported(x[i++ % kPool]));
 }
 BENCHMARK(BM_HexValidReported);
+
+// its first half: det J at the centroid and the 8 Gauss points
+void BM_HexMinDetjReported(benchmark::State& st) {
+  const auto x = jittered_hexes();
+  std::size_t i = 0;
+  for (auto _ : st)
+    benchmark::DoNotOptimize(tthex::hex_min_detj_reported(x[i++ % kPool]));
+}
+BENCHMARK(BM_HexMinDetjReported);
 
 }  // namespace
 

@@ -97,7 +97,10 @@ inline Efg principal_axes(const HexPoints& x) {
 }
 
 // det J of the trilinear map at the 8 Gauss points (+-1/sqrt3)^3, in
-// kCornerRst order, via the edge-difference form of the Jacobian.
+// kCornerRst order, via the edge-difference form of the Jacobian. The
+// derivative along r depends on (s, t) only, so each of the 4 values of each
+// column serves 2 Gauss points: 12 columns computed, not 24, each with the
+// expression the point-by-point loop used (the same bits).
 inline void gauss_dets(const HexPoints& x, double out[8]) {
   // x-edges (0,1) (3,2) (4,5) (7,6); y-edges (0,3) (1,2) (4,7) (5,6);
   // z-edges (0,4) (1,5) (3,7) (2,6)
@@ -105,19 +108,25 @@ inline void gauss_dets(const HexPoints& x, double out[8]) {
   const V ey[4] = {x[3] - x[0], x[2] - x[1], x[7] - x[4], x[6] - x[5]};
   const V ez[4] = {x[4] - x[0], x[5] - x[1], x[7] - x[3], x[6] - x[2]};
   const double g = 1.0 / std::sqrt(3.0);
+  // w0[i] = 1 + r at the Gauss point with sign i of r (i = 0: -, 1: +),
+  // w1[i] = 1 - r
+  const double w0[2] = {1 - g, 1 + g}, w1[2] = {2 - w0[0], 2 - w0[1]};
+  // columns scaled by 8 (1/8 folded into the determinant below); dr[j][k]
+  // at sign j of s and k of t, ds[i][k] at r, t, dt[i][j] at r, s
+  V dr[2][2], ds[2][2], dt[2][2];
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) {
+      dr[i][j] = ex[0] * (w1[i] * w1[j]) + ex[1] * (w0[i] * w1[j]) +
+                 ex[2] * (w1[i] * w0[j]) + ex[3] * (w0[i] * w0[j]);
+      ds[i][j] = ey[0] * (w1[i] * w1[j]) + ey[1] * (w0[i] * w1[j]) +
+                 ey[2] * (w1[i] * w0[j]) + ey[3] * (w0[i] * w0[j]);
+      dt[i][j] = ez[0] * (w1[i] * w1[j]) + ez[1] * (w0[i] * w1[j]) +
+                 ez[2] * (w1[i] * w0[j]) + ez[3] * (w0[i] * w0[j]);
+    }
   for (int a = 0; a < 8; ++a) {
     const auto& c = ref::kCornerRst[a];
-    const double r0 = c[0] < 0 ? 1 - g : 1 + g, r1 = 2 - r0;  // (1+r),(1-r)
-    const double s0 = c[1] < 0 ? 1 - g : 1 + g, s1 = 2 - s0;
-    const double t0 = c[2] < 0 ? 1 - g : 1 + g, t1 = 2 - t0;
-    // columns scaled by 8 (1/8 folded into the determinant below)
-    const V dr = ex[0] * (s1 * t1) + ex[1] * (s0 * t1) + ex[2] * (s1 * t0) +
-                 ex[3] * (s0 * t0);
-    const V ds = ey[0] * (r1 * t1) + ey[1] * (r0 * t1) + ey[2] * (r1 * t0) +
-                 ey[3] * (r0 * t0);
-    const V dt = ez[0] * (r1 * s1) + ez[1] * (r0 * s1) + ez[2] * (r1 * s0) +
-                 ez[3] * (r0 * s0);
-    out[a] = triple(dr, ds, dt) * (1.0 / 512.0);
+    const int r = c[0] > 0, s = c[1] > 0, t = c[2] > 0;
+    out[a] = triple(dr[s][t], ds[r][t], dt[r][s]) * (1.0 / 512.0);
   }
 }
 

@@ -2,6 +2,9 @@
 // degenerate input, mesh-level evaluation.
 #include "hexmesh/quality/report.h"
 
+#include "core/hex_geometry.h"
+#include "core/hex_jacobian_detail.h"
+
 #include "fixtures.h"
 #include "hexmesh/generate.h"
 
@@ -98,6 +101,52 @@ TEST(HexQualityVerdict, ReportedDetJMatchesIsInverted) {
   }
   std::printf("near theta* = %.17g the two summations disagree on %d of 800\n",
               lo, disagree);
+}
+
+// gauss_dets() computes each Jacobian column once per pair of Gauss points
+// that share it. Its values must be the point-by-point formula's to the bit
+// (the report's inverted count and the smoother's check depend on their
+// signs near 0), and the trilinear map's det J from its shape functions
+// within rounding.
+TEST(HexQualityVerdict, GaussDetsAreThePointByPointFormula) {
+  const auto pointwise = [](const HexPoints& x, int a) {
+    const Point ex[4] = {x[1] - x[0], x[2] - x[3], x[5] - x[4], x[6] - x[7]};
+    const Point ey[4] = {x[3] - x[0], x[2] - x[1], x[7] - x[4], x[6] - x[5]};
+    const Point ez[4] = {x[4] - x[0], x[5] - x[1], x[7] - x[3], x[6] - x[2]};
+    const double g = 1.0 / std::sqrt(3.0);
+    const auto& c = ref::kCornerRst[a];
+    const double r0 = c[0] < 0 ? 1 - g : 1 + g, r1 = 2 - r0;
+    const double s0 = c[1] < 0 ? 1 - g : 1 + g, s1 = 2 - s0;
+    const double t0 = c[2] < 0 ? 1 - g : 1 + g, t1 = 2 - t0;
+    const Point dr = ex[0] * (s1 * t1) + ex[1] * (s0 * t1) + ex[2] * (s1 * t0) +
+                     ex[3] * (s0 * t0);
+    const Point ds = ey[0] * (r1 * t1) + ey[1] * (r0 * t1) + ey[2] * (r1 * t0) +
+                     ey[3] * (r0 * t0);
+    const Point dt = ez[0] * (r1 * s1) + ez[1] * (r0 * s1) + ez[2] * (r1 * s0) +
+                     ez[3] * (r0 * s0);
+    return dr.dot(ds.cross(dt)) * (1.0 / 512.0);
+  };
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.45, 0.45);
+  int negative = 0;
+  for (int n = 0; n < 2000; ++n) {
+    HexPoints x = unit_cube();
+    for (Point& p : x) p += Point(u(rng), u(rng), u(rng)) * (n % 2 ? 2.0 : 0.2);
+    double d[8];
+    detail::gauss_dets(x, d);
+    const double g = 1.0 / std::sqrt(3.0);
+    for (int a = 0; a < 8; ++a) {
+      ASSERT_EQ(d[a], pointwise(x, a)) << "hex " << n << " point " << a;
+      const auto& c = ref::kCornerRst[a];
+      // the trilinear map's own Jacobian, from its shape functions
+      EXPECT_NEAR(
+          d[a],
+          trilinear_jacobian(x, c[0] * g, c[1] * g, c[2] * g).determinant(),
+          1e-12);
+      negative += d[a] < 0;
+    }
+  }
+  EXPECT_GT(negative, 0);  // the large jitter reaches the sign change too
 }
 
 TEST(HexQualityVerdict, UnitCube) {
