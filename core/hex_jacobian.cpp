@@ -171,12 +171,7 @@ double hex_scaled_jacobian(const HexPoints& x) { return sj_one(x); }
 
 double hex_min_detj_reported(const HexPoints& x) {
   const Efg e = principal_axes(x);
-  double m = det3(e.e1, e.e2, e.e3) * (1.0 / 512.0);
-  double gd[8];
-  gauss_dets(x, gd);
-  for (double d : gd)
-    if (!(d >= m)) m = d;  // also propagates NaN
-  return m;
+  return min_detj_reported(x, det3(e.e1, e.e2, e.e3) * (1.0 / 512.0));
 }
 
 void hex_scaled_jacobians(std::span<const HexPoints> x, std::span<double> out) {

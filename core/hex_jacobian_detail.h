@@ -130,6 +130,18 @@ inline void gauss_dets(const HexPoints& x, double out[8]) {
   }
 }
 
+// The quality report's smallest det J (is_inverted()'s test): dc, det J at
+// the centroid (det3 of the principal axes / 512), and at the 8 Gauss
+// points; a NaN propagates.
+inline double min_detj_reported(const HexPoints& x, double dc) {
+  double m = dc;
+  double gd[8];
+  gauss_dets(x, gd);
+  for (double d : gd)
+    if (!(d >= m)) m = d;
+  return m;
+}
+
 // Per-corner quantities shared by several Verdict metrics.
 struct Frame {
   V a, b, c;

@@ -271,13 +271,13 @@ bool hex_valid_reported(const HexPoints& x, double* min_detj) {
   // not inverted: hex_min_detj_reported() is is_inverted()'s test (and > 0
   // implies det J > 0 at the centroid); then DP > 0 as hex_quality()
   // computes dp
-  const double d = hex_min_detj_reported(x);
-  if (min_detj) *min_detj = d;
-  if (!(d > 0)) return false;
   const Efg e = principal_axes(x);
   const double dc = det3(e.e1, e.e2, e.e3) * (1.0 / 512.0);
+  const double d = min_detj_reported(x, dc);
+  if (min_detj) *min_detj = d;
+  if (!(d > 0)) return false;
   double cmin_prop = corner_frame(x, 0).det * 0.125;
-  for (int i = 0; i < 8; ++i)
+  for (int i = 1; i < 8; ++i)
     cmin_prop = nan_min(cmin_prop, corner_frame(x, i).det * 0.125);
   return !std::isnan(cmin_prop) &&
          fix_nan(clamp_v(cmin_prop / dc), -kVerdictMax) > 0;
