@@ -318,7 +318,10 @@ void gather(const HexMesh& m, Engine& e, NodeId v, Patch& pa, double beta) {
   pa.cells.clear();
   pa.tangled = false;
   pa.weights_ok = beta > 0;
-  pa.len = std::numeric_limits<double>::infinity();
+  // the shortest edge at v: the square root of the smallest squared length
+  // (sqrt is monotonic and correctly rounded: the same value as the
+  // smallest of the lengths, for one root instead of 3 per hex)
+  double len2 = std::numeric_limits<double>::infinity();
   const CornerTables& t = corner_tables();
   const Point& p = m.point(v);
   for (CellId c : m.cells_of(v)) {
@@ -328,11 +331,13 @@ void gather(const HexMesh& m, Engine& e, NodeId v, Patch& pa, double beta) {
     while (a < 8 && q[a] != v) ++a;
     if (a == 8) continue;
     pa.cells.push_back({m.cell_points(c), a, c});
+    const PatchCell& pc = pa.cells.back();
     if (beta > 0 && !fixed_corners(e, pa.cells.back(), beta))
       pa.weights_ok = false;
     for (int k = 0; k < 3; ++k)
-      pa.len = std::min(pa.len, (m.point(q[t.nbr[a][k]]) - p).norm());
+      len2 = std::min(len2, (pc.x[t.nbr[a][k]] - p).squaredNorm());
   }
+  pa.len = std::sqrt(len2);
 }
 
 void untangle_node(Engine& e, NodeId v, Patch& pa, Scratch& s, Counters& k) {
