@@ -128,6 +128,29 @@ void bind_surface_stages(py::module_& m) {
       "report in the result's .report.");
 }
 
+// The one bound on a request's hexes that every front end that meshes
+// shares (tthex mesh --max-hexes): refused from the estimate before the
+// mesher runs, and from the count after it.
+void check_estimate(const HexEstimate& e, std::size_t max_hexes,
+                    const char* stage) {
+  if (max_hexes < 1)
+    throw InvalidInput(std::string(stage) + ": max_hexes must be >= 1");
+  if (e.hexes > static_cast<double>(max_hexes))
+    throw InvalidInput(std::string(stage) + ": " + describe(e, "sizes") +
+                       ", more than max_hexes " + std::to_string(max_hexes) +
+                       ": give a larger edge_size or zone size");
+}
+
+void check_count(const TetMesh& t, std::size_t max_hexes, const char* stage) {
+  if (4 * t.num_tets() > max_hexes)
+    throw InvalidInput(std::string(stage) + ": the mesher made " +
+                       std::to_string(t.num_tets()) + " tets, " +
+                       std::to_string(4 * t.num_tets()) +
+                       " hexes, more than max_hexes " +
+                       std::to_string(max_hexes) +
+                       ": give a larger edge_size or raise max_hexes");
+}
+
 void bind_tet_stages(py::module_& m) {
   m.def(
       "tetrahedralize",
@@ -135,7 +158,8 @@ void bind_tet_stages(py::module_& m) {
          double radius_edge, double min_dihedral, double max_dihedral,
          int optimize_level, std::size_t max_added_points,
          double time_limit_seconds, const std::vector<std::string>& sizes,
-         double grading, bool verbose, const py::object& cb) {
+         double grading, std::size_t max_hexes, bool verbose,
+         const py::object& cb) {
         TetOptions o{.max_volume = max_volume,
                      .edge_size = edge_size,
                      .radius_edge = radius_edge,
@@ -148,10 +172,18 @@ void bind_tet_stages(py::module_& m) {
                      .grading = grading};
         for (const auto& z : sizes)
           o.zones.push_back(parse_size_zone(z, "sizes"));
+        const HexEstimate est = estimate_hexes(s, o, true);
+        check_estimate(est, max_hexes, "tetrahedralize");
+        if (o.max_added_points == 0)
+          o.max_added_points = added_points_for(max_hexes);
         TetgenReport rep;
-        py::object out =
-            py::cast(run_stage(cb, [&] { return tetrahedralize(s, o, &rep); }));
+        py::object out = py::cast(run_stage(cb, [&] {
+          TetMesh t = tetrahedralize(s, o, &rep);
+          check_count(t, max_hexes, "tetrahedralize");
+          return t;
+        }));
         py::dict d;
+        d["hexes_estimate"] = est.hexes;
         d["tetgen_switches"] = rep.switches;
         d["tets_flat_removed"] = rep.flat_removed;
         d["tets_oversized_bisected"] = rep.oversized;
@@ -164,25 +196,34 @@ void bind_tet_stages(py::module_& m) {
       arg("optimize_level") = 2, arg("max_added_points") = std::size_t{0},
       arg("time_limit_seconds") = 0.0,
       arg("sizes") = std::vector<std::string>{}, arg("grading") = 1.3,
-      arg("verbose") = false, arg("progress") = py::none(),
+      arg("max_hexes") = kDefaultMaxHexes, arg("verbose") = false,
+      arg("progress") = py::none(),
       "TetGen's tets of a surface that passed require_solid(); defaults as "
-      "tthex mesh's (max_dihedral 140); max_added_points: TetGen's -S "
-      "budget and time_limit_seconds TetGen's time (0: none; a run that "
-      "reaches either raises InvalidInput); sizes: "
-      "'box:...:H' or 'sphere:...:H' strings (--size). The switches in "
-      ".report.");
+      "tthex mesh's (max_dihedral 140); max_hexes (--max-hexes): refuse "
+      "with InvalidInput when the estimate before TetGen or the count after "
+      "it exceeds max_hexes hexes (4 per tet); max_added_points: TetGen's "
+      "-S budget (0: max_hexes / 16, as tthex mesh) and time_limit_seconds "
+      "TetGen's time (0: none; a run that reaches either raises "
+      "InvalidInput); sizes: 'box:...:H' or 'sphere:...:H' strings "
+      "(--size). The switches and the estimate in .report.");
   m.def(
       "mesh3_tetrahedralize",
       [](const TriSurface& s, double max_volume, double edge_size,
          const std::vector<std::string>& sizes, double grading,
          double feature_angle, double facet_distance, double facet_angle,
          double radius_edge, double perturb_seconds, double exude_seconds,
-         const py::object& cb) {
+         std::size_t max_hexes, const py::object& cb) {
         TetOptions o{.max_volume = max_volume,
                      .edge_size = edge_size,
                      .grading = grading};
         for (const auto& z : sizes)
           o.zones.push_back(parse_size_zone(z, "sizes"));
+        // Mesh_3's sizes do not follow the input triangles
+        TetOptions far = o;
+        far.max_volume = 0;
+        far.edge_size = mesh3_edge_size(s, o);
+        const HexEstimate est = estimate_hexes(s, far, false);
+        check_estimate(est, max_hexes, "mesh3_tetrahedralize");
         const Mesh3Options mo{.feature_angle_deg = feature_angle,
                               .facet_distance = facet_distance,
                               .facet_angle = facet_angle,
@@ -190,9 +231,13 @@ void bind_tet_stages(py::module_& m) {
                               .perturb_seconds = perturb_seconds,
                               .exude_seconds = exude_seconds};
         Mesh3Report r;
-        py::object out = py::cast(
-            run_stage(cb, [&] { return mesh3_tetrahedralize(s, o, mo, &r); }));
+        py::object out = py::cast(run_stage(cb, [&] {
+          TetMesh t = mesh3_tetrahedralize(s, o, mo, &r);
+          check_count(t, max_hexes, "mesh3_tetrahedralize");
+          return t;
+        }));
         py::dict d;
+        d["hexes_estimate"] = est.hexes;
         d["edge_size"] = r.edge_size;
         d["facet_distance"] = r.facet_distance;
         d["refine_seconds"] = r.refine_seconds;
@@ -206,11 +251,12 @@ void bind_tet_stages(py::module_& m) {
       arg("grading") = 1.3, arg("feature_angle") = 35.0,
       arg("facet_distance") = 0.0, arg("facet_angle") = 25.0,
       arg("radius_edge") = 3.0, arg("perturb_seconds") = 20.0,
-      arg("exude_seconds") = 20.0, arg("progress") = py::none(),
+      arg("exude_seconds") = 20.0, arg("max_hexes") = kDefaultMaxHexes,
+      arg("progress") = py::none(),
       "CGAL Mesh_3's tets of a surface that passed require_solid() (tthex "
       "mesh --mesher cgal): the boundary approximates the surface, creases "
-      "kept. Sizes as tetrahedralize()'s; the rest Mesh3Options' fields. "
-      "Its figures in .report.");
+      "kept. Sizes and max_hexes as tetrahedralize()'s; the rest "
+      "Mesh3Options' fields. Its figures in .report.");
   m.def(
       "read_tets",
       [](const std::string& path) {

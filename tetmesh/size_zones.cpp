@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
@@ -155,6 +156,55 @@ double zone_tets_estimate(const TetOptions& opt, double far, double reach,
     }
   }
   return total;
+}
+
+HexEstimate estimate_hexes(const TriSurface& s, const TetOptions& opt,
+                           bool kept_surface) {
+  // from the surface alone, about 0.05 n^1.5 tets for n triangles (cube and
+  // joint, remeshed: 0.044 and 0.038)
+  constexpr double kTetsPerTriangle15 = 0.05;
+  HexEstimate e;
+  e.volume = std::abs(signed_volume(s));
+  e.triangles = s.triangles.size();
+  const double bound = opt.max_volume > 0  ? opt.max_volume
+                       : opt.edge_size > 0 ? edge_volume_bound(opt.edge_size)
+                                           : 0;
+  e.by_volume = bound > 0 ? kTetsPerBound * e.volume / bound : 0;
+  e.by_surface =
+      kept_surface
+          ? kTetsPerTriangle15 * std::pow(static_cast<double>(e.triangles), 1.5)
+          : 0;
+  // the zones' extra tets, their growth cut at the solid's diagonal
+  Point lo = Point::Constant(std::numeric_limits<double>::infinity());
+  Point hi = -lo;
+  for (const Point& p : s.points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double far = opt.edge_size > 0 ? opt.edge_size
+                     : bound > 0       ? bound_edge_size(bound)
+                                 : std::numeric_limits<double>::infinity();
+  e.by_zones = s.points.empty() ? 0
+                                : zone_tets_estimate(opt, far, (hi - lo).norm(),
+                                                     kTetsPerBound);
+  e.hexes = 4 * (std::max(e.by_volume, e.by_surface) + e.by_zones);
+  return e;
+}
+
+std::string describe(const HexEstimate& e, const std::string& zones) {
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "about %.3g hexes estimated (4 per tet; tets: %.3g from the "
+                "volume %.4g over the volume bound, %.3g from %zu surface "
+                "triangles, %.3g more in the %s)",
+                e.hexes, e.by_volume, e.volume, e.by_surface, e.triangles,
+                e.by_zones, zones.c_str());
+  return b;
+}
+
+std::size_t added_points_for(std::size_t max_hexes) {
+  return static_cast<std::size_t>(
+      std::max(1.0, static_cast<double>(max_hexes) / kHexesPerAddedPoint));
 }
 
 }  // namespace tthex

@@ -118,6 +118,44 @@ bool zone_reaches_solid(const SizeZone& z, const TriSurface& solid,
 double zone_tets_estimate(const TetOptions& opt, double far, double reach,
                           double tets_per_bound);
 
+//! The default bound on the hexes a request may make (`tthex mesh
+//! --max-hexes`, the Python module's max_hexes): every front end that
+//! meshes refuses above it, from the estimate before meshing and from the
+//! count after.
+inline constexpr std::size_t kDefaultMaxHexes = 20'000'000;
+
+//! The hexes a request will make (4 per tet), estimated before meshing.
+//! Tets: kTetsPerBound per volume bound (edge_volume_bound() of
+//! opt.edge_size, or opt.max_volume); from a kept surface, about 0.05 n^1.5
+//! for n triangles (TetGen refines to its triangles); the larger of the two,
+//! plus zone_tets_estimate() for the size zones. A kept surface with poor
+//! triangles can refine far beyond it: the count after meshing decides.
+struct HexEstimate {
+  double volume = 0;      //!< the solid's volume
+  double by_volume = 0;   //!< tets from the volume over the bound
+  double by_surface = 0;  //!< tets from the kept surface's triangles
+  double by_zones = 0;    //!< tets the size zones add
+  std::size_t triangles = 0;
+  double hexes = 0;  //!< 4 (max(by_volume, by_surface) + by_zones)
+};
+//! Tets per bound volume: TetGen's refinement leaves most tets well below
+//! the bound, whatever the bound (the cube measures 2.1-2.8).
+inline constexpr double kTetsPerBound = 2.5;
+HexEstimate estimate_hexes(const TriSurface& s, const TetOptions& opt,
+                           bool kept_surface);
+//! "about N hexes estimated (4 per tet; tets: ...)": the estimate's parts,
+//! for a refusal's message; `zones` names the size zones in the words of
+//! the front end ("--size zones", "sizes").
+std::string describe(const HexEstimate& e, const std::string& zones);
+
+//! TetGen's -S budget (TetOptions::max_added_points) for at most max_hexes
+//! hexes: 4 hexes per tet and about 4.8 tets per point (the double torus:
+//! 2,403,696 tets on 498,016 points), so one added point per 16 hexes lets
+//! TetGen reach about 1.2 times max_hexes before it stops; the exact count
+//! after it decides below that.
+inline constexpr double kHexesPerAddedPoint = 16;
+std::size_t added_points_for(std::size_t max_hexes);
+
 //! What tetrahedralize() did besides running TetGen once.
 struct TetgenReport {
   std::string switches;  //!< TetGen's switches of the run kept

@@ -120,56 +120,22 @@ void check_zones_reach(const TriSurface& s, const TetOptions& topt) {
                        "box, but in no part of it)");
 }
 
-// The hex-count estimate, 4 hexes per tet, with the tets from two rules
-// measured on the samples (docs/meshing.md): with a volume bound, about
-// 2.5 tets per bound volume (TetGen's refinement leaves most tets well
-// below the bound, whatever the bound); from the surface
-// alone, about 0.05 n^1.5 tets for n triangles (cube and joint, remeshed:
-// 0.044 and 0.038). The larger one counts. A kept surface with poor
-// triangles can refine far beyond it.
-constexpr double kTetsPerBound = 2.5;
-// TetGen's -S budget from --max-hexes: 4 hexes per tet and about 4.8 tets
-// per point (the double torus: 2,403,696 tets on 498,016 points), so one
-// added point per 16 hexes lets TetGen reach about 1.2 times --max-hexes
-// before it stops: the exact count after it decides below that.
-constexpr double kHexesPerAddedPoint = 16;
 // tets this many times the estimate get a note
 constexpr double kFarAboveEstimate = 20;
-constexpr double kTetsPerTriangle15 = 0.05;
 
 //! Refuses a request whose estimated hex count exceeds --max-hexes, before
 //! TetGen runs; returns the estimate.
 double check_hex_estimate(const TriSurface& s, const TetOptions& topt,
                           const Args& a, Summary& sum, bool kept_surface) {
-  const double volume = std::abs(signed_volume(s));
-  const double bound = topt.max_volume > 0  ? topt.max_volume
-                       : topt.edge_size > 0 ? edge_volume_bound(topt.edge_size)
-                                            : 0;
-  const double by_volume = bound > 0 ? kTetsPerBound * volume / bound : 0;
-  const double by_surface =
-      kept_surface ? kTetsPerTriangle15 *
-                         std::pow(static_cast<double>(s.triangles.size()), 1.5)
-                   : 0;
-  // the zones' extra tets, their growth cut at the solid's diagonal
-  const Point lo = bounds_lo(s), hi = bounds_hi(s);
-  const double far = topt.edge_size > 0 ? topt.edge_size
-                     : bound > 0        ? bound_edge_size(bound)
-                                        : kInf;
-  const double by_zones =
-      zone_tets_estimate(topt, far, (hi - lo).norm(), kTetsPerBound);
-  const double est = 4 * (std::max(by_volume, by_surface) + by_zones);
-  sum.json().add("hexes_estimate", est);
+  const HexEstimate e = estimate_hexes(s, topt, kept_surface);
+  sum.json().add("hexes_estimate", e.hexes);
   const long long limit = a.integer("max-hexes");
-  if (est > static_cast<double>(limit))
-    throw InvalidInput(format(
-        "about %.3g hexes estimated (4 per tet; tets: %.3g from the volume "
-        "%.4g "
-        "over the volume bound, %.3g from %zu surface triangles, %.3g "
-        "more in the --size zones), more than --max-hexes %lld: give a larger "
-        "--edge-size or zone size",
-        est, by_volume, volume, by_surface, s.triangles.size(), by_zones,
-        limit));
-  return est;
+  if (e.hexes > static_cast<double>(limit))
+    throw InvalidInput(
+        format("%s, more than --max-hexes %lld: give a larger "
+               "--edge-size or zone size",
+               describe(e, "--size zones").c_str(), limit));
+  return e.hexes;
 }
 
 //! After the tets: the exact count against --max-hexes (the estimate
@@ -419,8 +385,8 @@ TetOptions tet_options(const Args& a) {
   opt.max_dihedral = a.real("max-dihedral");
   opt.verbose = a.has("verbose");
   opt.time_limit_seconds = a.real("tetgen-time-limit");
-  opt.max_added_points = static_cast<std::size_t>(std::max(
-      1.0, static_cast<double>(a.integer("max-hexes")) / kHexesPerAddedPoint));
+  opt.max_added_points =
+      added_points_for(static_cast<std::size_t>(a.integer("max-hexes")));
   for (const auto& z : a.all("size")) try {
       opt.zones.push_back(parse_size_zone(z));
     } catch (const InvalidInput& e) {
@@ -664,7 +630,7 @@ const Register reg_mesh(Command{
           .help = "refuse when the hex count would exceed N: estimated "
                   "before meshing, TetGen's added points bounded by N/16 "
                   "while it runs, the tets counted after it",
-          .def = "20000000",
+          .def = "20000000",  // kDefaultMaxHexes
           .min = 1},
          {.name = "tetgen-time-limit",
           .type = Type::Real,

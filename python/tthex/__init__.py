@@ -68,8 +68,11 @@ def mesh(path, *, smooth_method="opt", iterations=15, remesh=False,
          feature_angle=35.0, progress=None, **tet_options):
     """A solid's surface file (.stl, .off) to a smoothed hex mesh, as
     ``tthex mesh`` does: read, require a solid, remesh (optional),
-    tetrahedralize (keyword options of ``tetrahedralize``), dice, smooth
-    (``smooth_method=None``: the raw dicing)."""
+    tetrahedralize (keyword options of ``tetrahedralize``, ``max_hexes``
+    among them: the request is refused with InvalidInput when its hex
+    estimate before TetGen, or its count after, exceeds it; default
+    20,000,000 as ``--max-hexes``), dice, smooth (``smooth_method=None``:
+    the raw dicing)."""
     s = read_surface(path)
     require_solid(s, str(path))
     if remesh:

@@ -112,6 +112,40 @@ def test_tetgen_point_budget():
         tthex.tetrahedralize(s, time_limit_seconds=0.005)
 
 
+def test_max_hexes_refused():
+    """max_hexes, as tthex mesh's --max-hexes: a request whose estimate is
+    above it is refused before TetGen; one that TetGen's refinement takes
+    past it, after (the joint's 22,900 tets are 91,600 hexes, far above its
+    estimate from the surface alone), or stopped by TetGen's -S budget of
+    max_hexes / 16 points; mesh3_tetrahedralize and mesh() share it, and
+    the default, 20,000,000, gives the budget of 1,250,000 points."""
+    s = tthex.read_surface(os.path.join(DATA, "joint.off"))
+    tthex.require_solid(s)
+    with pytest.raises(tthex.InvalidInput,
+                       match=r"tetrahedralize: about .* hexes estimated .* "
+                             r"more than max_hexes 20000000"):
+        tthex.tetrahedralize(s, edge_size=1e-3)
+    # TetGen's -S budget, max_hexes / 16 points, stops it first here ...
+    with pytest.raises(tthex.InvalidInput, match="budget of 3125 points"):
+        tthex.tetrahedralize(s, max_hexes=50000)
+    # ... and the count after it decides where the budget (5,625) held
+    with pytest.raises(tthex.InvalidInput,
+                       match="the mesher made 22900 tets, 91600 hexes, more "
+                             "than max_hexes 90000"):
+        tthex.tetrahedralize(s, max_hexes=90000)
+    with pytest.raises(tthex.InvalidInput, match="max_hexes must be >= 1"):
+        tthex.tetrahedralize(s, max_hexes=0)
+    with pytest.raises(tthex.InvalidInput,
+                       match="mesh3_tetrahedralize: about .* more than max_hexes 10:"):
+        tthex.mesh3_tetrahedralize(s, max_hexes=10)
+    with pytest.raises(tthex.InvalidInput, match="more than max_hexes 90000"):
+        tthex.mesh(os.path.join(DATA, "joint.off"), max_hexes=90000)
+    t = tthex.tetrahedralize(s, max_hexes=91600)  # the count itself passes
+    assert t.num_tets == 22900
+    assert 0 < t.report["hexes_estimate"] < 91600
+    assert "S1250000" in tthex.tetrahedralize(s).report["tetgen_switches"]
+
+
 def test_oversized_tets_bisected():
     """At max_volume 1.5e-5 TetGen's optimisation grows some of the joint's
     tets past the bound; they are bisected in the one run: the report
@@ -120,7 +154,7 @@ def test_oversized_tets_bisected():
     tthex.require_solid(s)
     tets = tthex.tetrahedralize(s, max_volume=1.5e-5)
     assert tets.report["tets_oversized_bisected"] > 0
-    assert "a0.000015O2" in tets.report["tetgen_switches"]  # one run, -O2
+    assert "a0.000015S1250000O2" in tets.report["tetgen_switches"]  # one run, -O2
     p = tets.points[tets.tets]
     vol = np.einsum("ij,ij->i", np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]),
                     p[:, 3] - p[:, 0]) / 6
