@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <unordered_map>
@@ -42,6 +43,7 @@
 #include "core/progress.h"
 #include "surface/remesh.h"
 #include "tetmesh/mesh3.h"
+#include "tetmesh/validate.h"
 
 namespace tthex {
 
@@ -144,6 +146,30 @@ void validate(const Mesh3Options& o) {
     throw InvalidInput("mesh3: facet distance and time limits must be >= 0");
 }
 
+// Mesh_3 meshes the domain, not a manifold of it: where the solid is
+// thinner than the sizes (the cheese's walls at its default size), cells
+// can meet at an edge or a vertex alone, and a flat cell can stand on its
+// own. Dicing such tets cannot give a valid hex mesh (the cheese's made an
+// inverted hex, refused only after smoothing), so they are refused here,
+// with what was wrong.
+void refuse_nonmanifold(const TetMesh& m, double edge_size) {
+  const TetProblems p = check_tet_mesh(m);
+  if (p.nonmanifold_nodes.empty() && p.nonmanifold_edges.empty() &&
+      p.overshared_faces.empty())
+    return;
+  char size[32];
+  std::snprintf(size, sizeof size, "%.3g", edge_size);
+  throw BackendError(
+      "CGAL Mesh_3's tets are not a manifold solid (" +
+      std::to_string(p.nonmanifold_nodes.size()) + " non-manifold nodes, " +
+      std::to_string(p.nonmanifold_edges.size()) + " non-manifold edges, " +
+      std::to_string(p.overshared_faces.size()) +
+      " faces in more than 2 tets, " + std::to_string(p.components) +
+      " face-connected parts) at edge size " + size +
+      ": the solid is thinner than that somewhere; give a smaller edge "
+      "size, or mesh with TetGen");
+}
+
 }  // namespace
 
 double mesh3_edge_size(const TriSurface& s, const TetOptions& sizing) {
@@ -192,6 +218,7 @@ TetMesh mesh3_tetrahedralize(const TriSurface& s, const TetOptions& sizing,
     throw BackendError(std::string("CGAL Mesh_3 failed: ") + e.what());
   }
   if (m.num_tets() == 0) throw BackendError("CGAL Mesh_3 made no tet");
+  refuse_nonmanifold(m, field.edge_size);
   rep.min_dihedral_deg = min_dihedral_deg(m);
   if (report) *report = rep;
   return m;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <regex>
+#include <string>
 
 #include "core/error.h"
 #include "core/predicates.h"
@@ -467,6 +469,26 @@ TEST(Mesh3, CubeKeepsItsVolumeAndEveryTetPositive) {
     near += (c - Point(1, 1, 1)).norm() < 1.0;
   }
   EXPECT_GT(near, fine.num_tets() / 2);
+}
+
+// The cheese (genus 133) at Mesh_3's default size: its walls are thinner
+// than the size, and Mesh_3's cells meet at edges and vertices alone (one
+// flat cell stands alone). Refused with what was wrong, not diced.
+TEST(Mesh3, NonManifoldTetsAreRefused) {
+  const TriSurface s = solid("cheese.off");
+  Mesh3Options o;
+  o.perturb_seconds = 0;  // the refinement alone makes them
+  o.exude_seconds = 0;
+  try {
+    mesh3_tetrahedralize(s, {}, o);
+    FAIL() << "no error";
+  } catch (const BackendError& e) {
+    const std::regex want(
+        ".*not a manifold solid \\([1-9][0-9]* non-manifold nodes, "
+        "[1-9][0-9]* non-manifold edges, 0 faces in more than 2 tets, "
+        "[1-9][0-9]* face-connected parts\\) at edge size 0.00791.*");
+    EXPECT_TRUE(std::regex_match(std::string(e.what()), want)) << e.what();
+  }
 }
 
 TEST(Mesh3, BadOptionsAreInvalidInput) {
