@@ -149,9 +149,10 @@ void validate(const Mesh3Options& o) {
 // Mesh_3 meshes the domain, not a manifold of it: where the solid is
 // thinner than the sizes (the cheese's walls at its default size), cells
 // can meet at an edge or a vertex alone, and a flat cell can stand on its
-// own. Dicing such tets cannot give a valid hex mesh (the cheese's made an
-// inverted hex, refused only after smoothing), so they are refused here,
-// with what was wrong.
+// own (the femur's stay pinched at 0.6 times its default size and with no
+// features, so a smaller size is no sure cure). Dicing such tets cannot give a
+// valid hex mesh (the cheese's made an inverted hex, refused only after
+// smoothing), so they are refused here, with what was wrong.
 void refuse_nonmanifold(const TetMesh& m, double edge_size) {
   const TetProblems p = check_tet_mesh(m);
   if (p.nonmanifold_nodes.empty() && p.nonmanifold_edges.empty() &&
@@ -166,8 +167,9 @@ void refuse_nonmanifold(const TetMesh& m, double edge_size) {
       std::to_string(p.overshared_faces.size()) +
       " faces in more than 2 tets, " + std::to_string(p.components) +
       " face-connected parts) at edge size " + size +
-      ": the solid is thinner than that somewhere; give a smaller edge "
-      "size, or mesh with TetGen");
+      ": Mesh_3 pinches a solid where it is thinner than its cells or its "
+      "surface comes close to itself; a smaller edge size may help, or mesh "
+      "with TetGen");
 }
 
 }  // namespace
