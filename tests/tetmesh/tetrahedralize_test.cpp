@@ -12,6 +12,7 @@
 #include "core/predicates.h"
 #include "surface/surface.h"
 #include "tetmesh/mesh3.h"
+#include "tetmesh/validate.h"
 
 using namespace tthex;
 
@@ -472,22 +473,30 @@ TEST(Mesh3, CubeKeepsItsVolumeAndEveryTetPositive) {
 }
 
 // The cheese (genus 133) at Mesh_3's default size: its walls are thinner
-// than the size, and Mesh_3's cells meet at edges and vertices alone (one
-// flat cell stands alone). Refused with what was wrong, not diced.
+// than the size. Whatever mesh_3 makes of them must be a manifold solid or
+// refused with what was wrong, never diced. In the Release build its cells
+// meet at edges and vertices alone (one flat cell stands alone) and the run
+// is refused; the sanitizer build's arithmetic (other optimisation flags)
+// happens to give a manifold mesh, which is then checked as such.
 TEST(Mesh3, NonManifoldTetsAreRefused) {
   const TriSurface s = solid("cheese.off");
   Mesh3Options o;
   o.perturb_seconds = 0;  // the refinement alone makes them
   o.exude_seconds = 0;
   try {
-    mesh3_tetrahedralize(s, {}, o);
-    FAIL() << "no error";
+    const TetMesh m = mesh3_tetrahedralize(s, {}, o);
+    const TetProblems p = check_tet_mesh(m);
+    EXPECT_TRUE(p.nonmanifold_nodes.empty() && p.nonmanifold_edges.empty() &&
+                p.overshared_faces.empty())
+        << "non-manifold tets passed: " << p.describe();
+    std::printf("Mesh_3 made a manifold mesh of the cheese here\n");
   } catch (const BackendError& e) {
     const std::regex want(
         ".*not a manifold solid \\([1-9][0-9]* non-manifold nodes, "
         "[1-9][0-9]* non-manifold edges, 0 faces in more than 2 tets, "
         "[1-9][0-9]* face-connected parts\\) at edge size 0.00791.*");
     EXPECT_TRUE(std::regex_match(std::string(e.what()), want)) << e.what();
+    std::printf("refused: %s\n", e.what());
   }
 }
 
