@@ -473,11 +473,11 @@ TEST(Mesh3, CubeKeepsItsVolumeAndEveryTetPositive) {
 }
 
 // The cheese (genus 133) at Mesh_3's default size: its walls are thinner
-// than the size. Whatever mesh_3 makes of them must be a manifold solid or
-// refused with what was wrong, never diced. In the Release build its cells
-// meet at edges and vertices alone (one flat cell stands alone) and the run
-// is refused; the sanitizer build's arithmetic (other optimisation flags)
-// happens to give a manifold mesh, which is then checked as such.
+// than the size. Whatever Mesh_3 makes of them must be a manifold solid or
+// refused with what was wrong, never diced. In the Release and the
+// sanitizer builds its cells meet at edges and vertices alone (one flat cell
+// stands alone) and the run is refused; a Mesh_3 that made a manifold mesh
+// of it would have that mesh checked as such.
 TEST(Mesh3, NonManifoldTetsAreRefused) {
   const TriSurface s = solid("cheese.off");
   Mesh3Options o;
