@@ -2,6 +2,7 @@
 // and the tets they add (for the hex-count estimate before TetGen runs).
 #include "core/error.h"
 #include "core/parse.h"
+#include "surface/remesh.h"
 #include "tetmesh/patch_distance.h"
 #include "tetmesh/tetrahedralize.h"
 
@@ -175,18 +176,10 @@ HexEstimate estimate_hexes(const TriSurface& s, const TetOptions& opt,
           ? kTetsPerTriangle15 * std::pow(static_cast<double>(e.triangles), 1.5)
           : 0;
   // the zones' extra tets, their growth cut at the solid's diagonal
-  Point lo = Point::Constant(std::numeric_limits<double>::infinity());
-  Point hi = -lo;
-  for (const Point& p : s.points) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
   const double far = opt.edge_size > 0 ? opt.edge_size
                      : bound > 0       ? bound_edge_size(bound)
                                  : std::numeric_limits<double>::infinity();
-  e.by_zones = s.points.empty() ? 0
-                                : zone_tets_estimate(opt, far, (hi - lo).norm(),
-                                                     kTetsPerBound);
+  e.by_zones = zone_tets_estimate(opt, far, bbox_diagonal(s), kTetsPerBound);
   e.hexes = 4 * (std::max(e.by_volume, e.by_surface) + e.by_zones);
   return e;
 }
