@@ -465,9 +465,11 @@ def main():
     gmsh.option.setNumber("General.Terminal", 0)
     plans = {
         "plate": dict(uniform=[1.0] if quick else [1.0, 0.6, 0.4, 0.25],
-                      graded=[(1.0, 0.25)] if quick else [(1.0, 0.25), (1.0, 0.15)]),
+                      graded=[(1.0, 0.25)] if quick else
+                      [(1.0, 0.6), (1.0, 0.4), (1.0, 0.25), (1.0, 0.15)]),
         "cylinder": dict(uniform=[0.5] if quick else [0.5, 0.35, 0.25],
-                         graded=[(0.5, 0.15)] if quick else [(0.5, 0.15), (0.5, 0.08)]),
+                         graded=[(0.5, 0.15)] if quick else
+                         [(0.5, 0.35), (0.5, 0.25), (0.5, 0.15), (0.5, 0.08)]),
     }
     t0 = time.time()
     rows = []
