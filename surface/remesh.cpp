@@ -29,6 +29,7 @@
 #include <CGAL/Polygon_mesh_processing/repair_self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Polygon_mesh_processing/shape_predicates.h>
+#include <CGAL/Polygon_mesh_processing/tangential_relaxation.h>
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
@@ -367,6 +368,39 @@ void project_polylines(Mesh& m, const Features& f,
   }
 }
 
+// The tangential relaxation of one remeshing iteration, on the vertices of
+// the given faces. CGAL 5.5's isotropic_remeshing relaxes with a vertex
+// constraint of its own (a vertex is held only when no edge of it is in the
+// remeshed patches) and ignores vertex_is_constrained_map there: it slid
+// part1's corners, where 3 features meet, 0.02 off the solid per iteration
+// (and the triangles then crossed). PMP's tangential_relaxation itself
+// honours the map, so it runs here after the remeshing's own (switched
+// off), with the feature edges held as polylines, then the moved vertices
+// go back onto the input patch they lie on, as CGAL's projection does.
+void relax_patches(Mesh& m, const Features& f,
+                   Mesh::Property_map<VI, bool> corner, const Reference& ref,
+                   const std::vector<FI>& faces) {
+  std::vector<VI> verts;
+  for (FI t : faces)
+    for (VI v : CGAL::vertices_around_face(m.halfedge(t), m))
+      verts.push_back(v);
+  std::sort(verts.begin(), verts.end());
+  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+  PMP::tangential_relaxation(verts, m,
+                             CGAL::parameters::number_of_iterations(1)
+                                 .edge_is_constrained_map(f.edge)
+                                 .vertex_is_constrained_map(corner)
+                                 .relax_constraints(true));
+  const ToInputPatch onto{&m, &f, &ref};
+  for (VI v : verts) {
+    if (corner[v]) continue;
+    bool on_feature = false;
+    for (HI h : CGAL::halfedges_around_target(m.halfedge(v), m))
+      on_feature = on_feature || f.edge[m.edge(h)];
+    if (!on_feature) m.point(v) = onto(v);
+  }
+}
+
 // One isotropic_remeshing call on the live faces of the given patches.
 // (one iteration per call, so that the polylines are projected in between)
 void remesh_patches(Mesh& m, const Features& f,
@@ -392,13 +426,17 @@ void remesh_patches(Mesh& m, const Features& f,
     PMP::isotropic_remeshing(
         faces, length, m,
         CGAL::parameters::number_of_iterations(1)
+            .number_of_relaxation_steps(0)  // relax_patches() instead
             .edge_is_constrained_map(f.edge)
             .vertex_is_constrained_map(corner)
             .face_patch_map(f.patch)
             .protect_constraints(protect)
-            .relax_constraints(true)
             .do_project(true)
             .projection_functor(ToInputPatch{&m, &f, &ref}));
+    faces.clear();
+    for (FI t : m.faces())
+      if (selected[f.patch[t]]) faces.push_back(t);
+    relax_patches(m, f, corner, ref, faces);
     project_polylines(m, f, corner, ref);
   }
 }

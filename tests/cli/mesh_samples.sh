@@ -61,15 +61,19 @@ h=json.load(open('$WORK/$n.info.json'))['volume']; s=json.load(open('$WORK/$n.si
 sys.exit(0 if abs(h-s) <= 1e-5*abs(s) else 1)"  # info prints 6 digits
 else bad "mesh joint -a 9.66e-6: $(tail -1 "$WORK/$n.log")"; fi
 # the femur remeshed: CGAL 5.5's relaxation crashed (out-of-range read at a
-# vertex whose triangles were all degenerate); now its degenerate triangles
-# go before each pass, its crossing triangles are repaired, and the result
-# (572k triangles) is refused by the hex estimate in one line, exit 1
+# vertex whose triangles were all degenerate), and later left 167 pairs of
+# crossing triangles (it slid fixed vertices); now its degenerate triangles
+# go before each pass, tthex relaxes with the fixed vertices held, and the
+# result (572k triangles, a solid with nothing to repair) is refused by the
+# hex estimate in one line, exit 1
 n=femur_remesh
 "$TTHEX" mesh "$DATA/femur.off" --remesh --no-smooth -o "$WORK/$n.tth" >"$WORK/$n.log" 2>&1
 rc=$?
 check "mesh femur --remesh: refused, exit 1 (not a crash: $rc)" [ "$rc" -eq 1 ]
-check "mesh femur --remesh: the remeshed surface was a solid (crossings repaired)" \
-  grep -qE "remesh .* crossing triangle pairs repaired" "$WORK/$n.log"
+check "mesh femur --remesh: the remeshed surface was a solid" \
+  grep -qE "^  remesh .* triangles" "$WORK/$n.log"
+check "mesh femur --remesh: no crossing triangles to repair" \
+  bash -c "! grep -q 'crossing triangle pairs repaired' '$WORK/$n.log'"
 check "mesh femur --remesh: refused by the hex estimate" grep -q "more than --max-hexes" "$WORK/$n.log"
 check "mesh femur --remesh: no output" [ ! -e "$WORK/$n.tth" ]
 finish

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <numbers>
+#include <vector>
 
 #include "core/error.h"
 
@@ -21,6 +24,30 @@ int vertices_at(const TriSurface& s, const Point& p) {
   int n = 0;
   for (const Point& q : s.points) n += (q - p).norm() < 1e-12;
   return n;
+}
+
+// The vertices where 3 or more creases meet (edges whose triangles' normals
+// differ by more than angle_deg), found here without CGAL.
+std::vector<Point> crease_corners(const TriSurface& s, double angle_deg) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<Point>> normals;
+  for (const auto& t : s.triangles) {
+    const Point n = (s.points[t[1]] - s.points[t[0]])
+                        .cross(s.points[t[2]] - s.points[t[0]])
+                        .normalized();
+    for (int k = 0; k < 3; ++k)
+      normals[std::minmax(t[k], t[(k + 1) % 3])].push_back(n);
+  }
+  std::map<std::uint32_t, int> degree;
+  const double c = std::cos(angle_deg * std::numbers::pi / 180);
+  for (const auto& [e, n] : normals)
+    if (n.size() == 2 && n[0].dot(n[1]) < c) {
+      ++degree[e.first];
+      ++degree[e.second];
+    }
+  std::vector<Point> out;
+  for (const auto& [v, d] : degree)
+    if (d >= 3) out.push_back(s.points[v]);
+  return out;
 }
 
 }  // namespace
@@ -56,26 +83,34 @@ TEST(Remesh, FandiskStaysASolidCloseToTheInput) {
   EXPECT_LE(std::abs(f.volume_change_rel), 5e-3);
   EXPECT_GT(f.feature_edges, 500u);
   EXPECT_GE(f.feature_edges_kept, f.feature_edges * 99 / 100);
+  const std::vector<Point> corners = crease_corners(in, 35);
+  EXPECT_GE(corners.size(), 10u);
+  for (const Point& p : corners)
+    EXPECT_EQ(vertices_at(out, p), 1) << p.transpose();
   // graded: the patches do not all get the same length
   EXPECT_LT(r.min_length, 0.5 * r.max_length);
 }
 
-// CGAL's remeshing leaves 6 pairs of crossing triangles on part1 (it was
-// refused for them); the repair removes them, and the result is a solid
-// with every crease, the volume kept. (Its Hausdorff distance, 3.7e-3 of
-// the diagonal, is the remeshing's own: it does not change with the
-// repair's envelope, docs/meshing.md.)
-TEST(Remesh, Part1CrossingsRepairedIntoASolid) {
+// part1's corners where a 37-degree chamfer meets two faces: CGAL 5.5's own
+// relaxation ignored the fixed-vertex map and slid them off the solid
+// (Hausdorff 3.7e-3 of the diagonal, and 6 pairs of crossing triangles
+// that the repair then removed). Now each stays an exact vertex, nothing
+// crosses, and the surface stays within the 1e-3 bound.
+TEST(Remesh, Part1KeepsItsCornersAndNeedsNoRepair) {
   const TriSurface in = solid("part1.stl");
   RemeshReport r;
   const TriSurface out = remesh_surface(in, {}, &r);
-  EXPECT_GT(r.crossings_repaired, 0u);
+  EXPECT_EQ(r.crossings_repaired, 0u);
   const SurfaceReport c = check_solid(out);
   EXPECT_TRUE(c.ok()) << c.describe();
+  const std::vector<Point> corners = crease_corners(in, 35);
+  EXPECT_EQ(corners.size(), 6u);
+  for (const Point& p : corners)
+    EXPECT_EQ(vertices_at(out, p), 1) << p.transpose();
   const SurfaceFidelity f = compare_surfaces(in, out);
   EXPECT_EQ(f.feature_edges_kept, f.feature_edges);
   EXPECT_LE(std::abs(f.volume_change_rel), 1e-3);
-  EXPECT_LE(f.hausdorff_rel, 5e-3);
+  EXPECT_LE(f.hausdorff_rel, 1e-3);
 }
 
 TEST(Remesh, RefusesBadOptionsAndTooManyTriangles) {
