@@ -128,27 +128,24 @@ void bind_surface_stages(py::module_& m) {
       "report in the result's .report.");
 }
 
-// The one bound on a request's hexes that every front end that meshes
-// shares (tthex mesh --max-hexes): refused from the estimate before the
-// mesher runs, and from the count after it.
+// The one bound on a request's hexes (tthex mesh --max-hexes; the rule and
+// its messages are the library's), in the module's words.
+const HexBoundWords kPyWords{"max_hexes", "edge_size", "sizes",
+                             "remesh_surface() first"};
+
 void check_estimate(const HexEstimate& e, std::size_t max_hexes,
                     const char* stage) {
   if (max_hexes < 1)
     throw InvalidInput(std::string(stage) + ": max_hexes must be >= 1");
-  if (e.hexes > static_cast<double>(max_hexes))
-    throw InvalidInput(std::string(stage) + ": " + describe(e, "sizes") +
-                       ", more than max_hexes " + std::to_string(max_hexes) +
-                       ": give a larger edge_size or zone size");
+  const std::string why = estimate_refusal(e, max_hexes, kPyWords);
+  if (!why.empty()) throw InvalidInput(std::string(stage) + ": " + why);
 }
 
-void check_count(const TetMesh& t, std::size_t max_hexes, const char* stage) {
-  if (4 * t.num_tets() > max_hexes)
-    throw InvalidInput(std::string(stage) + ": the mesher made " +
-                       std::to_string(t.num_tets()) + " tets, " +
-                       std::to_string(4 * t.num_tets()) +
-                       " hexes, more than max_hexes " +
-                       std::to_string(max_hexes) +
-                       ": give a larger edge_size or raise max_hexes");
+void check_count(const TetMesh& t, const HexEstimate& e, std::size_t max_hexes,
+                 const char* stage) {
+  const std::string why =
+      count_refusal(t.num_tets(), e.hexes, max_hexes, kPyWords);
+  if (!why.empty()) throw InvalidInput(std::string(stage) + ": " + why);
 }
 
 void bind_tet_stages(py::module_& m) {
@@ -179,7 +176,7 @@ void bind_tet_stages(py::module_& m) {
         TetgenReport rep;
         py::object out = py::cast(run_stage(cb, [&] {
           TetMesh t = tetrahedralize(s, o, &rep);
-          check_count(t, max_hexes, "tetrahedralize");
+          check_count(t, est, max_hexes, "tetrahedralize");
           return t;
         }));
         py::dict d;
@@ -233,7 +230,7 @@ void bind_tet_stages(py::module_& m) {
         Mesh3Report r;
         py::object out = py::cast(run_stage(cb, [&] {
           TetMesh t = mesh3_tetrahedralize(s, o, mo, &r);
-          check_count(t, max_hexes, "mesh3_tetrahedralize");
+          check_count(t, est, max_hexes, "mesh3_tetrahedralize");
           return t;
         }));
         py::dict d;

@@ -195,6 +195,26 @@ std::string describe(const HexEstimate& e, const std::string& zones) {
   return b;
 }
 
+std::string estimate_refusal(const HexEstimate& e, std::size_t max_hexes,
+                             const HexBoundWords& w) {
+  if (!(e.hexes > static_cast<double>(max_hexes))) return {};
+  return describe(e, w.zones) + ", more than " + w.max_hexes + " " +
+         std::to_string(max_hexes) + ": give a larger " + w.edge_size +
+         " or zone size";
+}
+
+std::string count_refusal(std::size_t tets, double estimate,
+                          std::size_t max_hexes, const HexBoundWords& w) {
+  const std::size_t hexes = 4 * tets;
+  if (hexes <= max_hexes) return {};
+  char b[96];
+  std::snprintf(b, sizeof b, " (estimated before: %.3g)", estimate);
+  return "the mesher made " + std::to_string(tets) + " tets, " +
+         std::to_string(hexes) + " hexes, more than " + w.max_hexes + " " +
+         std::to_string(max_hexes) + b + ": give a larger " + w.edge_size +
+         ", " + w.remesh + " or raise " + w.max_hexes;
+}
+
 std::size_t added_points_for(std::size_t max_hexes) {
   return static_cast<std::size_t>(
       std::max(1.0, static_cast<double>(max_hexes) / kHexesPerAddedPoint));

@@ -148,6 +148,23 @@ HexEstimate estimate_hexes(const TriSurface& s, const TetOptions& opt,
 //! the front end ("--size zones", "sizes").
 std::string describe(const HexEstimate& e, const std::string& zones);
 
+//! A front end's words for what the refusals below advise (the CLI's
+//! options or the Python module's arguments).
+struct HexBoundWords {
+  std::string max_hexes;  //!< "--max-hexes"
+  std::string edge_size;  //!< "--edge-size"
+  std::string zones;      //!< "--size zones"
+  std::string remesh;     //!< "remesh the surface (--remesh)"
+};
+//! The one bound on a request's hexes that every front end shares: the
+//! refusal when the estimate is over max_hexes, before the mesher runs,
+//! and when the tets made are (the estimate cannot foresee a refinement
+//! that the surface's small angles drive); "" when within it.
+std::string estimate_refusal(const HexEstimate& e, std::size_t max_hexes,
+                             const HexBoundWords& w);
+std::string count_refusal(std::size_t tets, double estimate,
+                          std::size_t max_hexes, const HexBoundWords& w);
+
 //! TetGen's -S budget (TetOptions::max_added_points) for at most max_hexes
 //! hexes: 4 hexes per tet and about 4.8 tets per point (the double torus:
 //! 2,403,696 tets on 498,016 points), so one added point per 16 hexes lets

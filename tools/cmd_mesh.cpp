@@ -123,33 +123,29 @@ void check_zones_reach(const TriSurface& s, const TetOptions& topt) {
 // tets this many times the estimate get a note
 constexpr double kFarAboveEstimate = 20;
 
+const HexBoundWords kCliWords{"--max-hexes", "--edge-size", "--size zones",
+                              "remesh the surface (--remesh)"};
+
 //! Refuses a request whose estimated hex count exceeds --max-hexes, before
 //! TetGen runs; returns the estimate.
 double check_hex_estimate(const TriSurface& s, const TetOptions& topt,
                           const Args& a, Summary& sum, bool kept_surface) {
   const HexEstimate e = estimate_hexes(s, topt, kept_surface);
   sum.json().add("hexes_estimate", e.hexes);
-  const long long limit = a.integer("max-hexes");
-  if (e.hexes > static_cast<double>(limit))
-    throw InvalidInput(
-        format("%s, more than --max-hexes %lld: give a larger "
-               "--edge-size or zone size",
-               describe(e, "--size zones").c_str(), limit));
+  const std::string why = estimate_refusal(
+      e, static_cast<std::size_t>(a.integer("max-hexes")), kCliWords);
+  if (!why.empty()) throw InvalidInput(why);
   return e.hexes;
 }
 
-//! After the tets: the exact count against --max-hexes (the estimate
-//! cannot foresee a refinement that the surface's small angles drive), and
-//! a note when the tets came out far above the estimate.
+//! After the tets: the exact count against --max-hexes, and a note when the
+//! tets came out far above the estimate.
 void check_hex_count(const TetMesh& tets, double est, const Args& a) {
+  const std::string why = count_refusal(
+      tets.num_tets(), est, static_cast<std::size_t>(a.integer("max-hexes")),
+      kCliWords);
+  if (!why.empty()) throw InvalidInput(why);
   const double hexes = 4.0 * static_cast<double>(tets.num_tets());
-  const long long limit = a.integer("max-hexes");
-  if (hexes > static_cast<double>(limit))
-    throw InvalidInput(format(
-        "the mesher made %zu tets, %.4g hexes, more than --max-hexes %lld "
-        "(estimated before: %.3g): give a larger --edge-size, remesh the "
-        "surface (--remesh) or raise --max-hexes",
-        tets.num_tets(), hexes, limit, est));
   if (hexes > kFarAboveEstimate * est && hexes > 1e6)
     std::printf(
         "note: %.3g hexes, %.0f times the %.3g estimated from the sizes: the "

@@ -73,7 +73,7 @@ expect_exit 1 "--max-hexes: TetGen's point budget" "$N/x.tth" \
   "added its whole budget of 1000 points .* smallest angle is .* --max-hexes 16000 " -- \
   "$TTHEX" mesh "$DATA/joint.off" -o "$N/x.tth" --max-hexes 16000 --json "$N/x.json"
 expect_exit 1 "--max-hexes: the exact count after TetGen" "$N/x.tth" \
-  "made 22900 tets, 9.16e\\+04 hexes, more than --max-hexes 88000" -- \
+  "made 22900 tets, 91600 hexes, more than --max-hexes 88000" -- \
   "$TTHEX" mesh "$DATA/joint.off" -o "$N/x.tth" --max-hexes 88000 --json "$N/x.json"
 check "--max-hexes after TetGen: no file at all" empty "$N"
 # TetGen's time limit: the fandisk takes TetGen 1.5-3 s
