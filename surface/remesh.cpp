@@ -486,7 +486,7 @@ void run_remeshing(Mesh& m, const Features& f,
 // and refills the holes, constrained to stay within 1e-3 of the diagonal of
 // the surface (its polyhedral envelope, the fidelity bound docs/meshing.md
 // states). Returns the crossing pairs found before the repair.
-std::size_t repair_crossings(Mesh& m, double diagonal) {
+std::size_t repair_mesh_crossings(Mesh& m, double diagonal) {
   std::vector<std::pair<FI, FI>> pairs;
   PMP::self_intersections(m, std::back_inserter(pairs));
   if (pairs.empty()) return 0;
@@ -504,6 +504,13 @@ double bbox_diagonal(const TriSurface& s) {
   Eigen::AlignedBox<double, 3> box;
   for (const Point& p : s.points) box.extend(p);
   return box.diagonal().norm();
+}
+
+std::size_t detail::repair_crossings(TriSurface& s, double diagonal) {
+  Mesh m = to_mesh(s);
+  const std::size_t n = repair_mesh_crossings(m, diagonal);
+  if (n > 0) s = from_mesh(m);
+  return n;
 }
 
 TriSurface remesh_surface(const TriSurface& s, const RemeshOptions& opt,
@@ -534,7 +541,7 @@ TriSurface remesh_surface(const TriSurface& s, const RemeshOptions& opt,
                          "); give a larger edge size");
     run_remeshing(m, f, corner, sz, opt.iterations);
     m.collect_garbage();
-    r.crossings_repaired = repair_crossings(m, r.diagonal);
+    r.crossings_repaired = repair_mesh_crossings(m, r.diagonal);
     out = from_mesh(m);
   } catch (const CGAL::Failure_exception& e) {
     throw BackendError(std::string("remesh: CGAL failed: ") + e.what());

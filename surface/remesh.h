@@ -97,4 +97,12 @@ TriSurface boundary_triangles(const HexMesh& m);
 //! Length of the bounding-box diagonal of s's points.
 double bbox_diagonal(const TriSurface& s);
 
+namespace detail {
+//! remesh_surface()'s last step, for its test: crossing triangles removed
+//! with a ring around them and the holes refilled within 1e-3 of
+//! `diagonal` (PMP's remove_self_intersections). Returns the crossing pairs
+//! found before; the result may still fail check_solid().
+std::size_t repair_crossings(TriSurface& s, double diagonal);
+}  // namespace detail
+
 }  // namespace tthex

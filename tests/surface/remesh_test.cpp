@@ -113,6 +113,33 @@ TEST(Remesh, Part1KeepsItsCornersAndNeedsNoRepair) {
   EXPECT_LE(f.hausdorff_rel, 1e-3);
 }
 
+// The repair after the passes, which no sample needs since the relaxation
+// holds the corners: a fold made by pushing one vertex of the remeshed
+// cube's top face past its neighbours, within the face's plane (its
+// triangles then overlap theirs), is found and refilled into a solid on the
+// cube's faces.
+TEST(Remesh, RepairRefillsAFoldIntoASolid) {
+  const TriSurface in = solid("cube.off");
+  TriSurface s = remesh_surface(in);
+  const double top = 1.0;  // data/cube.off spans [-1, 1]^3
+  std::size_t v = s.points.size();
+  for (std::size_t i = 0; i < s.points.size() && v == s.points.size(); ++i)
+    if (s.points[i].z() == top && s.points[i].head<2>().norm() < 0.3) v = i;
+  ASSERT_LT(v, s.points.size());
+  Point nbr = s.points[v];
+  for (const auto& t : s.triangles)
+    for (int k = 0; k < 3; ++k)
+      if (t[k] == v) nbr = s.points[t[(k + 1) % 3]];
+  s.points[v] += 2.5 * (nbr - s.points[v]);
+  ASSERT_FALSE(check_solid(s).ok());
+  EXPECT_GT(detail::repair_crossings(s, bbox_diagonal(s)), 0u);
+  const SurfaceReport c = check_solid(s);
+  EXPECT_TRUE(c.ok()) << c.describe();
+  const SurfaceFidelity f = compare_surfaces(in, s);
+  EXPECT_LE(f.hausdorff_rel, 1e-3);
+  EXPECT_NEAR(signed_volume(s), 8.0, 1e-6);
+}
+
 TEST(Remesh, RefusesBadOptionsAndTooManyTriangles) {
   const TriSurface in = solid("cube.off");
   EXPECT_THROW(remesh_surface(in, {.feature_angle_deg = 0}), InvalidInput);
