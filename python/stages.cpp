@@ -115,6 +115,8 @@ void bind_surface_stages(py::module_& m) {
         d["mean_edge"] = r.mean_edge;
         d["volume_change_rel"] = r.volume_change_rel;
         d["crossings_repaired"] = r.crossings_repaired;
+        d["edges_flipped"] = r.edges_flipped;
+        d["min_angle_deg"] = r.min_angle_deg;
         d["seconds"] = r.seconds;
         out.attr("report") = d;
         return out;

@@ -31,6 +31,7 @@
 #include <CGAL/Polygon_mesh_processing/shape_predicates.h>
 #include <CGAL/Polygon_mesh_processing/tangential_relaxation.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/boost/graph/Euler_operations.h>
 
 #include <algorithm>
 #include <cmath>
@@ -481,6 +482,71 @@ void run_remeshing(Mesh& m, const Features& f,
   progress.finish();
 }
 
+// The angle at `apex` of triangle (apex, a, b), in radians.
+double angle_at(const Mesh& m, VI apex, VI a, VI b) {
+  const V3 u = m.point(a) - m.point(apex), w = m.point(b) - m.point(apex);
+  const double d = std::sqrt(u.squared_length() * w.squared_length());
+  return d > 0 ? std::acos(std::clamp(u * w / d, -1.0, 1.0)) : 0.0;
+}
+
+// Flips edge h (inside a patch) when its two opposite angles sum to more
+// than 180 deg and the two new triangles stay within 20 deg of the pair's
+// larger triangle, so that the flip neither folds the surface nor leaves
+// its plane; false when it does not.
+bool delaunay_flip(Mesh& m, HI h) {
+  const HI o = m.opposite(h);
+  const VI a = m.source(h), b = m.target(h);
+  const VI c = m.target(m.next(h)), d = m.target(m.next(o));
+  if (c == d || CGAL::halfedge(c, d, m).second) return false;  // c-d exists
+  if (angle_at(m, c, a, b) + angle_at(m, d, b, a) <= std::numbers::pi + 1e-6)
+    return false;
+  const P3 &pa = m.point(a), &pb = m.point(b), &pc = m.point(c),
+           &pd = m.point(d);
+  const V3 nh = CGAL::cross_product(pb - pa, pc - pa);
+  const V3 no = CGAL::cross_product(pa - pb, pd - pb);
+  const V3 ref = nh.squared_length() > no.squared_length() ? nh : no;
+  // the triangles after the flip: the quad b, c, a, d split along c-d
+  const V3 n1 = CGAL::cross_product(pa - pc, pd - pc);
+  const V3 n2 = CGAL::cross_product(pb - pd, pc - pd);
+  const double c20 = std::cos(20 * kDeg);
+  const auto close = [&](const V3& n) {
+    return n * ref > c20 * std::sqrt(n.squared_length() * ref.squared_length());
+  };
+  if (!close(n1) || !close(n2)) return false;
+  CGAL::Euler::flip_edge(h, m);
+  return true;
+}
+
+// Delaunay flips inside the patches, after the passes. CGAL's remeshing
+// flips for valence only, and it can leave a sliver next to a feature
+// polyline whose apex lies on its base (on the hinge: 0.12 deg, where a
+// polyline vertex went back onto the input's circle); a triangle whose
+// angle at a fixed vertex is t caps the hex there at sin t. No vertex
+// moves. Bounded: a few sweeps (on a curved patch the flips need not settle).
+std::size_t flip_slivers(Mesh& m, const Features& f) {
+  std::size_t total = 0;
+  for (int sweep = 0; sweep < 8; ++sweep) {
+    std::size_t n = 0;
+    for (EI e : m.edges())
+      if (!f.edge[e] && !m.is_border(e)) n += delaunay_flip(m, m.halfedge(e));
+    total += n;
+    if (n == 0) break;
+  }
+  return total;
+}
+
+// The smallest angle of any triangle, in degrees.
+double min_angle_deg(const Mesh& m) {
+  double a = std::numbers::pi;
+  for (FI t : m.faces()) {
+    const HI h = m.halfedge(t);
+    const VI v0 = m.source(h), v1 = m.target(h), v2 = m.target(m.next(h));
+    a = std::min({a, angle_at(m, v0, v1, v2), angle_at(m, v1, v2, v0),
+                  angle_at(m, v2, v0, v1)});
+  }
+  return a / kDeg;
+}
+
 // CGAL 5.5's isotropic remeshing can leave a few triangles that cross each
 // other. PMP's (experimental) repair removes them with a ring around them
 // and refills the holes, constrained to stay within 1e-3 of the diagonal of
@@ -540,8 +606,10 @@ TriSurface remesh_surface(const TriSurface& s, const RemeshOptions& opt,
                          std::to_string(opt.max_triangles) +
                          "); give a larger edge size");
     run_remeshing(m, f, corner, sz, opt.iterations);
+    r.edges_flipped = flip_slivers(m, f);
     m.collect_garbage();
     r.crossings_repaired = repair_mesh_crossings(m, r.diagonal);
+    r.min_angle_deg = min_angle_deg(m);
     out = from_mesh(m);
   } catch (const CGAL::Failure_exception& e) {
     throw BackendError(std::string("remesh: CGAL failed: ") + e.what());

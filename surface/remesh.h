@@ -47,6 +47,9 @@ struct RemeshReport {
   //! pairs of crossing triangles the remeshing left, which the repair
   //! removed (their neighbourhood refilled within 1e-3 of the diagonal)
   std::size_t crossings_repaired = 0;
+  //! edges inside a patch flipped after the passes (Delaunay flips)
+  std::size_t edges_flipped = 0;
+  double min_angle_deg = 0;  //!< the result's smallest triangle angle
   double seconds = 0;
 };
 

@@ -61,9 +61,10 @@ TriSurface prepare_surface(const TriSurface& input, const std::string& in,
       "remesh", rr.seconds,
       format(
           "%zu -> %zu triangles, %zu patches, %zu feature edges, %zu corners, "
-          "target edge %.3g-%.3g, volume %+.3f%%%s",
+          "target edge %.3g-%.3g, smallest angle %.1f deg, volume %+.3f%%%s",
           rr.triangles_in, rr.triangles_out, rr.patches, rr.feature_edges,
-          rr.corners, rr.min_length, rr.max_length, 100 * rr.volume_change_rel,
+          rr.corners, rr.min_length, rr.max_length, rr.min_angle_deg,
+          100 * rr.volume_change_rel,
           rr.crossings_repaired
               ? format(", %zu crossing triangle pairs repaired",
                        rr.crossings_repaired)
@@ -76,7 +77,9 @@ TriSurface prepare_surface(const TriSurface& input, const std::string& in,
       .add("remesh_edge_min", rr.min_length)
       .add("remesh_edge_max", rr.max_length)
       .add("remesh_edge_mean", rr.mean_edge)
-      .add("remesh_crossings_repaired", rr.crossings_repaired);
+      .add("remesh_crossings_repaired", rr.crossings_repaired)
+      .add("remesh_edges_flipped", rr.edges_flipped)
+      .add("remesh_min_angle_deg", rr.min_angle_deg);
   return out;
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -24,6 +25,19 @@ int vertices_at(const TriSurface& s, const Point& p) {
   int n = 0;
   for (const Point& q : s.points) n += (q - p).norm() < 1e-12;
   return n;
+}
+
+// The smallest angle of any triangle of s, in degrees.
+double smallest_angle_deg(const TriSurface& s) {
+  double a = 180;
+  for (const auto& t : s.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const Point u = s.points[t[(k + 1) % 3]] - s.points[t[k]];
+      const Point w = s.points[t[(k + 2) % 3]] - s.points[t[k]];
+      const double c = std::clamp(u.dot(w) / (u.norm() * w.norm()), -1.0, 1.0);
+      a = std::min(a, std::acos(c) * 180 / std::numbers::pi);
+    }
+  return a;
 }
 
 // The vertices where 3 or more creases meet (edges whose triangles' normals
@@ -110,6 +124,25 @@ TEST(Remesh, Part1KeepsItsCornersAndNeedsNoRepair) {
   const SurfaceFidelity f = compare_surfaces(in, out);
   EXPECT_EQ(f.feature_edges_kept, f.feature_edges);
   EXPECT_LE(std::abs(f.volume_change_rel), 1e-3);
+  EXPECT_LE(f.hausdorff_rel, 1e-3);
+}
+
+// The Delaunay flips after the passes: CGAL's passes leave the joint a
+// triangle of 8.9 deg (a triangle angle t at a fixed vertex caps the hex
+// there at sin t); flipped, the smallest is 17.3 deg, with the corners,
+// the creases and the distance kept.
+TEST(Remesh, JointHasNoSliverAfterTheFlips) {
+  const TriSurface in = solid("joint.off");
+  RemeshReport r;
+  const TriSurface out = remesh_surface(in, {}, &r);
+  EXPECT_GT(r.edges_flipped, 0u);
+  EXPECT_GE(smallest_angle_deg(out), 15.0);
+  EXPECT_NEAR(r.min_angle_deg, smallest_angle_deg(out), 1e-9);
+  EXPECT_TRUE(check_solid(out).ok());
+  for (const Point& p : crease_corners(in, 35))
+    EXPECT_EQ(vertices_at(out, p), 1) << p.transpose();
+  const SurfaceFidelity f = compare_surfaces(in, out);
+  EXPECT_EQ(f.feature_edges_kept, f.feature_edges);
   EXPECT_LE(f.hausdorff_rel, 1e-3);
 }
 
