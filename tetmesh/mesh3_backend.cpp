@@ -12,13 +12,16 @@
 //  - facet_size bounds a boundary facet's surface Delaunay ball radius,
 //    about its circumradius: h / sqrt(3) for an equilateral triangle;
 //  - edge_size bounds the spacing of the protecting balls along a feature,
-//    the edge length there: h.
+//    the edge length there: h, or less where the crease curves (EdgeField).
 // Mesh_3 refines, then perturbs and exudes slivers; both optimisers run
 // without a time limit by default, so they get one here. CGAL's default
 // random generator is seeded from the clock: it is reseeded (0) before each
 // run so that two runs give the same mesh (unless a time limit cuts an
 // optimiser short).
 
+#include <CGAL/AABB_segment_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Mesh_complex_3_in_triangulation_3.h>
 #include <CGAL/Mesh_criteria_3.h>
@@ -34,6 +37,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -64,6 +69,89 @@ struct Field {
   double factor;
   K::FT operator()(const K::Point_3& p, int, const Domain::Index&) const {
     return factor * target_edge_size(*sizing, Point(p.x(), p.y(), p.z()));
+  }
+};
+
+// The curvature of the input's feature polylines (creases: edges whose
+// triangles' normals differ by more than the feature angle), per segment:
+// the larger of its two ends' turning angle per unit length (0 at a corner,
+// where the polyline ends or turns by more than the feature angle).
+class CreaseCurvature {
+ public:
+  CreaseCurvature(const TriSurface& s, double angle_deg);
+  //! The curvature of the crease segment nearest p (0: no crease).
+  [[nodiscard]] double at(const K::Point_3& p) const {
+    if (segs_.empty()) return 0;
+    const auto it = tree_->closest_point_and_primitive(p).second;
+    return kappa_[static_cast<std::size_t>(it - segs_.begin())];
+  }
+
+ private:
+  using SegIt = std::vector<K::Segment_3>::const_iterator;
+  using Tree = CGAL::AABB_tree<
+      CGAL::AABB_traits<K, CGAL::AABB_segment_primitive<K, SegIt>>>;
+  std::vector<K::Segment_3> segs_;
+  std::vector<double> kappa_;
+  std::unique_ptr<Tree> tree_;
+};
+
+CreaseCurvature::CreaseCurvature(const TriSurface& s, double angle_deg) {
+  using Edge = std::pair<std::uint32_t, std::uint32_t>;
+  std::map<Edge, std::vector<Point>> normals;
+  for (const auto& t : s.triangles) {
+    const Point n = (s.points[t[1]] - s.points[t[0]])
+                        .cross(s.points[t[2]] - s.points[t[0]])
+                        .normalized();
+    for (int k = 0; k < 3; ++k)
+      normals[std::minmax(t[k], t[(k + 1) % 3])].push_back(n);
+  }
+  const double c = std::cos(angle_deg * M_PI / 180);
+  std::vector<Edge> creases;
+  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> arms;
+  for (const auto& [e, n] : normals)
+    if (n.size() == 2 && n[0].dot(n[1]) < c) {
+      creases.push_back(e);
+      arms[e.first].push_back(e.second);
+      arms[e.second].push_back(e.first);
+    }
+  std::unordered_map<std::uint32_t, double> kv;
+  for (const auto& [v, a] : arms) {
+    if (a.size() != 2) continue;  // a corner
+    const Point in = s.points[v] - s.points[a[0]];
+    const Point out = s.points[a[1]] - s.points[v];
+    const double turn =
+        std::acos(std::clamp(in.normalized().dot(out.normalized()), -1.0, 1.0));
+    if (turn * 180 / M_PI > angle_deg) continue;  // a kink: a corner too
+    kv[v] = turn / (0.5 * (in.norm() + out.norm()));
+  }
+  for (const auto& [u, v] : creases) {
+    const Point& a = s.points[u];
+    const Point& b = s.points[v];
+    segs_.emplace_back(K::Point_3(a.x(), a.y(), a.z()),
+                       K::Point_3(b.x(), b.y(), b.z()));
+    kappa_.push_back(
+        std::max(kv.count(u) ? kv[u] : 0.0, kv.count(v) ? kv[v] : 0.0));
+  }
+  if (segs_.empty()) return;
+  tree_ = std::make_unique<Tree>(segs_.cbegin(), segs_.cend());
+  tree_->accelerate_distance_queries();
+}
+
+// The protecting balls' spacing along a crease: h(x), and no more than the
+// chord whose sagitta is the facet distance d there (a chord of length L
+// across an arc of radius R lies L^2 / (8 R) inside it: L = sqrt(8 d R)).
+// Mesh_3 in CGAL 5.5 bounds the facets' distance only, so at the input's
+// mean edge the fandisk's creases ended 1.4e-3 of the diagonal from it.
+// Not below h / 16, which bounds the balls a tight curve takes.
+struct EdgeField {
+  const TetOptions* sizing;
+  const CreaseCurvature* crease;
+  double distance;
+  K::FT operator()(const K::Point_3& p, int, const Domain::Index&) const {
+    const double h = target_edge_size(*sizing, Point(p.x(), p.y(), p.z()));
+    const double k = crease->at(p);
+    if (!(k > 0)) return h;
+    return std::clamp(std::sqrt(8 * distance / k), h / 16, h);
   }
 };
 
@@ -199,12 +287,14 @@ TetMesh mesh3_tetrahedralize(const TriSurface& s, const TetOptions& sizing,
     Polyhedron poly = to_polyhedron(s);
     Domain domain(poly);
     domain.detect_features(opt.feature_angle_deg);
-    const Criteria criteria(p::edge_size = Field{&field, 1.0},
-                            p::facet_angle = opt.facet_angle,
-                            p::facet_size = Field{&field, 1 / std::sqrt(3.0)},
-                            p::facet_distance = facet_distance,
-                            p::cell_radius_edge_ratio = opt.radius_edge,
-                            p::cell_size = Field{&field, std::sqrt(6.0) / 4});
+    const CreaseCurvature crease(s, opt.feature_angle_deg);
+    const Criteria criteria(
+        p::edge_size = EdgeField{&field, &crease, facet_distance},
+        p::facet_angle = opt.facet_angle,
+        p::facet_size = Field{&field, 1 / std::sqrt(3.0)},
+        p::facet_distance = facet_distance,
+        p::cell_radius_edge_ratio = opt.radius_edge,
+        p::cell_size = Field{&field, std::sqrt(6.0) / 4});
     Timer tr;
     C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria, p::no_perturb(),
                                         p::no_exude());
