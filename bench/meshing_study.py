@@ -18,7 +18,7 @@ diagonal and volume change (tthex's fidelity stage; not measured for gmsh),
 seconds per stage. A run that tthex refuses (for example above the
 --max-hexes estimate) is a row with the refusal's message.
 
-usage: bench/meshing_study.py TTHEX WORKDIR OUT_JSON [SAMPLE ...]
+usage: bench/meshing_study.py TTHEX WORKDIR OUT_JSON [SAMPLE ...] [--only=KIND[,KIND]]
        bench/meshing_study.py --report OUT_JSON ...  (the markdown table)
 """
 import json
@@ -190,14 +190,19 @@ def main():
         print(report([r for path in sys.argv[2:] for r in json.load(open(path))["rows"]]))
         return
     tthex, work, out = sys.argv[1:4]
-    samples = sys.argv[4:] or SAMPLES
+    # --only=KIND[,KIND]: some pipelines (kept, remeshed, cgal, gmsh) alone
+    only = [a.split("=", 1)[1].split(",") for a in sys.argv[4:] if a.startswith("--only=")]
+    kinds = only[0] if only else [k for k, _ in PIPELINES] + ["gmsh"]
+    samples = [a for a in sys.argv[4:] if not a.startswith("--only=")] or SAMPLES
     import gmsh
     gmsh.initialize()
     gmsh.option.setNumber("General.Terminal", 0)
     rows, t0 = [], time.time()
     for sample in samples:
-        runs = [lambda k=k, f=f: tthex_row(tthex, work, sample, k, f) for k, f in PIPELINES]
-        runs.append(lambda: gmsh_row(tthex, work, sample))
+        runs = [lambda k=k, f=f: tthex_row(tthex, work, sample, k, f)
+                for k, f in PIPELINES if k in kinds]
+        if "gmsh" in kinds:
+            runs.append(lambda: gmsh_row(tthex, work, sample))
         for run in runs:
             r = run()
             rows.append(r)
