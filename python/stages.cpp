@@ -239,6 +239,7 @@ void bind_tet_stages(py::module_& m) {
         d["hexes_estimate"] = est.hexes;
         d["edge_size"] = r.edge_size;
         d["facet_distance"] = r.facet_distance;
+        d["crease_edges"] = r.feature_edges;
         d["refine_seconds"] = r.refine_seconds;
         d["optimise_seconds"] = r.optimise_seconds;
         d["min_dihedral"] = r.min_dihedral_deg;

@@ -38,8 +38,10 @@ struct Mesh3Options {
 };
 
 struct Mesh3Report {
-  std::size_t feature_edges = 0;  //!< input edges protected
-  double edge_size = 0;           //!< the far target edge length used
+  //! input edges protected: creases at the feature angle, found as
+  //! detect_features() finds them
+  std::size_t feature_edges = 0;
+  double edge_size = 0;  //!< the far target edge length used
   double facet_distance = 0;
   double refine_seconds = 0, optimise_seconds = 0;
   double min_dihedral_deg = 0;  //!< of the result

@@ -79,6 +79,7 @@ struct Field {
 class CreaseCurvature {
  public:
   CreaseCurvature(const TriSurface& s, double angle_deg);
+  [[nodiscard]] std::size_t size() const { return segs_.size(); }
   //! The curvature of the crease segment nearest p (0: no crease).
   [[nodiscard]] double at(const K::Point_3& p) const {
     if (segs_.empty()) return 0;
@@ -288,6 +289,7 @@ TetMesh mesh3_tetrahedralize(const TriSurface& s, const TetOptions& sizing,
     Domain domain(poly);
     domain.detect_features(opt.feature_angle_deg);
     const CreaseCurvature crease(s, opt.feature_angle_deg);
+    rep.feature_edges = crease.size();
     const Criteria criteria(
         p::edge_size = EdgeField{&field, &crease, facet_distance},
         p::facet_angle = opt.facet_angle,

@@ -295,12 +295,15 @@ TetMesh make_tets(const TriSurface& s, const TetOptions& opt, const Args& a,
         "tetrahedralize", tt.seconds(),
         count(tets.num_tets(), "tets") + ", " +
             count(tets.num_nodes(), "nodes") +
-            format(" (CGAL Mesh_3: edge %.3g, facet distance %.3g; refine "
-                   "%.2f s, perturb + exude %.2f s; min dihedral %.2f deg)",
-                   mr.edge_size, mr.facet_distance, mr.refine_seconds,
-                   mr.optimise_seconds, mr.min_dihedral_deg));
+            format(" (CGAL Mesh_3: edge %.3g, facet distance %.3g, %zu crease "
+                   "edges protected; refine %.2f s, perturb + exude %.2f s; "
+                   "min dihedral %.2f deg)",
+                   mr.edge_size, mr.facet_distance, mr.feature_edges,
+                   mr.refine_seconds, mr.optimise_seconds,
+                   mr.min_dihedral_deg));
     sum.json()
         .add("mesh3_edge_size", mr.edge_size)
+        .add("mesh3_crease_edges", mr.feature_edges)
         .add("mesh3_facet_distance", mr.facet_distance)
         .add("mesh3_refine_seconds", mr.refine_seconds)
         .add("mesh3_optimise_seconds", mr.optimise_seconds)

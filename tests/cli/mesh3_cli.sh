@@ -18,6 +18,15 @@ check "cube, Mesh_3: 12 of 12 creases kept, Hausdorff <= 1e-3 diagonal, volume w
   "j['feature_edges'] == 12 and j['feature_edges_kept'] == 12 and j['hausdorff_rel'] <= 1e-3 and abs(j['volume_change_pct']) <= 0.5"
 check "cube, Mesh_3: the slivers perturbed and exuded (min dihedral >= 5 deg)" py "$O/c1.json" "j['mesh3_min_dihedral'] >= 5"
 check "cube, Mesh_3: two runs give the same mesh" cmp -s "$O/c1.tth" "$O/c2.tth"
+check "cube, Mesh_3: its 12 creases protected" py "$O/c1.json" "j['mesh3_crease_edges'] == 12"
+# the joint's curved creases (its holes' rims): at the default size Mesh_3's
+# protecting balls were an input mean edge apart, and the boundary's chords
+# cut the rims (123 of 225 crease edges kept, Hausdorff 3.9e-3 of the
+# diagonal); spaced by the rims' curvature, every one is kept
+"$TTHEX" mesh "$DATA/joint.off" -o "$O/j.tth" --mesher cgal --no-smooth --json "$O/j.json" \
+  >"$WORK/j.log" 2>&1 || bad "mesh joint --mesher cgal: $(tail -1 "$WORK/j.log")"
+check "joint, Mesh_3: 225 of 225 creases protected and kept, Hausdorff <= 2e-3 diagonal" py "$O/j.json" \
+  "j['mesh3_crease_edges'] == 225 and j['feature_edges_kept'] == 225 and j['hausdorff_rel'] <= 2e-3"
 "$TTHEX" info "$O/c1.tth" --json "$O/ci.json" >/dev/null
 check "cube, Mesh_3: topology ok, the cube's volume" py "$O/ci.json" "j['topology_ok'] and abs(j['volume'] - 8) < 8e-3"
 
