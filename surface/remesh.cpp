@@ -565,6 +565,24 @@ std::size_t repair_mesh_crossings(Mesh& m, double diagonal) {
 
 }  // namespace
 
+std::vector<std::pair<std::uint32_t, std::uint32_t>> crease_edges(
+    const TriSurface& s, double angle_deg) {
+  using Edge = std::pair<std::uint32_t, std::uint32_t>;
+  std::map<Edge, std::vector<Point>> normals;
+  for (const auto& t : s.triangles) {
+    const Point n = (s.points[t[1]] - s.points[t[0]])
+                        .cross(s.points[t[2]] - s.points[t[0]])
+                        .normalized();
+    for (int k = 0; k < 3; ++k)
+      normals[std::minmax(t[k], t[(k + 1) % 3])].push_back(n);
+  }
+  const double c = std::cos(angle_deg * kDeg);
+  std::vector<Edge> out;
+  for (const auto& [e, n] : normals)
+    if (n.size() == 2 && n[0].dot(n[1]) < c) out.push_back(e);
+  return out;
+}
+
 double bbox_diagonal(const TriSurface& s) {
   if (s.points.empty()) return 0;
   Eigen::AlignedBox<double, 3> box;

@@ -8,7 +8,10 @@
 #include "surface/surface.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace tthex {
 
@@ -99,6 +102,13 @@ TriSurface boundary_triangles(const HexMesh& m);
 
 //! Length of the bounding-box diagonal of s's points.
 double bbox_diagonal(const TriSurface& s);
+
+//! The creases, the rule of --feature-angle: the edges (i < j) whose two
+//! triangles' normals differ by more than angle_deg (CGAL's sharp-edge
+//! detection, which the remeshing uses, makes the same test). Edges not in
+//! exactly two triangles are left out.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> crease_edges(
+    const TriSurface& s, double angle_deg);
 
 namespace detail {
 //! remesh_surface()'s last step, for its test: crossing triangles removed

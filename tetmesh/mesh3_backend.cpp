@@ -37,7 +37,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <map>
 #include <memory>
 #include <string>
 #include <unordered_map>
@@ -97,24 +96,12 @@ class CreaseCurvature {
 };
 
 CreaseCurvature::CreaseCurvature(const TriSurface& s, double angle_deg) {
-  using Edge = std::pair<std::uint32_t, std::uint32_t>;
-  std::map<Edge, std::vector<Point>> normals;
-  for (const auto& t : s.triangles) {
-    const Point n = (s.points[t[1]] - s.points[t[0]])
-                        .cross(s.points[t[2]] - s.points[t[0]])
-                        .normalized();
-    for (int k = 0; k < 3; ++k)
-      normals[std::minmax(t[k], t[(k + 1) % 3])].push_back(n);
-  }
-  const double c = std::cos(angle_deg * M_PI / 180);
-  std::vector<Edge> creases;
+  const auto creases = crease_edges(s, angle_deg);
   std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> arms;
-  for (const auto& [e, n] : normals)
-    if (n.size() == 2 && n[0].dot(n[1]) < c) {
-      creases.push_back(e);
-      arms[e.first].push_back(e.second);
-      arms[e.second].push_back(e.first);
-    }
+  for (const auto& [u, v] : creases) {
+    arms[u].push_back(v);
+    arms[v].push_back(u);
+  }
   std::unordered_map<std::uint32_t, double> kv;
   for (const auto& [v, a] : arms) {
     if (a.size() != 2) continue;  // a corner

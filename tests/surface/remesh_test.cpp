@@ -40,24 +40,13 @@ double smallest_angle_deg(const TriSurface& s) {
   return a;
 }
 
-// The vertices where 3 or more creases meet (edges whose triangles' normals
-// differ by more than angle_deg), found here without CGAL.
+// The vertices where 3 or more creases meet.
 std::vector<Point> crease_corners(const TriSurface& s, double angle_deg) {
-  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<Point>> normals;
-  for (const auto& t : s.triangles) {
-    const Point n = (s.points[t[1]] - s.points[t[0]])
-                        .cross(s.points[t[2]] - s.points[t[0]])
-                        .normalized();
-    for (int k = 0; k < 3; ++k)
-      normals[std::minmax(t[k], t[(k + 1) % 3])].push_back(n);
-  }
   std::map<std::uint32_t, int> degree;
-  const double c = std::cos(angle_deg * std::numbers::pi / 180);
-  for (const auto& [e, n] : normals)
-    if (n.size() == 2 && n[0].dot(n[1]) < c) {
-      ++degree[e.first];
-      ++degree[e.second];
-    }
+  for (const auto& [u, v] : crease_edges(s, angle_deg)) {
+    ++degree[u];
+    ++degree[v];
+  }
   std::vector<Point> out;
   for (const auto& [v, d] : degree)
     if (d >= 3) out.push_back(s.points[v]);
