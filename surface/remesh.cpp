@@ -567,19 +567,16 @@ std::size_t repair_mesh_crossings(Mesh& m, double diagonal) {
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> crease_edges(
     const TriSurface& s, double angle_deg) {
-  using Edge = std::pair<std::uint32_t, std::uint32_t>;
-  std::map<Edge, std::vector<Point>> normals;
-  for (const auto& t : s.triangles) {
-    const Point n = (s.points[t[1]] - s.points[t[0]])
-                        .cross(s.points[t[2]] - s.points[t[0]])
-                        .normalized();
-    for (int k = 0; k < 3; ++k)
-      normals[std::minmax(t[k], t[(k + 1) % 3])].push_back(n);
-  }
-  const double c = std::cos(angle_deg * kDeg);
-  std::vector<Edge> out;
-  for (const auto& [e, n] : normals)
-    if (n.size() == 2 && n[0].dot(n[1]) < c) out.push_back(e);
+  Mesh m = to_mesh(s);  // vertex i is s.points[i]
+  auto e = m.add_property_map<EI, bool>("e:feature", false).first;
+  PMP::detect_sharp_edges(m, angle_deg, e);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (EI x : m.edges())
+    if (e[x])
+      out.push_back(std::minmax(
+          static_cast<std::uint32_t>(m.source(m.halfedge(x)).idx()),
+          static_cast<std::uint32_t>(m.target(m.halfedge(x)).idx())));
+  std::sort(out.begin(), out.end());
   return out;
 }
 

@@ -103,10 +103,10 @@ TriSurface boundary_triangles(const HexMesh& m);
 //! Length of the bounding-box diagonal of s's points.
 double bbox_diagonal(const TriSurface& s);
 
-//! The creases, the rule of --feature-angle: the edges (i < j) whose two
-//! triangles' normals differ by more than angle_deg (CGAL's sharp-edge
-//! detection, which the remeshing uses, makes the same test). Edges not in
-//! exactly two triangles are left out.
+//! The creases, the rule of --feature-angle: the edges (i < j, sorted)
+//! whose two triangles' normals differ by more than angle_deg (CGAL's
+//! sharp-edge detection, as the remeshing and the fidelity stage use it).
+//! \pre s passed require_solid() (closed, manifold, oriented)
 std::vector<std::pair<std::uint32_t, std::uint32_t>> crease_edges(
     const TriSurface& s, double angle_deg);
 
