@@ -73,6 +73,15 @@ tthex_module(tetmesh PUBLIC tthex::core tthex::surface PRIVATE TetGen::TetGen CG
 # file that includes Mesh_3 compiles without that warning.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/tetmesh/mesh3_backend.cpp
   PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+# Instrumented by the sanitizers, CGAL's templates take GCC 12 over 20
+# minutes (remesh.cpp) and 14 (mesh3_backend.cpp) at -O2 -g, the CI's
+# longest steps: -O1 with line tables only (what the sanitizers' stack traces
+# need) compiles them in about a quarter of that.
+if(TTHEX_SANITIZE)
+  set_property(SOURCE ${PROJECT_SOURCE_DIR}/surface/remesh.cpp
+    ${PROJECT_SOURCE_DIR}/tetmesh/mesh3_backend.cpp
+    APPEND PROPERTY COMPILE_OPTIONS -O1 -g1)
+endif()
 # hexmesh/'s rooms, then hexmesh/ itself (dicing, generators), which also
 # gathers the rooms so that tthex::hexmesh is the whole hex side.
 tthex_module(hexmesh_element DIR hexmesh/element PUBLIC tthex::core)

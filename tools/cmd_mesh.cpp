@@ -497,8 +497,8 @@ int run_mesh(const Args& a) {
 
 const Register reg_mesh(Command{
     .name = "mesh",
-    .summary = "a closed surface -> remeshed -> TetGen tets -> 4 hexes per "
-               "tet, smoothed",
+    .summary = "a closed surface -> (remeshed, on request) -> TetGen tets "
+               "-> 4 hexes per tet, smoothed",
     .args = {{"INPUT", Type::Input,
               "the surface; it must bound a solid (closed, manifold, no "
               "self-intersections)",
@@ -605,9 +605,11 @@ const Register reg_mesh(Command{
               "inputs, and the surface cap did not rise on the samples)"},
          {.name = "keep-surface",
           .help =
-              "mesh the input triangles exactly as they are (the default: the "
-              "boundary matches the input node for node; an OFF's polygons "
-              "are TetGen's facets, which it triangulates itself)"},
+              "mesh the input triangles as they are (the default): every "
+              "input vertex is a node and the boundary lies on the input "
+              "triangles, which TetGen splits where its quality bound needs "
+              "it; an OFF's polygons are TetGen's facets, which it "
+              "triangulates itself"},
          {.name = "feature-angle",
           .type = Type::Real,
           .meta = "DEG",
