@@ -157,8 +157,8 @@ void bind_tet_stages(py::module_& m) {
          double radius_edge, double min_dihedral, double max_dihedral,
          int optimize_level, std::size_t max_added_points,
          double time_limit_seconds, const std::vector<std::string>& sizes,
-         double grading, std::size_t max_hexes, bool verbose,
-         const py::object& cb) {
+         double grading, bool split_boundary, std::size_t max_hexes,
+         bool verbose, const py::object& cb) {
         TetOptions o{.max_volume = max_volume,
                      .edge_size = edge_size,
                      .radius_edge = radius_edge,
@@ -167,6 +167,7 @@ void bind_tet_stages(py::module_& m) {
                      .max_dihedral = max_dihedral,
                      .max_added_points = max_added_points,
                      .time_limit_seconds = time_limit_seconds,
+                     .split_boundary = split_boundary,
                      .verbose = verbose,
                      .grading = grading};
         for (const auto& z : sizes)
@@ -195,8 +196,8 @@ void bind_tet_stages(py::module_& m) {
       arg("optimize_level") = 2, arg("max_added_points") = std::size_t{0},
       arg("time_limit_seconds") = 0.0,
       arg("sizes") = std::vector<std::string>{}, arg("grading") = 1.3,
-      arg("max_hexes") = kDefaultMaxHexes, arg("verbose") = false,
-      arg("progress") = py::none(),
+      arg("split_boundary") = true, arg("max_hexes") = kDefaultMaxHexes,
+      arg("verbose") = false, arg("progress") = py::none(),
       "TetGen's tets of a surface that passed require_solid(); defaults as "
       "tthex mesh's (max_dihedral 140); max_hexes (--max-hexes): refuse "
       "with InvalidInput when the estimate before TetGen or the count after "
@@ -204,7 +205,9 @@ void bind_tet_stages(py::module_& m) {
       "-S budget (0: max_hexes / 16, as tthex mesh) and time_limit_seconds "
       "TetGen's time (0: none; a run that reaches either raises "
       "InvalidInput); sizes: 'box:...:H' or 'sphere:...:H' strings "
-      "(--size). The switches and the estimate in .report.");
+      "(--size); split_boundary=False: TetGen's -Y, the boundary triangles "
+      "kept unsplit (as tthex mesh --remesh does). The switches and the "
+      "estimate in .report.");
   m.def(
       "mesh3_tetrahedralize",
       [](const TriSurface& s, double max_volume, double edge_size,

@@ -610,6 +610,7 @@ TetMesh tetrahedralize_facets(const TriSurface& s, const TetOptions& opt,
 
 std::string tetgen_switches(const TetOptions& opt) {
   std::string sw = "pz";  // PLC input, zero-based numbering
+  if (!opt.split_boundary) sw.append(1, 'Y');
   if (opt.radius_edge > 0) {
     sw.append(1, 'q').append(fmt(opt.radius_edge));
     if (opt.min_dihedral > 0) sw.append(1, '/').append(fmt(opt.min_dihedral));

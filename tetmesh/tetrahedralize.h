@@ -62,6 +62,15 @@ struct TetOptions {
   //! stopped (it runs in a child process) and tetrahedralize() throws
   //! LimitExceeded.
   double time_limit_seconds = 0;
+  //! Whether TetGen may split the boundary triangles where its quality
+  //! bound needs it; false is TetGen's -Y (the tets' boundary is the input
+  //! triangulation itself). Splits are what lets TetGen mesh an exporter's
+  //! needles at all; a remeshed surface needs none, and on the remeshed
+  //! fandisk its splits (154,138 -> 183,202 boundary triangles) lowered the
+  //! surface cap from 0.333 to 0.241 and added 26 % more tets. (The
+  //! bisection of tets TetGen leaves above the volume bound may still split
+  //! a boundary triangle: on the input's plane, so the shape is the same.)
+  bool split_boundary = true;
   //! Print TetGen's own output.
   bool verbose = false;
   //! Where the mesh must be finer than edge_size (or than no bound): the

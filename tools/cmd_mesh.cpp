@@ -395,6 +395,8 @@ TetOptions tet_options(const Args& a) {
       throw UsageError(e.what());  // the command line's own mistake
     }
   opt.grading = a.real("grading");
+  // the remeshed triangles are already what TetGen's splits would aim at
+  opt.split_boundary = !a.has("remesh");
   if (!opt.zones.empty() && opt.radius_edge == 0)
     throw UsageError(
         "--size needs quality meshing, which --radius-edge 0 turns off");
@@ -692,8 +694,9 @@ const Register reg_mesh(Command{
         "hex count is estimated "
         "before TetGen as 4 hexes per tet, the tets the larger of 2.5 per "
         "volume bound and 0.05 n^1.5 for n surface "
-        "triangles. TetGen's switches: -pz[q<Q>[/<MIN>]][a<V>]S<P>O2[o/<MAX>]Q "
-        "with Q = "
+        "triangles. TetGen's switches: "
+        "-pz[<Y>][q<Q>[/<MIN>]][a<V>]S<P>O2[o/<MAX>]Q with Y = the letter Y "
+        "with --remesh (TetGen keeps the remeshed triangles unsplit), Q = "
         "--radius-edge (no q when 0), MIN = --min-dihedral (when > 0), V = the "
         "volume bound (--max-volume, or --edge-size's), P = --max-hexes / 16 "
         "(TetGen's budget of added points: a run that uses it all is "

@@ -79,6 +79,8 @@ def mesh(path, *, smooth_method="opt", iterations=15, remesh=False,
         edge = tet_options.get("edge_size", 0.0)
         s = remesh_surface(s, feature_angle=feature_angle, max_edge=edge,
                            progress=progress)
+        # as tthex mesh --remesh: TetGen keeps the remeshed triangles
+        tet_options.setdefault("split_boundary", False)
     tets = tetrahedralize(s, progress=progress, **tet_options)
     hexes = dice(tets, progress=progress)
     if smooth_method:

@@ -221,6 +221,7 @@ def check_switches(tmp):
         (["--radius-edge", "0", "--max-dihedral", "150"], {"MAX": "150", "P": p}),
         (["--max-volume", "0.5", "--max-hexes", "1600"],
          {"Q": "1.2", "V": "0.5", "MAX": "140", "P": "100"}),
+        (["--remesh"], {"Y": "Y", "Q": "1.2", "MAX": "140", "P": p}),
     ]
     for args, values in cases:
         js = os.path.join(tmp, "sw.json")

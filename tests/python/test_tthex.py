@@ -66,6 +66,27 @@ def test_pipeline_on_joint(joint, tmp_path):
     assert np.array_equal(bits(cli.points), bits(m.points))
 
 
+def test_remeshed_pipeline_is_the_cli_one(tmp_path):
+    # remesh=True runs TetGen as tthex mesh --remesh does (-Y: the remeshed
+    # triangles kept), so the two give the same mesh
+    cube = os.path.join(DATA, "cube.off")
+    m = tthex.mesh(cube, remesh=True, edge_size=0.5, iterations=2)
+    assert m.report["tetgen_switches"].startswith("pzYq1.2")
+    out = tmp_path / "cli.vtu"
+    subprocess.run([TTHEX, "mesh", cube, "-o", str(out), "--remesh",
+                    "--edge-size", "0.5", "--iterations", "2"], check=True,
+                   capture_output=True)
+    cli = tthex.read(str(out))
+    assert np.array_equal(cli.hexes, m.hexes)
+    assert np.array_equal(bits(cli.points), bits(m.points))
+    # the default keeps TetGen's boundary splits
+    s = tthex.read_surface(cube)
+    tthex.require_solid(s)
+    assert "Y" not in tthex.tetrahedralize(s).report["tetgen_switches"]
+    assert tthex.tetrahedralize(s, split_boundary=False).report[
+        "tetgen_switches"].startswith("pzYq")
+
+
 def test_stages_one_by_one(tmp_path):
     s = tthex.read_surface(os.path.join(DATA, "cube.off"))
     rep = tthex.check_solid(s)

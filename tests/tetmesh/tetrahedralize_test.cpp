@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <regex>
 #include <string>
 
@@ -264,6 +265,54 @@ TEST(Tetrahedralize, EdgeSizeIsTheMeanEdge) {
     EXPECT_GT(mean, 0.85 * h) << "h " << h;
     EXPECT_LT(mean, 1.15 * h) << "h " << h;
   }
+}
+
+// The tets' faces on one tet only, each as its sorted node triple.
+static std::vector<std::array<std::size_t, 3>> boundary_triples(
+    const TetMesh& m) {
+  std::map<std::array<std::size_t, 3>, int> seen;
+  for (std::size_t t = 0; t < m.num_tets(); ++t) {
+    const auto& c = m.tet(TetId(t));
+    for (int skip = 0; skip < 4; ++skip) {
+      std::array<std::size_t, 3> f{};
+      for (int i = 0, k = 0; i < 4; ++i)
+        if (i != skip) f[k++] = c[i].idx();
+      std::sort(f.begin(), f.end());
+      ++seen[f];
+    }
+  }
+  std::vector<std::array<std::size_t, 3>> out;
+  for (const auto& [f, n] : seen)
+    if (n == 1) out.push_back(f);
+  return out;
+}
+
+// The largest node of the tets' boundary.
+static std::size_t largest_boundary_node(const TetMesh& m) {
+  std::size_t mx = 0;
+  for (const auto& f : boundary_triples(m)) mx = std::max(mx, f[2]);
+  return mx;
+}
+
+// Without splits (TetGen's -Y) the quality refinement may add interior
+// points only: the tets' boundary has the joint's 446 triangles on its own
+// 221 points (TetGen numbers the input's points first; it may still flip
+// an edge between two coplanar triangles). With splits it does not (22,900
+// tets refined to the needles).
+TEST(Tetrahedralize, UnsplitBoundaryIsTheInputTriangulation) {
+  const TriSurface s = solid("joint.off");
+  TetOptions o;
+  o.split_boundary = false;
+  EXPECT_EQ(tetgen_switches(o).substr(0, 4), "pzYq");
+  const TetMesh m = tetrahedralize(s, o);
+  expect_valid(m);
+  EXPECT_EQ(boundary_triples(m).size(), s.triangles.size());
+  EXPECT_EQ(largest_boundary_node(m), s.points.size() - 1);
+  EXPECT_NEAR(m.total_volume(), signed_volume(s), 1e-12 * signed_volume(s));
+  o.split_boundary = true;
+  const TetMesh split = tetrahedralize(s, o);
+  EXPECT_GT(boundary_triples(split).size(), 2 * s.triangles.size());
+  EXPECT_GE(largest_boundary_node(split), s.points.size());
 }
 
 TEST(Tetrahedralize, NoQualityMeshingKeepsInputPoints) {
