@@ -512,8 +512,10 @@ const Register reg_mesh(Command{
           .meta = "NAME",
           .help = "the tetrahedralizer: tetgen keeps the input triangles (or "
                   "the --remesh result); cgal is CGAL Mesh_3, whose boundary "
-                  "approximates the solid (within 1e-3 of its diagonal, "
-                  "creases kept) with its own facets (docs/meshing.md)",
+                  "approximates the solid with its own facets (their "
+                  "centres within 1e-3 of its diagonal, creases kept; the "
+                  "Hausdorff distance is larger, 1.4e-3 to 7.1e-3 of the "
+                  "diagonal on the CAD samples: docs/meshing.md)",
           .def = "tetgen",
           .values = "tetgen|cgal"},
          {.name = "max-volume",
@@ -603,8 +605,9 @@ const Register reg_mesh(Command{
          {.name = "remesh",
           .help =
               "remesh the surface first (docs/meshing.md; not the default yet: "
-              "the element count grows several times on coarsely faceted "
-              "inputs, and the surface cap did not rise on the samples)"},
+              "the element count grows 4-15 times on coarsely faceted "
+              "inputs, and the fandisk ends below its kept surface's "
+              "minimum)"},
          {.name = "keep-surface",
           .help =
               "mesh the input triangles as they are (the default): every "
