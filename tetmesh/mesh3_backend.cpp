@@ -38,6 +38,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <queue>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -71,75 +72,119 @@ struct Field {
   }
 };
 
-// The curvature of the input's feature polylines (creases: edges whose
-// triangles' normals differ by more than the feature angle), per segment:
-// the larger of its two ends' turning angle per unit length (0 at a corner,
-// where the polyline ends or turns by more than the feature angle).
-class CreaseCurvature {
+// How fast the protecting balls' spacing may grow along a crease, per unit
+// of length (CreaseSpacing).
+constexpr double kGrowth = 0.25;
+
+// The protecting balls' spacing the input's creases need (creases: edges
+// whose triangles' normals differ by more than the feature angle), so that
+// the chords between the balls' centres stay within the facet distance d
+// of them (Mesh_3 in CGAL 5.5 bounds the facets' distance only: at the
+// input's mean edge the fandisk's creases ended 1.4e-3 of the diagonal
+// from it). At a vertex where the crease turns by theta:
+//  - a chord of length L across it lies (L / 2) tan(theta / 2) from it, so
+//    L <= 2 d / sin(theta / 2) (about);
+//  - where it curves (curvature k = theta over the mean of its two segments)
+//    a chord lies L^2 k / 8 inside it: L <= sqrt(8 d / k).
+// A turn of more than 90 degrees needs neither: detect_features() ends its
+// polylines there, and a corner has a ball of its own. A ball swallows
+// every crease point within it, so the spacing may grow by only kGrowth
+// times the distance along the crease from where it is needed: part1's
+// straight crease put a ball of radius 1.0 beside a crease arc of radius 1
+// that needed 0.26, and the facets cut the arc by 7.1e-3 of the diagonal.
+class CreaseSpacing {
  public:
-  CreaseCurvature(const TriSurface& s, double angle_deg);
+  CreaseSpacing(const TriSurface& s, double angle_deg, double d);
   [[nodiscard]] std::size_t size() const { return segs_.size(); }
-  //! The curvature of the crease segment nearest p (0: no crease).
+  //! The spacing at the crease point nearest p (+inf: no bound).
   [[nodiscard]] double at(const K::Point_3& p) const {
-    if (segs_.empty()) return 0;
-    const auto it = tree_->closest_point_and_primitive(p).second;
-    return kappa_[static_cast<std::size_t>(it - segs_.begin())];
+    if (segs_.empty()) return std::numeric_limits<double>::infinity();
+    const auto [q, it] = tree_->closest_point_and_primitive(p);
+    const auto i = static_cast<std::size_t>(it - segs_.begin());
+    const double len = std::sqrt(CGAL::to_double(it->squared_length()));
+    const double t =
+        std::sqrt(CGAL::to_double(CGAL::squared_distance(it->source(), q)));
+    return std::min(spacing_.at(ends_[i][0]) + kGrowth * t,
+                    spacing_.at(ends_[i][1]) + kGrowth * (len - t));
   }
 
  private:
   using SegIt = std::vector<K::Segment_3>::const_iterator;
   using Tree = CGAL::AABB_tree<
       CGAL::AABB_traits<K, CGAL::AABB_segment_primitive<K, SegIt>>>;
+  void relax(const TriSurface& s,
+             const std::unordered_map<std::uint32_t,
+                                      std::vector<std::uint32_t>>& arms);
   std::vector<K::Segment_3> segs_;
-  std::vector<double> kappa_;
+  std::vector<std::array<std::uint32_t, 2>> ends_;
+  std::unordered_map<std::uint32_t, double> spacing_;  // per crease vertex
   std::unique_ptr<Tree> tree_;
 };
 
-CreaseCurvature::CreaseCurvature(const TriSurface& s, double angle_deg) {
+CreaseSpacing::CreaseSpacing(const TriSurface& s, double angle_deg, double d) {
   const auto creases = crease_edges(s, angle_deg);
   std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> arms;
   for (const auto& [u, v] : creases) {
     arms[u].push_back(v);
     arms[v].push_back(u);
   }
-  std::unordered_map<std::uint32_t, double> kv;
   for (const auto& [v, a] : arms) {
+    spacing_[v] = std::numeric_limits<double>::infinity();
     if (a.size() != 2) continue;  // a corner
     const Point in = s.points[v] - s.points[a[0]];
     const Point out = s.points[a[1]] - s.points[v];
     const double turn =
         std::acos(std::clamp(in.normalized().dot(out.normalized()), -1.0, 1.0));
-    if (turn * 180 / M_PI > angle_deg) continue;  // a kink: a corner too
-    kv[v] = turn / (0.5 * (in.norm() + out.norm()));
+    if (!(turn > 0) || turn > M_PI / 2) continue;
+    const double k = turn / (0.5 * (in.norm() + out.norm()));
+    spacing_[v] = std::sqrt(8 * d / k);
   }
+  relax(s, arms);
   for (const auto& [u, v] : creases) {
     const Point& a = s.points[u];
     const Point& b = s.points[v];
     segs_.emplace_back(K::Point_3(a.x(), a.y(), a.z()),
                        K::Point_3(b.x(), b.y(), b.z()));
-    kappa_.push_back(
-        std::max(kv.count(u) ? kv[u] : 0.0, kv.count(v) ? kv[v] : 0.0));
+    ends_.push_back({u, v});
   }
   if (segs_.empty()) return;
   tree_ = std::make_unique<Tree>(segs_.cbegin(), segs_.cend());
   tree_->accelerate_distance_queries();
 }
 
+// spacing(v) <= spacing(u) + kGrowth |uv| along the creases (Dijkstra).
+void CreaseSpacing::relax(
+    const TriSurface& s,
+    const std::unordered_map<std::uint32_t, std::vector<std::uint32_t>>& arms) {
+  using Item = std::pair<double, std::uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  for (const auto& [v, sp] : spacing_)
+    if (std::isfinite(sp)) heap.emplace(sp, v);
+  while (!heap.empty()) {
+    const auto [sp, u] = heap.top();
+    heap.pop();
+    if (sp > spacing_[u]) continue;
+    for (std::uint32_t v : arms.at(u)) {
+      const double c = sp + kGrowth * (s.points[v] - s.points[u]).norm();
+      if (c < spacing_[v]) {
+        spacing_[v] = c;
+        heap.emplace(c, v);
+      }
+    }
+  }
+}
+
 // The protecting balls' spacing along a crease: h(x), and no more than the
-// chord whose sagitta is the facet distance d there (a chord of length L
-// across an arc of radius R lies L^2 / (8 R) inside it: L = sqrt(8 d R)).
-// Mesh_3 in CGAL 5.5 bounds the facets' distance only, so at the input's
-// mean edge the fandisk's creases ended 1.4e-3 of the diagonal from it.
-// Not below h / 16, which bounds the balls a tight curve takes.
+// creases need (CreaseSpacing); not below h / 16, which bounds the balls a
+// tight curve takes.
 struct EdgeField {
   const TetOptions* sizing;
-  const CreaseCurvature* crease;
-  double distance;
+  const CreaseSpacing* crease;
   K::FT operator()(const K::Point_3& p, int, const Domain::Index&) const {
     const double h = target_edge_size(*sizing, Point(p.x(), p.y(), p.z()));
-    const double k = crease->at(p);
-    if (!(k > 0)) return h;
-    return std::clamp(std::sqrt(8 * distance / k), h / 16, h);
+    const double sp = crease->at(p);
+    if (!std::isfinite(sp)) return h;
+    return std::clamp(sp, h / 16, h);
   }
 };
 
@@ -275,15 +320,14 @@ TetMesh mesh3_tetrahedralize(const TriSurface& s, const TetOptions& sizing,
     Polyhedron poly = to_polyhedron(s);
     Domain domain(poly);
     domain.detect_features(opt.feature_angle_deg);
-    const CreaseCurvature crease(s, opt.feature_angle_deg);
+    const CreaseSpacing crease(s, opt.feature_angle_deg, facet_distance);
     rep.feature_edges = crease.size();
-    const Criteria criteria(
-        p::edge_size = EdgeField{&field, &crease, facet_distance},
-        p::facet_angle = opt.facet_angle,
-        p::facet_size = Field{&field, 1 / std::sqrt(3.0)},
-        p::facet_distance = facet_distance,
-        p::cell_radius_edge_ratio = opt.radius_edge,
-        p::cell_size = Field{&field, std::sqrt(6.0) / 4});
+    const Criteria criteria(p::edge_size = EdgeField{&field, &crease},
+                            p::facet_angle = opt.facet_angle,
+                            p::facet_size = Field{&field, 1 / std::sqrt(3.0)},
+                            p::facet_distance = facet_distance,
+                            p::cell_radius_edge_ratio = opt.radius_edge,
+                            p::cell_size = Field{&field, std::sqrt(6.0) / 4});
     Timer tr;
     C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria, p::no_perturb(),
                                         p::no_exude());

@@ -514,7 +514,7 @@ const Register reg_mesh(Command{
                   "the --remesh result); cgal is CGAL Mesh_3, whose boundary "
                   "approximates the solid with its own facets (their "
                   "centres within 1e-3 of its diagonal, creases kept; the "
-                  "Hausdorff distance is larger, 1.4e-3 to 7.1e-3 of the "
+                  "Hausdorff distance is larger, 1.4e-3 to 2.3e-3 of the "
                   "diagonal on the CAD samples: docs/meshing.md)",
           .def = "tetgen",
           .values = "tetgen|cgal"},

@@ -22,11 +22,19 @@ check "cube, Mesh_3: its 12 creases protected" py "$O/c1.json" "j['mesh3_crease_
 # the joint's curved creases (its holes' rims): at the default size Mesh_3's
 # protecting balls were an input mean edge apart, and the boundary's chords
 # cut the rims (123 of 225 crease edges kept, Hausdorff 3.9e-3 of the
-# diagonal); spaced by the rims' curvature, every one is kept
+# diagonal); spaced by the rims' curvature, every one is kept (the distance
+# left, 1.5e-3 to 2.2e-3 as the balls fall, is at the faceted cylinder's
+# 9-degree folds, which no ball protects)
 "$TTHEX" mesh "$DATA/joint.off" -o "$O/j.tth" --mesher cgal --no-smooth --json "$O/j.json" \
   >"$WORK/j.log" 2>&1 || bad "mesh joint --mesher cgal: $(tail -1 "$WORK/j.log")"
-check "joint, Mesh_3: 225 of 225 creases protected and kept, Hausdorff <= 2e-3 diagonal" py "$O/j.json" \
-  "j['mesh3_crease_edges'] == 225 and j['feature_edges_kept'] == 225 and j['hausdorff_rel'] <= 2e-3"
+check "joint, Mesh_3: 225 of 225 creases protected and kept, Hausdorff <= 2.5e-3 diagonal" py "$O/j.json" \
+  "j['mesh3_crease_edges'] == 225 and j['feature_edges_kept'] == 225 and j['hausdorff_rel'] <= 2.5e-3"
+# part1's straight crease beside a crease arc: a ball as large as the
+# straight part allows swallowed the arc's end, cut by 7.1e-3 of the
+# diagonal, until the spacing grew slowly away from where it is needed
+"$TTHEX" mesh "$DATA/part1.stl" -o "$O/p.tth" --mesher cgal --no-smooth --json "$O/p.json" \
+  >"$WORK/p.log" 2>&1 || bad "mesh part1 --mesher cgal: $(tail -1 "$WORK/p.log")"
+check "part1, Mesh_3: Hausdorff <= 2.5e-3 diagonal" py "$O/p.json" "j['hausdorff_rel'] <= 2.5e-3"
 "$TTHEX" info "$O/c1.tth" --json "$O/ci.json" >/dev/null
 check "cube, Mesh_3: topology ok, the cube's volume" py "$O/ci.json" "j['topology_ok'] and abs(j['volume'] - 8) < 8e-3"
 
