@@ -81,12 +81,10 @@ constexpr double kGrowth = 0.25;
 // the chords between the balls' centres stay within the facet distance d
 // of them (Mesh_3 in CGAL 5.5 bounds the facets' distance only: at the
 // input's mean edge the fandisk's creases ended 1.4e-3 of the diagonal
-// from it). At a vertex where the crease turns by theta:
-//  - a chord of length L across it lies (L / 2) tan(theta / 2) from it, so
-//    L <= 2 d / sin(theta / 2) (about);
-//  - where it curves (curvature k = theta over the mean of its two segments)
-//    a chord lies L^2 k / 8 inside it: L <= sqrt(8 d / k).
-// A turn of more than 90 degrees needs neither: detect_features() ends its
+// from it). At a vertex where the crease turns by theta, its curvature is
+// k = theta over the mean of its two segments (1/R on a faceted circle),
+// and a chord of length L lies L^2 k / 8 inside it: L <= sqrt(8 d / k). A
+// turn of more than 90 degrees needs no bound: detect_features() ends its
 // polylines there, and a corner has a ball of its own. A ball swallows
 // every crease point within it, so the spacing may grow by only kGrowth
 // times the distance along the crease from where it is needed: part1's
