@@ -1,8 +1,10 @@
 #!/usr/bin/python3
-"""The meshing study (issue 15): every sample meshed four ways, with the
+"""The meshing study (issue 15): every sample meshed five ways, with the
 default smoothing, side by side.
 
-- kept:     tthex mesh SAMPLE                  (TetGen on the input triangles)
+- default:  tthex mesh SAMPLE                  (TetGen on the input triangles,
+            the nodes of curved patches sliding on them: --slide-curved 20)
+- kept:     tthex mesh SAMPLE --keep-surface   (the input triangles exactly)
 - remeshed: tthex mesh SAMPLE --remesh         (the surface remeshed first)
 - cgal:     tthex mesh SAMPLE --mesher cgal    (CGAL Mesh_3)
 - gmsh:     gmsh 4.8 on the same triangles as the peer: classifySurfaces (40
@@ -33,7 +35,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(HERE, "..", "data")
 SAMPLES = ["cube.off", "cross.off", "joint.off", "part1.stl", "hinge.stl",
            "fandisk.off", "femur.off"]
-PIPELINES = [("kept", []), ("remeshed", ["--remesh"]), ("cgal", ["--mesher", "cgal"])]
+PIPELINES = [("default", []), ("kept", ["--keep-surface"]), ("remeshed", ["--remesh"]),
+             ("cgal", ["--mesher", "cgal"])]
 TIMEOUT = 1800  # s per run: a run past it is a row saying so
 
 
@@ -190,7 +193,7 @@ def main():
         print(report([r for path in sys.argv[2:] for r in json.load(open(path))["rows"]]))
         return
     tthex, work, out = sys.argv[1:4]
-    # --only=KIND[,KIND]: some pipelines (kept, remeshed, cgal, gmsh) alone
+    # --only=KIND[,KIND]: some pipelines (default, kept, remeshed, cgal, gmsh) alone
     only = [a.split("=", 1)[1].split(",") for a in sys.argv[4:] if a.startswith("--only=")]
     kinds = only[0] if only else [k for k, _ in PIPELINES] + ["gmsh"]
     samples = [a for a in sys.argv[4:] if not a.startswith("--only=")] or SAMPLES

@@ -347,6 +347,8 @@ py::dict smooth_dict(const SmoothReport& r) {
   d["line_nodes"] = r.line_nodes;
   d["fixed_nodes"] = r.fixed_nodes;
   d["hanging_nodes"] = r.hanging_nodes;
+  d["surface_nodes"] = r.surface_nodes;
+  d["curve_nodes"] = r.curve_nodes;
   d["polish_passes"] = r.polish_sweeps;
   d["joint_patches"] = r.joint_patches;
   d["joint_improved"] = r.joint_improved;
@@ -361,11 +363,13 @@ py::dict smooth_dict(const SmoothReport& r) {
 
 void bind_smooth(py::module_& m) {
   const SmoothOptions def;
+  m.attr("DEFAULT_CURVED_SLIDE") = kDefaultCurvedSlide;
   m.def(
       "smooth",
       [](HexMesh& h, const std::string& method, int iterations, double weight,
-         bool boundary_slide, double boundary_tolerance, unsigned threads,
-         int inner_steps, bool active_set, int full_sweeps, int polish_sweeps,
+         bool boundary_slide, double boundary_tolerance,
+         double curved_slide_angle, unsigned threads, int inner_steps,
+         bool active_set, int full_sweeps, int polish_sweeps,
          double joint_target, std::size_t joint_patches, const py::object& cb) {
         SmoothOptions o;
         o.method = parse_smooth_method(method);
@@ -373,6 +377,7 @@ void bind_smooth(py::module_& m) {
         o.weight = weight;
         o.boundary_slide = boundary_slide;
         o.boundary_tolerance = boundary_tolerance;
+        o.curved_slide_angle = curved_slide_angle;
         o.threads = threads;
         o.inner_steps = inner_steps;
         o.active_set = active_set;
@@ -386,6 +391,7 @@ void bind_smooth(py::module_& m) {
       arg("iterations") = def.iterations, arg("weight") = def.weight,
       arg("boundary_slide") = def.boundary_slide,
       arg("boundary_tolerance") = def.boundary_tolerance,
+      arg("curved_slide_angle") = def.curved_slide_angle,
       arg("threads") = def.threads, arg("inner_steps") = def.inner_steps,
       arg("active_set") = def.active_set, arg("full_sweeps") = def.full_sweeps,
       arg("polish_sweeps") = def.polish_sweeps,

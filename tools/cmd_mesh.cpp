@@ -157,6 +157,13 @@ void check_hex_count(const TetMesh& tets, double est, const Args& a) {
         hexes, hexes / est, est);
 }
 
+//! --slide-curved, or its default: on unless --keep-surface asks for the
+//! input triangles exactly (a boundary that moves has its fidelity measured).
+double slide_curved(const Args& a) {
+  if (a.has("no-smooth") || a.has("keep-surface")) return 0;
+  return a.real("slide-curved");
+}
+
 //! The fidelity of the hexes' boundary to the input surface; refuses above
 //! --max-deviation.
 void measure_fidelity(const HexMesh& hexes, const TriSurface& input,
@@ -475,12 +482,14 @@ int run_mesh(const Args& a) {
        .check = true,
        .smooth = a.has("no-smooth") ? "" : a.text("smooth"),
        .iterations = static_cast<int>(a.integer("iterations")),
+       .slide_curved = slide_curved(a),
        .centroid = centroid,
        .write = write_options(a),
        .inspect =
            [&](const HexMesh& h) {
              // the kept surface is the boundary by construction
-             if (a.has("remesh") || a.text("mesher") == "cgal")
+             if (a.has("remesh") || a.text("mesher") == "cgal" ||
+                 slide_curved(a) > 0)
                measure_fidelity(h, input, in, a, sum);
            },
        .grade = a.has("grade")
@@ -600,6 +609,17 @@ const Register reg_mesh(Command{
           .def = "15",
           .min = 0,
           .max = 100000},
+         {.name = "slide-curved",
+          .type = Type::Real,
+          .meta = "DEG",
+          .help = "as tthex smooth --slide-curved: the nodes of curved "
+                  "patches and creases turning by at most DEG slide on "
+                  "their own faces during smoothing, and the boundary's "
+                  "fidelity to the input is measured (0: fixed)",
+          .def = "20",  // kDefaultCurvedSlide
+          .min = 0,
+          .max = 90,
+          .max_open = true},
          {.name = "no-smooth",
           .help = "keep the raw dicing (every hex convex with planar faces)"},
          {.name = "remesh",
@@ -610,11 +630,12 @@ const Register reg_mesh(Command{
               "minimum)"},
          {.name = "keep-surface",
           .help =
-              "mesh the input triangles as they are (the default): every "
-              "input vertex is a node and the boundary lies on the input "
-              "triangles, which TetGen splits where its quality bound needs "
-              "it; an OFF's polygons are TetGen's facets, which it "
-              "triangulates itself"},
+              "keep the input triangles exactly: every input vertex is a "
+              "node and the boundary is the input triangles, which TetGen "
+              "splits where its quality bound needs it (no --slide-curved); "
+              "an OFF's polygons are TetGen's facets, which it triangulates "
+              "itself. The default meshes them too but lets the smoothing "
+              "slide curved patches' nodes on them (--slide-curved)"},
          {.name = "feature-angle",
           .type = Type::Real,
           .meta = "DEG",
@@ -685,7 +706,9 @@ const Register reg_mesh(Command{
     .exclusive = {{"max-volume", "edge-size"},
                   {"no-smooth", "smooth"},
                   {"no-smooth", "iterations"},
-                  {"remesh", "keep-surface"}},
+                  {"no-smooth", "slide-curved"},
+                  {"remesh", "keep-surface"},
+                  {"keep-surface", "slide-curved"}},
     .notes =
         "With --remesh the surface is remeshed first (docs/meshing.md): "
         "features kept as "

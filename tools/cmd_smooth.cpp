@@ -34,6 +34,11 @@ int run(const Args& a) {
   opt.weight = a.real("weight");
   opt.threads = static_cast<unsigned>(a.integer("threads"));
   opt.boundary_slide = !a.has("no-slide");
+  opt.curved_slide_angle = a.real("slide-curved");
+  if (a.has("no-slide") && a.has("slide-curved"))
+    throw UsageError(
+        "--no-slide keeps every boundary node fixed: drop "
+        "--slide-curved");
   opt.polish_sweeps = static_cast<int>(a.integer("polish"));
   opt.full_sweeps = static_cast<int>(a.integer("full-sweeps"));
   opt.joint_patches = static_cast<std::size_t>(a.integer("joint"));
@@ -91,6 +96,8 @@ int run(const Args& a) {
         .add("interior_nodes", r.interior_nodes)
         .add("plane_nodes", r.plane_nodes)
         .add("line_nodes", r.line_nodes)
+        .add("surface_nodes", r.surface_nodes)
+        .add("curve_nodes", r.curve_nodes)
         .add("fixed_nodes", r.fixed_nodes)
         .add("hanging_nodes", r.hanging_nodes)
         .add("colours", r.colours)
@@ -194,6 +201,19 @@ const Register reg(Command{
           .help = "keep every boundary node fixed (by default they slide "
                   "inside exactly "
                   "planar patches and along exactly straight edges)"},
+         {.name = "slide-curved",
+          .type = Type::Real,
+          .meta = "DEG",
+          .help =
+              "boundary nodes on curved patches (no two of their faces "
+              "turning by more than DEG) and on creases bending by at most "
+              "DEG slide on their own initial faces / crease edges, so the "
+              "boundary moves a little (0: they stay fixed and the boundary "
+              "is unchanged)",
+          .def = "0",
+          .min = 0,
+          .max = 90,
+          .max_open = true},
          {.name = "json",
           .type = Type::Output,
           .meta = "FILE",

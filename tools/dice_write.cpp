@@ -57,6 +57,7 @@ void dice_and_write(const TetMesh& tets, const std::string& out, Outputs& files,
     SmoothOptions so;
     so.method = parse_smooth_method(opt.smooth);
     so.iterations = opt.iterations;
+    so.curved_slide_angle = opt.slide_curved;
     const SmoothReport sr = smooth(hexes, so);
     char what[200];
     std::snprintf(what, sizeof what,
@@ -80,8 +81,10 @@ void dice_and_write(const TetMesh& tets, const std::string& out, Outputs& files,
         .add("smooth_joint_patches", sr.joint_patches)
         .add("smooth_surface_cap", sr.surface_cap)
         .add("smooth_node_visits", sr.sweep_visits + sr.polish_nodes)
-        .add("smooth_movable_nodes",
-             sr.interior_nodes + sr.plane_nodes + sr.line_nodes);
+        .add("smooth_movable_nodes", sr.interior_nodes + sr.plane_nodes +
+                                         sr.line_nodes + sr.surface_nodes +
+                                         sr.curve_nodes)
+        .add("smooth_curved_nodes", sr.surface_nodes + sr.curve_nodes);
     if (opt.grade)
       stages.emplace_back("smooth", SjStats{sr.after.min_scaled_jacobian,
                                             sr.after.mean_scaled_jacobian, 0});

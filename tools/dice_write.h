@@ -37,6 +37,7 @@ struct Output {
   bool check = true;          //!< adjacency and check_topology()
   std::string smooth;         //!< smoothing method, empty = none
   int iterations = 15;
+  double slide_curved = 0;  //!< SmoothOptions::curved_slide_angle
   CentroidPlacement centroid = CentroidPlacement::volume;
   //! Called before anything is written, and before a dicing error is
   //! reported: `dice` validates the tets concurrently and throws from here.

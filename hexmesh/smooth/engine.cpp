@@ -340,6 +340,12 @@ void Engine::classify_boundary(NodeId v) {
         if (contains(f, v)) faces.push_back(f);
       }
   if (faces.empty()) return;  // on the boundary only through a slot
+  if (!classify_exact(v, faces) && opt_.curved_slide_angle > 0)
+    classify_curved(v, faces);
+}
+
+bool Engine::classify_exact(NodeId v,
+                            const std::vector<std::array<NodeId, 4>>& faces) {
   std::vector<Point> others, all;
   for (const auto& f : faces)
     for (NodeId u : f) {
@@ -356,7 +362,7 @@ void Engine::classify_boundary(NodeId v) {
     kind_[v.idx()] = Kind::plane;
     cons_idx_[v.idx()] = static_cast<std::uint32_t>(cons_.size());
     cons_.push_back(k);
-    return;
+    return true;
   }
   // two exact planes meeting in a straight crease through v?
   std::vector<std::array<Point, 3>> groups;
@@ -369,14 +375,15 @@ void Engine::classify_boundary(NodeId v) {
       if (coplanar_all(groups[j], fp)) g = static_cast<int>(j);
     if (g < 0) {
       std::array<Point, 3> fb;
-      if (!base_triple(fp, fb) || !coplanar_all(fb, fp)) return;  // warped
+      if (!base_triple(fp, fb) || !coplanar_all(fb, fp))
+        return false;  // warped
       groups.push_back(fb);
       g = static_cast<int>(groups.size()) - 1;
     }
-    if (groups.size() > 2) return;
+    if (groups.size() > 2) return false;
     group_of[i] = g;
   }
-  if (groups.size() != 2) return;
+  if (groups.size() != 2) return false;
   // crease neighbours: edge (v,u) on faces of both groups
   std::vector<std::pair<NodeId, int>> edge_groups;  // (u, group mask)
   for (std::size_t i = 0; i < faces.size(); ++i) {
@@ -396,9 +403,9 @@ void Engine::classify_boundary(NodeId v) {
   std::vector<NodeId> crease;
   for (const auto& [u, mask] : edge_groups)
     if (mask == 3) crease.push_back(u);
-  if (crease.size() != 2) return;
+  if (crease.size() != 2) return false;
   const Point a = m_.point(crease[0]), c = m_.point(crease[1]);
-  if (!collinear(a, m_.point(v), c) || a == c) return;
+  if (!collinear(a, m_.point(v), c) || a == c) return false;
   Constraint k;
   k.p0 = a;
   k.p1 = c;
@@ -407,10 +414,19 @@ void Engine::classify_boundary(NodeId v) {
   kind_[v.idx()] = Kind::line;
   cons_idx_[v.idx()] = static_cast<std::uint32_t>(cons_.size());
   cons_.push_back(k);
+  return true;
 }
 
 Point Engine::project_dir(NodeId v, const Point& d) const {
   const Kind k = kind_[v.idx()];
+  if (k == Kind::surface) {
+    const Point& n = curved_[cons_idx_[v.idx()]].dir;
+    return d - d.dot(n) * n;
+  }
+  if (k == Kind::curve) {
+    const Point& u = curved_[cons_idx_[v.idx()]].dir;
+    return d.dot(u) * u;
+  }
   if (k == Kind::plane) {
     const Point& n = cons_[cons_idx_[v.idx()]].dir;
     return d - d.dot(n) * n;
@@ -423,6 +439,7 @@ Point Engine::project_dir(NodeId v, const Point& d) const {
 }
 
 Point Engine::project_point(NodeId v, const Point& q) const {
+  if (curved(v)) return project_curved(v, q);
   const Constraint* k = constraint(v);
   if (!k) return q;
   return k->p0 + project_dir(v, q - k->p0);
@@ -538,6 +555,12 @@ bool Engine::try_move(const NodeId* nodes, const Point* targets, int n,
         ++k.boundary_rejected;
         continue;
       }
+    } else if (kd == Kind::surface || kd == Kind::curve) {
+      // callers project their trials (project_point()); a point already
+      // on the reference to rounding stays as evaluated
+      const Point r = project_curved(v, q);
+      const double tol = 1e-12 * diag_;
+      if ((r - q).squaredNorm() > tol * tol) q = r;
     }
     if (q == m_.point(v)) continue;
     s.nodes.push_back(v);

@@ -359,7 +359,8 @@ void untangle_node(Engine& e, NodeId v, Patch& pa, Scratch& s, Counters& k) {
     double step = 0.5 * pa.len;
     bool better = false;
     for (int j = 0; j < 12; ++j, step *= 0.5) {
-      const Point q = p + step * g;
+      const Point q =
+          e.curved(v) ? e.project_point(v, p + step * g) : Point(p + step * g);
       const double uq = untangle_objective(pa, q);
       if (uq > u) {
         p = q;
@@ -408,7 +409,9 @@ void opt_node(Engine& e, NodeId v, int inner, Scratch& s, Counters& k,
                                   : 0.25 * pa.len;
     bool moved = false;
     for (int j = 0; j < 6; ++j, step *= 0.5) {
-      const Point q = p + step * d;
+      // a curved node's trial is judged where the move will put it
+      const Point q =
+          e.curved(v) ? e.project_point(v, p + step * d) : Point(p + step * d);
       const double eq = obj(pa, q, nullptr);
       if (eq < e0 - 1e-4 * step * gn) {
         if (e.try_move(&v, &q, 1, s, k)) {
@@ -726,8 +729,11 @@ void run_smoother(HexMesh& m, const SmoothOptions& opt, SmoothReport& r) {
   r.plane_nodes = e.count(Kind::plane);
   r.line_nodes = e.count(Kind::line);
   r.hanging_nodes = e.count(Kind::hanging);
+  r.surface_nodes = e.count(Kind::surface);
+  r.curve_nodes = e.count(Kind::curve);
   r.fixed_nodes = m.num_nodes() - r.interior_nodes - r.plane_nodes -
-                  r.line_nodes - r.hanging_nodes;
+                  r.line_nodes - r.hanging_nodes - r.surface_nodes -
+                  r.curve_nodes;
   r.colours = colours.size();
   r.surface_cap = surface_cap(e, resolve_threads(opt.threads));
   const auto t1 = std::chrono::steady_clock::now();
@@ -787,6 +793,8 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
     throw InvalidInput("smooth: weight must be in [0, 1]");
   if (!(opt.joint_target > -1 && opt.joint_target <= 1))
     throw InvalidInput("smooth: joint_target must be in (-1, 1]");
+  if (!(opt.curved_slide_angle >= 0 && opt.curved_slide_angle < 90))
+    throw InvalidInput("smooth: curved_slide_angle must be in [0, 90)");
   if (!m.has_adjacency()) m.build_adjacency();
   SmoothReport r;
   r.method = opt.method;
@@ -869,23 +877,25 @@ std::string format_smooth_report(const SmoothReport& r) {
                   q.dp_nonpositive_pct, q.outside_tolerance_pct, q.inverted);
     return std::string(l);
   };
-  std::snprintf(
-      b, sizeof b,
-      "smooth (%s): %d sweeps + %d polish passes (%zu node visits), "
-      "joint polish %zu hexes (%zu raised, %zu locked, %zu capped, "
-      "%.2f s), "
-      "%zu moves accepted, %zu reverted "
-      "(would invert), %zu not exactly on the boundary; %.3f s "
-      "(classify %.3f s, sweeps %.3f s)\n"
-      "  nodes: %zu interior, %zu sliding in planes, %zu on edges, "
-      "%zu fixed, %zu hanging; %zu colours\n"
-      "  volume change %.3g (relative %.3g)\n",
-      std::string(to_string(r.method)).c_str(), r.sweeps, r.polish_sweeps,
-      r.polish_nodes, r.joint_patches, r.joint_improved, r.joint_locked,
-      r.joint_capped, r.joint_seconds, r.accepted, r.reverted,
-      r.boundary_rejected, r.seconds, r.classify_seconds, r.sweep_seconds,
-      r.interior_nodes, r.plane_nodes, r.line_nodes, r.fixed_nodes,
-      r.hanging_nodes, r.colours, r.volume_change, r.volume_change_rel);
+  std::snprintf(b, sizeof b,
+                "smooth (%s): %d sweeps + %d polish passes (%zu node visits), "
+                "joint polish %zu hexes (%zu raised, %zu locked, %zu capped, "
+                "%.2f s), "
+                "%zu moves accepted, %zu reverted "
+                "(would invert), %zu not exactly on the boundary; %.3f s "
+                "(classify %.3f s, sweeps %.3f s)\n"
+                "  nodes: %zu interior, %zu sliding in planes, %zu on edges, "
+                "%zu on curved patches, %zu on curved creases, %zu fixed, %zu "
+                "hanging; %zu colours\n"
+                "  volume change %.3g (relative %.3g)\n",
+                std::string(to_string(r.method)).c_str(), r.sweeps,
+                r.polish_sweeps, r.polish_nodes, r.joint_patches,
+                r.joint_improved, r.joint_locked, r.joint_capped,
+                r.joint_seconds, r.accepted, r.reverted, r.boundary_rejected,
+                r.seconds, r.classify_seconds, r.sweep_seconds,
+                r.interior_nodes, r.plane_nodes, r.line_nodes, r.surface_nodes,
+                r.curve_nodes, r.fixed_nodes, r.hanging_nodes, r.colours,
+                r.volume_change, r.volume_change_rel);
   return std::string(b) + line("before", r.before) + line("after", r.after);
 }
 

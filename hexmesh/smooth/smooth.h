@@ -18,7 +18,9 @@
 //    EXACTLY on that plane/line (checked with the exact predicates; a move
 //    that cannot be snapped exactly is rejected unless
 //    SmoothOptions::boundary_tolerance > 0); all other boundary nodes are
-//    fixed, so the boundary surface is unchanged;
+//    fixed, so the boundary surface is unchanged, unless
+//    SmoothOptions::curved_slide_angle lets the nodes of smooth curved
+//    patches and creases slide on their initial faces / edges;
 //  - hanging (midedge/midface) nodes of transition elements are never moved
 //    on their own: they are re-placed at their edge midpoint / face centre
 //    whenever a corner they depend on moves.
@@ -64,6 +66,21 @@ struct SmoothOptions {
   //! predicates). > 0: a snapped position within this fraction of the
   //! bounding-box diagonal of the plane/line is accepted too.
   double boundary_tolerance = 0;
+  //! > 0 (degrees): a boundary node that is neither planar nor on a
+  //! straight edge slides too when the boundary around it is curved but
+  //! smooth (no two of its boundary faces turning by more than this), and
+  //! along a crease (two of its edges where the faces turn by more) that
+  //! bends by no more than this at the node; each stays on its own initial
+  //! faces / crease edges (nearest point), so the boundary moves by a
+  //! fraction of the local edge length times the turn (curved.cpp). 0: such
+  //! nodes are fixed and the boundary is unchanged.
+  double curved_slide_angle = 0;
+  //! How far such a node may slide: no further from where it was than
+  //! lets the faces it spans leave the boundary before by more than this
+  //! fraction of the bounding-box diagonal (a node on faces whose normals
+  //! differ by theta moves the faces it spans off them by at most its
+  //! distance times sin theta; a boundary quad has up to 4 such corners).
+  double curved_slide_deviation = 2.5e-4;
   //! Worker threads for the node sweeps (iso and opt); 0 = all hardware
   //! threads. Nodes are swept colour by colour (greedy colouring in node-id
   //! order, no two nodes of a colour share a touched element), so the
@@ -107,6 +124,12 @@ struct SmoothOptions {
   std::size_t joint_patches = 20000;
 };
 
+//! curved_slide_angle of `tthex mesh` (--slide-curved) and Python's mesh():
+//! on the fandisk it lifts the smallest scaled Jacobian from 0.203 to 0.292
+//! with the input's triangles, from 0.183 to 0.262 remeshed
+//! (docs/smoothing.md); the joint's figures are the same from 10 to 30.
+inline constexpr double kDefaultCurvedSlide = 20;
+
 //! Quality figures of one state of the mesh.
 struct SmoothQuality {
   std::size_t elements = 0;
@@ -134,6 +157,8 @@ struct SmoothReport {
   // node classes
   std::size_t interior_nodes = 0, plane_nodes = 0, line_nodes = 0,
               fixed_nodes = 0, hanging_nodes = 0;
+  //! curved_slide_angle's nodes: on curved patches, along curved creases
+  std::size_t surface_nodes = 0, curve_nodes = 0;
   std::size_t colours = 0;
   int polish_sweeps = 0;           //!< opt's polish passes run
   std::size_t polish_nodes = 0;    //!< node visits in them

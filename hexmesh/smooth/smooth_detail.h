@@ -44,7 +44,18 @@ double shortest_edge_at(const HexMesh& m, NodeId u);
 //! and, if g, its gradient w.r.t. the columns of A (smooth.cpp).
 double sj_corner(const Mat3& A, Mat3* g);
 
-enum class Kind : std::uint8_t { fixed, interior, plane, line, hanging };
+//! surface / curve: on a curved boundary patch / along a curved crease,
+//! sliding on the node's own initial boundary faces / crease edges
+//! (SmoothOptions::curved_slide_angle).
+enum class Kind : std::uint8_t {
+  fixed,
+  interior,
+  plane,
+  line,
+  hanging,
+  surface,
+  curve
+};
 
 //! A sliding node's plane (p0, p1, p2) or line (p0, p1), copied from the
 //! positions at classification (they never change: every move keeps nodes
@@ -99,7 +110,13 @@ class Engine {
   [[nodiscard]] Kind kind(NodeId v) const { return kind_[v.idx()]; }
   [[nodiscard]] bool movable(NodeId v) const {
     const Kind k = kind_[v.idx()];
-    return k == Kind::interior || k == Kind::plane || k == Kind::line;
+    return k == Kind::interior || k == Kind::plane || k == Kind::line ||
+           k == Kind::surface || k == Kind::curve;
+  }
+  //! True for a node that slides on a curved patch or crease.
+  [[nodiscard]] bool curved(NodeId v) const {
+    const Kind k = kind_[v.idx()];
+    return k == Kind::surface || k == Kind::curve;
   }
   [[nodiscard]] const Constraint* constraint(NodeId v) const;
   //! True when no move of u changes the direction of edge (v, u) seen from
@@ -141,7 +158,8 @@ class Engine {
 
   //! Projects a direction onto the node's freedom (plane / line).
   [[nodiscard]] Point project_dir(NodeId v, const Point& d) const;
-  //! Projects a position onto the node's plane / line (not exact).
+  //! Projects a position onto the node's plane / line (not exact), or onto
+  //! the nearest point of its initial faces / crease edges (curved()).
   [[nodiscard]] Point project_point(NodeId v, const Point& q) const;
 
   //! Moves nodes[i] to targets[i] (non-movable nodes are skipped), snaps
@@ -164,6 +182,20 @@ class Engine {
   std::vector<Kind> kind_;
   std::vector<std::uint32_t> cons_idx_;
   std::vector<Constraint> cons_;
+  //! A curved() node's reference: ref_pts_[first] is its initial position,
+  //! then (surface) `count` triples (a, c, b) of its initial boundary quads
+  //! (v, a, c, b), or (curve) its two crease neighbours; dir is the unit
+  //! mean normal (surface) or the crease's direction (curve), reach how
+  //! far it may move.
+  struct Curved {
+    std::uint32_t first = 0, count = 0;
+    Point dir;
+    //! the farthest the node may end from its initial position
+    //! (SmoothOptions::curved_slide_deviation)
+    double reach = 0;
+  };
+  std::vector<Curved> curved_;
+  std::vector<Point> ref_pts_;
   std::unordered_map<std::uint32_t, SlotParents> parents_;
   std::unordered_map<std::uint32_t, std::uint32_t> depth_;  // hanging nodes
   std::unordered_map<std::uint32_t, std::vector<NodeId>> deps_;
@@ -181,6 +213,15 @@ class Engine {
   bool local_dependents(const std::vector<NodeId>& movable);
   bool local_depths();
   void classify_boundary(NodeId v);
+  // plane / line (true), else nothing set
+  bool classify_exact(NodeId v,
+                      const std::vector<std::array<NodeId, 4>>& faces);
+  // surface / curve, else nothing set (curved.cpp)
+  void classify_curved(NodeId v,
+                       const std::vector<std::array<NodeId, 4>>& faces);
+  [[nodiscard]] Point project_curved(NodeId v, const Point& q) const;
+  [[nodiscard]] Point nearest_curved(const Curved& k, bool curve,
+                                     const Point& q) const;
   bool snap(const Constraint& k, bool plane, Point& q) const;
   void collect_deps(NodeId v, std::vector<NodeId>& out) const;
   void roots(NodeId u, std::vector<NodeId>& out) const;

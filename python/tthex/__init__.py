@@ -14,6 +14,7 @@ the (m, 8) uint32 corners of the live cells in VTK_HEXAHEDRON order,
 import warnings
 
 from ._tthex import (  # noqa: F401  (the package's API)
+    DEFAULT_CURVED_SLIDE,
     BackendError,
     Error,
     HexMesh,
@@ -49,7 +50,7 @@ for _cls in (BackendError, Error, HexMesh, InvalidInput, IoError, Surface,
     _cls.__module__ = "tthex"
 
 __all__ = [
-    "BackendError", "Error", "HexMesh", "InvalidInput", "IoError", "Surface",
+    "DEFAULT_CURVED_SLIDE", "BackendError", "Error", "HexMesh", "InvalidInput", "IoError", "Surface",
     "TetMesh", "TopologyError", "check_solid", "check_tets", "coarsen", "dice",
     "export", "from_meshio", "generate_box", "hex_metric_names", "mesh",
     "mesh3_tetrahedralize",
@@ -65,14 +66,17 @@ _MATERIAL_NAMES = ("material", "mat", "gmsh:physical", "MaterialIds",
 
 
 def mesh(path, *, smooth_method="opt", iterations=15, remesh=False,
-         feature_angle=35.0, progress=None, **tet_options):
+         feature_angle=35.0, slide_curved=DEFAULT_CURVED_SLIDE, progress=None,
+         **tet_options):
     """A solid's surface file (.stl, .off) to a smoothed hex mesh, as
     ``tthex mesh`` does: read, require a solid, remesh (optional),
     tetrahedralize (keyword options of ``tetrahedralize``, ``max_hexes``
     among them: the request is refused with InvalidInput when its hex
     estimate before TetGen, or its count after, exceeds it; default
     20,000,000 as ``--max-hexes``), dice, smooth (``smooth_method=None``:
-    the raw dicing)."""
+    the raw dicing; ``slide_curved``: its ``curved_slide_angle``, 20 as
+    ``--slide-curved``; 0 keeps the input triangles exactly, as
+    ``--keep-surface``)."""
     s = read_surface(path)
     require_solid(s, str(path))
     if remesh:
@@ -86,6 +90,7 @@ def mesh(path, *, smooth_method="opt", iterations=15, remesh=False,
     if smooth_method:
         hexes.report["smooth"] = smooth(hexes, method=smooth_method,
                                         iterations=iterations,
+                                        curved_slide_angle=slide_curved,
                                         progress=progress)
     hexes.report["tetgen_switches"] = tets.report["tetgen_switches"]
     topology = hexes.check_topology()  # as tthex mesh checks its result

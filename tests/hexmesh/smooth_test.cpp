@@ -9,7 +9,9 @@
 #include "hexmesh/generate.h"
 #include "hexmesh/quality/metrics.h"
 #include "hexmesh/quality/report.h"
+#include "surface/remesh.h"
 #include "surface/surface.h"
+#include "tetmesh/patch_distance.h"
 #include "tetmesh/tetrahedralize.h"
 
 #include <gtest/gtest.h>
@@ -125,6 +127,8 @@ TEST(Smooth, RejectsBadOptions) {
   EXPECT_THROW(
       smooth(m, {.joint_target = std::numeric_limits<double>::quiet_NaN()}),
       Error);
+  EXPECT_THROW(smooth(m, {.curved_slide_angle = -1}), Error);
+  EXPECT_THROW(smooth(m, {.curved_slide_angle = 90}), Error);
 }
 
 TEST(Smooth, PerfectGridStaysValid) {
@@ -707,6 +711,68 @@ TEST(Smooth, SurfaceCapOfAShearedBox) {
   EXPECT_GE(r.joint_capped, 1u);
   EXPECT_LE(r.after.min_scaled_jacobian, r.surface_cap + 1e-9);
   EXPECT_EQ(r.after.inverted, 0u);
+}
+
+namespace {
+
+// The diced joint (curved patches between creases, some of them curved),
+// smoothed by the default smoothing.
+struct CurvedRun {
+  HexMesh before, after;
+  SmoothReport r;
+};
+CurvedRun smooth_joint(double angle, unsigned threads) {
+  const TriSurface s = read_surface(std::string(TTHEX_DATA_DIR) + "/joint.off");
+  CurvedRun c;
+  c.before = dice(tetrahedralize(s, {.radius_edge = 2}));  // 7,474 tets
+  c.after = c.before;
+  c.r = smooth(c.after, {.curved_slide_angle = angle, .threads = threads});
+  return c;
+}
+
+}  // namespace
+
+// With curved_slide_angle the nodes of curved patches and creases slide, each
+// staying on the boundary as it was (distance by CGAL's AABB tree to the
+// boundary triangles before, not the smoother's own projection); the boundary
+// moves by a small fraction of the diagonal, no feature edge is lost, and the
+// worst and mean corner rise above what the fixed nodes allow.
+TEST(Smooth, CurvedSlideStaysOnTheBoundaryAsItWas) {
+  const CurvedRun fixed = smooth_joint(0, 2), slid = smooth_joint(20, 2);
+  EXPECT_EQ(fixed.r.surface_nodes + fixed.r.curve_nodes, 0u);
+  EXPECT_GT(slid.r.surface_nodes, 1000u);
+  EXPECT_GT(slid.r.curve_nodes, 100u);  // the two rims
+  EXPECT_EQ(slid.r.after.inverted, 0u);
+  const TriSurface b0 = boundary_triangles(fixed.before);
+  const PatchDistance dist(b0);
+  const double diag = bbox_diagonal(b0);
+  double worst = 0;
+  std::size_t moved = 0;
+  const HexMesh& m = slid.after;
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v) {
+    const NodeId id(v);
+    const Point &p = slid.before.point(id), &q = m.point(id);
+    if (!(dist(p) < 1e-12 * diag)) continue;  // not a boundary node
+    worst = std::max(worst, dist(q));
+    if (q != p) ++moved;
+  }
+  EXPECT_GT(moved, 1000u);
+  EXPECT_LT(worst, 1e-12 * diag);
+  const SurfaceFidelity f = compare_surfaces(b0, boundary_triangles(m), 35);
+  EXPECT_GT(f.hausdorff_rel, 0);
+  // each node within its reach: 2.5e-4 of the diagonal per quad corner
+  EXPECT_LT(f.hausdorff_rel, 4 * 2.5e-4) << f.hausdorff_rel;
+  EXPECT_LT(std::abs(slid.r.volume_change_rel), 1e-3);
+  EXPECT_EQ(f.feature_edges_kept, f.feature_edges);
+  // both end at about the joint polish's target (0.25); the mean is what
+  // the freed corners buy (0.509 -> 0.565 by the CLI on this mesh)
+  EXPECT_GE(slid.r.after.min_scaled_jacobian, 0.24);
+  EXPECT_GT(slid.r.after.mean_scaled_jacobian,
+            fixed.r.after.mean_scaled_jacobian + 0.02);
+  // the same bits on one thread
+  const CurvedRun one = smooth_joint(20, 1);
+  for (std::size_t v = 0; v < m.num_node_slots(); ++v)
+    ASSERT_EQ(one.after.point(NodeId(v)), m.point(NodeId(v)));
 }
 
 // ---- LocalSmoother: chosen nodes only ---------------------------------------

@@ -53,8 +53,12 @@ def test_pipeline_on_joint(joint, tmp_path):
     assert q["scaled_jacobian"].min() > 0  # smoothing never inverts
     smooth = m.report["smooth"]
     assert smooth["after"]["scaled_jacobian_mean"] >= smooth["before"]["scaled_jacobian_mean"]
-    # the dicing's volume is the tets' and smoothing keeps the boundary
-    assert abs(q["volume"].sum() - smooth["before"]["volume"]) < 1e-6 * q["volume"].sum()
+    # the quality's volume is the smoother's; the curved nodes' slide
+    # (--slide-curved, the default) changes it a little, the kept surface not
+    v = q["volume"].sum()
+    assert abs(v - smooth["after"]["volume"]) < 1e-6 * v
+    assert abs(smooth["volume_change_rel"]) < 1e-3
+    assert smooth["surface_nodes"] + smooth["curve_nodes"] > 0
     # the command line on the same input gives the same mesh size
     out = tmp_path / "cli.vtu"
     subprocess.run([TTHEX, "mesh", os.path.join(DATA, "joint.off"), "-o", str(out),
@@ -85,6 +89,25 @@ def test_remeshed_pipeline_is_the_cli_one(tmp_path):
     assert "Y" not in tthex.tetrahedralize(s).report["tetgen_switches"]
     assert tthex.tetrahedralize(s, split_boundary=False).report[
         "tetgen_switches"].startswith("pzYq")
+
+
+def test_default_pipeline_slides_as_the_cli_does(tmp_path):
+    # mesh() lets curved patches' nodes slide as tthex mesh does by default
+    # (--slide-curved 20), and slide_curved=0 is --keep-surface
+    joint = os.path.join(DATA, "joint.off")
+    for flags, kw in (([], {}), (["--keep-surface"], {"slide_curved": 0})):
+        m = tthex.mesh(joint, edge_size=4.0, iterations=2, **kw)
+        curved = (m.report["smooth"]["surface_nodes"] +
+                  m.report["smooth"]["curve_nodes"])
+        assert (curved > 0) == (not flags)
+        out = tmp_path / "cli.vtu"
+        subprocess.run([TTHEX, "mesh", joint, "-o", str(out), "--edge-size",
+                        "4", "--iterations", "2"] + flags, check=True,
+                       capture_output=True)
+        cli = tthex.read(str(out))
+        assert np.array_equal(cli.hexes, m.hexes)
+        assert np.array_equal(bits(cli.points), bits(m.points))
+    assert tthex.DEFAULT_CURVED_SLIDE == 20
 
 
 def test_stages_one_by_one(tmp_path):
