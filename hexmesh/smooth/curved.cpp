@@ -136,7 +136,7 @@ void Engine::classify_curved(NodeId v,
     const Point p1 = m_.point(crease[0]), p2 = m_.point(crease[1]);
     // a smooth crease: its two edges at v turn by at most the angle
     if ((p1 - pv).normalized().dot((pv - p2).normalized()) < cos_t) return;
-    for (const Point& t : {p1 - pv, p2 - pv})
+    for (const Point& t : {Point(p1 - pv), Point(p2 - pv)})
       for (const Quad& q : qs)
         tilt = std::max(tilt, std::abs(t.normalized().dot(q.n)));
     set_reach();
