@@ -419,23 +419,12 @@ bool Engine::classify_exact(NodeId v,
 
 Point Engine::project_dir(NodeId v, const Point& d) const {
   const Kind k = kind_[v.idx()];
-  if (k == Kind::surface) {
-    const Point& n = curved_[cons_idx_[v.idx()]].dir;
-    return d - d.dot(n) * n;
-  }
-  if (k == Kind::curve) {
-    const Point& u = curved_[cons_idx_[v.idx()]].dir;
-    return d.dot(u) * u;
-  }
-  if (k == Kind::plane) {
-    const Point& n = cons_[cons_idx_[v.idx()]].dir;
-    return d - d.dot(n) * n;
-  }
-  if (k == Kind::line) {
-    const Point& u = cons_[cons_idx_[v.idx()]].dir;
-    return d.dot(u) * u;
-  }
-  return d;
+  if (k != Kind::plane && k != Kind::line && !curved(v)) return d;
+  // a unit normal (plane, surface) or a unit direction (line, curve)
+  const Point& u = curved(v) ? curved_[cons_idx_[v.idx()]].dir
+                             : cons_[cons_idx_[v.idx()]].dir;
+  if (k == Kind::plane || k == Kind::surface) return d - d.dot(u) * u;
+  return d.dot(u) * u;
 }
 
 Point Engine::project_point(NodeId v, const Point& q) const {
