@@ -623,11 +623,10 @@ const Register reg_mesh(Command{
          {.name = "no-smooth",
           .help = "keep the raw dicing (every hex convex with planar faces)"},
          {.name = "remesh",
-          .help =
-              "remesh the surface first (docs/meshing.md; not the default: "
-              "the element count grows 4-15 times on coarsely faceted "
-              "inputs, and the default's minimum is higher on three of the "
-              "four CAD samples)"},
+          .help = "remesh the surface first (docs/meshing.md; not the default: "
+                  "the element count grows 4-15 times on coarsely faceted "
+                  "inputs, and the default's minimum is higher on three of the "
+                  "four CAD samples)"},
          {.name = "keep-surface",
           .help =
               "keep the input triangles exactly: every input vertex is a "
