@@ -91,22 +91,21 @@ def test_remeshed_pipeline_is_the_cli_one(tmp_path):
         "tetgen_switches"].startswith("pzYq")
 
 
-def test_default_pipeline_slides_as_the_cli_does(tmp_path):
-    # mesh() lets curved patches' nodes slide as tthex mesh does by default
-    # (--slide-curved 20), and slide_curved=0 is --keep-surface
+def test_unslid_pipeline_is_keep_surface(tmp_path):
+    # slide_curved=0 is tthex mesh --keep-surface (the default, which slides,
+    # is test_pipeline_on_joint's comparison)
     joint = os.path.join(DATA, "joint.off")
-    for flags, kw in (([], {}), (["--keep-surface"], {"slide_curved": 0})):
-        m = tthex.mesh(joint, edge_size=4.0, iterations=2, **kw)
-        curved = (m.report["smooth"]["surface_nodes"] +
-                  m.report["smooth"]["curve_nodes"])
-        assert (curved > 0) == (not flags)
-        out = tmp_path / "cli.vtu"
-        subprocess.run([TTHEX, "mesh", joint, "-o", str(out), "--edge-size",
-                        "4", "--iterations", "2"] + flags, check=True,
-                       capture_output=True)
-        cli = tthex.read(str(out))
-        assert np.array_equal(cli.hexes, m.hexes)
-        assert np.array_equal(bits(cli.points), bits(m.points))
+    m = tthex.mesh(joint, edge_size=4.0, iterations=1, slide_curved=0)
+    smooth = m.report["smooth"]
+    assert smooth["surface_nodes"] + smooth["curve_nodes"] == 0
+    assert abs(smooth["volume_change_rel"]) < 1e-12
+    out = tmp_path / "cli.vtu"
+    subprocess.run([TTHEX, "mesh", joint, "-o", str(out), "--edge-size", "4",
+                    "--iterations", "1", "--keep-surface"], check=True,
+                   capture_output=True)
+    cli = tthex.read(str(out))
+    assert np.array_equal(cli.hexes, m.hexes)
+    assert np.array_equal(bits(cli.points), bits(m.points))
     assert tthex.DEFAULT_CURVED_SLIDE == 20
 
 
