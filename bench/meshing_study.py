@@ -1,11 +1,12 @@
 #!/usr/bin/python3
-"""The meshing study (issue 15): every sample meshed five ways, with the
+"""The meshing study (issue 15): every sample meshed seven ways, with the
 default smoothing, side by side.
 
-- default:  tthex mesh SAMPLE                  (TetGen on the input triangles,
-            the nodes of curved patches sliding on them: --slide-curved 20)
-- kept:     tthex mesh SAMPLE --keep-surface   (the input triangles exactly)
+- kept:     tthex mesh SAMPLE                  (TetGen on the input triangles)
+- slid:     tthex mesh SAMPLE --slide-curved 20 (the nodes of curved patches
+            and creases sliding on them while smoothing)
 - remeshed: tthex mesh SAMPLE --remesh         (the surface remeshed first)
+- remeshed+slid, cgal+slid: the same with --slide-curved 20
 - cgal:     tthex mesh SAMPLE --mesher cgal    (CGAL Mesh_3)
 - gmsh:     gmsh 4.8 on the same triangles as the peer: classifySurfaces (40
             deg) + createGeometry, a volume mesh at the input's mean edge
@@ -35,8 +36,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 DATA = os.path.join(HERE, "..", "data")
 SAMPLES = ["cube.off", "cross.off", "joint.off", "part1.stl", "hinge.stl",
            "fandisk.off", "femur.off"]
-PIPELINES = [("default", []), ("kept", ["--keep-surface"]), ("remeshed", ["--remesh"]),
-             ("cgal", ["--mesher", "cgal"])]
+SLIDE = ["--slide-curved", "20"]
+PIPELINES = [("kept", []), ("slid", SLIDE), ("remeshed", ["--remesh"]),
+             ("remeshed+slid", ["--remesh"] + SLIDE), ("cgal", ["--mesher", "cgal"]),
+             ("cgal+slid", ["--mesher", "cgal"] + SLIDE)]
 TIMEOUT = 1800  # s per run: a run past it is a row saying so
 
 
@@ -193,7 +196,7 @@ def main():
         print(report([r for path in sys.argv[2:] for r in json.load(open(path))["rows"]]))
         return
     tthex, work, out = sys.argv[1:4]
-    # --only=KIND[,KIND]: some pipelines (default, kept, remeshed, cgal, gmsh) alone
+    # --only=KIND[,KIND]: some pipelines (kept, slid, remeshed, cgal, gmsh, ...) alone
     only = [a.split("=", 1)[1].split(",") for a in sys.argv[4:] if a.startswith("--only=")]
     kinds = only[0] if only else [k for k, _ in PIPELINES] + ["gmsh"]
     samples = [a for a in sys.argv[4:] if not a.startswith("--only=")] or SAMPLES

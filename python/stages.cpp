@@ -363,7 +363,6 @@ py::dict smooth_dict(const SmoothReport& r) {
 
 void bind_smooth(py::module_& m) {
   const SmoothOptions def;
-  m.attr("DEFAULT_CURVED_SLIDE") = kDefaultCurvedSlide;
   m.def(
       "smooth",
       [](HexMesh& h, const std::string& method, int iterations, double weight,

@@ -157,8 +157,8 @@ void check_hex_count(const TetMesh& tets, double est, const Args& a) {
         hexes, hexes / est, est);
 }
 
-//! --slide-curved, or its default: on unless --keep-surface asks for the
-//! input triangles exactly (a boundary that moves has its fidelity measured).
+//! --slide-curved (0 with --keep-surface or --no-smooth; a boundary that
+//! moves has its fidelity measured).
 double slide_curved(const Args& a) {
   if (a.has("no-smooth") || a.has("keep-surface")) return 0;
   return a.real("slide-curved");
@@ -614,9 +614,11 @@ const Register reg_mesh(Command{
           .meta = "DEG",
           .help = "as tthex smooth --slide-curved: the nodes of curved "
                   "patches and creases turning by at most DEG slide on "
-                  "their own faces during smoothing, and the boundary's "
-                  "fidelity to the input is measured (0: fixed)",
-          .def = "20",  // kDefaultCurvedSlide
+                  "their own faces during smoothing (a higher minimum "
+                  "scaled Jacobian, but a larger stress error at curved "
+                  "boundaries in docs/accuracy.md), and the boundary's "
+                  "fidelity to the input is measured",
+          .def = "0",
           .min = 0,
           .max = 90,
           .max_open = true},

@@ -124,12 +124,6 @@ struct SmoothOptions {
   std::size_t joint_patches = 20000;
 };
 
-//! curved_slide_angle of `tthex mesh` (--slide-curved) and Python's mesh():
-//! on the fandisk it lifts the smallest scaled Jacobian from 0.203 to 0.292
-//! with the input's triangles, from 0.183 to 0.262 remeshed
-//! (docs/smoothing.md); the joint's figures are the same from 10 to 30.
-inline constexpr double kDefaultCurvedSlide = 20;
-
 //! Quality figures of one state of the mesh.
 struct SmoothQuality {
   std::size_t elements = 0;

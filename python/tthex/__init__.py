@@ -14,7 +14,6 @@ the (m, 8) uint32 corners of the live cells in VTK_HEXAHEDRON order,
 import warnings
 
 from ._tthex import (  # noqa: F401  (the package's API)
-    DEFAULT_CURVED_SLIDE,
     BackendError,
     Error,
     HexMesh,
@@ -50,7 +49,7 @@ for _cls in (BackendError, Error, HexMesh, InvalidInput, IoError, Surface,
     _cls.__module__ = "tthex"
 
 __all__ = [
-    "DEFAULT_CURVED_SLIDE", "BackendError", "Error", "HexMesh", "InvalidInput", "IoError", "Surface",
+    "BackendError", "Error", "HexMesh", "InvalidInput", "IoError", "Surface",
     "TetMesh", "TopologyError", "check_solid", "check_tets", "coarsen", "dice",
     "export", "from_meshio", "generate_box", "hex_metric_names", "mesh",
     "mesh3_tetrahedralize",
@@ -66,17 +65,15 @@ _MATERIAL_NAMES = ("material", "mat", "gmsh:physical", "MaterialIds",
 
 
 def mesh(path, *, smooth_method="opt", iterations=15, remesh=False,
-         feature_angle=35.0, slide_curved=DEFAULT_CURVED_SLIDE, progress=None,
-         **tet_options):
+         feature_angle=35.0, slide_curved=0.0, progress=None, **tet_options):
     """A solid's surface file (.stl, .off) to a smoothed hex mesh, as
     ``tthex mesh`` does: read, require a solid, remesh (optional),
     tetrahedralize (keyword options of ``tetrahedralize``, ``max_hexes``
     among them: the request is refused with InvalidInput when its hex
     estimate before TetGen, or its count after, exceeds it; default
     20,000,000 as ``--max-hexes``), dice, smooth (``smooth_method=None``:
-    the raw dicing; ``slide_curved``: its ``curved_slide_angle``, 20 as
-    ``--slide-curved``; 0 keeps the input triangles exactly, as
-    ``--keep-surface``)."""
+    the raw dicing; ``slide_curved``: its ``curved_slide_angle``, as
+    ``--slide-curved``; 0, the default, keeps the boundary as meshed)."""
     s = read_surface(path)
     require_solid(s, str(path))
     if remesh:

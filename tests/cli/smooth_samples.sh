@@ -49,15 +49,15 @@ expect_refusal "mesh: non-numeric max dihedral" "$WORK/x.tth" "max-dihedral" -- 
 expect_refusal "unknown method" "$WORK/x.tth" "method" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --method laplace
 expect_refusal "weight out of range" "$WORK/x.tth" "weight" -- "$TTHEX" smooth "$WORK/cube.tth" -o "$WORK/x.tth" --weight 2
 expect_refusal "missing input" "$WORK/x.tth" "." -- "$TTHEX" smooth "$WORK/none.tth" -o "$WORK/x.tth"
-# --slide-curved: the default of `mesh` (its boundary moves, so it is measured);
-# --keep-surface keeps the input triangles and has no fidelity stage
-"$TTHEX" mesh "$DATA/part1.stl" -o "$WORK/ps.tth" --json "$WORK/ps.json" >"$WORK/ps.log" 2>&1 || bad "mesh part1 (default): $(tail -1 "$WORK/ps.log")"
-check "mesh part1 default: curved nodes slid, boundary within 1e-3 diagonal, every feature kept, volume within 0.01 %, min >= 0.2, none inverted" /usr/bin/python3 -c "
+# --slide-curved: the boundary moves, so it is measured; without it (the
+# default) the input triangles are kept and there is no fidelity stage
+"$TTHEX" mesh "$DATA/part1.stl" -o "$WORK/ps.tth" --slide-curved 20 --json "$WORK/ps.json" >"$WORK/ps.log" 2>&1 || bad "mesh part1 --slide-curved 20: $(tail -1 "$WORK/ps.log")"
+check "mesh part1 --slide-curved 20: curved nodes slid, boundary within 1e-3 diagonal, every feature kept, volume within 0.01 %, min >= 0.2, none inverted" /usr/bin/python3 -c "
 import json,sys; j=json.load(open('$WORK/ps.json'))
 ok=j['smooth_curved_nodes']>1000 and 0<j['hausdorff_rel']<=1e-3 and j['feature_edges_kept']==j['feature_edges'] and abs(j['volume_change_pct'])<0.01 and j['quality']['scaled_jacobian_min']>=0.2 and j['inverted']==0
 sys.exit(0 if ok else 1)"
-"$TTHEX" mesh "$DATA/part1.stl" -o "$WORK/pk.tth" --keep-surface --json "$WORK/pk.json" >"$WORK/pk.log" 2>&1 || bad "mesh part1 --keep-surface: $(tail -1 "$WORK/pk.log")"
-check "mesh part1 --keep-surface: no curved node slid, no fidelity stage, volume unchanged; the default's mean is higher" /usr/bin/python3 -c "
+"$TTHEX" mesh "$DATA/part1.stl" -o "$WORK/pk.tth" --json "$WORK/pk.json" >"$WORK/pk.log" 2>&1 || bad "mesh part1: $(tail -1 "$WORK/pk.log")"
+check "mesh part1 (default): no curved node slid, no fidelity stage, volume unchanged; the slid mesh's mean is higher" /usr/bin/python3 -c "
 import json,sys; k=json.load(open('$WORK/pk.json')); d=json.load(open('$WORK/ps.json'))
 ok=k['smooth_curved_nodes']==0 and 'hausdorff' not in k and abs(k['smooth_volume_change_rel'])<1e-12 and d['quality']['scaled_jacobian_mean']>k['quality']['scaled_jacobian_mean']
 sys.exit(0 if ok else 1)"

@@ -53,12 +53,9 @@ def test_pipeline_on_joint(joint, tmp_path):
     assert q["scaled_jacobian"].min() > 0  # smoothing never inverts
     smooth = m.report["smooth"]
     assert smooth["after"]["scaled_jacobian_mean"] >= smooth["before"]["scaled_jacobian_mean"]
-    # the quality's volume is the smoother's; the curved nodes' slide
-    # (--slide-curved, the default) changes it a little, the kept surface not
-    v = q["volume"].sum()
-    assert abs(v - smooth["after"]["volume"]) < 1e-6 * v
-    assert abs(smooth["volume_change_rel"]) < 1e-3
-    assert smooth["surface_nodes"] + smooth["curve_nodes"] > 0
+    # the dicing's volume is the tets' and smoothing keeps the boundary
+    assert abs(q["volume"].sum() - smooth["before"]["volume"]) < 1e-6 * q["volume"].sum()
+    assert smooth["surface_nodes"] + smooth["curve_nodes"] == 0
     # the command line on the same input gives the same mesh size
     out = tmp_path / "cli.vtu"
     subprocess.run([TTHEX, "mesh", os.path.join(DATA, "joint.off"), "-o", str(out),
@@ -91,22 +88,21 @@ def test_remeshed_pipeline_is_the_cli_one(tmp_path):
         "tetgen_switches"].startswith("pzYq")
 
 
-def test_unslid_pipeline_is_keep_surface(tmp_path):
-    # slide_curved=0 is tthex mesh --keep-surface (the default, which slides,
-    # is test_pipeline_on_joint's comparison)
+def test_slid_pipeline_is_the_cli_one(tmp_path):
+    # slide_curved=20 is tthex mesh --slide-curved 20: the curved nodes
+    # slide, the volume changes a little, the same mesh bit for bit
     joint = os.path.join(DATA, "joint.off")
-    m = tthex.mesh(joint, edge_size=4.0, iterations=1, slide_curved=0)
+    m = tthex.mesh(joint, edge_size=4.0, iterations=1, slide_curved=20)
     smooth = m.report["smooth"]
-    assert smooth["surface_nodes"] + smooth["curve_nodes"] == 0
-    assert abs(smooth["volume_change_rel"]) < 1e-12
+    assert smooth["surface_nodes"] + smooth["curve_nodes"] > 0
+    assert 0 < abs(smooth["volume_change_rel"]) < 1e-3
     out = tmp_path / "cli.vtu"
     subprocess.run([TTHEX, "mesh", joint, "-o", str(out), "--edge-size", "4",
-                    "--iterations", "1", "--keep-surface"], check=True,
+                    "--iterations", "1", "--slide-curved", "20"], check=True,
                    capture_output=True)
     cli = tthex.read(str(out))
     assert np.array_equal(cli.hexes, m.hexes)
     assert np.array_equal(bits(cli.points), bits(m.points))
-    assert tthex.DEFAULT_CURVED_SLIDE == 20
 
 
 def test_stages_one_by_one(tmp_path):
