@@ -795,6 +795,9 @@ SmoothReport smooth(HexMesh& m, const SmoothOptions& opt) {
     throw InvalidInput("smooth: joint_target must be in (-1, 1]");
   if (!(opt.curved_slide_angle >= 0 && opt.curved_slide_angle < 90))
     throw InvalidInput("smooth: curved_slide_angle must be in [0, 90)");
+  if (!(opt.curved_slide_deviation > 0 &&
+        std::isfinite(opt.curved_slide_deviation)))
+    throw InvalidInput("smooth: curved_slide_deviation must be > 0");
   if (!m.has_adjacency()) m.build_adjacency();
   SmoothReport r;
   r.method = opt.method;

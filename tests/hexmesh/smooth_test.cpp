@@ -129,6 +129,11 @@ TEST(Smooth, RejectsBadOptions) {
       Error);
   EXPECT_THROW(smooth(m, {.curved_slide_angle = -1}), Error);
   EXPECT_THROW(smooth(m, {.curved_slide_angle = 90}), Error);
+  EXPECT_THROW(smooth(m, {.curved_slide_deviation = 0}), Error);
+  EXPECT_THROW(smooth(m, {.curved_slide_deviation = -1e-3}), Error);
+  EXPECT_THROW(smooth(m, {.curved_slide_deviation =
+                              std::numeric_limits<double>::infinity()}),
+               Error);
 }
 
 TEST(Smooth, PerfectGridStaysValid) {
